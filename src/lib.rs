@@ -1,0 +1,9 @@
+//! The PWM-controlled pneumatic vibratory wrist for robotic assembly.
+//!
+//! - [`model`]: the physics of the paper (eqs. 1-9, Fig. 4), nothing else.
+//! - [`solver`]: the integrators.
+//! - [`simulation`]: inputs -> model -> solver -> outputs.
+
+pub mod model;
+pub mod simulation;
+pub mod solver;

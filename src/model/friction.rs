@@ -1,0 +1,50 @@
+//! Seal friction, the law of Fig. 4: Coulomb plus stiction with an exponential
+//! (Stribeck-type) decay,
+//!
+//! ```text
+//! |Fr| = Fcoul + Fstic                         for |v| <= fv
+//! |Fr| = Fcoul + Fstic exp(-fs (|v| - fv))     for |v| >  fv
+//! ```
+//!
+//! acting against the velocity. While the piston sticks (see `piston.rs`) the friction is
+//! whatever holds it, up to the breakaway force `Fcoul + Fstic`.
+
+/// Parameters of the Fig. 4 law, SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionLaw {
+    /// Fcoul, N.
+    pub coulomb: f64,
+    /// Fstic, N.
+    pub stiction: f64,
+    /// fs, s/m (the paper's 3.5 s/cm is 350 s/m).
+    pub decay_rate: f64,
+    /// fv, m/s: below this speed the full breakaway force acts.
+    pub plateau_velocity: f64,
+}
+
+impl FrictionLaw {
+    /// The breakaway force `Fcoul + Fstic`: the largest force static friction holds.
+    #[inline]
+    pub fn breakaway(&self) -> f64 {
+        self.coulomb + self.stiction
+    }
+
+    /// Magnitude of the sliding friction at speed `speed >= 0` (Fig. 4).
+    #[inline]
+    pub fn magnitude(&self, speed: f64) -> f64 {
+        if speed <= self.plateau_velocity {
+            self.breakaway()
+        } else {
+            self.coulomb
+                + self.stiction * (-self.decay_rate * (speed - self.plateau_velocity)).exp()
+        }
+    }
+
+    /// Signed sliding friction force for velocity `v`. At `v == 0` (the instant of breakaway)
+    /// it opposes the driving force `drive`.
+    #[inline]
+    pub fn sliding_force(&self, v: f64, drive: f64) -> f64 {
+        let direction = if v != 0.0 { v.signum() } else { drive.signum() };
+        direction * self.magnitude(v.abs())
+    }
+}

@@ -1,0 +1,188 @@
+//! Parameters of the wrist, SI, with the paper's values as defaults (Table 1, the table of
+//! Fig. 4, the captions of Figs. 6 and 7). Every assumption the paper leaves open is written
+//! here, once, next to the parameter it concerns.
+
+use super::units::{CM, CM2, CM3, KGF, KGF_PER_CM2};
+
+/// Properties of the air (section 3, "Simulation Procedure").
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Gas {
+    /// k, the paper's nominal 1.4.
+    pub heat_capacity_ratio: f64,
+    /// R, J/(kg K). The paper gives no value; 287.05 is dry air, which with k = 1.4
+    /// reproduces eq. (8)'s constants 0.3965 and 1.532.
+    pub gas_constant: f64,
+    /// Ts, K: stagnation temperature of all air, 298.15 K as in the paper.
+    pub supply_temperature: f64,
+}
+
+impl Default for Gas {
+    fn default() -> Self {
+        Self {
+            heat_capacity_ratio: 1.4,
+            gas_constant: 287.05,
+            supply_temperature: 298.15,
+        }
+    }
+}
+
+/// Which row of the Fig. 4 table an axis uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrictionRow {
+    /// x axis with the 2.15 kg gripper.
+    X2150g,
+    /// x axis with the 3.15 kg gripper (Fig. 6(b)).
+    X3150g,
+    /// y axis, 1.7 kg.
+    Y,
+}
+
+/// Parameters of one axis: cylinder, valves, flow control valve, PWM and PI controller.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisParams {
+    /// Moving mass M, kg (Fig. 4 table).
+    pub mass: f64,
+    /// Piston area A, m^2 (Table 1: 1.131 cm^2, a 12 mm bore, both sides: the paper's
+    /// eq. (7) and (9) use one A for both chambers).
+    pub piston_area: f64,
+    /// V0, m^3: volume of each chamber at mid-stroke including its line (Table 1: 1.806 cm^3).
+    pub dead_volume: f64,
+    /// Stroke, m. Not in the paper: the FESTO ADV-12-10 has a 10 mm stroke, so the end stops
+    /// are at +-5 mm around the mid-stroke origin.
+    pub stroke: f64,
+    /// Effective orifice area Ae of the flow control valve, m^2. Assumption: the GRO-M5
+    /// throttles both directions, so the same Ae acts on the supply path and on the exhaust
+    /// path of both valves of the axis.
+    pub orifice_area: f64,
+    /// Viscous friction B, N s/m (Table 1: Bx = 0.075, By = 0.085 kgf/(cm/s)).
+    pub viscous_friction: f64,
+    /// Fcoul of Fig. 4, N.
+    pub coulomb_friction: f64,
+    /// Fstic of Fig. 4, N.
+    pub stiction_friction: f64,
+    /// fs of Fig. 4, s/m (3.5 s/cm).
+    pub stribeck_rate: f64,
+    /// fv of Fig. 4, m/s (0.54 cm/s).
+    pub stribeck_velocity: f64,
+    /// tau_on, s (Table 1).
+    pub valve_delay_on: f64,
+    /// tau_off, s (Table 1).
+    pub valve_delay_off: f64,
+    /// Em, V (Table 1: +-10 V).
+    pub carrier_amplitude: f64,
+    /// 1/Tc, Hz.
+    pub carrier_frequency: f64,
+    /// Kp of eq. (1) (Fig. 6 caption: 1.54).
+    pub kp: f64,
+    /// Ki of eq. (1) (Fig. 6 caption: 0).
+    pub ki: f64,
+    /// tau_i of eq. (1), s (Fig. 6 caption: 0.25 s).
+    pub tau_i: f64,
+    /// Ks, V/m. Not in the paper: 10 V/cm, which maps the +-5 mm stroke onto +-5 V, inside
+    /// the +-10 V range of the carrier.
+    pub sensor_gain: f64,
+    /// Initial pressure of chamber 1, Pa absolute. Not in the paper: (Ps + Patm)/2 for the
+    /// default supply, the pressure both chambers settle at under a 50 % duty cycle.
+    pub p1_initial: f64,
+    /// Initial pressure of chamber 2, Pa absolute (as `p1_initial`).
+    pub p2_initial: f64,
+}
+
+impl AxisParams {
+    /// The x axis of Fig. 7 (2.15 kg, 14 Hz, Ae = 5.089e-4 cm^2).
+    pub fn paper_x() -> Self {
+        Self {
+            orifice_area: 5.089e-4 * CM2,
+            carrier_frequency: 14.0,
+            viscous_friction: 0.075 * KGF / CM,
+            ..Self::common(FrictionRow::X2150g)
+        }
+    }
+
+    /// The y axis of Fig. 7 (1.7 kg, 16 Hz, Ae = 8.461e-4 cm^2).
+    pub fn paper_y() -> Self {
+        Self {
+            orifice_area: 8.461e-4 * CM2,
+            carrier_frequency: 16.0,
+            viscous_friction: 0.085 * KGF / CM,
+            ..Self::common(FrictionRow::Y)
+        }
+    }
+
+    /// Mass and friction of one row of the Fig. 4 table.
+    pub fn with_friction_row(self, row: FrictionRow) -> Self {
+        let (mass, coulomb, stiction) = friction_row(row);
+        Self {
+            mass,
+            coulomb_friction: coulomb,
+            stiction_friction: stiction,
+            ..self
+        }
+    }
+
+    fn common(row: FrictionRow) -> Self {
+        let (mass, coulomb, stiction) = friction_row(row);
+        let mid_pressure = 0.5 * (SUPPLY_PRESSURE + ATMOSPHERIC_PRESSURE);
+        Self {
+            mass,
+            piston_area: 1.131 * CM2,
+            dead_volume: 1.806 * CM3,
+            stroke: 0.010,
+            orifice_area: 5.089e-4 * CM2,
+            viscous_friction: 0.075 * KGF / CM,
+            coulomb_friction: coulomb,
+            stiction_friction: stiction,
+            stribeck_rate: 3.5 / CM,
+            stribeck_velocity: 0.54 * CM,
+            valve_delay_on: 0.005,
+            valve_delay_off: 0.010,
+            carrier_amplitude: 10.0,
+            carrier_frequency: 14.0,
+            kp: 1.54,
+            ki: 0.0,
+            tau_i: 0.25,
+            sensor_gain: 10.0 / CM,
+            p1_initial: mid_pressure,
+            p2_initial: mid_pressure,
+        }
+    }
+}
+
+/// (mass kg, Fcoul N, Fstic N) of a row of the Fig. 4 table.
+fn friction_row(row: FrictionRow) -> (f64, f64, f64) {
+    match row {
+        FrictionRow::X2150g => (2.15, 0.37 * KGF, 0.27 * KGF),
+        FrictionRow::X3150g => (3.15, 0.42 * KGF, 0.34 * KGF),
+        FrictionRow::Y => (1.7, 0.79 * KGF, 0.42 * KGF),
+    }
+}
+
+/// Ps of Table 1, 6 kgf/cm^2, taken as absolute (as the paper's simulation does).
+pub const SUPPLY_PRESSURE: f64 = 6.0 * KGF_PER_CM2;
+/// Patm of Table 1, 1 kgf/cm^2.
+pub const ATMOSPHERIC_PRESSURE: f64 = 1.0 * KGF_PER_CM2;
+
+/// Every parameter of the two-axis wrist.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WristParams {
+    pub gas: Gas,
+    /// Ps, Pa absolute.
+    pub supply_pressure: f64,
+    /// Patm, Pa absolute.
+    pub atmospheric_pressure: f64,
+    pub x: AxisParams,
+    pub y: AxisParams,
+}
+
+impl Default for WristParams {
+    /// The Fig. 7 configuration: Table 1 with x at 14 Hz, y at 16 Hz.
+    fn default() -> Self {
+        Self {
+            gas: Gas::default(),
+            supply_pressure: SUPPLY_PRESSURE,
+            atmospheric_pressure: ATMOSPHERIC_PRESSURE,
+            x: AxisParams::paper_x(),
+            y: AxisParams::paper_y(),
+        }
+    }
+}

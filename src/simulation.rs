@@ -1,0 +1,202 @@
+//! Runs the model: inputs -> model -> solver -> outputs. Knows nothing of files or FMI.
+
+use crate::model::axis::{AxisInput, INTEGRAL, P1, P2, V, X};
+use crate::model::wrist::{AXES, STATES};
+use crate::model::{Inputs, Wrist, WristParams, WristState};
+use crate::solver::{rk4, SolverSettings};
+
+/// Inputs as a function of time.
+pub trait InputSignal {
+    fn at(&self, t: f64) -> Inputs;
+}
+
+impl InputSignal for Inputs {
+    fn at(&self, _t: f64) -> Inputs {
+        *self
+    }
+}
+
+/// Inputs given at sample times, linearly interpolated between them and held constant
+/// before the first and after the last sample.
+#[derive(Debug, Clone, PartialEq)]
+pub struct InputTable {
+    times: Vec<f64>,
+    values: Vec<Inputs>,
+}
+
+impl InputTable {
+    /// `times` strictly increasing, one `Inputs` per time, at least one row.
+    pub fn new(times: Vec<f64>, values: Vec<Inputs>) -> Self {
+        assert_eq!(times.len(), values.len(), "one input row per time");
+        assert!(!times.is_empty(), "an input table needs a row");
+        Self { times, values }
+    }
+
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+}
+
+impl InputSignal for InputTable {
+    fn at(&self, t: f64) -> Inputs {
+        let i = self.times.partition_point(|&ti| ti <= t);
+        if i == 0 {
+            return self.values[0];
+        }
+        if i == self.times.len() {
+            return self.values[i - 1];
+        }
+        let (t0, t1) = (self.times[i - 1], self.times[i]);
+        let w = (t - t0) / (t1 - t0);
+        let (a, b) = (&self.values[i - 1], &self.values[i]);
+        Inputs {
+            axes: std::array::from_fn(|k| AxisInput {
+                reference: a.axes[k].reference + w * (b.axes[k].reference - a.axes[k].reference),
+                load: a.axes[k].load + w * (b.axes[k].load - a.axes[k].load),
+            }),
+        }
+    }
+}
+
+/// Outputs of one axis at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AxisOutputs {
+    pub position: f64,
+    pub velocity: f64,
+    pub p1: f64,
+    pub p2: f64,
+    /// Control input u, V.
+    pub control: f64,
+    /// PI integral state, V s.
+    pub integral: f64,
+    /// Spool states, 1 = open to supply, 0 = open to atmosphere.
+    pub valve1: f64,
+    pub valve2: f64,
+    /// Friction force on the piston, N.
+    pub friction: f64,
+}
+
+/// Outputs of the wrist at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Outputs {
+    pub axes: [AxisOutputs; AXES],
+}
+
+/// A simulation in progress: the model, its state and the solver.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    pub wrist: Wrist,
+    pub state: WristState,
+    pub time: f64,
+    pub solver: SolverSettings,
+    rhs_evaluations: u64,
+}
+
+impl Simulation {
+    /// A simulation at `t0` in the default initial state for the inputs at `t0`.
+    pub fn new(params: WristParams, solver: SolverSettings, t0: f64, inputs: &Inputs) -> Self {
+        let wrist = Wrist::new(params);
+        let state = wrist.initial_state(t0, inputs);
+        Self {
+            wrist,
+            state,
+            time: t0,
+            solver,
+            rhs_evaluations: 0,
+        }
+    }
+
+    /// Right-hand-side evaluations so far (RK4: four per step).
+    pub fn rhs_evaluations(&self) -> u64 {
+        self.rhs_evaluations
+    }
+
+    /// Advances to `t_end` with the paper's RK4: equal steps no longer than `step_size`
+    /// ending exactly at `t_end`; discrete updates at every grid point.
+    pub fn advance_to(&mut self, t_end: f64, inputs: &impl InputSignal) {
+        let span = t_end - self.time;
+        if span <= 0.0 {
+            return;
+        }
+        let n = rk4::steps_for(span, self.solver.step_size);
+        let h = span / n as f64;
+        let t0 = self.time;
+        let wrist = &self.wrist;
+        for k in 0..n {
+            let t = t0 + k as f64 * h;
+            let at_t = inputs.at(t);
+            wrist.update_discrete(t, &mut self.state, &at_t);
+            let discrete = self.state.discrete;
+            let y_before = self.state.y;
+            let mut f = |ts: f64, y: &[f64; STATES], dy: &mut [f64; STATES]| {
+                wrist.derivatives(y, &discrete, &inputs.at(ts), dy);
+            };
+            rk4::step(&mut f, t, &mut self.state.y, h);
+            let t_next = if k + 1 == n { t_end } else { t + h };
+            wrist.settle_after_step(&y_before, &mut self.state, &inputs.at(t_next));
+        }
+        self.rhs_evaluations += 4 * n as u64;
+        self.time = t_end;
+    }
+
+    /// The outputs at the current time for the inputs at that time.
+    pub fn outputs(&self, inputs: &Inputs) -> Outputs {
+        let signals = self.wrist.signals(&self.state, inputs);
+        Outputs {
+            axes: std::array::from_fn(|i| {
+                let y = self.state.axis(i);
+                let d = &self.state.discrete[i];
+                AxisOutputs {
+                    position: y[X],
+                    velocity: y[V],
+                    p1: y[P1],
+                    p2: y[P2],
+                    control: signals[i].control,
+                    integral: y[INTEGRAL],
+                    valve1: f64::from(u8::from(d.valve1.open)),
+                    valve2: f64::from(u8::from(d.valve2.open)),
+                    friction: signals[i].friction,
+                }
+            }),
+        }
+    }
+}
+
+/// Outputs sampled at uniform times.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Trajectory {
+    pub times: Vec<f64>,
+    pub outputs: Vec<Outputs>,
+}
+
+impl Trajectory {
+    /// One signal of one axis over time.
+    pub fn signal(&self, axis: usize, pick: impl Fn(&AxisOutputs) -> f64) -> Vec<f64> {
+        self.outputs.iter().map(|o| pick(&o.axes[axis])).collect()
+    }
+}
+
+/// Simulates from t = 0 to `duration`, recording the outputs every `interval` (and at 0).
+pub fn simulate(
+    params: WristParams,
+    solver: SolverSettings,
+    inputs: &impl InputSignal,
+    duration: f64,
+    interval: f64,
+) -> Trajectory {
+    let mut sim = Simulation::new(params, solver, 0.0, &inputs.at(0.0));
+    let samples = rk4::steps_for(duration, interval);
+    let mut trajectory = Trajectory {
+        times: Vec::with_capacity(samples + 1),
+        outputs: Vec::with_capacity(samples + 1),
+    };
+    trajectory.times.push(0.0);
+    trajectory.outputs.push(sim.outputs(&inputs.at(0.0)));
+    for k in 1..=samples {
+        let t = duration * k as f64 / samples as f64;
+        sim.advance_to(t, inputs);
+        trajectory.times.push(t);
+        trajectory.outputs.push(sim.outputs(&inputs.at(t)));
+    }
+    trajectory
+}
