@@ -5,6 +5,13 @@ use crate::model::wrist::{AXES, STATES};
 use crate::model::{Inputs, Wrist, WristParams, WristState};
 use crate::solver::{rk4, SolverSettings};
 
+/// Everything that configures a run: the model's parameters and the solver's settings.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Configuration {
+    pub params: WristParams,
+    pub solver: SolverSettings,
+}
+
 /// Inputs as a function of time.
 pub trait InputSignal {
     fn at(&self, t: f64) -> Inputs;

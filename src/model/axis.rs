@@ -265,7 +265,10 @@ impl AxisModel {
         let drive = self.drive(y, input);
         let friction = match d.mode {
             // Static friction holds whatever drives the piston, up to the stop's reaction.
-            Mode::Stick => drive.clamp(-self.piston.friction.breakaway(), self.piston.friction.breakaway()),
+            Mode::Stick => drive.clamp(
+                -self.piston.friction.breakaway(),
+                self.piston.friction.breakaway(),
+            ),
             Mode::Slip => self.piston.friction.sliding_force(y[V], drive),
         };
         AxisSignals {

@@ -186,3 +186,43 @@ impl Default for WristParams {
         }
     }
 }
+
+impl WristParams {
+    /// The parameters of axis `i` (0 = x, 1 = y).
+    pub fn axis(&self, i: usize) -> &AxisParams {
+        if i == 0 {
+            &self.x
+        } else {
+            &self.y
+        }
+    }
+
+    pub fn axis_mut(&mut self, i: usize) -> &mut AxisParams {
+        if i == 0 {
+            &mut self.x
+        } else {
+            &mut self.y
+        }
+    }
+
+    /// Constraints between parameters that no single range can state. `Err` names the
+    /// parameters (by their FMU names) and says why.
+    pub fn check_consistency(&self) -> Result<(), String> {
+        if self.supply_pressure <= self.atmospheric_pressure {
+            return Err(format!(
+                "supply_pressure ({} Pa) must exceed atmospheric_pressure ({} Pa): no air would flow into the chambers",
+                self.supply_pressure, self.atmospheric_pressure
+            ));
+        }
+        for (prefix, a) in [("x", &self.x), ("y", &self.y)] {
+            let swept = 0.5 * a.stroke * a.piston_area;
+            if a.dead_volume <= swept {
+                return Err(format!(
+                    "{prefix}.dead_volume ({} m3) must exceed {prefix}.piston_area * {prefix}.stroke / 2 ({swept} m3): a chamber would vanish at the end stop (eq. 7: V0 - A x > 0)",
+                    a.dead_volume
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -50,8 +50,8 @@ impl Piston {
             return false;
         }
         // At an end stop only a force pulling away from the stop frees the piston.
-        let pressed_into_stop = (x >= self.half_stroke && drive > 0.0)
-            || (x <= -self.half_stroke && drive < 0.0);
+        let pressed_into_stop =
+            (x >= self.half_stroke && drive > 0.0) || (x <= -self.half_stroke && drive < 0.0);
         !pressed_into_stop
     }
 

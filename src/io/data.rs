@@ -1,0 +1,202 @@
+//! Measured wrist data and input signals, `formats.md` section 1: a CSV with a header of
+//! FMU variable names, `time` (s, increasing) first. Inputs are linearly interpolated between
+//! rows. `x.ref` is required; a missing `*.load` means zero load, a missing `y.ref` a y axis
+//! held at 0. Measured outputs are any output names; other columns are ignored with a notice.
+
+use std::path::Path;
+
+use super::{FileError, Location};
+use crate::model::Inputs;
+use crate::simulation::InputTable;
+use crate::variables::{self, Causality};
+
+/// A data file: the applied inputs and whatever outputs were measured.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    pub times: Vec<f64>,
+    pub inputs: Vec<Inputs>,
+    /// Measured output columns: (FMU output name, one value per time).
+    pub measured: Vec<(String, Vec<f64>)>,
+    /// Columns that were ignored, each with the reason.
+    pub notices: Vec<String>,
+}
+
+impl Record {
+    /// The inputs as a signal for the simulation.
+    pub fn input_table(&self) -> InputTable {
+        InputTable::new(self.times.clone(), self.inputs.clone())
+    }
+
+    /// The measured column named `name`, if present.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.measured
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, values)| values.as_slice())
+    }
+}
+
+/// What a column of the file holds.
+enum Column {
+    Time,
+    Input(&'static variables::Variable),
+    Measured(usize),
+    Ignored,
+}
+
+/// Reads a data file.
+pub fn load(path: &Path) -> Result<Record, FileError> {
+    let file = std::fs::File::open(path)
+        .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?;
+    parse(file, path)
+}
+
+/// Parses data from `reader` (named `path` in messages).
+pub fn parse(reader: impl std::io::Read, path: &Path) -> Result<Record, FileError> {
+    let mut csv = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .from_reader(reader);
+    let headers = csv
+        .headers()
+        .map_err(|e| FileError::new(path, Location::Line(1), format!("unreadable header: {e}")))?
+        .clone();
+    if headers.is_empty() || headers.iter().all(str::is_empty) {
+        return Err(FileError::new(
+            path,
+            Location::File,
+            "empty file: a header row `time,x.ref,...` is required",
+        ));
+    }
+    let mut record = Record {
+        times: Vec::new(),
+        inputs: Vec::new(),
+        measured: Vec::new(),
+        notices: Vec::new(),
+    };
+    let columns = classify(&headers, path, &mut record)?;
+    for (index, row) in csv.records().enumerate() {
+        let line = index + 2;
+        let row = row.map_err(|e| {
+            FileError::new(path, Location::Line(line), format!("unreadable row: {e}"))
+        })?;
+        if row.len() < headers.len() {
+            return Err(FileError::new(
+                path,
+                Location::Line(line),
+                format!(
+                    "{} values where the header has {} columns",
+                    row.len(),
+                    headers.len()
+                ),
+            ));
+        }
+        read_row(&row, &columns, &headers, line, path, &mut record)?;
+    }
+    if record.times.is_empty() {
+        return Err(FileError::new(
+            path,
+            Location::File,
+            "no data rows after the header",
+        ));
+    }
+    Ok(record)
+}
+
+fn classify(
+    headers: &csv::StringRecord,
+    path: &Path,
+    record: &mut Record,
+) -> Result<Vec<Column>, FileError> {
+    if headers.get(0) != Some("time") {
+        return Err(FileError::new(
+            path,
+            Location::Line(1),
+            "the first column must be `time` (s)",
+        ));
+    }
+    let mut columns = Vec::with_capacity(headers.len());
+    for (i, name) in headers.iter().enumerate() {
+        if headers.iter().take(i).any(|earlier| earlier == name) {
+            return Err(FileError::new(
+                path,
+                Location::Line(1),
+                format!("column `{name}` appears twice"),
+            ));
+        }
+        let column = match variables::by_name(name) {
+            _ if i == 0 => Column::Time,
+            Some(v) if v.causality() == Causality::Input => Column::Input(v),
+            Some(v) if v.causality() == Causality::Output => {
+                record.measured.push((name.to_string(), Vec::new()));
+                Column::Measured(record.measured.len() - 1)
+            }
+            _ => {
+                record.notices.push(format!(
+                    "{}: column `{name}` is not an FMU input or output; ignored",
+                    path.display()
+                ));
+                Column::Ignored
+            }
+        };
+        columns.push(column);
+    }
+    if !headers.iter().any(|h| h == "x.ref") {
+        return Err(FileError::new(
+            path,
+            Location::Line(1),
+            "missing required column `x.ref`",
+        ));
+    }
+    Ok(columns)
+}
+
+fn read_row(
+    row: &csv::StringRecord,
+    columns: &[Column],
+    headers: &csv::StringRecord,
+    line: usize,
+    path: &Path,
+    record: &mut Record,
+) -> Result<(), FileError> {
+    let mut inputs = Inputs::default();
+    for (i, column) in columns.iter().enumerate() {
+        if matches!(column, Column::Ignored) {
+            continue;
+        }
+        let cell = &row[i];
+        let value: f64 = cell
+            .parse()
+            .ok()
+            .filter(|v: &f64| v.is_finite())
+            .ok_or_else(|| {
+                FileError::new(
+                    path,
+                    Location::Line(line),
+                    format!("column `{}`: `{cell}` is not a finite number", &headers[i]),
+                )
+            })?;
+        match column {
+            Column::Time => {
+                if let Some(&last) = record.times.last() {
+                    if value <= last {
+                        return Err(FileError::new(
+                            path,
+                            Location::Line(line),
+                            format!("time {value} does not increase (previous row: {last})"),
+                        ));
+                    }
+                }
+                record.times.push(value);
+            }
+            Column::Input(variable) => {
+                variable.set_input(&mut inputs, value);
+            }
+            Column::Measured(k) => record.measured[*k].1.push(value),
+            Column::Ignored => {}
+        }
+    }
+    record.inputs.push(inputs);
+    Ok(())
+}

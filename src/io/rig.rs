@@ -1,0 +1,79 @@
+//! Rig settings, `formats.md` section 2: a TOML file with a `[parameters]` table keyed by FMU
+//! parameter names. Everything not given keeps its default (Table 1 / Fig. 4).
+
+use std::path::Path;
+
+use super::{FileError, Location};
+use crate::simulation::Configuration;
+use crate::variables::{self, Causality};
+
+/// Reads a rig-settings file on top of the default configuration.
+pub fn load(path: &Path) -> Result<Configuration, FileError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?;
+    parse(&text, path, Configuration::default())
+}
+
+/// Applies the settings in `text` (from `path`, for messages) on top of `base`.
+pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configuration, FileError> {
+    let document: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let location = e
+            .span()
+            .map(|span| Location::Line(1 + text[..span.start].matches('\n').count()))
+            .unwrap_or(Location::File);
+        FileError::new(path, location, format!("not valid TOML: {}", e.message()))
+    })?;
+    let mut configuration = base;
+    for (section, value) in &document {
+        if section != "parameters" {
+            return Err(FileError::new(
+                path,
+                Location::Key(section.clone()),
+                "unknown section or key; rig settings go in a [parameters] table",
+            ));
+        }
+        let table = value.as_table().ok_or_else(|| {
+            FileError::new(path, Location::Key(section.clone()), "must be a table")
+        })?;
+        for (key, value) in table {
+            set(&mut configuration, key, value)
+                .map_err(|m| FileError::new(path, Location::Key(key.clone()), m))?;
+        }
+    }
+    configuration
+        .params
+        .check_consistency()
+        .map_err(|m| FileError::new(path, Location::File, m))?;
+    Ok(configuration)
+}
+
+fn set(configuration: &mut Configuration, key: &str, value: &toml::Value) -> Result<(), String> {
+    let variable = variables::by_name(key)
+        .filter(|v| v.causality() == Causality::Parameter)
+        .ok_or_else(|| "unknown parameter (the README lists every parameter)".to_string())?;
+    let number = match value {
+        toml::Value::Float(f) => *f,
+        toml::Value::Integer(i) => *i as f64,
+        other => return Err(format!("expected a number, found {}", other.type_str())),
+    };
+    variable.check(number)?;
+    variable.set_parameter(configuration, number);
+    Ok(())
+}
+
+/// Every parameter of `configuration` as a rig-settings TOML, in table order.
+pub fn to_toml(configuration: &Configuration, comment: &str) -> String {
+    let mut text = String::new();
+    for line in comment.lines() {
+        text.push_str(&format!("# {line}\n"));
+    }
+    text.push_str("[parameters]\n");
+    for variable in variables::of_causality(Causality::Parameter) {
+        let value = variable.parameter(configuration).expect("a parameter");
+        text.push_str(&format!(
+            "\"{}\" = {:?}  # {}\n",
+            variable.name, value, variable.unit
+        ));
+    }
+    text
+}

@@ -1,0 +1,552 @@
+//! The one table of every variable of the wrist: parameters, inputs and outputs, with name,
+//! value reference, causality, variability, unit, range and description.
+//!
+//! Both FMI layers get and set through this table, the model-description generator writes
+//! it, the rig-settings TOML is keyed by it and the output CSV takes its columns from it.
+//! Nothing else lists variables. Value references are the position in the table: append new
+//! variables at the end of their group, never reorder.
+
+use std::sync::OnceLock;
+
+use crate::model::params::AxisParams;
+use crate::model::{AxisInput, Inputs};
+use crate::simulation::{AxisOutputs, Configuration, Outputs};
+
+/// FMI causality.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+/// FMI variability.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Parameters: settable before initialization only.
+    Fixed,
+    /// Inputs and outputs that change continuously.
+    Continuous,
+    /// Outputs that change at events only (valve states).
+    Discrete,
+}
+
+/// Where a variable's value lives. Per-axis variables carry the axis index (0 = x, 1 = y)
+/// and a field accessor of the axis; wrist-wide ones an accessor of the configuration.
+#[derive(Clone, Copy)]
+pub enum Access {
+    Parameter {
+        get: fn(&Configuration) -> f64,
+        set: fn(&mut Configuration, f64),
+    },
+    AxisParameter {
+        axis: usize,
+        get: fn(&AxisParams) -> f64,
+        set: fn(&mut AxisParams, f64),
+    },
+    Input {
+        axis: usize,
+        get: fn(&AxisInput) -> f64,
+        set: fn(&mut AxisInput, f64),
+    },
+    Output {
+        axis: usize,
+        get: fn(&AxisOutputs) -> f64,
+    },
+}
+
+/// One variable of the table.
+#[derive(Clone)]
+pub struct Variable {
+    pub name: String,
+    pub value_reference: u32,
+    pub variability: Variability,
+    /// Unit symbol as in the model description's `UnitDefinitions` (`"1"` for none).
+    pub unit: &'static str,
+    pub description: &'static str,
+    /// Declared range, inclusive; infinite when unbounded.
+    pub min: f64,
+    pub max: f64,
+    pub access: Access,
+}
+
+impl Variable {
+    pub fn causality(&self) -> Causality {
+        match self.access {
+            Access::Parameter { .. } | Access::AxisParameter { .. } => Causality::Parameter,
+            Access::Input { .. } => Causality::Input,
+            Access::Output { .. } => Causality::Output,
+        }
+    }
+
+    /// Start value: the default configuration's value for parameters, zero for inputs,
+    /// none for outputs (they are computed).
+    pub fn start(&self) -> Option<f64> {
+        match self.access {
+            Access::Output { .. } => None,
+            Access::Input { .. } => self.input(&Inputs::default()),
+            _ => self.parameter(&Configuration::default()),
+        }
+    }
+
+    /// The value of a parameter in `c`; `None` for inputs and outputs.
+    pub fn parameter(&self, c: &Configuration) -> Option<f64> {
+        match self.access {
+            Access::Parameter { get, .. } => Some(get(c)),
+            Access::AxisParameter { axis, get, .. } => Some(get(c.params.axis(axis))),
+            _ => None,
+        }
+    }
+
+    /// Sets a parameter in `c` (unchecked: see [`Variable::check`]); `false` when this is no
+    /// parameter.
+    pub fn set_parameter(&self, c: &mut Configuration, value: f64) -> bool {
+        match self.access {
+            Access::Parameter { set, .. } => set(c, value),
+            Access::AxisParameter { axis, set, .. } => set(c.params.axis_mut(axis), value),
+            _ => return false,
+        }
+        true
+    }
+
+    /// The value of an input in `inputs`; `None` for other variables.
+    pub fn input(&self, inputs: &Inputs) -> Option<f64> {
+        match self.access {
+            Access::Input { axis, get, .. } => Some(get(&inputs.axes[axis])),
+            _ => None,
+        }
+    }
+
+    /// Sets an input; `false` when this is no input.
+    pub fn set_input(&self, inputs: &mut Inputs, value: f64) -> bool {
+        match self.access {
+            Access::Input { axis, set, .. } => set(&mut inputs.axes[axis], value),
+            _ => return false,
+        }
+        true
+    }
+
+    /// The value of an output in `outputs`; `None` for other variables.
+    pub fn output(&self, outputs: &Outputs) -> Option<f64> {
+        match self.access {
+            Access::Output { axis, get } => Some(get(&outputs.axes[axis])),
+            _ => None,
+        }
+    }
+
+    /// Whether `value` is within the declared range (NaN never is).
+    pub fn in_range(&self, value: f64) -> bool {
+        value >= self.min && value <= self.max
+    }
+
+    /// `Err` with a message naming the variable when `value` is NaN or out of range.
+    pub fn check(&self, value: f64) -> Result<(), String> {
+        if self.in_range(value) {
+            Ok(())
+        } else {
+            Err(format!(
+                "{} = {value} is outside its range [{}, {}] {}",
+                self.name, self.min, self.max, self.unit
+            ))
+        }
+    }
+}
+
+const INF: f64 = f64::INFINITY;
+
+/// A per-axis parameter: field accessors on `AxisParams`, made into one variable per axis.
+struct AxisParameter {
+    name: &'static str,
+    unit: &'static str,
+    description: &'static str,
+    min: f64,
+    max: f64,
+    get: fn(&AxisParams) -> f64,
+    set: fn(&mut AxisParams, f64),
+}
+
+macro_rules! axis_parameter {
+    ($field:ident, $unit:expr, $min:expr, $max:expr, $description:expr) => {
+        AxisParameter {
+            name: stringify!($field),
+            unit: $unit,
+            description: $description,
+            min: $min,
+            max: $max,
+            get: |p| p.$field,
+            set: |p, v| p.$field = v,
+        }
+    };
+}
+
+/// Per-axis parameters, in value-reference order (append only).
+fn axis_parameters() -> Vec<AxisParameter> {
+    vec![
+        axis_parameter!(mass, "kg", 1e-3, 1e3, "moving mass M (eq. 9, Fig. 4)"),
+        axis_parameter!(
+            orifice_area,
+            "m2",
+            0.0,
+            1e-4,
+            "effective orifice area Ae of the flow control valve, supply and exhaust paths (eq. 8)"
+        ),
+        axis_parameter!(
+            carrier_frequency,
+            "Hz",
+            1e-3,
+            1e3,
+            "PWM carrier frequency 1/Tc (eq. 2)"
+        ),
+        axis_parameter!(kp, "1", 0.0, 1e3, "proportional gain Kp (eq. 1)"),
+        axis_parameter!(ki, "1", 0.0, 1e3, "integral gain Ki (eq. 1)"),
+        axis_parameter!(
+            tau_i,
+            "s",
+            1e-6,
+            1e6,
+            "integral time constant tau_i (eq. 1)"
+        ),
+        axis_parameter!(
+            sensor_gain,
+            "V/m",
+            1e-3,
+            1e7,
+            "gap sensor gain Ks (eq. 1; not in the paper, 10 V/cm assumed)"
+        ),
+        axis_parameter!(
+            piston_area,
+            "m2",
+            1e-7,
+            1e-1,
+            "piston area A (eqs. 7, 9; Table 1)"
+        ),
+        axis_parameter!(
+            dead_volume,
+            "m3",
+            1e-9,
+            1e-1,
+            "chamber volume at mid-stroke V0, line included (eq. 7; Table 1)"
+        ),
+        axis_parameter!(
+            stroke,
+            "m",
+            1e-4,
+            1.0,
+            "stroke; end stops at +-stroke/2 (ADV-12-10: 10 mm)"
+        ),
+        axis_parameter!(
+            viscous_friction,
+            "N.s/m",
+            0.0,
+            1e6,
+            "viscous friction coefficient B (eq. 9; Table 1)"
+        ),
+        axis_parameter!(
+            coulomb_friction,
+            "N",
+            0.0,
+            1e4,
+            "Coulomb friction Fcoul (Fig. 4)"
+        ),
+        axis_parameter!(
+            stiction_friction,
+            "N",
+            0.0,
+            1e4,
+            "stiction Fstic above Coulomb (Fig. 4)"
+        ),
+        axis_parameter!(
+            stribeck_rate,
+            "s/m",
+            0.0,
+            1e6,
+            "decay rate fs of the stiction (Fig. 4)"
+        ),
+        axis_parameter!(
+            stribeck_velocity,
+            "m/s",
+            0.0,
+            10.0,
+            "plateau velocity fv of the breakaway force (Fig. 4)"
+        ),
+        axis_parameter!(
+            valve_delay_on,
+            "s",
+            0.0,
+            1.0,
+            "solenoid valve opening delay tau_on (Table 1)"
+        ),
+        axis_parameter!(
+            valve_delay_off,
+            "s",
+            0.0,
+            1.0,
+            "solenoid valve closing delay tau_off (Table 1)"
+        ),
+        axis_parameter!(
+            carrier_amplitude,
+            "V",
+            1e-6,
+            1e3,
+            "carrier amplitude Em (eq. 2; Table 1)"
+        ),
+        axis_parameter!(
+            p1_initial,
+            "Pa",
+            1.0,
+            1e8,
+            "initial absolute pressure of chamber 1"
+        ),
+        axis_parameter!(
+            p2_initial,
+            "Pa",
+            1.0,
+            1e8,
+            "initial absolute pressure of chamber 2"
+        ),
+    ]
+}
+
+/// Wrist-wide parameters: (name, unit, min, max, description, get, set).
+type GlobalParameter = (
+    &'static str,
+    &'static str,
+    f64,
+    f64,
+    &'static str,
+    fn(&Configuration) -> f64,
+    fn(&mut Configuration, f64),
+);
+
+fn global_parameters() -> Vec<GlobalParameter> {
+    vec![
+        (
+            "supply_pressure",
+            "Pa",
+            1.0,
+            1e8,
+            "supply pressure Ps, absolute (Table 1)",
+            |c| c.params.supply_pressure,
+            |c, v| c.params.supply_pressure = v,
+        ),
+        (
+            "atmospheric_pressure",
+            "Pa",
+            1.0,
+            1e8,
+            "atmospheric pressure Patm, absolute (Table 1)",
+            |c| c.params.atmospheric_pressure,
+            |c, v| c.params.atmospheric_pressure = v,
+        ),
+        (
+            "supply_temperature",
+            "K",
+            1.0,
+            1e4,
+            "stagnation temperature Ts of the air (section 3)",
+            |c| c.params.gas.supply_temperature,
+            |c, v| c.params.gas.supply_temperature = v,
+        ),
+        (
+            "heat_capacity_ratio",
+            "1",
+            1.0001,
+            2.0,
+            "specific heat ratio k of the air (section 3)",
+            |c| c.params.gas.heat_capacity_ratio,
+            |c, v| c.params.gas.heat_capacity_ratio = v,
+        ),
+        (
+            "gas_constant",
+            "J/(kg.K)",
+            1.0,
+            1e5,
+            "gas constant R of the air",
+            |c| c.params.gas.gas_constant,
+            |c, v| c.params.gas.gas_constant = v,
+        ),
+        (
+            "step_size",
+            "s",
+            1e-7,
+            1e-1,
+            "step of the paper's fixed-step RK4 (section 3: 0.2 ms)",
+            |c| c.solver.step_size,
+            |c, v| c.solver.step_size = v,
+        ),
+    ]
+}
+
+/// A per-axis output: (name, unit, description, variability, accessor).
+type AxisSignal = (
+    &'static str,
+    &'static str,
+    &'static str,
+    Variability,
+    fn(&AxisOutputs) -> f64,
+);
+
+fn axis_outputs() -> Vec<AxisSignal> {
+    use Variability::{Continuous, Discrete};
+    vec![
+        (
+            "position",
+            "m",
+            "piston position x from mid-stroke",
+            Continuous,
+            |o| o.position,
+        ),
+        (
+            "p1",
+            "Pa",
+            "absolute pressure of chamber 1",
+            Continuous,
+            |o| o.p1,
+        ),
+        (
+            "p2",
+            "Pa",
+            "absolute pressure of chamber 2",
+            Continuous,
+            |o| o.p2,
+        ),
+        ("velocity", "m/s", "piston velocity", Continuous, |o| {
+            o.velocity
+        }),
+        (
+            "control",
+            "V",
+            "control input u of the PI controller (eq. 1)",
+            Continuous,
+            |o| o.control,
+        ),
+        (
+            "valve1",
+            "1",
+            "valve 1 spool: 1 open to supply, 0 open to atmosphere",
+            Discrete,
+            |o| o.valve1,
+        ),
+        (
+            "valve2",
+            "1",
+            "valve 2 spool: 1 open to supply, 0 open to atmosphere",
+            Discrete,
+            |o| o.valve2,
+        ),
+        (
+            "friction",
+            "N",
+            "friction force Fr on the piston (Fig. 4)",
+            Continuous,
+            |o| o.friction,
+        ),
+    ]
+}
+
+/// Axis prefixes, in the order of `Inputs::axes` and `Outputs::axes`.
+pub const AXIS_NAMES: [&str; 2] = ["x", "y"];
+
+fn build() -> Vec<Variable> {
+    let mut table: Vec<Variable> = Vec::new();
+    let mut push = |name: String, variability, unit, description, (min, max), access| {
+        let value_reference = table.len() as u32;
+        table.push(Variable {
+            name,
+            value_reference,
+            variability,
+            unit,
+            description,
+            min,
+            max,
+            access,
+        });
+    };
+    // Inputs (design.md: x.ref, x.load, y.ref, y.load).
+    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+        push(
+            format!("{prefix}.ref"),
+            Variability::Continuous,
+            "m",
+            "reference position x_d (eq. 1)",
+            (-1.0, 1.0),
+            Access::Input {
+                axis,
+                get: |i| i.reference,
+                set: |i, v| i.reference = v,
+            },
+        );
+        push(
+            format!("{prefix}.load"),
+            Variability::Continuous,
+            "N",
+            "external load F_l (eq. 9), positive pushes towards +",
+            (-1e5, 1e5),
+            Access::Input {
+                axis,
+                get: |i| i.load,
+                set: |i, v| i.load = v,
+            },
+        );
+    }
+    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+        for (name, unit, description, variability, get) in axis_outputs() {
+            push(
+                format!("{prefix}.{name}"),
+                variability,
+                unit,
+                description,
+                (-INF, INF),
+                Access::Output { axis, get },
+            );
+        }
+    }
+    for (name, unit, min, max, description, get, set) in global_parameters() {
+        push(
+            name.to_string(),
+            Variability::Fixed,
+            unit,
+            description,
+            (min, max),
+            Access::Parameter { get, set },
+        );
+    }
+    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+        for p in axis_parameters() {
+            push(
+                format!("{prefix}.{}", p.name),
+                Variability::Fixed,
+                p.unit,
+                p.description,
+                (p.min, p.max),
+                Access::AxisParameter {
+                    axis,
+                    get: p.get,
+                    set: p.set,
+                },
+            );
+        }
+    }
+    table
+}
+
+/// The table, built once.
+pub fn table() -> &'static [Variable] {
+    static TABLE: OnceLock<Vec<Variable>> = OnceLock::new();
+    TABLE.get_or_init(build)
+}
+
+/// The variable with this value reference.
+pub fn by_value_reference(vr: u32) -> Option<&'static Variable> {
+    table().get(vr as usize)
+}
+
+/// The variable with this name.
+pub fn by_name(name: &str) -> Option<&'static Variable> {
+    table().iter().find(|v| v.name == name)
+}
+
+/// The variables of one causality, in table order.
+pub fn of_causality(causality: Causality) -> impl Iterator<Item = &'static Variable> {
+    table().iter().filter(move |v| v.causality() == causality)
+}
