@@ -4,10 +4,14 @@
 //! - [`solver`]: the integrators.
 //! - [`simulation`]: inputs -> model -> solver -> outputs.
 //! - [`io`]: rig settings, data and output files.
+//! - [`plot`]: PNG plots.
+//! - [`cli`]: the `wrist` command.
 //! - [`variables`]: the one table of every parameter, input and output.
 
+pub mod cli;
 pub mod io;
 pub mod model;
+pub mod plot;
 pub mod simulation;
 pub mod solver;
 pub mod variables;

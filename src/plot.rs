@@ -1,0 +1,146 @@
+//! PNG plots with plotters: axes labelled with units, no Python needed.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use crate::io::{FileError, Location};
+use crate::simulation::Trajectory;
+
+/// One curve: label, points, colour.
+pub struct Series<'a> {
+    pub label: &'a str,
+    pub points: Vec<(f64, f64)>,
+    pub color: RGBColor,
+}
+
+/// Colours for successive series.
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+fn plot_error(path: &Path, e: impl std::fmt::Display) -> FileError {
+    FileError::new(path, Location::File, format!("cannot draw the plot: {e}"))
+}
+
+/// Range of the values with a small margin; never empty.
+pub fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if !lo.is_finite() || !hi.is_finite() {
+        return (0.0, 1.0);
+    }
+    let margin = if hi > lo {
+        0.05 * (hi - lo)
+    } else {
+        0.5 * lo.abs().max(1e-12)
+    };
+    (lo - margin, hi + margin)
+}
+
+/// Line plot of several series in one panel.
+pub fn lines(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<(), FileError> {
+    let root = BitMapBackend::new(path, (1000, 600)).into_drawing_area();
+    draw_lines(&root, title, x_label, y_label, series).map_err(|e| plot_error(path, e))?;
+    root.present().map_err(|e| plot_error(path, e))
+}
+
+/// Draws series into an area (one panel).
+pub fn draw_lines<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    area.fill(&WHITE)?;
+    let x_range = padded_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
+    let y_range = padded_range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 22))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x_range.0..x_range.1, y_range.0..y_range.1)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .draw()?;
+    for s in series {
+        let color = s.color;
+        chart
+            .draw_series(LineSeries::new(
+                s.points.iter().copied(),
+                color.stroke_width(2),
+            ))?
+            .label(s.label)
+            .legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+    }
+    if series.len() > 1 {
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// Positions (mm) and chamber pressures (kPa) of both axes over time.
+pub fn time_responses(path: &Path, trajectory: &Trajectory) -> Result<(), FileError> {
+    let root = BitMapBackend::new(path, (1000, 800)).into_drawing_area();
+    let panels = root.split_evenly((2, 1));
+    let t = &trajectory.times;
+    let curve =
+        |label, axis, pick: fn(&crate::simulation::AxisOutputs) -> f64, scale: f64, color| Series {
+            label,
+            points: t
+                .iter()
+                .zip(trajectory.signal(axis, pick))
+                .map(|(&t, v)| (t, v * scale))
+                .collect(),
+            color,
+        };
+    let positions = [
+        curve("x", 0, |o| o.position, 1e3, PALETTE[0]),
+        curve("y", 1, |o| o.position, 1e3, PALETTE[1]),
+    ];
+    let pressures = [
+        curve("x.p1", 0, |o| o.p1, 1e-3, PALETTE[0]),
+        curve("x.p2", 0, |o| o.p2, 1e-3, PALETTE[2]),
+        curve("y.p1", 1, |o| o.p1, 1e-3, PALETTE[1]),
+        curve("y.p2", 1, |o| o.p2, 1e-3, PALETTE[3]),
+    ];
+    draw_lines(
+        &panels[0],
+        "Piston positions",
+        "time (s)",
+        "position (mm)",
+        &positions,
+    )
+    .map_err(|e| plot_error(path, e))?;
+    draw_lines(
+        &panels[1],
+        "Chamber pressures (absolute)",
+        "time (s)",
+        "pressure (kPa)",
+        &pressures,
+    )
+    .map_err(|e| plot_error(path, e))?;
+    root.present().map_err(|e| plot_error(path, e))
+}
