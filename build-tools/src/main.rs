@@ -1,0 +1,115 @@
+//! Task runner of the project (the "xtask" pattern): the README's two commands.
+//!
+//! - `cargo run --release -p build-tools -- all`: builds the FMUs and runs the demo studies
+//!   into `out/`.
+//! - `cargo run --release -p build-tools -- test`: every test: Rust (unit, integration, doc),
+//!   then the Python tests against the built FMUs in a local venv it makes itself.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(about = "Builds, demos and tests vibratory-wrist")]
+struct Cli {
+    #[command(subcommand)]
+    task: Task,
+}
+
+#[derive(Subcommand)]
+enum Task {
+    /// Build the FMUs and run the demo studies (Fig. 6 and Fig. 7) into `out/`.
+    All,
+    /// Run every test: cargo test, then the Python tests (fmpy, ...) in `target/venv`.
+    Test,
+}
+
+fn main() -> std::process::ExitCode {
+    let root = workspace_root();
+    let result = match Cli::parse().task {
+        Task::All => all(&root),
+        Task::Test => test(&root),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(message) => {
+            eprintln!("build-tools: {message}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("build-tools sits in the workspace root")
+        .to_path_buf()
+}
+
+/// Runs a command in `dir`, failing with its description when it does not succeed.
+fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String> {
+    eprintln!("build-tools: {program} {}", args.join(" "));
+    let status = Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .status()
+        .map_err(|e| format!("cannot start {program}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
+    }
+}
+
+fn wrist(root: &Path) -> PathBuf {
+    root.join("target/release/wrist")
+}
+
+fn all(root: &Path) -> Result<(), String> {
+    run(root, "cargo", &["build", "--release", "--bin", "wrist"])?;
+    let out = root.join("out");
+    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let wrist = wrist(root);
+    let wrist = wrist.to_str().expect("utf-8 path");
+    run(root, wrist, &["sweep", "--output-dir", "out"])?;
+    run(root, wrist, &["phase", "--output-dir", "out"])?;
+    eprintln!("build-tools: results in {}", out.display());
+    Ok(())
+}
+
+fn test(root: &Path) -> Result<(), String> {
+    run(root, "cargo", &["test", "--release", "--workspace"])?;
+    python_tests(root)
+}
+
+/// The Python tests (tests/python) in a venv of their own, made here when missing.
+fn python_tests(root: &Path) -> Result<(), String> {
+    let tests = root.join("tests/python");
+    if !tests.join("requirements.txt").exists() {
+        return Ok(());
+    }
+    let venv = root.join("target/venv");
+    if !venv.join("bin/python").exists() {
+        run(
+            root,
+            "python3",
+            &["-m", "venv", venv.to_str().expect("utf-8 path")],
+        )?;
+    }
+    let python = venv.join("bin/python");
+    let python = python.to_str().expect("utf-8 path");
+    run(
+        root,
+        python,
+        &[
+            "-m",
+            "pip",
+            "install",
+            "--quiet",
+            "-r",
+            "tests/python/requirements.txt",
+        ],
+    )?;
+    run(root, python, &["-m", "pytest", "-q", "tests/python"])
+}
