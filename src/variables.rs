@@ -31,6 +31,14 @@ pub enum Variability {
     Discrete,
 }
 
+/// FMI type of a variable's value. Integer variables are held as `f64` with an integral
+/// value in the configuration accessors.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ValueKind {
+    Real,
+    Integer,
+}
+
 /// Where a variable's value lives. Per-axis variables carry the axis index (0 = x, 1 = y)
 /// and a field accessor of the axis; wrist-wide ones an accessor of the configuration.
 #[derive(Clone, Copy)]
@@ -61,6 +69,7 @@ pub struct Variable {
     pub name: String,
     pub value_reference: u32,
     pub variability: Variability,
+    pub kind: ValueKind,
     /// Unit symbol as in the model description's `UnitDefinitions` (`"1"` for none).
     pub unit: &'static str,
     pub description: &'static str,
@@ -455,6 +464,7 @@ fn build() -> Vec<Variable> {
             name,
             value_reference,
             variability,
+            kind: ValueKind::Real,
             unit,
             description,
             min,
