@@ -14,4 +14,5 @@ pub mod model;
 pub mod plot;
 pub mod simulation;
 pub mod solver;
+pub mod studies;
 pub mod variables;

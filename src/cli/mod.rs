@@ -1,7 +1,9 @@
 //! The `wrist` command: one file per subcommand. The CLI parses arguments, reads files and
 //! calls the library; it holds no physics.
 
+pub mod phase;
 pub mod simulate;
+pub mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -20,11 +22,15 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     Simulate(simulate::Args),
+    Sweep(sweep::Args),
+    Phase(phase::Args),
 }
 
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Phase(args) => phase::run(args),
     }
 }
