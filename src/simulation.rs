@@ -3,7 +3,8 @@
 use crate::model::axis::{AxisInput, INTEGRAL, P1, P2, V, X};
 use crate::model::wrist::{AXES, STATES};
 use crate::model::{Inputs, Wrist, WristParams, WristState};
-use crate::solver::{rk4, SolverSettings};
+use crate::solver::event::EventIntegrator;
+use crate::solver::{rk4, SolverKind, SolverSettings};
 
 /// Everything that configures a run: the model's parameters and the solver's settings.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -15,6 +16,12 @@ pub struct Configuration {
 /// Inputs as a function of time.
 pub trait InputSignal {
     fn at(&self, t: f64) -> Inputs;
+
+    /// The first instant after `t` where the signal is not smooth (a sample of a
+    /// piecewise-linear table), if any: a time event for the event solver. `None`: smooth.
+    fn next_change_after(&self, _t: f64) -> Option<f64> {
+        None
+    }
 }
 
 impl InputSignal for Inputs {
@@ -63,6 +70,11 @@ impl InputSignal for InputTable {
             }),
         }
     }
+
+    fn next_change_after(&self, t: f64) -> Option<f64> {
+        let i = self.times.partition_point(|&ti| ti <= t);
+        self.times.get(i).copied()
+    }
 }
 
 /// Outputs of one axis at one instant.
@@ -97,6 +109,8 @@ pub struct Simulation {
     pub time: f64,
     pub solver: SolverSettings,
     rhs_evaluations: u64,
+    /// The event solver's integration between calls (unused by RK4).
+    event: EventIntegrator,
 }
 
 impl Simulation {
@@ -110,17 +124,45 @@ impl Simulation {
             time: t0,
             solver,
             rhs_evaluations: 0,
+            event: EventIntegrator::new(),
         }
     }
 
-    /// Right-hand-side evaluations so far (RK4: four per step).
+    /// Right-hand-side evaluations so far (RK4: four per step; event solver: six per step
+    /// attempt plus one per event).
     pub fn rhs_evaluations(&self) -> u64 {
         self.rhs_evaluations
     }
 
+    /// The event solver's integrator (event and Zeno-guard counts).
+    pub fn event_integrator(&self) -> &EventIntegrator {
+        &self.event
+    }
+
+    /// Advances to `t_end` with the solver of `self.solver.kind`.
+    pub fn advance_to(&mut self, t_end: f64, inputs: &impl InputSignal) {
+        match self.solver.kind {
+            SolverKind::Rk4 => self.advance_rk4(t_end, inputs),
+            SolverKind::Event => self.advance_event(t_end, inputs),
+        }
+    }
+
+    /// The event solver: `t_end` is an output point of one continuous integration.
+    fn advance_event(&mut self, t_end: f64, inputs: &impl InputSignal) {
+        if t_end <= self.time {
+            return;
+        }
+        let before = self.event.evaluations();
+        let tolerance = self.solver.tolerance;
+        self.event
+            .advance(&self.wrist, tolerance, self.time, &mut self.state, inputs, t_end);
+        self.rhs_evaluations += self.event.evaluations() - before;
+        self.time = t_end;
+    }
+
     /// Advances to `t_end` with the paper's RK4: equal steps no longer than `step_size`
     /// ending exactly at `t_end`; discrete updates at every grid point.
-    pub fn advance_to(&mut self, t_end: f64, inputs: &impl InputSignal) {
+    fn advance_rk4(&mut self, t_end: f64, inputs: &impl InputSignal) {
         let span = t_end - self.time;
         if span <= 0.0 {
             return;

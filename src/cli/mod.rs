@@ -1,6 +1,7 @@
 //! The `wrist` command: one file per subcommand. The CLI parses arguments, reads files and
 //! calls the library; it holds no physics.
 
+pub mod bench;
 pub mod phase;
 pub mod simulate;
 pub mod sweep;
@@ -24,6 +25,7 @@ pub enum Command {
     Simulate(simulate::Args),
     Sweep(sweep::Args),
     Phase(phase::Args),
+    Bench(bench::Args),
 }
 
 /// Runs a parsed command line.
@@ -32,5 +34,6 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Command::Simulate(args) => simulate::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Phase(args) => phase::run(args),
+        Command::Bench(args) => bench::run(args),
     }
 }

@@ -287,3 +287,189 @@ impl AxisModel {
         }
     }
 }
+
+/// Number of event indicators of one axis (see [`AxisModel::event_indicators`]).
+pub const AXIS_INDICATORS: usize = 4;
+
+/// The branch of the Fig. 4 friction law a sliding piston is on, held over a solver step
+/// so the right-hand side is smooth within it: the direction of the friction (sign of v)
+/// and whether the speed is on the plateau `|v| <= fv` of the breakaway force. Leaving
+/// either branch is an event (indicators `[1]` and `[3]`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SlipHold {
+    /// +1 or -1: the sign of v, or at v = 0 (breakaway) the sign of the drive.
+    pub direction: f64,
+    /// Whether `|v| <= fv`: the full breakaway force acts.
+    pub plateau: bool,
+}
+
+/// What an event-accurate solver needs from an axis: indicators whose sign change marks a
+/// switch of the discrete state or of a branch of the right-hand side, the carrier's kinks,
+/// the right-hand side on held branches, and the discrete updates at an event. The physics
+/// of each switch stays here; the solver only locates the zero crossings.
+impl AxisModel {
+    /// The friction branch at the start of a step (see [`SlipHold`]).
+    pub fn slip_hold(&self, y: &AxisState, input: AxisInput) -> SlipHold {
+        let direction = if y[V] != 0.0 {
+            y[V].signum()
+        } else {
+            self.drive(y, input).signum()
+        };
+        SlipHold {
+            direction,
+            plateau: y[V].abs() <= self.piston.friction.plateau_velocity,
+        }
+    }
+
+    /// Fig. 4 friction on a held branch: the analytic continuation of that branch, so a
+    /// step that overshoots a branch change by a little stays smooth until the event.
+    #[inline]
+    fn held_friction(&self, v: f64, hold: &SlipHold) -> f64 {
+        let law = &self.piston.friction;
+        let magnitude = if hold.plateau {
+            law.breakaway()
+        } else {
+            // Below fv (past the event, before the solver has found it) the exponential is
+            // continued by its 2nd-order Taylor polynomial: C2 at fv, but bounded, where
+            // exp(+fs |v|) would overflow on a long step through v = 0.
+            let z = -law.decay_rate * (v * hold.direction - law.plateau_velocity);
+            let decay = if z <= 0.0 {
+                z.exp()
+            } else {
+                1.0 + z * (1.0 + 0.5 * z)
+            };
+            law.coulomb + law.stiction * decay
+        };
+        hold.direction * magnitude
+    }
+
+    /// [`AxisModel::derivatives`] with the friction branch held (eqs. 1, 7, 8, 9).
+    #[inline]
+    pub fn derivatives_held(
+        &self,
+        y: &AxisState,
+        d: &AxisDiscrete,
+        input: AxisInput,
+        hold: &SlipHold,
+        dy: &mut AxisState,
+    ) {
+        let (x, v) = (y[X], y[V]);
+        let (acceleration, velocity) = match d.mode {
+            Mode::Stick => (0.0, 0.0),
+            Mode::Slip => {
+                let p = &self.piston;
+                let force = self.drive(y, input) - p.viscous * v - self.held_friction(v, hold);
+                (force / p.mass, v)
+            }
+        };
+        let area = self.piston.area;
+        let m1 = self.chamber_inflow(d.valve1.open, y[P1]);
+        let m2 = self.chamber_inflow(d.valve2.open, y[P2]);
+        let v1 = chamber::volume(self.dead_volume, area, 1.0, x);
+        let v2 = chamber::volume(self.dead_volume, area, -1.0, x);
+        dy[X] = velocity;
+        dy[V] = acceleration;
+        dy[P1] = chamber::pressure_rate(self.k, self.k_r_ts, y[P1], v1, area * velocity, m1);
+        dy[P2] = chamber::pressure_rate(self.k, self.k_r_ts, y[P2], v2, -area * velocity, m2);
+        dy[INTEGRAL] = self.controller.integral_rate(input.reference, x);
+    }
+
+    /// Event indicators at `(t, y)` for the discrete state `d` and the branch `hold` of the
+    /// step: each is >= 0 while both agree with the continuous state, and an event is where
+    /// one falls below zero.
+    /// - `[0]` comparator (eq. 3): `u - E(t)` while S1 = +1, `E(t) - u` while S1 = -1;
+    /// - `[1]` sliding: `v * direction` (the velocity passes through zero: the piston
+    ///   sticks or the friction reverses, Fig. 4); stuck: breakaway force minus the force
+    ///   that would free the piston (`Piston::breaks_loose`);
+    /// - `[2]` sliding: `half_stroke - |x|` (end stop); stuck: 1 (none);
+    /// - `[3]` sliding: the speed leaves the plateau `|v| <= fv` of Fig. 4 or comes back to
+    ///   it (a kink of the friction law, no discrete change); stuck: 1 (none).
+    pub fn event_indicators(
+        &self,
+        t: f64,
+        y: &AxisState,
+        input: AxisInput,
+        d: &AxisDiscrete,
+        hold: &SlipHold,
+    ) -> [f64; AXIS_INDICATORS] {
+        let g = self.control(y, input) - self.carrier(t);
+        let comparator = if d.s1 { g } else { -g };
+        let h = self.piston.half_stroke;
+        let friction = &self.piston.friction;
+        match d.mode {
+            Mode::Slip => {
+                let speed = y[V] * hold.direction;
+                let plateau = if hold.plateau {
+                    friction.plateau_velocity - speed
+                } else {
+                    speed - friction.plateau_velocity
+                };
+                [comparator, speed, h - y[X].abs(), plateau]
+            }
+            Mode::Stick => {
+                let drive = self.drive(y, input);
+                // At an end stop only a force pulling away from it frees the piston.
+                let freeing = if y[X] >= h {
+                    -drive
+                } else if y[X] <= -h {
+                    drive
+                } else {
+                    drive.abs()
+                };
+                [comparator, friction.breakaway() - freeing, 1.0, 1.0]
+            }
+        }
+    }
+
+    /// Discrete updates of the piston at an event, given the branch of the step that led
+    /// to it: a stuck piston driven hard enough breaks loose; a sliding one that reached an
+    /// end stop stops there (inelastic impact); one whose velocity passed through zero
+    /// under a force static friction can hold sticks. Returns whether the mode changed.
+    pub fn apply_motion_event(
+        &self,
+        y: &mut AxisState,
+        input: AxisInput,
+        d: &mut AxisDiscrete,
+        hold: &SlipHold,
+    ) -> bool {
+        if d.mode == Mode::Stick {
+            return self.release_if_driven(y, input, d);
+        }
+        let h = self.piston.half_stroke;
+        if y[X].abs() >= h || self.piston.sticks(hold.direction, y[V], self.drive(y, input)) {
+            y[X] = y[X].clamp(-h, h);
+            y[V] = 0.0;
+            d.mode = Mode::Stick;
+            return true;
+        }
+        false
+    }
+    /// The first kink of the carrier E(t) (eq. 2: its peaks at Tc/4 and troughs at 3Tc/4)
+    /// strictly after `t`. Between kinks E is linear, so the comparator indicator is as
+    /// smooth as u there.
+    pub fn next_carrier_kink(&self, t: f64) -> f64 {
+        // Kinks sit at phases n/2 + 1/4: integers of q = 2 t f - 1/2.
+        let q = 2.0 * t * self.carrier_frequency - 0.5;
+        let next = (q.floor() + 1.0 + 0.5) / (2.0 * self.carrier_frequency);
+        if next > t {
+            next
+        } else {
+            (q.floor() + 2.0 + 0.5) / (2.0 * self.carrier_frequency)
+        }
+    }
+
+    /// Nominal magnitude of each state, for the solver's absolute tolerances: the half
+    /// stroke for x, the half stroke per carrier period for v, the supply pressure for the
+    /// chambers and `Ks` times the half stroke over one carrier period for the PI integral.
+    pub fn state_scales(&self) -> AxisState {
+        let h = self.piston.half_stroke;
+        let f = self.carrier_frequency;
+        [
+            h,
+            h * f,
+            self.supply_pressure,
+            self.supply_pressure,
+            self.controller.sensor_gain * h / f,
+        ]
+    }
+}

@@ -4,8 +4,10 @@
 /// Carrier E(t) of eq. (2), V.
 #[inline]
 pub fn carrier(t: f64, amplitude: f64, frequency: f64) -> f64 {
-    // h = t - n Tc expressed in periods, in [0, 1).
-    let phase = (t * frequency).rem_euclid(1.0);
+    // h = t - n Tc expressed in periods, in [0, 1). `p - floor(p)` is exact, as
+    // `rem_euclid(1.0)` is, and several times cheaper (no fmod call).
+    let periods = t * frequency;
+    let phase = periods - periods.floor();
     let slope = 4.0 * amplitude;
     if phase < 0.25 {
         slope * phase

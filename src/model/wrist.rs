@@ -1,7 +1,9 @@
 //! The two-axis wrist: two independent axes (x and y), each with its own parameters, sharing
 //! the supply and the atmosphere. The paper couples nothing else between the axes.
 
-use super::axis::{AxisDiscrete, AxisInput, AxisModel, AxisSignals, AxisState, AXIS_STATES};
+use super::axis::{
+    AxisDiscrete, AxisInput, AxisModel, AxisSignals, AxisState, SlipHold, AXIS_STATES,
+};
 use super::params::WristParams;
 
 /// Number of axes.
@@ -150,5 +152,110 @@ impl Wrist {
             .zip(&state.discrete)
             .filter_map(|(axis, d)| axis.next_valve_transition(d))
             .reduce(f64::min)
+    }
+}
+
+/// Number of event indicators of the wrist.
+pub const INDICATORS: usize = AXES * super::axis::AXIS_INDICATORS;
+
+/// What an event-accurate solver needs from the wrist (see the axis methods of the same
+/// names): per-axis indicators, carrier kinks, state scales and the updates at an event.
+impl Wrist {
+    /// Friction branch of each axis at the start of a step.
+    pub fn slip_holds(&self, state: &WristState, inputs: &Inputs) -> [SlipHold; AXES] {
+        std::array::from_fn(|i| self.axes[i].slip_hold(state.axis(i), inputs.axes[i]))
+    }
+
+    /// Right-hand side with the discrete state and the friction branches held.
+    #[inline]
+    pub fn derivatives_held(
+        &self,
+        y: &ContinuousState,
+        discrete: &[AxisDiscrete; AXES],
+        inputs: &Inputs,
+        holds: &[SlipHold; AXES],
+        dy: &mut ContinuousState,
+    ) {
+        for (i, axis) in self.axes.iter().enumerate() {
+            let mut da = [0.0; AXIS_STATES];
+            let input = inputs.axes[i];
+            axis.derivatives_held(axis_slice(y, i), &discrete[i], input, &holds[i], &mut da);
+            axis_slice_mut(dy, i).copy_from_slice(&da);
+        }
+    }
+
+    /// Event indicators of both axes, axis x first; an event is where one falls below zero.
+    pub fn event_indicators(
+        &self,
+        t: f64,
+        y: &ContinuousState,
+        discrete: &[AxisDiscrete; AXES],
+        inputs: &Inputs,
+        holds: &[SlipHold; AXES],
+    ) -> [f64; INDICATORS] {
+        let mut g = [0.0; INDICATORS];
+        for (i, axis) in self.axes.iter().enumerate() {
+            let ga = axis.event_indicators(
+                t,
+                axis_slice(y, i),
+                inputs.axes[i],
+                &discrete[i],
+                &holds[i],
+            );
+            g[i * ga.len()..(i + 1) * ga.len()].copy_from_slice(&ga);
+        }
+        g
+    }
+
+    /// Every discrete update at an event at `t`: the piston's (stick, slip, end stop) with
+    /// the friction branches of the step that led here, then `update_discrete` (spools due,
+    /// comparator). Returns whether anything changed.
+    pub fn apply_events(
+        &self,
+        t: f64,
+        state: &mut WristState,
+        inputs: &Inputs,
+        holds: &[SlipHold; AXES],
+    ) -> bool {
+        let mut changed = false;
+        for (i, axis) in self.axes.iter().enumerate() {
+            changed |= axis.apply_motion_event(
+                axis_slice_mut(&mut state.y, i),
+                inputs.axes[i],
+                &mut state.discrete[i],
+                &holds[i],
+            );
+        }
+        self.update_discrete(t, state, inputs) || changed
+    }
+
+    /// The first carrier kink of either axis strictly after `t`.
+    pub fn next_carrier_kink(&self, t: f64) -> f64 {
+        self.axes
+            .iter()
+            .map(|a| a.next_carrier_kink(t))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Nominal magnitude of every state (for absolute tolerances).
+    pub fn state_scales(&self) -> ContinuousState {
+        let mut s = [0.0; STATES];
+        for (i, axis) in self.axes.iter().enumerate() {
+            axis_slice_mut(&mut s, i).copy_from_slice(&axis.state_scales());
+        }
+        s
+    }
+
+    /// Whether the right-hand side is the same in both states: same continuous state and,
+    /// per axis, the same spool positions and stick/slip mode (what the comparator and the
+    /// pending spool movements hold matters only at their own events). An event that
+    /// changes nothing here (a comparator crossing) need not restart the integration.
+    pub fn same_dynamics(&self, a: &WristState, b: &WristState) -> bool {
+        a.y == b.y
+            && a.discrete.iter().zip(&b.discrete).all(|(p, q)| {
+                p.valve1.open == q.valve1.open
+                    && p.valve2.open == q.valve2.open
+                    && p.mode == q.mode
+            })
     }
 }

@@ -1,17 +1,79 @@
-//! Integrators for the wrist. The model supplies derivatives and discrete updates; a solver
-//! decides when to call them.
+//! Integrators for the wrist. The model supplies derivatives, event indicators and discrete
+//! updates; a solver decides when to call them.
+//!
+//! - [`rk4`]: the paper's fixed-step RK4 (section 3: 0.2 ms); every switch lands on the grid.
+//! - [`dopri`] + [`event`]: Dormand-Prince 5(4) with error control and dense output, stepping
+//!   exactly to every event (PWM crossings, valve transitions, stick/slip, end stops, input
+//!   samples).
 
+pub mod dopri;
+pub mod event;
 pub mod rk4;
+
+/// Which integrator advances the wrist.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SolverKind {
+    /// Event-accurate Dormand-Prince 5(4) (the default).
+    #[default]
+    Event,
+    /// The paper's fixed-step RK4.
+    Rk4,
+}
+
+impl SolverKind {
+    /// The FMU's integer code of the `solver` parameter: 0 = event, 1 = rk4.
+    pub fn code(self) -> f64 {
+        match self {
+            SolverKind::Event => 0.0,
+            SolverKind::Rk4 => 1.0,
+        }
+    }
+
+    /// Inverse of [`SolverKind::code`]; any value other than 1 selects the event solver
+    /// (the variable table restricts the range to {0, 1}).
+    pub fn from_code(code: f64) -> Self {
+        if code == 1.0 {
+            SolverKind::Rk4
+        } else {
+            SolverKind::Event
+        }
+    }
+}
 
 /// Which integrator advances the wrist, and its settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverSettings {
-    /// The fixed step of the paper's RK4, s (section 3: 0.2 ms).
+    pub kind: SolverKind,
+    /// The fixed step of the paper's RK4, s (section 3: 0.2 ms). Unused by the event solver.
     pub step_size: f64,
+    /// Relative tolerance of the event solver's error control (the absolute tolerance of
+    /// each state is this times the state's nominal magnitude, `Wrist::state_scales`).
+    /// Default 1e-6: the work-precision study (`wrist bench`) shows its position error is
+    /// far below RK4 at 0.2 ms at a fraction of the work, and below the 1e-6 level the
+    /// error falls further at little extra cost, so there is no reason to go looser.
+    /// Unused by RK4.
+    pub tolerance: f64,
 }
 
 impl Default for SolverSettings {
     fn default() -> Self {
-        Self { step_size: 0.2e-3 }
+        Self {
+            kind: SolverKind::Event,
+            step_size: 0.2e-3,
+            tolerance: DEFAULT_TOLERANCE,
+        }
+    }
+}
+
+/// Default relative tolerance of the event solver (see [`SolverSettings::tolerance`]).
+pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+
+impl SolverSettings {
+    /// The paper's solver: RK4 at 0.2 ms.
+    pub fn paper() -> Self {
+        Self {
+            kind: SolverKind::Rk4,
+            ..Self::default()
+        }
     }
 }

@@ -1,0 +1,230 @@
+//! Dormand-Prince 5(4) (Dormand & Prince 1980; Hairer, Norsett & Wanner, Solving ODE I,
+//! section II.5): an explicit Runge-Kutta pair of orders 5 and 4 with the FSAL property
+//! (six new evaluations per accepted step), an embedded error estimate and a 4th-order
+//! continuous extension (dense output) that costs no extra evaluation.
+//!
+//! Written here rather than taken from a crate: the event loop needs single steps it drives
+//! itself (attempt, inspect the dense output, cut at an event, restart), on `[f64; N]`
+//! without allocation; the ODE crates on crates.io own the integration loop or need
+//! heap/`nalgebra` state per step.
+
+/// Nodes c_i.
+const C: [f64; 7] = [0.0, 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0, 1.0, 1.0];
+/// Coefficients a_ij (row i, columns 0..i).
+const A: [[f64; 6]; 7] = [
+    [0.0; 6],
+    [1.0 / 5.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+    [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+    [
+        19372.0 / 6561.0,
+        -25360.0 / 2187.0,
+        64448.0 / 6561.0,
+        -212.0 / 729.0,
+        0.0,
+        0.0,
+    ],
+    [
+        9017.0 / 3168.0,
+        -355.0 / 33.0,
+        46732.0 / 5247.0,
+        49.0 / 176.0,
+        -5103.0 / 18656.0,
+        0.0,
+    ],
+    // Row 7 is the 5th-order solution itself (FSAL).
+    [
+        35.0 / 384.0,
+        0.0,
+        500.0 / 1113.0,
+        125.0 / 192.0,
+        -2187.0 / 6784.0,
+        11.0 / 84.0,
+    ],
+];
+/// Error weights: b_i (order 5) minus b*_i (order 4).
+const E: [f64; 7] = [
+    71.0 / 57600.0,
+    0.0,
+    -71.0 / 16695.0,
+    71.0 / 1920.0,
+    -17253.0 / 339200.0,
+    22.0 / 525.0,
+    -1.0 / 40.0,
+];
+/// Weights of the dense-output correction term (Hairer's `contd5`).
+const D: [f64; 7] = [
+    -12715105075.0 / 11282082432.0,
+    0.0,
+    87487479700.0 / 32700410799.0,
+    -10690763975.0 / 1880347072.0,
+    701980252875.0 / 199316789632.0,
+    -1453857185.0 / 822651844.0,
+    69997945.0 / 29380423.0,
+];
+
+/// One attempted step from `(t0, y0)` over `h`: the 5th-order result, the stages and the
+/// scaled error norm (accept when `error <= 1`).
+#[derive(Debug, Clone, Copy)]
+pub struct Attempt<const N: usize> {
+    pub t0: f64,
+    pub h: f64,
+    pub y0: [f64; N],
+    pub y1: [f64; N],
+    /// Stage derivatives k1..k7; k7 = f(t0 + h, y1) is the next step's k1 (FSAL).
+    pub k: [[f64; N]; 7],
+    pub error: f64,
+}
+
+/// Attempts one step. `k1 = f(t0, y0)` is given (FSAL); six evaluations of `f`. The error
+/// of component i is scaled by `rtol * (scale[i] + max(|y0_i|, |y1_i|))` (RMS norm).
+pub fn attempt<const N: usize>(
+    f: &mut impl FnMut(f64, &[f64; N], &mut [f64; N]),
+    t0: f64,
+    y0: &[f64; N],
+    k1: &[f64; N],
+    h: f64,
+    scale: &[f64; N],
+    rtol: f64,
+) -> Attempt<N> {
+    let mut k = [[0.0; N]; 7];
+    k[0] = *k1;
+    let mut stage = [0.0; N];
+    for s in 1..7 {
+        for i in 0..N {
+            let mut acc = 0.0;
+            for (j, kj) in k.iter().enumerate().take(s) {
+                acc += A[s][j] * kj[i];
+            }
+            stage[i] = y0[i] + h * acc;
+        }
+        let mut ks = [0.0; N];
+        f(t0 + C[s] * h, &stage, &mut ks);
+        k[s] = ks;
+    }
+    // After the last stage, `stage` holds the 5th-order solution (row 7 of A).
+    let y1 = stage;
+    let mut sum = 0.0;
+    for i in 0..N {
+        let mut err = 0.0;
+        for (s, ks) in k.iter().enumerate() {
+            err += E[s] * ks[i];
+        }
+        let sc = rtol * (scale[i] + y0[i].abs().max(y1[i].abs()));
+        let r = h * err / sc;
+        sum += r * r;
+    }
+    Attempt {
+        t0,
+        h,
+        y0: *y0,
+        y1,
+        k,
+        error: (sum / N as f64).sqrt(),
+    }
+}
+
+/// The continuous extension of an accepted step: `y(t)` for `t` in `[t0, t0 + h]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dense<const N: usize> {
+    pub t0: f64,
+    pub h: f64,
+    r: [[f64; N]; 5],
+}
+
+impl<const N: usize> Attempt<N> {
+    /// Dense output of this step (Hairer's 4th-order interpolant).
+    pub fn dense(&self) -> Dense<N> {
+        let mut r = [[0.0; N]; 5];
+        let h = self.h;
+        for i in 0..N {
+            let ydiff = self.y1[i] - self.y0[i];
+            let bspl = h * self.k[0][i] - ydiff;
+            r[0][i] = self.y0[i];
+            r[1][i] = ydiff;
+            r[2][i] = bspl;
+            r[3][i] = ydiff - h * self.k[6][i] - bspl;
+            let mut acc = 0.0;
+            for (s, ks) in self.k.iter().enumerate() {
+                acc += D[s] * ks[i];
+            }
+            r[4][i] = h * acc;
+        }
+        Dense { t0: self.t0, h, r }
+    }
+}
+
+impl<const N: usize> Dense<N> {
+    /// End of the step.
+    pub fn t1(&self) -> f64 {
+        self.t0 + self.h
+    }
+
+    /// The interpolated state at `t` (exact at both ends of the step).
+    #[inline]
+    pub fn at(&self, t: f64) -> [f64; N] {
+        let s = (t - self.t0) / self.h;
+        let s1 = 1.0 - s;
+        std::array::from_fn(|i| {
+            let r = &self.r;
+            r[0][i] + s * (r[1][i] + s1 * (r[2][i] + s * (r[3][i] + s1 * r[4][i])))
+        })
+    }
+}
+
+/// Step-size controller of Hairer's DOPRI5 (PI control, beta = 0.04): keeps its state
+/// between steps, so an event or a communication point does not reset it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Controller {
+    error_old: f64,
+}
+
+impl Default for Controller {
+    fn default() -> Self {
+        Self { error_old: 1e-4 }
+    }
+}
+
+const SAFETY: f64 = 0.9;
+const BETA: f64 = 0.04;
+const ALPHA: f64 = 0.2 - 0.75 * BETA;
+const GROW_MAX: f64 = 10.0;
+const SHRINK_MAX: f64 = 0.2;
+
+impl Controller {
+    /// The next step after an accepted step of length `h` with error norm `error`.
+    pub fn accepted(&mut self, h: f64, error: f64) -> f64 {
+        let error = error.max(1e-10);
+        let factor = SAFETY * error.powf(-ALPHA) * self.error_old.powf(BETA);
+        self.error_old = error.max(1e-4);
+        h * factor.clamp(SHRINK_MAX, GROW_MAX)
+    }
+
+    /// The retry after a rejected step of length `h` with error norm `error > 1`.
+    pub fn rejected(&self, h: f64, error: f64) -> f64 {
+        let factor = SAFETY * error.powf(-0.2);
+        h * factor.clamp(SHRINK_MAX, 1.0)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y' = -y: the 5th-order step error of one step h is O(h^6); the dense output matches
+    /// exp(-t) to 4th order inside the step.
+    #[test]
+    fn exponential_decay_is_fifth_order_with_fourth_order_dense_output() {
+        let mut f = |_t: f64, y: &[f64; 1], dy: &mut [f64; 1]| dy[0] = -y[0];
+        let err = |h: f64| {
+            let a = attempt(&mut f, 0.0, &[1.0], &[-1.0], h, &[1.0], 1e-6);
+            let mid = a.dense().at(0.5 * h)[0];
+            ((a.y1[0] - (-h).exp()).abs(), (mid - (-0.5 * h).exp()).abs())
+        };
+        let (e1, d1) = err(0.1);
+        let (e2, d2) = err(0.05);
+        // Local error of a p-th order method falls as 2^(p+1) when h halves.
+        assert!(e1 / e2 > 50.0, "step error ratio {}", e1 / e2);
+        assert!(d1 / d2 > 25.0, "dense error ratio {}", d1 / d2);
+    }
+}

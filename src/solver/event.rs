@@ -1,0 +1,482 @@
+//! The event-accurate integrator: Dormand-Prince 5(4) between events, stepping exactly to
+//! each of them.
+//!
+//! Events of the wrist (the model defines them; this loop only finds them):
+//! - time events: the spool movements already scheduled (`Wrist::next_valve_transition`,
+//!   tau_on / tau_off after a command change) and the sample times of a piecewise-linear
+//!   input (`InputSignal::next_change_after`): a step is shortened to end on them exactly;
+//! - state events: the zero crossings of `Wrist::event_indicators` (PWM comparator
+//!   u - E(t), velocity through zero while sliding, breakaway while stuck, end stops),
+//!   located on the step's dense output. The indicators are sampled at two points of the
+//!   step and at every kink of the carrier E(t) inside it (E is linear between kinks), then
+//!   the earliest crossing is bracketed and refined by the Illinois method to
+//!   [`ROOT_TOLERANCE`].
+//!
+//! At an event the state is interpolated to the crossing, the model applies its discrete
+//! updates (`Wrist::apply_events`) and the integrator restarts there with the step size the
+//! controller proposed (no reset). The event time is the right end of the final bracket,
+//! where the indicator has already changed sign, so after the update every indicator is
+//! >= 0 again and the same root is not found twice at the restart point.
+//!
+//! Zeno guard: should more than [`ZENO_EVENTS`] events fall within [`ZENO_WINDOW`] of
+//! simulated time (an indicator chattering about zero), the next step is taken without
+//! state-event detection (time events stay exact), so the integration cannot stall;
+//! such steps are counted by `zeno_steps`. Nothing in the paper's configurations
+//! triggers it.
+//!
+//! Communication points (`Simulation::advance_to(t_end)`) are output points of one
+//! continuous integration: the integrator may have stepped past `t_end`, and the state at
+//! `t_end` is read from the dense output of the step that covers it. It restarts from the
+//! caller's state only when that state or the inputs at that time differ from what it
+//! reported last (an input change at a communication point is an event).
+
+use super::dopri::{self, Controller, Dense};
+use crate::model::axis::{AxisDiscrete, SlipHold};
+use crate::model::wrist::{ContinuousState, AXES, INDICATORS, STATES};
+use crate::model::{Inputs, Wrist, WristState};
+use crate::simulation::InputSignal;
+
+/// Longest step, s: a safety net for the indicator sampling (two samples per step plus
+/// the carrier kinks), far above the steps the tolerances give.
+pub const MAX_STEP: f64 = 5e-3;
+/// A step this short is accepted whatever its error, so a discontinuity the model does not
+/// declare as an event cannot stall the integration.
+pub const MIN_STEP: f64 = 1e-12;
+/// Width of the final bracket of an event time, s.
+pub const ROOT_TOLERANCE: f64 = 1e-12;
+/// First step of a fresh integrator, s (the controller adapts it within a few steps).
+const FIRST_STEP: f64 = 1e-5;
+/// Interior samples of the indicators per step (besides the carrier kinks).
+const SAMPLES: usize = 2;
+/// Zeno guard: this many events within `ZENO_WINDOW` seconds...
+pub const ZENO_EVENTS: u32 = 100;
+pub const ZENO_WINDOW: f64 = 1e-6;
+
+/// The last step: its dense output (valid up to where the step ended, an event may have
+/// cut it short), the discrete state held at its start and, per axis, a discrete change
+/// inside it that left the right-hand side alone (a comparator crossing: the step goes on
+/// through it; a second one on the same axis ends the step like any other event).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Segment {
+    dense: Dense<STATES>,
+    discrete: [AxisDiscrete; AXES],
+    switches: [Option<(f64, AxisDiscrete)>; AXES],
+}
+
+impl Segment {
+    /// The discrete state in force at `t` (a switch at `t` is already applied).
+    fn discrete_at(&self, t: f64) -> [AxisDiscrete; AXES] {
+        std::array::from_fn(|i| match self.switches[i] {
+            Some((ts, d)) if ts <= t => d,
+            _ => self.discrete[i],
+        })
+    }
+}
+
+/// What the integrator last handed to its caller, to recognise a continuation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Report {
+    time: f64,
+    state: WristState,
+    inputs: Inputs,
+}
+
+/// State of the event-accurate integration between calls: plain data (an FMU state
+/// snapshot copies it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventIntegrator {
+    rtol: f64,
+    /// Where the integration is (may be ahead of the caller's time).
+    t: f64,
+    state: WristState,
+    /// f(t, state) with the current discrete state (first stage of the next step, FSAL).
+    k1: ContinuousState,
+    /// Friction branches held over the steps until the next event.
+    holds: [SlipHold; AXES],
+    /// Step the controller proposes next.
+    h: f64,
+    controller: Controller,
+    segment: Option<Segment>,
+    reported: Option<Report>,
+    evaluations: u64,
+    events: u64,
+    steps: u64,
+    rejected: u64,
+    zeno: ZenoGuard,
+}
+
+impl Default for EventIntegrator {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl EventIntegrator {
+    /// A fresh integrator; it starts at the first `advance`.
+    pub fn new() -> Self {
+        Self {
+            rtol: crate::solver::DEFAULT_TOLERANCE,
+            t: 0.0,
+            state: WristState {
+                y: [0.0; STATES],
+                discrete: [AxisDiscrete::default(); AXES],
+            },
+            k1: [0.0; STATES],
+            holds: [SlipHold::default(); AXES],
+            h: FIRST_STEP,
+            controller: Controller::default(),
+            segment: None,
+            reported: None,
+            evaluations: 0,
+            events: 0,
+            steps: 0,
+            rejected: 0,
+            zeno: ZenoGuard::default(),
+        }
+    }
+
+    /// Right-hand-side evaluations so far.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+
+    /// Events located or stepped to so far (time and state events).
+    pub fn events(&self) -> u64 {
+        self.events
+    }
+
+    /// Accepted and rejected steps so far.
+    pub fn steps(&self) -> (u64, u64) {
+        (self.steps, self.rejected)
+    }
+
+    /// Steps taken without state-event detection by the Zeno guard.
+    pub fn zeno_steps(&self) -> u64 {
+        self.zeno.triggered
+    }
+
+    /// Advances the caller's `(time, state)` to `t_end` with relative tolerance `rtol`:
+    /// continues the integration when the caller's state is the one reported last,
+    /// restarts from it otherwise.
+    pub fn advance(
+        &mut self,
+        wrist: &Wrist,
+        rtol: f64,
+        time: f64,
+        state: &mut WristState,
+        inputs: &impl InputSignal,
+        t_end: f64,
+    ) {
+        let now = Report {
+            time,
+            state: *state,
+            inputs: inputs.at(time),
+        };
+        self.rtol = rtol;
+        if self.reported != Some(now) {
+            self.restart(wrist, time, *state, inputs);
+        }
+        while self.t < t_end {
+            self.step(wrist, inputs);
+        }
+        *state = self.state_at(t_end);
+        self.reported = Some(Report {
+            time: t_end,
+            state: *state,
+            inputs: inputs.at(t_end),
+        });
+    }
+
+    /// Starts from `(t, state)`: an event (discrete updates at `t` for the inputs at `t`),
+    /// keeping the step size and the controller.
+    fn restart(&mut self, wrist: &Wrist, t: f64, state: WristState, inputs: &impl InputSignal) {
+        self.t = t;
+        self.state = state;
+        let at = inputs.at(t);
+        wrist.update_discrete(t, &mut self.state, &at);
+        self.segment = None;
+        self.k1 = self.rhs(wrist, &at);
+    }
+
+    /// Takes the friction branches from the current state and evaluates the right-hand
+    /// side there (after a restart or an event).
+    fn rhs(&mut self, wrist: &Wrist, at: &Inputs) -> ContinuousState {
+        self.holds = wrist.slip_holds(&self.state, at);
+        let mut dy = [0.0; STATES];
+        wrist.derivatives_held(&self.state.y, &self.state.discrete, at, &self.holds, &mut dy);
+        self.evaluations += 1;
+        dy
+    }
+
+    /// The state at `t` in the last step (or the current state at its end).
+    fn state_at(&self, t: f64) -> WristState {
+        match &self.segment {
+            Some(s) if t < self.t => WristState {
+                y: s.dense.at(t),
+                discrete: s.discrete_at(t),
+            },
+            _ => self.state,
+        }
+    }
+
+    /// One accepted step, ending at the first event in it, if any.
+    fn step(&mut self, wrist: &Wrist, inputs: &impl InputSignal) {
+        let t = self.t;
+        let time_event = next_time_event(wrist, &self.state, inputs, t);
+        let holds = self.holds;
+        let discrete = self.state.discrete;
+        let mut f = |ts: f64, y: &ContinuousState, dy: &mut ContinuousState| {
+            wrist.derivatives_held(y, &discrete, &inputs.at(ts), &holds, dy);
+        };
+        let scale = wrist.state_scales();
+        let mut h = self.h.min(MAX_STEP);
+        let mut clipped = false;
+        if t + h >= time_event {
+            h = time_event - t;
+            clipped = true;
+        }
+        let mut rejected = false;
+        let attempt = loop {
+            let a = dopri::attempt(&mut f, t, &self.state.y, &self.k1, h, &scale, self.rtol);
+            self.evaluations += 6;
+            if a.error <= 1.0 || h <= MIN_STEP {
+                break a;
+            }
+            h = self.controller.rejected(h, a.error).max(MIN_STEP);
+            clipped = false;
+            rejected = true;
+            self.rejected += 1;
+        };
+        self.steps += 1;
+        let proposed = self.controller.accepted(h, attempt.error);
+        // A step cut short by a time event says nothing against the longer step.
+        self.h = if clipped && !rejected {
+            proposed.max(self.h)
+        } else {
+            proposed
+        };
+        let dense = attempt.dense();
+        let t1 = if clipped { time_event } else { t + h };
+        let segment = self.segment.insert(Segment {
+            dense,
+            discrete,
+            switches: [None; AXES],
+        });
+        let detect = !self.zeno.suspended();
+        let mut from = (t, self.state.y);
+        let mut current = discrete;
+        // The first event that changes the right-hand side ends the step; comparator
+        // crossings before it are applied where they are and the search goes on.
+        let event = loop {
+            let search = Search {
+                wrist,
+                dense: &dense,
+                discrete: &current,
+                holds: &holds,
+            };
+            let Some(te) = detect
+                .then(|| search.first_crossing(inputs, from.0, &from.1, t1, &attempt.y1))
+                .flatten()
+            else {
+                break None;
+            };
+            let y = if te < t1 { dense.at(te) } else { attempt.y1 };
+            let before = WristState {
+                y,
+                discrete: current,
+            };
+            let mut after = before;
+            let at = inputs.at(te);
+            wrist.apply_events(te, &mut after, &at, &holds);
+            self.events += 1;
+            self.zeno.record(te);
+            let changed: [bool; AXES] = std::array::from_fn(|i| after.discrete[i] != current[i]);
+            let goes_on = te < t1
+                && (0..AXES).all(|i| !changed[i] || segment.switches[i].is_none())
+                && wrist.same_dynamics(&before, &after)
+                && wrist.slip_holds(&after, &at) == holds
+                && next_time_event(wrist, &after, inputs, te) > t1;
+            if !goes_on {
+                break Some((te, after));
+            }
+            for i in (0..AXES).filter(|&i| changed[i]) {
+                segment.switches[i] = Some((te, after.discrete[i]));
+            }
+            current = after.discrete;
+            from = (te, y);
+        };
+        match event {
+            Some((te, after)) => {
+                self.t = te;
+                self.state = after;
+                self.k1 = self.rhs(wrist, &inputs.at(te));
+            }
+            None if clipped => {
+                self.t = t1;
+                self.state = WristState {
+                    y: attempt.y1,
+                    discrete: current,
+                };
+                let at = inputs.at(t1);
+                wrist.apply_events(t1, &mut self.state, &at, &holds);
+                self.events += 1;
+                self.zeno.record(t1);
+                self.k1 = self.rhs(wrist, &at);
+            }
+            None => {
+                self.t = t1;
+                self.state = WristState {
+                    y: attempt.y1,
+                    discrete: current,
+                };
+                self.k1 = attempt.k[6];
+            }
+        }
+    }
+}
+
+/// The earliest time event after `t`: a spool movement or an input sample.
+fn next_time_event(
+    wrist: &Wrist,
+    state: &WristState,
+    inputs: &impl InputSignal,
+    t: f64,
+) -> f64 {
+    let valve = wrist.next_valve_transition(state).unwrap_or(f64::INFINITY);
+    let input = inputs.next_change_after(t).unwrap_or(f64::INFINITY);
+    valve.min(input)
+}
+
+/// State-event search over one accepted step.
+struct Search<'a> {
+    wrist: &'a Wrist,
+    dense: &'a Dense<STATES>,
+    discrete: &'a [AxisDiscrete; AXES],
+    holds: &'a [SlipHold; AXES],
+}
+
+impl Search<'_> {
+    fn indicators(&self, inputs: &impl InputSignal, s: f64, y: &ContinuousState) -> [f64; INDICATORS] {
+        self.wrist
+            .event_indicators(s, y, self.discrete, &inputs.at(s), self.holds)
+    }
+
+    /// The earliest indicator crossing in `(t0, t1]`, if any: the indicators are sampled
+    /// at `SAMPLES` points and at each carrier kink, the first sub-interval where one turns
+    /// negative is refined.
+    fn first_crossing(
+        &self,
+        inputs: &impl InputSignal,
+        t0: f64,
+        y0: &ContinuousState,
+        t1: f64,
+        y1: &ContinuousState,
+    ) -> Option<f64> {
+        let mut s_prev = t0;
+        let mut g_prev = self.indicators(inputs, t0, y0);
+        let mut sample = 1;
+        let mut kink = self.wrist.next_carrier_kink(t0);
+        loop {
+            let uniform = if sample < SAMPLES {
+                t0 + (t1 - t0) * sample as f64 / SAMPLES as f64
+            } else {
+                t1
+            };
+            let s = uniform.min(kink).min(t1);
+            let y = if s >= t1 { *y1 } else { self.dense.at(s) };
+            let g = self.indicators(inputs, s, &y);
+            if g.iter().any(|&v| v < 0.0) {
+                let root = (0..INDICATORS)
+                    .filter(|&i| g[i] < 0.0)
+                    .map(|i| self.refine(inputs, i, s_prev, g_prev[i], s, g[i]))
+                    .fold(s, f64::min);
+                return Some(root);
+            }
+            if s >= t1 {
+                return None;
+            }
+            if s == kink {
+                kink = self.wrist.next_carrier_kink(s);
+            }
+            if s == uniform {
+                sample += 1;
+            }
+            s_prev = s;
+            g_prev = g;
+        }
+    }
+
+    /// Illinois (modified regula falsi) on indicator `i` over `[a, b]` with `g(a) >= 0 >
+    /// g(b)`; returns the right end of the final bracket (the indicator already negative).
+    fn refine(
+        &self,
+        inputs: &impl InputSignal,
+        i: usize,
+        mut a: f64,
+        mut ga: f64,
+        mut b: f64,
+        mut gb: f64,
+    ) -> f64 {
+        if ga < 0.0 {
+            return a;
+        }
+        let mut kept = 0i8;
+        for _ in 0..200 {
+            if b - a <= ROOT_TOLERANCE {
+                break;
+            }
+            let mut c = b - gb * (b - a) / (gb - ga);
+            if !(c > a && c < b) {
+                c = 0.5 * (a + b);
+            }
+            let gc = self.indicators(inputs, c, &self.dense.at(c))[i];
+            if gc < 0.0 {
+                b = c;
+                gb = gc;
+                if kept == 1 {
+                    ga *= 0.5;
+                }
+                kept = 1;
+            } else {
+                a = c;
+                ga = gc;
+                if kept == -1 {
+                    gb *= 0.5;
+                }
+                kept = -1;
+            }
+        }
+        b
+    }
+}
+
+/// Counts events in short windows of simulated time (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct ZenoGuard {
+    window_start: f64,
+    count: u32,
+    suspend: bool,
+    triggered: u64,
+}
+
+impl ZenoGuard {
+    fn record(&mut self, t: f64) {
+        if t - self.window_start > ZENO_WINDOW {
+            self.window_start = t;
+            self.count = 1;
+            return;
+        }
+        self.count += 1;
+        if self.count > ZENO_EVENTS {
+            self.suspend = true;
+            self.triggered += 1;
+            self.count = 0;
+            self.window_start = t;
+        }
+    }
+
+    /// Whether this step skips state-event detection (true once per trigger).
+    fn suspended(&mut self) -> bool {
+        std::mem::take(&mut self.suspend)
+    }
+}
