@@ -154,8 +154,14 @@ impl Simulation {
         }
         let before = self.event.evaluations();
         let tolerance = self.solver.tolerance;
-        self.event
-            .advance(&self.wrist, tolerance, self.time, &mut self.state, inputs, t_end);
+        self.event.advance(
+            &self.wrist,
+            tolerance,
+            self.time,
+            &mut self.state,
+            inputs,
+            t_end,
+        );
         self.rhs_evaluations += self.event.evaluations() - before;
         self.time = t_end;
     }

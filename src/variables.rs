@@ -11,6 +11,7 @@ use std::sync::OnceLock;
 use crate::model::params::AxisParams;
 use crate::model::{AxisInput, Inputs};
 use crate::simulation::{AxisOutputs, Configuration, Outputs};
+use crate::solver::SolverKind;
 
 /// FMI causality.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -150,6 +151,9 @@ impl Variable {
 
     /// `Err` with a message naming the variable when `value` is NaN or out of range.
     pub fn check(&self, value: f64) -> Result<(), String> {
+        if self.kind == ValueKind::Integer && value.fract() != 0.0 {
+            return Err(format!("{} = {value} must be an integer", self.name));
+        }
         if self.in_range(value) {
             Ok(())
         } else {
@@ -383,8 +387,29 @@ fn global_parameters() -> Vec<GlobalParameter> {
             |c| c.solver.step_size,
             |c, v| c.solver.step_size = v,
         ),
+        (
+            "solver",
+            "1",
+            0.0,
+            1.0,
+            "integrator: 0 = event-accurate Dormand-Prince 5(4) (default), 1 = the paper's fixed-step RK4",
+            |c| c.solver.kind.code(),
+            |c, v| c.solver.kind = SolverKind::from_code(v),
+        ),
+        (
+            "tolerance",
+            "1",
+            1e-14,
+            1e-1,
+            "relative tolerance of the event-accurate solver",
+            |c| c.solver.tolerance,
+            |c, v| c.solver.tolerance = v,
+        ),
     ]
 }
+
+/// Parameters whose FMI type is Integer (held as `f64` with an integral value).
+const INTEGER_PARAMETERS: [&str; 1] = ["solver"];
 
 /// A per-axis output: (name, unit, description, variability, accessor).
 type AxisSignal = (
@@ -460,11 +485,16 @@ fn build() -> Vec<Variable> {
     let mut table: Vec<Variable> = Vec::new();
     let mut push = |name: String, variability, unit, description, (min, max), access| {
         let value_reference = table.len() as u32;
+        let kind = if INTEGER_PARAMETERS.contains(&name.as_str()) {
+            ValueKind::Integer
+        } else {
+            ValueKind::Real
+        };
         table.push(Variable {
             name,
             value_reference,
             variability,
-            kind: ValueKind::Real,
+            kind,
             unit,
             description,
             min,

@@ -130,8 +130,11 @@ pub fn run(args: Args) -> Result<(), String> {
         step_size,
         ..SolverSettings::paper()
     };
-    let (reference, ref_evals, _) =
-        run_once(event(args.reference_tolerance), args.duration, args.interval);
+    let (reference, ref_evals, _) = run_once(
+        event(args.reference_tolerance),
+        args.duration,
+        args.interval,
+    );
     println!(
         "reference: event solver at tolerance {:e} ({ref_evals} RHS evaluations)",
         args.reference_tolerance
@@ -261,12 +264,19 @@ fn plot_rows(path: &std::path::Path, rows: &[Row]) -> Result<(), String> {
             "log10 max position error (m)",
             &[
                 series(SolverKind::Rk4, x, "RK4 (1 .. 0.05 ms)", PALETTE[0]),
-                series(SolverKind::Event, x, "event DP5 (tol 1e-3 .. 1e-9)", PALETTE[1]),
+                series(
+                    SolverKind::Event,
+                    x,
+                    "event DP5 (tol 1e-3 .. 1e-9)",
+                    PALETTE[1],
+                ),
             ],
         )
         .map_err(|e| format!("{}: cannot draw the plot: {e}", path.display()))
     };
-    draw(&panels[0], "log10 RHS evaluations", |r| r.rhs_evaluations as f64)?;
+    draw(&panels[0], "log10 RHS evaluations", |r| {
+        r.rhs_evaluations as f64
+    })?;
     draw(&panels[1], "log10 wall time (s)", |r| r.wall_time)?;
     root.present()
         .map_err(|e| format!("{}: cannot write: {e}", path.display()))

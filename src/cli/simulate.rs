@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use crate::io::{data, output, rig};
 use crate::model::Inputs;
 use crate::simulation::{self, Configuration, InputSignal};
+use crate::solver::{SolverKind, SolverSettings};
+use crate::variables;
 
 /// Simulate the wrist and write every output as CSV.
 ///
@@ -30,6 +32,51 @@ pub struct Args {
     /// Also plot positions and pressures to this PNG.
     #[arg(long, value_name = "OUT.png")]
     pub plot: Option<PathBuf>,
+    /// Integrator (overrides the rig settings' `solver`): `event` (default: Dormand-Prince
+    /// 5(4) stepping exactly to every switch) or `rk4` (the paper's fixed step).
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverChoice>,
+    /// Step of the RK4 solver, s (overrides `step_size`; the paper's is 0.2e-3).
+    #[arg(long, value_name = "S")]
+    pub step: Option<f64>,
+    /// Relative tolerance of the event solver (overrides `tolerance`).
+    #[arg(long, value_name = "T")]
+    pub tolerance: Option<f64>,
+}
+
+/// Values of `--solver`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SolverChoice {
+    Event,
+    Rk4,
+}
+
+/// The rig's solver settings with the command-line overrides applied; each value is
+/// checked against the range of its variable (`step_size`, `tolerance`).
+fn solver_settings(base: SolverSettings, args: &Args) -> Result<SolverSettings, String> {
+    let mut s = base;
+    if let Some(choice) = args.solver {
+        s.kind = match choice {
+            SolverChoice::Event => SolverKind::Event,
+            SolverChoice::Rk4 => SolverKind::Rk4,
+        };
+    }
+    for (flag, name, value) in [
+        ("--step", "step_size", args.step),
+        ("--tolerance", "tolerance", args.tolerance),
+    ] {
+        if let Some(v) = value {
+            let variable = variables::by_name(name).expect("a solver variable");
+            variable.check(v).map_err(|e| format!("{flag}: {e}"))?;
+        }
+    }
+    if let Some(step) = args.step {
+        s.step_size = step;
+    }
+    if let Some(tolerance) = args.tolerance {
+        s.tolerance = tolerance;
+    }
+    Ok(s)
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -45,10 +92,11 @@ pub fn run(args: Args) -> Result<(), String> {
             args.output_interval
         ));
     }
-    let configuration = match &args.config {
+    let mut configuration = match &args.config {
         Some(path) => rig::load(path).map_err(|e| e.to_string())?,
         None => Configuration::default(),
     };
+    configuration.solver = solver_settings(configuration.solver, &args)?;
     let trajectory = match &args.input {
         Some(path) => {
             let record = data::load(path).map_err(|e| e.to_string())?;

@@ -436,7 +436,11 @@ impl AxisModel {
             return self.release_if_driven(y, input, d);
         }
         let h = self.piston.half_stroke;
-        if y[X].abs() >= h || self.piston.sticks(hold.direction, y[V], self.drive(y, input)) {
+        if y[X].abs() >= h
+            || self
+                .piston
+                .sticks(hold.direction, y[V], self.drive(y, input))
+        {
             y[X] = y[X].clamp(-h, h);
             y[V] = 0.0;
             d.mode = Mode::Stick;

@@ -195,13 +195,8 @@ impl Wrist {
     ) -> [f64; INDICATORS] {
         let mut g = [0.0; INDICATORS];
         for (i, axis) in self.axes.iter().enumerate() {
-            let ga = axis.event_indicators(
-                t,
-                axis_slice(y, i),
-                inputs.axes[i],
-                &discrete[i],
-                &holds[i],
-            );
+            let ga =
+                axis.event_indicators(t, axis_slice(y, i), inputs.axes[i], &discrete[i], &holds[i]);
             g[i * ga.len()..(i + 1) * ga.len()].copy_from_slice(&ga);
         }
         g
@@ -253,9 +248,7 @@ impl Wrist {
     pub fn same_dynamics(&self, a: &WristState, b: &WristState) -> bool {
         a.y == b.y
             && a.discrete.iter().zip(&b.discrete).all(|(p, q)| {
-                p.valve1.open == q.valve1.open
-                    && p.valve2.open == q.valve2.open
-                    && p.mode == q.mode
+                p.valve1.open == q.valve1.open && p.valve2.open == q.valve2.open && p.mode == q.mode
             })
     }
 }

@@ -216,7 +216,7 @@ mod tests {
     #[test]
     fn exponential_decay_is_fifth_order_with_fourth_order_dense_output() {
         let mut f = |_t: f64, y: &[f64; 1], dy: &mut [f64; 1]| dy[0] = -y[0];
-        let err = |h: f64| {
+        let mut err = |h: f64| {
             let a = attempt(&mut f, 0.0, &[1.0], &[-1.0], h, &[1.0], 1e-6);
             let mid = a.dense().at(0.5 * h)[0];
             ((a.y1[0] - (-h).exp()).abs(), (mid - (-0.5 * h).exp()).abs())

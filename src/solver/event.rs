@@ -203,7 +203,13 @@ impl EventIntegrator {
     fn rhs(&mut self, wrist: &Wrist, at: &Inputs) -> ContinuousState {
         self.holds = wrist.slip_holds(&self.state, at);
         let mut dy = [0.0; STATES];
-        wrist.derivatives_held(&self.state.y, &self.state.discrete, at, &self.holds, &mut dy);
+        wrist.derivatives_held(
+            &self.state.y,
+            &self.state.discrete,
+            at,
+            &self.holds,
+            &mut dy,
+        );
         self.evaluations += 1;
         dy
     }
@@ -336,12 +342,7 @@ impl EventIntegrator {
 }
 
 /// The earliest time event after `t`: a spool movement or an input sample.
-fn next_time_event(
-    wrist: &Wrist,
-    state: &WristState,
-    inputs: &impl InputSignal,
-    t: f64,
-) -> f64 {
+fn next_time_event(wrist: &Wrist, state: &WristState, inputs: &impl InputSignal, t: f64) -> f64 {
     let valve = wrist.next_valve_transition(state).unwrap_or(f64::INFINITY);
     let input = inputs.next_change_after(t).unwrap_or(f64::INFINITY);
     valve.min(input)
@@ -356,7 +357,12 @@ struct Search<'a> {
 }
 
 impl Search<'_> {
-    fn indicators(&self, inputs: &impl InputSignal, s: f64, y: &ContinuousState) -> [f64; INDICATORS] {
+    fn indicators(
+        &self,
+        inputs: &impl InputSignal,
+        s: f64,
+        y: &ContinuousState,
+    ) -> [f64; INDICATORS] {
         self.wrist
             .event_indicators(s, y, self.discrete, &inputs.at(s), self.holds)
     }

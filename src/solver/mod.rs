@@ -66,7 +66,7 @@ impl Default for SolverSettings {
 }
 
 /// Default relative tolerance of the event solver (see [`SolverSettings::tolerance`]).
-pub const DEFAULT_TOLERANCE: f64 = 1e-6;
+pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 
 impl SolverSettings {
     /// The paper's solver: RK4 at 0.2 ms.
