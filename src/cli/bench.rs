@@ -39,6 +39,56 @@ pub struct Args {
     /// Directory for work_precision.csv and work_precision.png (created if missing).
     #[arg(long, value_name = "DIR", default_value = "out")]
     pub output_dir: PathBuf,
+    /// Only time this many right-hand-side evaluations (on states of a Fig. 7 run) and
+    /// print the cost of one; no study, no files. For profilers:
+    /// `valgrind --tool=callgrind --toggle-collect='*rhs_probe*' wrist bench --rhs-only N`.
+    #[arg(long, value_name = "N")]
+    pub rhs_only: Option<u64>,
+}
+
+/// Times `n` evaluations of the right-hand side the event solver uses
+/// (`Wrist::derivatives_held`) on 2000 states of the Fig. 7 run; returns ns per evaluation.
+pub fn rhs_cost(n: u64) -> f64 {
+    let params = WristParams::default();
+    let inputs = Inputs::default();
+    let mut sim = Simulation::new(params, SolverSettings::default(), 0.0, &inputs);
+    let mut states = Vec::with_capacity(2000);
+    for k in 1..=2000 {
+        sim.advance_to(k as f64 * 1e-3, &inputs);
+        states.push(sim.state);
+    }
+    let wrist = &sim.wrist;
+    let holds: Vec<_> = states
+        .iter()
+        .map(|s| wrist.slip_holds(s, &inputs))
+        .collect();
+    let mut dy = [0.0; crate::model::wrist::STATES];
+    let started = Instant::now();
+    for k in 0..n as usize {
+        let i = k % states.len();
+        rhs_probe(wrist, &states[i], &inputs, &holds[i], &mut dy);
+    }
+    let elapsed = started.elapsed().as_secs_f64();
+    std::hint::black_box(dy);
+    elapsed / n as f64 * 1e9
+}
+
+/// One evaluation, kept out of line so a profiler can count it alone.
+#[inline(never)]
+fn rhs_probe(
+    wrist: &crate::model::Wrist,
+    state: &crate::model::WristState,
+    inputs: &Inputs,
+    holds: &[crate::model::axis::SlipHold; 2],
+    dy: &mut [f64; crate::model::wrist::STATES],
+) {
+    wrist.derivatives_held(
+        std::hint::black_box(&state.y),
+        &state.discrete,
+        inputs,
+        holds,
+        dy,
+    );
 }
 
 /// RK4 steps of the study, s.
@@ -113,6 +163,13 @@ fn row(solver: SolverSettings, reference: &Trajectory, args: &Args) -> Row {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
+    if let Some(n) = args.rhs_only {
+        println!(
+            "one right-hand-side evaluation (both axes): {:.1} ns (mean of {n})",
+            rhs_cost(n.max(1))
+        );
+        return Ok(());
+    }
     for (name, v) in [
         ("--duration", args.duration),
         ("--interval", args.interval),

@@ -291,6 +291,11 @@ impl AxisModel {
 /// Number of event indicators of one axis (see [`AxisModel::event_indicators`]).
 pub const AXIS_INDICATORS: usize = 4;
 
+/// Whether the event of each indicator changes the right-hand side at once: the comparator
+/// (`[0]`) only commands the valves, whose spools move tau_on / tau_off later; the others
+/// switch the friction branch or the stick/slip mode where they cross.
+pub const INDICATOR_SWITCHES_DYNAMICS: [bool; AXIS_INDICATORS] = [false, true, true, true];
+
 /// The branch of the Fig. 4 friction law a sliding piston is on, held over a solver step
 /// so the right-hand side is smooth within it: the direction of the friction (sign of v)
 /// and whether the speed is on the plateau `|v| <= fv` of the breakaway force. Leaving

@@ -4,10 +4,13 @@
 /// Carrier E(t) of eq. (2), V.
 #[inline]
 pub fn carrier(t: f64, amplitude: f64, frequency: f64) -> f64 {
-    // h = t - n Tc expressed in periods, in [0, 1). `p - floor(p)` is exact, as
-    // `rem_euclid(1.0)` is, and several times cheaper (no fmod call).
+    // h = t - n Tc expressed in periods, in [0, 1): exactly `rem_euclid(1.0)` (the
+    // subtraction of the integer part is exact), without the fmod call.
     let periods = t * frequency;
-    let phase = periods - periods.floor();
+    let mut phase = periods - (periods as i64) as f64;
+    if phase < 0.0 {
+        phase += 1.0;
+    }
     let slope = 4.0 * amplitude;
     if phase < 0.25 {
         slope * phase

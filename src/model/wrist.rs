@@ -202,6 +202,23 @@ impl Wrist {
         g
     }
 
+    /// Wrist indicator `i` alone (what `event_indicators` returns at `i`), for root
+    /// finding: only its axis is evaluated.
+    pub fn event_indicator(
+        &self,
+        i: usize,
+        t: f64,
+        y: &ContinuousState,
+        discrete: &[AxisDiscrete; AXES],
+        inputs: &Inputs,
+        holds: &[SlipHold; AXES],
+    ) -> f64 {
+        let n = super::axis::AXIS_INDICATORS;
+        let a = i / n;
+        self.axes[a].event_indicators(t, axis_slice(y, a), inputs.axes[a], &discrete[a], &holds[a])
+            [i % n]
+    }
+
     /// Every discrete update at an event at `t`: the piston's (stick, slip, end stop) with
     /// the friction branches of the step that led here, then `update_discrete` (spools due,
     /// comparator). Returns whether anything changed.
@@ -222,6 +239,12 @@ impl Wrist {
             );
         }
         self.update_discrete(t, state, inputs) || changed
+    }
+
+    /// Whether the event of wrist indicator `i` changes the right-hand side at once
+    /// (`axis::INDICATOR_SWITCHES_DYNAMICS`).
+    pub fn indicator_switches_dynamics(i: usize) -> bool {
+        super::axis::INDICATOR_SWITCHES_DYNAMICS[i % super::axis::AXIS_INDICATORS]
     }
 
     /// The first carrier kink of either axis strictly after `t`.

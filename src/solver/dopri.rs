@@ -89,27 +89,81 @@ pub fn attempt<const N: usize>(
 ) -> Attempt<N> {
     let mut k = [[0.0; N]; 7];
     k[0] = *k1;
-    let mut stage = [0.0; N];
+    // Each stage combines only the stages before it with their non-zero a_ij, written out
+    // so the loops unroll over the fixed state size.
     for s in 1..7 {
-        for i in 0..N {
-            let mut acc = 0.0;
-            for (j, kj) in k.iter().enumerate().take(s) {
-                acc += A[s][j] * kj[i];
-            }
-            stage[i] = y0[i] + h * acc;
-        }
+        let row = &A[s];
+        let stage: [f64; N] = match s {
+            1 => combine(y0, h, [row[0]], [&k[0]]),
+            2 => combine(y0, h, [row[0], row[1]], [&k[0], &k[1]]),
+            3 => combine(y0, h, [row[0], row[1], row[2]], [&k[0], &k[1], &k[2]]),
+            4 => combine(
+                y0,
+                h,
+                [row[0], row[1], row[2], row[3]],
+                [&k[0], &k[1], &k[2], &k[3]],
+            ),
+            5 => combine(
+                y0,
+                h,
+                [row[0], row[1], row[2], row[3], row[4]],
+                [&k[0], &k[1], &k[2], &k[3], &k[4]],
+            ),
+            // Row 7 (the 5th-order solution) has a_72 = 0.
+            _ => combine(
+                y0,
+                h,
+                [row[0], row[2], row[3], row[4], row[5]],
+                [&k[0], &k[2], &k[3], &k[4], &k[5]],
+            ),
+        };
         let mut ks = [0.0; N];
         f(t0 + C[s] * h, &stage, &mut ks);
         k[s] = ks;
+        if s == 6 {
+            return finish(t0, h, y0, stage, k, scale, rtol);
+        }
     }
-    // After the last stage, `stage` holds the 5th-order solution (row 7 of A).
-    let y1 = stage;
+    unreachable!("the loop returns at the last stage")
+}
+
+/// `y0 + h * sum_j a_j k_j`, componentwise.
+#[inline(always)]
+fn combine<const N: usize, const S: usize>(
+    y0: &[f64; N],
+    h: f64,
+    a: [f64; S],
+    k: [&[f64; N]; S],
+) -> [f64; N] {
+    std::array::from_fn(|i| {
+        let mut acc = 0.0;
+        for j in 0..S {
+            acc += a[j] * k[j][i];
+        }
+        y0[i] + h * acc
+    })
+}
+
+/// The error norm of a completed step (`y1` is the 5th-order solution).
+#[inline(always)]
+fn finish<const N: usize>(
+    t0: f64,
+    h: f64,
+    y0: &[f64; N],
+    y1: [f64; N],
+    k: [[f64; N]; 7],
+    scale: &[f64; N],
+    rtol: f64,
+) -> Attempt<N> {
     let mut sum = 0.0;
     for i in 0..N {
-        let mut err = 0.0;
-        for (s, ks) in k.iter().enumerate() {
-            err += E[s] * ks[i];
-        }
+        // E[1] = 0.
+        let err = E[0] * k[0][i]
+            + E[2] * k[2][i]
+            + E[3] * k[3][i]
+            + E[4] * k[4][i]
+            + E[5] * k[5][i]
+            + E[6] * k[6][i];
         let sc = rtol * (scale[i] + y0[i].abs().max(y1[i].abs()));
         let r = h * err / sc;
         sum += r * r;

@@ -48,6 +48,12 @@ pub const ROOT_TOLERANCE: f64 = 1e-12;
 const FIRST_STEP: f64 = 1e-5;
 /// Interior samples of the indicators per step (besides the carrier kinks).
 const SAMPLES: usize = 2;
+/// Event prediction: a step ends this factor past the predicted crossing...
+const PREDICTION_MARGIN: f64 = 1.2;
+/// ...but is never shortened below this fraction of the controller's step...
+const MIN_PREDICTED: f64 = 0.05;
+/// ...and the indicators' rates are probed this fraction of the step ahead.
+const PROBE: f64 = 1e-3;
 /// Zeno guard: this many events within `ZENO_WINDOW` seconds...
 pub const ZENO_EVENTS: u32 = 100;
 pub const ZENO_WINDOW: f64 = 1e-6;
@@ -214,6 +220,35 @@ impl EventIntegrator {
         dy
     }
 
+    /// Where the step should end, at most `h`: a little past the nearest crossing that
+    /// the indicators, linearised along the current derivative, predict for an event that
+    /// changes the right-hand side. The step would be cut there anyway, and its error
+    /// estimate would see the branch continued beyond the crossing and reject it. Never
+    /// below `MIN_PREDICTED` of `h`, so a poor prediction cannot stall the integration.
+    /// Also returns the indicators at the start of the step.
+    fn predicted_crossing(
+        &self,
+        wrist: &Wrist,
+        inputs: &impl InputSignal,
+        h: f64,
+    ) -> (f64, [f64; INDICATORS]) {
+        let (t, y) = (self.t, &self.state.y);
+        let discrete = &self.state.discrete;
+        let g0 = wrist.event_indicators(t, y, discrete, &inputs.at(t), &self.holds);
+        let dt = PROBE * h;
+        let probe: ContinuousState = std::array::from_fn(|i| y[i] + dt * self.k1[i]);
+        let at = inputs.at(t + dt);
+        let g1 = wrist.event_indicators(t + dt, &probe, discrete, &at, &self.holds);
+        let mut limit = h;
+        for i in (0..INDICATORS).filter(|&i| Wrist::indicator_switches_dynamics(i)) {
+            let rate = (g1[i] - g0[i]) / dt;
+            if rate < 0.0 && g0[i] > 0.0 {
+                limit = limit.min(PREDICTION_MARGIN * g0[i] / -rate);
+            }
+        }
+        (limit.max(MIN_PREDICTED * h), g0)
+    }
+
     /// The state at `t` in the last step (or the current state at its end).
     fn state_at(&self, t: f64) -> WristState {
         match &self.segment {
@@ -236,10 +271,19 @@ impl EventIntegrator {
         };
         let scale = wrist.state_scales();
         let mut h = self.h.min(MAX_STEP);
-        let mut clipped = false;
+        // Shortened steps (to a predicted crossing or a time event) say nothing against
+        // the controller's step, which is kept for the next one.
+        let mut shortened = false;
+        let (predicted, g_start) = self.predicted_crossing(wrist, inputs, h);
+        if predicted < h {
+            h = predicted;
+            shortened = true;
+        }
+        let mut to_time_event = false;
         if t + h >= time_event {
             h = time_event - t;
-            clipped = true;
+            shortened = true;
+            to_time_event = true;
         }
         let mut rejected = false;
         let attempt = loop {
@@ -249,27 +293,27 @@ impl EventIntegrator {
                 break a;
             }
             h = self.controller.rejected(h, a.error).max(MIN_STEP);
-            clipped = false;
+            shortened = false;
+            to_time_event = false;
             rejected = true;
             self.rejected += 1;
         };
         self.steps += 1;
         let proposed = self.controller.accepted(h, attempt.error);
-        // A step cut short by a time event says nothing against the longer step.
-        self.h = if clipped && !rejected {
+        self.h = if shortened && !rejected {
             proposed.max(self.h)
         } else {
             proposed
         };
         let dense = attempt.dense();
-        let t1 = if clipped { time_event } else { t + h };
+        let t1 = if to_time_event { time_event } else { t + h };
         let segment = self.segment.insert(Segment {
             dense,
             discrete,
             switches: [None; AXES],
         });
         let detect = !self.zeno.suspended();
-        let mut from = (t, self.state.y);
+        let mut from = (t, self.state.y, g_start);
         let mut current = discrete;
         // The first event that changes the right-hand side ends the step; comparator
         // crossings before it are applied where they are and the search goes on.
@@ -281,7 +325,7 @@ impl EventIntegrator {
                 holds: &holds,
             };
             let Some(te) = detect
-                .then(|| search.first_crossing(inputs, from.0, &from.1, t1, &attempt.y1))
+                .then(|| search.first_crossing(inputs, from, t1, &attempt.y1))
                 .flatten()
             else {
                 break None;
@@ -309,7 +353,8 @@ impl EventIntegrator {
                 segment.switches[i] = Some((te, after.discrete[i]));
             }
             current = after.discrete;
-            from = (te, y);
+            let g = wrist.event_indicators(te, &y, &current, &at, &holds);
+            from = (te, y, g);
         };
         match event {
             Some((te, after)) => {
@@ -317,7 +362,7 @@ impl EventIntegrator {
                 self.state = after;
                 self.k1 = self.rhs(wrist, &inputs.at(te));
             }
-            None if clipped => {
+            None if to_time_event => {
                 self.t = t1;
                 self.state = WristState {
                     y: attempt.y1,
@@ -370,16 +415,16 @@ impl Search<'_> {
     /// The earliest indicator crossing in `(t0, t1]`, if any: the indicators are sampled
     /// at `SAMPLES` points and at each carrier kink, the first sub-interval where one turns
     /// negative is refined.
+    /// `from` is the start `(t0, y0, indicators at t0)`.
     fn first_crossing(
         &self,
         inputs: &impl InputSignal,
-        t0: f64,
-        y0: &ContinuousState,
+        from: (f64, ContinuousState, [f64; INDICATORS]),
         t1: f64,
         y1: &ContinuousState,
     ) -> Option<f64> {
+        let (t0, _, mut g_prev) = from;
         let mut s_prev = t0;
-        let mut g_prev = self.indicators(inputs, t0, y0);
         let mut sample = 1;
         let mut kink = self.wrist.next_carrier_kink(t0);
         loop {
@@ -435,7 +480,14 @@ impl Search<'_> {
             if !(c > a && c < b) {
                 c = 0.5 * (a + b);
             }
-            let gc = self.indicators(inputs, c, &self.dense.at(c))[i];
+            let gc = self.wrist.event_indicator(
+                i,
+                c,
+                &self.dense.at(c),
+                self.discrete,
+                &inputs.at(c),
+                self.holds,
+            );
             if gc < 0.0 {
                 b = c;
                 gb = gc;
