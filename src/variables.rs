@@ -401,7 +401,7 @@ fn global_parameters() -> Vec<GlobalParameter> {
             "1",
             1e-14,
             1e-1,
-            "relative tolerance of the event-accurate solver",
+            "relative tolerance of the event-accurate solver (default 1e-4)",
             |c| c.solver.tolerance,
             |c, v| c.solver.tolerance = v,
         ),

@@ -12,11 +12,24 @@
 //!   the earliest crossing is bracketed and refined by the Illinois method to
 //!   [`ROOT_TOLERANCE`].
 //!
+//! Over a step the discrete state and the friction branch (`SlipHold`: the sign of v and
+//! whether |v| is on the Fig. 4 plateau) are held, so the right-hand side is smooth inside
+//! the step; leaving a branch is an event like the others.
+//!
 //! At an event the state is interpolated to the crossing, the model applies its discrete
 //! updates (`Wrist::apply_events`) and the integrator restarts there with the step size the
 //! controller proposed (no reset). The event time is the right end of the final bracket,
 //! where the indicator has already changed sign, so after the update every indicator is
-//! >= 0 again and the same root is not found twice at the restart point.
+//! >= 0 again and the same root is not found twice at the restart point. An event that
+//! leaves the right-hand side as it was (`Wrist::same_dynamics`: a comparator crossing,
+//! which only schedules spool movements tau later) does not end the step: it is applied
+//! where it lies and the search goes on to the end of the step.
+//!
+//! Event prediction: before a step, the indicators whose events change the right-hand side
+//! are linearised along the current derivative; a step that would cross one ends
+//! [`PREDICTION_MARGIN`] past the predicted crossing. Such a step would be cut at the event
+//! anyway, and across it the held branch is continued, which inflates its error estimate:
+//! without the prediction a third of the steps were rejected near these events.
 //!
 //! Zeno guard: should more than [`ZENO_EVENTS`] events fall within [`ZENO_WINDOW`] of
 //! simulated time (an indicator chattering about zero), the next step is taken without
@@ -536,5 +549,29 @@ impl ZenoGuard {
     /// Whether this step skips state-event detection (true once per trigger).
     fn suspended(&mut self) -> bool {
         std::mem::take(&mut self.suspend)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// More than `ZENO_EVENTS` events within `ZENO_WINDOW` suspend the state-event search
+    /// for exactly one step; events spread wider apart never do.
+    #[test]
+    fn zeno_guard_suspends_one_step_after_an_event_burst() {
+        let mut guard = ZenoGuard::default();
+        for k in 0..1000 {
+            guard.record(k as f64 * 2.0 * ZENO_WINDOW);
+            assert!(!guard.suspended());
+        }
+        let t = 1.0;
+        for k in 0..=ZENO_EVENTS {
+            assert!(!guard.suspended(), "suspended after {k} events");
+            guard.record(t + k as f64 * 1e-12);
+        }
+        assert!(guard.suspended());
+        assert!(!guard.suspended(), "suspended for more than one step");
+        assert_eq!(guard.triggered, 1);
     }
 }

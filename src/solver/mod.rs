@@ -48,10 +48,7 @@ pub struct SolverSettings {
     pub step_size: f64,
     /// Relative tolerance of the event solver's error control (the absolute tolerance of
     /// each state is this times the state's nominal magnitude, `Wrist::state_scales`).
-    /// Default 1e-6: the work-precision study (`wrist bench`) shows its position error is
-    /// far below RK4 at 0.2 ms at a fraction of the work, and below the 1e-6 level the
-    /// error falls further at little extra cost, so there is no reason to go looser.
-    /// Unused by RK4.
+    /// Unused by RK4. Default [`DEFAULT_TOLERANCE`].
     pub tolerance: f64,
 }
 
@@ -65,7 +62,12 @@ impl Default for SolverSettings {
     }
 }
 
-/// Default relative tolerance of the event solver (see [`SolverSettings::tolerance`]).
+/// Default relative tolerance of the event solver: 1e-4, the loosest tolerance of the
+/// work-precision study (`wrist bench`, Fig. 7 case over 2 s) whose position error is at
+/// least 100 times below the paper's RK4 at 0.2 ms (0.44 um against 51 um, with 5.8 times
+/// fewer right-hand-side evaluations). Tighter tolerances buy more accuracy at moderate
+/// cost (1e-8: 0.3 nm with 1.8 times fewer evaluations than RK4 at 0.2 ms); looser ones
+/// save little, since the work is dominated by the ~390 events per second.
 pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 
 impl SolverSettings {
