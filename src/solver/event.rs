@@ -20,7 +20,7 @@
 //! updates (`Wrist::apply_events`) and the integrator restarts there with the step size the
 //! controller proposed (no reset). The event time is the right end of the final bracket,
 //! where the indicator has already changed sign, so after the update every indicator is
-//! >= 0 again and the same root is not found twice at the restart point. An event that
+//! non-negative again and the same root is not found twice at the restart point. An event that
 //! leaves the right-hand side as it was (`Wrist::same_dynamics`: a comparator crossing,
 //! which only schedules spool movements tau later) does not end the step: it is applied
 //! where it lies and the search goes on to the end of the step.
