@@ -302,9 +302,16 @@ impl EventIntegrator {
         let attempt = loop {
             let a = dopri::attempt(&mut f, t, &self.state.y, &self.k1, h, &scale, self.rtol);
             self.evaluations += 6;
-            if a.error <= 1.0 || h <= MIN_STEP {
+            if a.error <= 1.0 || (h <= MIN_STEP && a.error.is_finite()) {
                 break a;
             }
+            // Only a state outside the model's domain (a negative pressure or volume)
+            // gives a non-finite error even on the shortest step.
+            assert!(
+                h > MIN_STEP,
+                "event solver: non-finite right-hand side at t = {t} s on a {h:e} s step (state {:?})",
+                self.state.y
+            );
             h = self.controller.rejected(h, a.error).max(MIN_STEP);
             shortened = false;
             to_time_event = false;
