@@ -82,16 +82,6 @@ struct Segment {
     switches: [Option<(f64, AxisDiscrete)>; AXES],
 }
 
-impl Segment {
-    /// The discrete state in force at `t` (a switch at `t` is already applied).
-    fn discrete_at(&self, t: f64) -> [AxisDiscrete; AXES] {
-        std::array::from_fn(|i| match self.switches[i] {
-            Some((ts, d)) if ts <= t => d,
-            _ => self.discrete[i],
-        })
-    }
-}
-
 /// What the integrator last handed to its caller, to recognise a continuation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Report {
@@ -186,24 +176,26 @@ impl EventIntegrator {
         inputs: &impl InputSignal,
         t_end: f64,
     ) {
-        let now = Report {
-            time,
-            state: *state,
-            inputs: inputs.at(time),
-        };
         self.rtol = rtol;
-        if self.reported != Some(now) {
+        let continues = self
+            .reported
+            .as_ref()
+            .is_some_and(|r| r.time == time && r.inputs == inputs.at(time) && r.state == *state);
+        if !continues {
             self.restart(wrist, time, *state, inputs);
         }
         while self.t < t_end {
             self.step(wrist, inputs);
         }
-        *state = self.state_at(t_end);
-        self.reported = Some(Report {
+        self.write_state_at(t_end, state);
+        let report = self.reported.get_or_insert(Report {
             time: t_end,
             state: *state,
             inputs: inputs.at(t_end),
         });
+        report.time = t_end;
+        report.state = *state;
+        report.inputs = inputs.at(t_end);
     }
 
     /// Starts from `(t, state)`: an event (discrete updates at `t` for the inputs at `t`),
@@ -262,14 +254,19 @@ impl EventIntegrator {
         (limit.max(MIN_PREDICTED * h), g0)
     }
 
-    /// The state at `t` in the last step (or the current state at its end).
-    fn state_at(&self, t: f64) -> WristState {
+    /// Writes the state at `t` in the last step (or the current state at its end).
+    fn write_state_at(&self, t: f64, state: &mut WristState) {
         match &self.segment {
-            Some(s) if t < self.t => WristState {
-                y: s.dense.at(t),
-                discrete: s.discrete_at(t),
-            },
-            _ => self.state,
+            Some(s) if t < self.t => {
+                state.y = s.dense.at(t);
+                for (i, d) in state.discrete.iter_mut().enumerate() {
+                    *d = match s.switches[i] {
+                        Some((ts, switched)) if ts <= t => switched,
+                        _ => s.discrete[i],
+                    };
+                }
+            }
+            _ => *state = self.state,
         }
     }
 
