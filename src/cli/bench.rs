@@ -33,7 +33,7 @@ pub struct Args {
     /// Skip the RK4 1 us check of the reference (it takes a few seconds).
     #[arg(long)]
     pub skip_reference_check: bool,
-    /// Minimum wall time spent per row for the timing, s (the best run counts).
+    /// Wall time spent per row for the timing, s (rows interleaved, the best run counts).
     #[arg(long, value_name = "S", default_value_t = 0.3)]
     pub timing: f64,
     /// Directory for work_precision.csv and work_precision.png (created if missing).
@@ -145,20 +145,32 @@ pub fn max_position_difference(a: &Trajectory, b: &Trajectory) -> f64 {
 
 fn row(solver: SolverSettings, reference: &Trajectory, args: &Args) -> Row {
     let (trajectory, rhs_evaluations, events) = run_once(solver, args.duration, args.interval);
-    let mut best = f64::INFINITY;
-    let started = Instant::now();
-    while best.is_infinite() || started.elapsed().as_secs_f64() < args.timing {
-        let t0 = Instant::now();
-        std::hint::black_box(run_once(solver, args.duration, args.interval));
-        best = best.min(t0.elapsed().as_secs_f64());
-    }
     Row {
         solver,
         max_position_error: max_position_difference(&trajectory, reference),
         rhs_evaluations,
         events,
-        wall_time: best,
-        sim_per_wall: args.duration / best,
+        wall_time: f64::INFINITY,
+        sim_per_wall: 0.0,
+    }
+}
+
+/// Best wall time of each row over interleaved rounds (every row once per round, until
+/// each has had `args.timing` seconds), so a change of the machine's load affects all
+/// rows alike.
+fn time_rows(rows: &mut [Row], args: &Args) {
+    let started = Instant::now();
+    let budget = args.timing * rows.len() as f64;
+    while rows.iter().any(|r| r.wall_time.is_infinite()) || started.elapsed().as_secs_f64() < budget
+    {
+        for r in rows.iter_mut() {
+            let t0 = Instant::now();
+            std::hint::black_box(run_once(r.solver, args.duration, args.interval));
+            r.wall_time = r.wall_time.min(t0.elapsed().as_secs_f64());
+        }
+    }
+    for r in rows.iter_mut() {
+        r.sim_per_wall = args.duration / r.wall_time;
     }
 }
 
@@ -202,12 +214,13 @@ pub fn run(args: Args) -> Result<(), String> {
         println!("reference check: max |x_ref - x_rk4(1 us)| = {d:.3e} m");
         d
     });
-    let rows: Vec<Row> = RK4_STEPS
+    let mut rows: Vec<Row> = RK4_STEPS
         .iter()
         .map(|&h| rk4(h))
         .chain(TOLERANCES.iter().map(|&t| event(t)))
         .map(|s| row(s, &reference, &args))
         .collect();
+    time_rows(&mut rows, &args);
     println!(
         "{:<22} {:>12} {:>10} {:>8} {:>11} {:>10}",
         "solver", "max err (m)", "RHS evals", "events", "wall (s)", "sim-s/s"
