@@ -284,3 +284,41 @@ fn communication_points_do_not_restart_the_integration_but_input_changes_do() {
         t + tau_off
     );
 }
+
+/// The solver settings are FMU parameters with the fixed names of the issue: `solver`
+/// (Integer, 0 = event by default, 1 = rk4), `tolerance`, `step_size`; a rig file sets them
+/// and a non-integer `solver` is refused naming the key.
+#[test]
+fn solver_settings_are_parameters_of_the_variable_table() {
+    use std::path::Path;
+    use vibratory_wrist::io::rig;
+    use vibratory_wrist::simulation::Configuration;
+    use vibratory_wrist::variables::{self, Causality, ValueKind};
+
+    let solver = variables::by_name("solver").expect("a `solver` parameter");
+    assert_eq!(solver.causality(), Causality::Parameter);
+    assert_eq!(solver.kind, ValueKind::Integer);
+    assert_eq!(solver.start(), Some(0.0));
+    for name in ["tolerance", "step_size"] {
+        let v = variables::by_name(name).expect("a solver parameter");
+        assert_eq!(v.kind, ValueKind::Real);
+        assert_eq!(v.causality(), Causality::Parameter);
+    }
+    assert_eq!(
+        variables::by_name("step_size").unwrap().start(),
+        Some(0.2e-3)
+    );
+
+    let path = Path::new("rig.toml");
+    let text = "[parameters]\nsolver = 1\nstep_size = 1e-4\ntolerance = 1e-7\n";
+    let c = rig::parse(text, path, Configuration::default()).expect("valid settings");
+    assert_eq!(c.solver.kind, vibratory_wrist::solver::SolverKind::Rk4);
+    assert_eq!((c.solver.step_size, c.solver.tolerance), (1e-4, 1e-7));
+    let bad = rig::parse(
+        "[parameters]\nsolver = 0.5\n",
+        path,
+        Configuration::default(),
+    )
+    .expect_err("a fractional solver code");
+    assert!(bad.to_string().contains("solver"), "{bad}");
+}

@@ -47,14 +47,16 @@ pub struct Args {
 }
 
 /// Times `n` evaluations of the right-hand side the event solver uses
-/// (`Wrist::derivatives_held`) on 2000 states of the Fig. 7 run; returns ns per evaluation.
+/// (`Wrist::derivatives_held`) on 64 states of the Fig. 7 run (one every 31.25 ms over
+/// 2 s: every valve, friction and stick/slip branch, few enough to stay in cache);
+/// returns ns per evaluation.
 pub fn rhs_cost(n: u64) -> f64 {
     let params = WristParams::default();
     let inputs = Inputs::default();
     let mut sim = Simulation::new(params, SolverSettings::default(), 0.0, &inputs);
-    let mut states = Vec::with_capacity(2000);
-    for k in 1..=2000 {
-        sim.advance_to(k as f64 * 1e-3, &inputs);
+    let mut states = Vec::with_capacity(64);
+    for k in 1..=64 {
+        sim.advance_to(k as f64 * 2.0 / 64.0, &inputs);
         states.push(sim.state);
     }
     let wrist = &sim.wrist;
