@@ -79,12 +79,83 @@ fn all(root: &Path) -> Result<(), String> {
 }
 
 fn test(root: &Path) -> Result<(), String> {
-    run(root, "cargo", &["test", "--release", "--workspace"])?;
-    python_tests(root)
+    let mut tally = Tally::default();
+    let rust = run_counting(
+        root,
+        "cargo",
+        &["test", "--release", "--workspace"],
+        &mut tally,
+    );
+    let python = rust.and_then(|()| python_tests(root, &mut tally));
+    // One closing line over every runner, so a reader (or CI) sees the whole count.
+    println!(
+        "all tests: {} passed, {} failed",
+        tally.passed, tally.failed
+    );
+    python
+}
+
+/// Tests counted over several runners, from their summary lines.
+#[derive(Default)]
+struct Tally {
+    passed: u64,
+    failed: u64,
+}
+
+impl Tally {
+    /// Counts a cargo (`test result: ok. 7 passed; 0 failed; ...`) or pytest
+    /// (`== 5 passed, 1 failed in 2.0s ==`) summary line.
+    fn count(&mut self, line: &str) {
+        let is_summary =
+            line.starts_with("test result:") || (line.starts_with('=') && line.contains(" in "));
+        if !is_summary {
+            return;
+        }
+        let words: Vec<&str> = line
+            .split(|c: char| c.is_whitespace() || c == ';' || c == ',')
+            .filter(|w| !w.is_empty())
+            .collect();
+        for pair in words.windows(2) {
+            let Ok(n) = pair[0].parse::<u64>() else {
+                continue;
+            };
+            match pair[1] {
+                "passed" => self.passed += n,
+                "failed" | "error" | "errors" => self.failed += n,
+                _ => {}
+            }
+        }
+    }
+}
+
+/// Like `run`, echoing the command's standard output and counting its test summaries.
+fn run_counting(dir: &Path, program: &str, args: &[&str], tally: &mut Tally) -> Result<(), String> {
+    use std::io::{BufRead, BufReader};
+    eprintln!("build-tools: {program} {}", args.join(" "));
+    let mut child = Command::new(program)
+        .args(args)
+        .current_dir(dir)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| format!("cannot start {program}: {e}"))?;
+    let stdout = child.stdout.take().expect("piped stdout");
+    for line in BufReader::new(stdout).lines() {
+        let line = line.map_err(|e| format!("reading {program}'s output: {e}"))?;
+        println!("{line}");
+        tally.count(&line);
+    }
+    let status = child
+        .wait()
+        .map_err(|e| format!("waiting for {program}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
+    }
 }
 
 /// The Python tests (tests/python) in a venv of their own, made here when missing.
-fn python_tests(root: &Path) -> Result<(), String> {
+fn python_tests(root: &Path, tally: &mut Tally) -> Result<(), String> {
     let tests = root.join("tests/python");
     if !tests.join("requirements.txt").exists() {
         return Ok(());
@@ -111,5 +182,5 @@ fn python_tests(root: &Path) -> Result<(), String> {
             "tests/python/requirements.txt",
         ],
     )?;
-    run(root, python, &["-m", "pytest", "-q", "tests/python"])
+    run_counting(root, python, &["-m", "pytest", "-q", "tests/python"], tally)
 }
