@@ -1,19 +1,27 @@
 //! The `wrist` command: one file per subcommand. The CLI parses arguments, reads files and
 //! calls the library; it holds no physics.
 
+pub mod parameters;
 pub mod phase;
 pub mod simulate;
 pub mod sweep;
 
 use clap::{Parser, Subcommand};
 
-/// The pneumatic vibratory wrist of Development of a Pneumatic Vibratory Wrist for Robotic
-/// Assembly: simulate it, reproduce the paper's studies, and more.
+/// The pneumatic vibratory wrist for robotic assembly: simulate it and reproduce the paper.
 ///
 /// Units are SI everywhere (m, s, N, Pa absolute, kg). Parameters are named as the FMU's
-/// variables (`x.mass`, `supply_pressure`, ...) and can be set in a rig-settings TOML.
+/// variables (`x.mass`, `x.orifice_area`, `supply_pressure`, ...); any of them can be set in a
+/// rig-settings TOML (`[parameters]` table) given with --config. Without one, every value is
+/// the paper's (Table 1, Fig. 4, Fig. 7).
+///
+/// Start with:
+///   wrist simulate --duration 2 --output run.csv --plot run.png
+///   wrist sweep --output-dir out      (Fig. 6)
+///   wrist phase --output-dir out      (Fig. 7)
+///   wrist parameters                  (every parameter, input and output)
 #[derive(Debug, Parser)]
-#[command(name = "wrist", version, about, long_about = None)]
+#[command(name = "wrist", version, verbatim_doc_comment)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -24,6 +32,7 @@ pub enum Command {
     Simulate(simulate::Args),
     Sweep(sweep::Args),
     Phase(phase::Args),
+    Parameters(parameters::Args),
 }
 
 /// Runs a parsed command line.
@@ -32,5 +41,6 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Command::Simulate(args) => simulate::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Phase(args) => phase::run(args),
+        Command::Parameters(args) => parameters::run(args),
     }
 }

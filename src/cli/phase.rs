@@ -9,7 +9,9 @@ use crate::simulation::Trajectory;
 use crate::studies::fig6::paper_base;
 use crate::studies::fig7;
 
-/// Fig. 7 of the paper: both axes vibrating at once (by default x at 14 Hz, 2.15 kg,
+/// Fig. 7: the x-y search pattern of both axes at different carrier frequencies.
+///
+/// Both axes vibrating at once (by default x at 14 Hz, 2.15 kg,
 /// Ae = 5.089e-4 cm^2 and y at 16 Hz, 1.7 kg, Ae = 8.461e-4 cm^2) for 2 s.
 ///
 /// Writes fig7.csv (time and every output), fig7_time.png (time responses),

@@ -9,7 +9,9 @@ use crate::io::{rig, write_atomically};
 use crate::plot::{self, Series, PALETTE};
 use crate::studies::fig6::{self, Point};
 
-/// Fig. 6 of the paper: x-axis vibration magnitude against carrier frequency for the three
+/// Fig. 6: vibration magnitude against carrier frequency, orifice area and mass.
+///
+/// The x axis of the paper for the three
 /// orifice areas (2.666, 3.635, 5.089 x 1e-4 cm^2) and both masses (2.15 kg and 3.15 kg, with
 /// their Fig. 4 friction rows), Kp = 1.54, Ki = 0, reference at mid-stroke.
 ///

@@ -50,7 +50,7 @@ pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configurati
 fn set(configuration: &mut Configuration, key: &str, value: &toml::Value) -> Result<(), String> {
     let variable = variables::by_name(key)
         .filter(|v| v.causality() == Causality::Parameter)
-        .ok_or_else(|| "unknown parameter (the README lists every parameter)".to_string())?;
+        .ok_or_else(|| "unknown parameter (`wrist parameters` lists them all)".to_string())?;
     let number = match value {
         toml::Value::Float(f) => *f,
         toml::Value::Integer(i) => *i as f64,
