@@ -5,6 +5,7 @@
 //! - [`simulation`]: inputs -> model -> solver -> outputs.
 //! - [`io`]: rig settings, data and output files.
 //! - [`plot`]: PNG plots.
+//! - [`search`]: the search for a chamferless hole: time-to-find, probability, coverage.
 //! - [`cli`]: the `wrist` command.
 //! - [`variables`]: the one table of every parameter, input and output.
 
@@ -12,6 +13,7 @@ pub mod cli;
 pub mod io;
 pub mod model;
 pub mod plot;
+pub mod search;
 pub mod simulation;
 pub mod solver;
 pub mod variables;

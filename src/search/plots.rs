@@ -1,0 +1,249 @@
+//! PNG plots of a search: the x-y path with found and missed holes, the coverage map, and
+//! the design heat map. Lengths in mm, times in s.
+
+use std::path::Path;
+
+use plotters::prelude::*;
+
+use super::design::Candidate;
+use super::{CoverageMap, Point, SampledPath};
+use crate::io::{FileError, Location};
+use crate::plot::{padded_range, PALETTE};
+
+fn plot_error(path: &Path, e: impl std::fmt::Display) -> FileError {
+    FileError::new(path, Location::File, format!("cannot draw the plot: {e}"))
+}
+
+/// A colour for `s` in [0, 1] (dark blue -> green -> yellow, after viridis).
+pub fn colour(s: f64) -> RGBColor {
+    const STOPS: [(f64, f64, f64); 5] = [
+        (68.0, 1.0, 84.0),
+        (59.0, 82.0, 139.0),
+        (33.0, 145.0, 140.0),
+        (94.0, 201.0, 98.0),
+        (253.0, 231.0, 37.0),
+    ];
+    let x = s.clamp(0.0, 1.0) * (STOPS.len() - 1) as f64;
+    let i = (x.floor() as usize).min(STOPS.len() - 2);
+    let w = x - i as f64;
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let mix = |p: f64, q: f64| (p + w * (q - p)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Most holes drawn on the trajectory plot (the first ones; more only hide the path).
+const MAX_HOLES_DRAWN: usize = 3000;
+
+/// The wrist's x-y path (wrist frame) and the holes of the offsets, at -e0 (see the module
+/// docs of `search`), green when found and red when missed.
+pub fn trajectory(
+    file: &Path,
+    path: &SampledPath,
+    offsets: &[Point],
+    times: &[Option<f64>],
+    title: &str,
+) -> Result<(), FileError> {
+    let root = BitMapBackend::new(file, (900, 900)).into_drawing_area();
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        root.fill(&WHITE)?;
+        let mm = |p: &Point| (p[0] * 1e3, p[1] * 1e3);
+        let holes: Vec<(f64, f64)> = offsets
+            .iter()
+            .take(MAX_HOLES_DRAWN)
+            .map(|e| mm(&[-e[0], -e[1]]))
+            .collect();
+        let all = path.points.iter().map(mm).chain(holes.iter().copied());
+        let (xs, ys): (Vec<f64>, Vec<f64>) = all.unzip();
+        let (x0, x1) = padded_range(xs.iter().copied());
+        let (y0, y1) = padded_range(ys.iter().copied());
+        // Equal scales on both axes.
+        let half = 0.5 * (x1 - x0).max(y1 - y0);
+        let (cx, cy) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(cx - half..cx + half, cy - half..cy + half)?;
+        chart
+            .configure_mesh()
+            .x_desc("x (mm)")
+            .y_desc("y (mm)")
+            .draw()?;
+        chart
+            .draw_series(LineSeries::new(
+                path.points.iter().map(mm),
+                PALETTE[0].mix(0.6).stroke_width(1),
+            ))?
+            .label("wrist path p(t)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], PALETTE[0]));
+        let found = RGBColor(44, 160, 44);
+        let missed = RGBColor(214, 39, 40);
+        for (want, colour, label) in [(true, found, "hole found"), (false, missed, "hole missed")] {
+            chart
+                .draw_series(
+                    holes
+                        .iter()
+                        .zip(times)
+                        .filter(|(_, t)| t.is_some() == want)
+                        .map(|(&p, _)| Circle::new(p, 2, colour.filled())),
+                )?
+                .label(label)
+                .legend(move |(x, y)| Circle::new((x + 10, y), 3, colour.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| plot_error(file, e))
+}
+
+/// The coverage map over the offsets e0: each grid cell coloured by its time-to-find
+/// (light grey: not found within the duration).
+pub fn coverage(file: &Path, map: &CoverageMap, duration: f64, title: &str) -> Result<(), FileError> {
+    let root = BitMapBackend::new(file, (1000, 880)).into_drawing_area();
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        root.fill(&WHITE)?;
+        let (main, bar) = root.split_horizontally(880);
+        let r = map.error_radius * 1e3;
+        let h = r / map.per_radius as f64;
+        let mut chart = ChartBuilder::on(&main)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(-r..r, -r..r)?;
+        chart
+            .configure_mesh()
+            .x_desc("offset e0, x (mm)")
+            .y_desc("offset e0, y (mm)")
+            .draw()?;
+        let grey = RGBColor(225, 225, 225);
+        chart.draw_series(map.offsets.iter().zip(&map.times).map(|(e, t)| {
+            let (x, y) = (e[0] * 1e3, e[1] * 1e3);
+            let fill = match t {
+                Some(t) => colour(t / duration),
+                None => grey,
+            };
+            Rectangle::new(
+                [(x - 0.5 * h, y - 0.5 * h), (x + 0.5 * h, y + 0.5 * h)],
+                fill.filled(),
+            )
+        }))?;
+        colour_bar(&bar, 0.0, duration, "time to find (s)")?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| plot_error(file, e))
+}
+
+/// A vertical colour bar from `lo` to `hi`.
+fn colour_bar<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    lo: f64,
+    hi: f64,
+    label: &str,
+) -> Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(45)
+        .margin_bottom(57)
+        .y_label_area_size(70)
+        .build_cartesian_2d(0.0..1.0, lo..hi)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .disable_x_axis()
+        .y_desc(label)
+        .draw()?;
+    let n = 100;
+    chart.draw_series((0..n).map(|i| {
+        let (a, b) = (i as f64 / n as f64, (i + 1) as f64 / n as f64);
+        Rectangle::new(
+            [(0.0, lo + a * (hi - lo)), (1.0, lo + b * (hi - lo))],
+            colour(a).filled(),
+        )
+    }))?;
+    Ok(())
+}
+
+/// Heat map of the p90 time-to-find over (fx, fy), the best over the orifice areas at
+/// each frequency pair; grey where the p90 is not reached; the best cell outlined.
+pub fn design_heat_map(
+    file: &Path,
+    candidates: &[Candidate],
+    best: Option<&Candidate>,
+    title: &str,
+) -> Result<(), FileError> {
+    let root = BitMapBackend::new(file, (1000, 880)).into_drawing_area();
+    let draw = || -> Result<(), Box<dyn std::error::Error>> {
+        root.fill(&WHITE)?;
+        let (main, bar) = root.split_horizontally(880);
+        let mut fx: Vec<f64> = candidates.iter().map(|c| c.fx).collect();
+        let mut fy: Vec<f64> = candidates.iter().map(|c| c.fy).collect();
+        for v in [&mut fx, &mut fy] {
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+        }
+        let cell_edges = |v: &[f64], x: f64| -> (f64, f64) {
+            let i = v.iter().position(|&a| a == x).expect("a grid value");
+            let step_left = if i > 0 { x - v[i - 1] } else if v.len() > 1 { v[1] - v[0] } else { 1.0 };
+            let step_right = if i + 1 < v.len() { v[i + 1] - x } else { step_left };
+            (x - 0.5 * step_left, x + 0.5 * step_right)
+        };
+        let range = |v: &[f64]| (cell_edges(v, v[0]).0, cell_edges(v, v[v.len() - 1]).1);
+        let (x0, x1) = range(&fx);
+        let (y0, y1) = range(&fy);
+        // Best p90 at each (fx, fy) over the orifice areas.
+        let at = |x: f64, y: f64| {
+            candidates
+                .iter()
+                .filter(|c| c.fx == x && c.fy == y)
+                .filter_map(|c| c.summary.p90_time_s)
+                .reduce(f64::min)
+        };
+        let reached: Vec<f64> = candidates.iter().filter_map(|c| c.summary.p90_time_s).collect();
+        let lo = reached.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = reached.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = if lo.is_finite() { (lo, hi.max(lo * 1.0001 + 1e-9)) } else { (0.0, 1.0) };
+        let mut chart = ChartBuilder::on(&main)
+            .caption(title, ("sans-serif", 20))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(60)
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x carrier frequency fx (Hz)")
+            .y_desc("y carrier frequency fy (Hz)")
+            .draw()?;
+        let grey = RGBColor(200, 200, 200);
+        let mut cells = Vec::new();
+        for &x in &fx {
+            for &y in &fy {
+                let ((a, b), (c, d)) = (cell_edges(&fx, x), cell_edges(&fy, y));
+                let fill = match at(x, y) {
+                    Some(t) => colour((t - lo) / (hi - lo)),
+                    None => grey,
+                };
+                cells.push(Rectangle::new([(a, c), (b, d)], fill.filled()));
+            }
+        }
+        chart.draw_series(cells)?;
+        if let Some(best) = best {
+            let ((a, b), (c, d)) = (cell_edges(&fx, best.fx), cell_edges(&fy, best.fy));
+            chart.draw_series([Rectangle::new([(a, c), (b, d)], RED.stroke_width(3))])?;
+        }
+        colour_bar(&bar, lo, hi, "p90 time to find (s); grey: not reached")?;
+        root.present()?;
+        Ok(())
+    };
+    draw().map_err(|e| plot_error(file, e))
+}
