@@ -1,6 +1,8 @@
 //! The `wrist` command: one file per subcommand. The CLI parses arguments, reads files and
 //! calls the library; it holds no physics.
 
+pub mod design;
+pub mod search;
 pub mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -20,11 +22,15 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     Simulate(simulate::Args),
+    Search(search::Args),
+    Design(design::Args),
 }
 
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Search(args) => search::run(args),
+        Command::Design(args) => design::run(args),
     }
 }

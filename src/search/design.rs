@@ -17,6 +17,8 @@ use crate::simulation::Configuration;
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignProblem {
     pub clearance: f64,
+    /// Vibration in the air before the contact, s (see [`search_path`]).
+    pub settle: f64,
     pub duration: f64,
     pub friction: SurfaceFriction,
     /// The offsets e0 every candidate is scored on.
@@ -102,7 +104,12 @@ pub fn evaluate(
                 summary: summarise(&[None]),
             };
             let configuration = candidate.configure(base);
-            let path = search_path(&configuration, &problem.friction, problem.duration);
+            let path = search_path(
+                &configuration,
+                &problem.friction,
+                problem.settle,
+                problem.duration,
+            );
             let times = times_to_find(&path, &problem.offsets, problem.clearance);
             candidate.summary = summarise(&times);
             done();

@@ -50,7 +50,10 @@ mod tests {
         let points = uniform_on_disc(40_000, r, 3);
         assert!(points.iter().all(|p| p[0].hypot(p[1]) <= r));
         // The inner disc of radius R/2 holds a quarter of the area.
-        let inner = points.iter().filter(|p| p[0].hypot(p[1]) <= r / 2.0).count();
+        let inner = points
+            .iter()
+            .filter(|p| p[0].hypot(p[1]) <= r / 2.0)
+            .count();
         let fraction = inner as f64 / points.len() as f64;
         assert!((fraction - 0.25).abs() < 0.01, "inner fraction {fraction}");
         // Each quadrant a quarter.

@@ -104,7 +104,12 @@ pub fn trajectory(
 
 /// The coverage map over the offsets e0: each grid cell coloured by its time-to-find
 /// (light grey: not found within the duration).
-pub fn coverage(file: &Path, map: &CoverageMap, duration: f64, title: &str) -> Result<(), FileError> {
+pub fn coverage(
+    file: &Path,
+    map: &CoverageMap,
+    duration: f64,
+    title: &str,
+) -> Result<(), FileError> {
     let root = BitMapBackend::new(file, (1000, 880)).into_drawing_area();
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
         root.fill(&WHITE)?;
@@ -193,8 +198,18 @@ pub fn design_heat_map(
         }
         let cell_edges = |v: &[f64], x: f64| -> (f64, f64) {
             let i = v.iter().position(|&a| a == x).expect("a grid value");
-            let step_left = if i > 0 { x - v[i - 1] } else if v.len() > 1 { v[1] - v[0] } else { 1.0 };
-            let step_right = if i + 1 < v.len() { v[i + 1] - x } else { step_left };
+            let step_left = if i > 0 {
+                x - v[i - 1]
+            } else if v.len() > 1 {
+                v[1] - v[0]
+            } else {
+                1.0
+            };
+            let step_right = if i + 1 < v.len() {
+                v[i + 1] - x
+            } else {
+                step_left
+            };
             (x - 0.5 * step_left, x + 0.5 * step_right)
         };
         let range = |v: &[f64]| (cell_edges(v, v[0]).0, cell_edges(v, v[v.len() - 1]).1);
@@ -208,10 +223,17 @@ pub fn design_heat_map(
                 .filter_map(|c| c.summary.p90_time_s)
                 .reduce(f64::min)
         };
-        let reached: Vec<f64> = candidates.iter().filter_map(|c| c.summary.p90_time_s).collect();
+        let reached: Vec<f64> = candidates
+            .iter()
+            .filter_map(|c| c.summary.p90_time_s)
+            .collect();
         let lo = reached.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = reached.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let (lo, hi) = if lo.is_finite() { (lo, hi.max(lo * 1.0001 + 1e-9)) } else { (0.0, 1.0) };
+        let (lo, hi) = if lo.is_finite() {
+            (lo, hi.max(lo * 1.0001 + 1e-9))
+        } else {
+            (0.0, 1.0)
+        };
         let mut chart = ChartBuilder::on(&main)
             .caption(title, ("sans-serif", 20))
             .margin(12)
@@ -246,4 +268,34 @@ pub fn design_heat_map(
         Ok(())
     };
     draw().map_err(|e| plot_error(file, e))
+}
+
+/// Runs `draw` on a temporary PNG beside `file` and renames it to `file` only when drawing
+/// succeeded: a failed plot leaves neither a partial `file` nor the temporary behind.
+pub fn drawn_atomically(
+    file: &Path,
+    draw: impl FnOnce(&Path) -> Result<(), FileError>,
+) -> Result<(), FileError> {
+    let name = file
+        .file_name()
+        .ok_or_else(|| FileError::new(file, Location::File, "not a file name"))?;
+    // plotters picks the format from the extension, so the temporary keeps ".png".
+    let temporary = file.with_file_name(format!(
+        ".{}.partial-{}.png",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    let result = draw(&temporary)
+        .map_err(|e| FileError {
+            path: file.to_path_buf(),
+            ..e
+        })
+        .and_then(|()| {
+            std::fs::rename(&temporary, file)
+                .map_err(|e| FileError::new(file, Location::File, format!("cannot write: {e}")))
+        });
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    result
 }

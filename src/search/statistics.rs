@@ -15,13 +15,27 @@ pub const LEVEL: f64 = 0.95;
 
 /// Wilson score interval of a binomial proportion `successes / trials` (`trials > 0`).
 pub fn wilson_interval(successes: usize, trials: usize) -> [f64; 2] {
-    assert!(trials > 0 && successes <= trials, "need 0 <= successes <= trials > 0");
+    assert!(
+        trials > 0 && successes <= trials,
+        "need 0 <= successes <= trials > 0"
+    );
     let n = trials as f64;
     let p = successes as f64 / n;
     let z2 = Z95 * Z95;
     let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
     let half = Z95 / (1.0 + z2 / n) * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt();
-    [(centre - half).max(0.0), (centre + half).min(1.0)]
+    // At 0 and n successes the bound is exactly 0 (1); rounding would leave 1e-18.
+    let lo = if successes == 0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if successes == trials {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
+    [lo, hi]
 }
 
 /// A quantile estimate with its distribution-free interval; `None` = not reached (infinite).
@@ -107,7 +121,8 @@ mod tests {
     #[test]
     fn wilson_interval_matches_newcombe_1998_table() {
         // Newcombe (1998), Stat. Med. 17:857, Table II, method 3 (score, no correction).
-        let close = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 5e-5 && (a[1] - b[1]).abs() < 5e-5;
+        let close =
+            |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 5e-5 && (a[1] - b[1]).abs() < 5e-5;
         assert!(close(wilson_interval(81, 263), [0.2553, 0.3662]));
         assert!(close(wilson_interval(15, 148), [0.0624, 0.1605]));
         assert!(close(wilson_interval(0, 20), [0.0, 0.1611]));
@@ -129,7 +144,9 @@ mod tests {
         // Exponential(1) samples: true median ln 2. Deterministic LCG draws.
         let mut state = 12345u64;
         let mut uniform = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
         };
         let truth = 2f64.ln();

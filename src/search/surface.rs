@@ -75,26 +75,38 @@ impl SurfaceFriction {
     }
 }
 
-/// The wrist's (x, y) path over `duration` from rest at the reference 0 (the inputs at
-/// t = 0), with the surface friction, sampled every [`STEP`]. Non-finite states (a failed
-/// solver) end the path early: the caller sees a shorter path.
+/// The wrist's (x, y) path while it searches, sampled every [`STEP`], with times from the
+/// contact (t = 0) to `duration`. The simulation starts at rest at the reference 0 (the
+/// default initial state, carrier at E(0) = 0); for `settle` seconds the wrist vibrates in the
+/// air (no friction), then the peg is pressed on the surface, the search clock starts and the
+/// friction acts. `settle = 0` searches from rest.
+/// Non-finite states (a failed solver) end the path early: the caller sees a shorter path.
 pub fn search_path(
     configuration: &Configuration,
     friction: &SurfaceFriction,
+    settle: f64,
     duration: f64,
 ) -> SampledPath {
-    assert!(duration > 0.0 && duration.is_finite(), "duration must be > 0");
+    assert!(
+        duration > 0.0 && duration.is_finite(),
+        "duration must be > 0"
+    );
+    assert!(settle >= 0.0 && settle.is_finite(), "settle must be >= 0");
     let params = configuration.params;
     let v_eps = friction.regularisation_speed(&params, STEP);
     let area = [params.x.piston_area, params.y.piston_area];
     let mut inputs = Inputs::default();
     let mut sim = Simulation::new(params, configuration.solver, 0.0, &inputs);
+    let settle_steps = (settle / STEP).round() as usize;
+    for k in 1..=settle_steps {
+        sim.advance_to(settle * k as f64 / settle_steps as f64, &inputs);
+    }
     let steps = (duration / STEP).round().max(1.0) as usize;
     let mut path = SampledPath::default();
     for k in 0..=steps {
         let t = duration * k as f64 / steps as f64;
         if k > 0 {
-            sim.advance_to(t, &inputs);
+            sim.advance_to(settle + t, &inputs);
         }
         let out = sim.outputs(&inputs);
         let position = [out.axes[0].position, out.axes[1].position];
@@ -104,8 +116,7 @@ pub fn search_path(
         path.times.push(t);
         path.points.push(position);
         let velocity = [out.axes[0].velocity, out.axes[1].velocity];
-        let drive: Point =
-            std::array::from_fn(|i| area[i] * (out.axes[i].p1 - out.axes[i].p2));
+        let drive: Point = std::array::from_fn(|i| area[i] * (out.axes[i].p1 - out.axes[i].p2));
         let load = friction.load(velocity, drive, v_eps);
         for (axis, f) in inputs.axes.iter_mut().zip(load) {
             axis.load = f;
@@ -135,6 +146,9 @@ mod tests {
         assert_eq!(f.load([0.0; 2], [1.0, -2.0], 1e-3), [-1.0, 2.0]);
         let capped = f.load([0.0; 2], [30.0, 40.0], 1e-3);
         assert!((capped[0] + 1.8).abs() < 1e-12 && (capped[1] + 2.4).abs() < 1e-12);
-        assert_eq!(SurfaceFriction::default().load([1.0, 1.0], [5.0; 2], 1e-3), [0.0; 2]);
+        assert_eq!(
+            SurfaceFriction::default().load([1.0, 1.0], [5.0; 2], 1e-3),
+            [0.0; 2]
+        );
     }
 }
