@@ -96,14 +96,10 @@ pub fn evaluate(
     candidates(base, grid)
         .into_par_iter()
         .map(|(fx, fy, ax, ay)| {
-            let mut candidate = Candidate {
-                fx,
-                fy,
-                x_orifice_area: ax,
-                y_orifice_area: ay,
-                summary: summarise(&[None]),
-            };
-            let configuration = candidate.configure(base);
+            let mut configuration = *base;
+            let p = &mut configuration.params;
+            (p.x.carrier_frequency, p.y.carrier_frequency) = (fx, fy);
+            (p.x.orifice_area, p.y.orifice_area) = (ax, ay);
             let path = search_path(
                 &configuration,
                 &problem.friction,
@@ -111,9 +107,14 @@ pub fn evaluate(
                 problem.duration,
             );
             let times = times_to_find(&path, &problem.offsets, problem.clearance);
-            candidate.summary = summarise(&times);
             done();
-            candidate
+            Candidate {
+                fx,
+                fy,
+                x_orifice_area: ax,
+                y_orifice_area: ay,
+                summary: summarise(&times),
+            }
         })
         .collect()
 }

@@ -166,6 +166,8 @@ where
         .disable_x_mesh()
         .disable_x_axis()
         .y_desc(label)
+        .y_label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 16))
         .draw()?;
     let n = 100;
     chart.draw_series((0..n).map(|i| {
@@ -178,92 +180,128 @@ where
     Ok(())
 }
 
-/// Heat map of the p90 time-to-find over (fx, fy), the best over the orifice areas at
-/// each frequency pair; grey where the p90 is not reached; the best cell outlined.
+/// Edges of the cell of grid value `x` among the sorted values `v` (midpoints between
+/// neighbours).
+fn cell_edges(v: &[f64], x: f64) -> (f64, f64) {
+    let i = v.iter().position(|&a| a == x).expect("a grid value");
+    let left = if i > 0 {
+        x - v[i - 1]
+    } else if v.len() > 1 {
+        v[1] - v[0]
+    } else {
+        1.0
+    };
+    let right = if i + 1 < v.len() { v[i + 1] - x } else { left };
+    (x - 0.5 * left, x + 0.5 * right)
+}
+
+/// One heat-map panel over the (fx, fy) grid with its colour bar; `value` None is grey.
+#[allow(clippy::too_many_arguments)]
+fn heat_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    fx: &[f64],
+    fy: &[f64],
+    value: &dyn Fn(f64, f64) -> Option<f64>,
+    (lo, hi): (f64, f64),
+    title: &str,
+    bar_label: &str,
+    best: Option<(f64, f64)>,
+) -> Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let (main, bar) = area.split_horizontally(area.dim_in_pixel().0 as i32 - 110);
+    let (x0, x1) = (cell_edges(fx, fx[0]).0, cell_edges(fx, fx[fx.len() - 1]).1);
+    let (y0, y1) = (cell_edges(fy, fy[0]).0, cell_edges(fy, fy[fy.len() - 1]).1);
+    let mut chart = ChartBuilder::on(&main)
+        .caption(title, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x carrier frequency fx (Hz)")
+        .y_desc("y carrier frequency fy (Hz)")
+        .draw()?;
+    let grey = RGBColor(200, 200, 200);
+    let mut cells = Vec::new();
+    for &x in fx {
+        for &y in fy {
+            let ((a, b), (c, d)) = (cell_edges(fx, x), cell_edges(fy, y));
+            let fill = value(x, y).map_or(grey, |v| colour((v - lo) / (hi - lo)));
+            cells.push(Rectangle::new([(a, c), (b, d)], fill.filled()));
+        }
+    }
+    chart.draw_series(cells)?;
+    if let Some((x, y)) = best {
+        let ((a, b), (c, d)) = (cell_edges(fx, x), cell_edges(fy, y));
+        chart.draw_series([Rectangle::new([(a, c), (b, d)], RED.stroke_width(3))])?;
+    }
+    colour_bar(&bar, lo, hi, bar_label)
+}
+
+/// Two heat maps over (fx, fy): the p90 time-to-find (grey: not reached) and the
+/// probability of finding the hole within the duration, each the best over the orifice
+/// areas at that frequency pair; the best candidate outlined in red.
 pub fn design_heat_map(
     file: &Path,
     candidates: &[Candidate],
     best: Option<&Candidate>,
     title: &str,
 ) -> Result<(), FileError> {
-    let root = BitMapBackend::new(file, (1000, 880)).into_drawing_area();
+    let root = BitMapBackend::new(file, (1800, 820)).into_drawing_area();
     let draw = || -> Result<(), Box<dyn std::error::Error>> {
         root.fill(&WHITE)?;
-        let (main, bar) = root.split_horizontally(880);
-        let mut fx: Vec<f64> = candidates.iter().map(|c| c.fx).collect();
-        let mut fy: Vec<f64> = candidates.iter().map(|c| c.fy).collect();
-        for v in [&mut fx, &mut fy] {
+        let root = root.titled(title, ("sans-serif", 22))?;
+        let panels = root.split_evenly((1, 2));
+        let sorted = |pick: fn(&Candidate) -> f64| {
+            let mut v: Vec<f64> = candidates.iter().map(pick).collect();
             v.sort_by(f64::total_cmp);
             v.dedup();
-        }
-        let cell_edges = |v: &[f64], x: f64| -> (f64, f64) {
-            let i = v.iter().position(|&a| a == x).expect("a grid value");
-            let step_left = if i > 0 {
-                x - v[i - 1]
-            } else if v.len() > 1 {
-                v[1] - v[0]
-            } else {
-                1.0
-            };
-            let step_right = if i + 1 < v.len() {
-                v[i + 1] - x
-            } else {
-                step_left
-            };
-            (x - 0.5 * step_left, x + 0.5 * step_right)
+            v
         };
-        let range = |v: &[f64]| (cell_edges(v, v[0]).0, cell_edges(v, v[v.len() - 1]).1);
-        let (x0, x1) = range(&fx);
-        let (y0, y1) = range(&fy);
-        // Best p90 at each (fx, fy) over the orifice areas.
-        let at = |x: f64, y: f64| {
-            candidates
-                .iter()
-                .filter(|c| c.fx == x && c.fy == y)
+        let (fx, fy) = (sorted(|c| c.fx), sorted(|c| c.fy));
+        let at = |x: f64, y: f64| candidates.iter().filter(move |c| c.fx == x && c.fy == y);
+        let p90 = |x: f64, y: f64| {
+            at(x, y)
                 .filter_map(|c| c.summary.p90_time_s)
                 .reduce(f64::min)
         };
+        let probability = |x: f64, y: f64| at(x, y).map(|c| c.summary.probability).reduce(f64::max);
         let reached: Vec<f64> = candidates
             .iter()
             .filter_map(|c| c.summary.p90_time_s)
             .collect();
         let lo = reached.iter().copied().fold(f64::INFINITY, f64::min);
         let hi = reached.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let (lo, hi) = if lo.is_finite() {
+        let range = if lo.is_finite() {
             (lo, hi.max(lo * 1.0001 + 1e-9))
         } else {
             (0.0, 1.0)
         };
-        let mut chart = ChartBuilder::on(&main)
-            .caption(title, ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(45)
-            .y_label_area_size(60)
-            .build_cartesian_2d(x0..x1, y0..y1)?;
-        chart
-            .configure_mesh()
-            .disable_mesh()
-            .x_desc("x carrier frequency fx (Hz)")
-            .y_desc("y carrier frequency fy (Hz)")
-            .draw()?;
-        let grey = RGBColor(200, 200, 200);
-        let mut cells = Vec::new();
-        for &x in &fx {
-            for &y in &fy {
-                let ((a, b), (c, d)) = (cell_edges(&fx, x), cell_edges(&fy, y));
-                let fill = match at(x, y) {
-                    Some(t) => colour((t - lo) / (hi - lo)),
-                    None => grey,
-                };
-                cells.push(Rectangle::new([(a, c), (b, d)], fill.filled()));
-            }
-        }
-        chart.draw_series(cells)?;
-        if let Some(best) = best {
-            let ((a, b), (c, d)) = (cell_edges(&fx, best.fx), cell_edges(&fy, best.fy));
-            chart.draw_series([Rectangle::new([(a, c), (b, d)], RED.stroke_width(3))])?;
-        }
-        colour_bar(&bar, lo, hi, "p90 time to find (s); grey: not reached")?;
+        let best = best.map(|b| (b.fx, b.fy));
+        heat_panel(
+            &panels[0],
+            &fx,
+            &fy,
+            &p90,
+            range,
+            "p90 time to find (grey: fewer than 90 % found)",
+            "p90 time to find (s)",
+            best,
+        )?;
+        heat_panel(
+            &panels[1],
+            &fx,
+            &fy,
+            &probability,
+            (0.0, 1.0),
+            "probability of finding the hole",
+            "probability",
+            best,
+        )?;
         root.present()?;
         Ok(())
     };
