@@ -29,10 +29,26 @@ fn steady_path(fx: f64, fy: f64, duration: f64) -> SampledPath {
     search_path(&configuration(fx, fy), &FREE, 1.0, duration)
 }
 
-fn temp_dir(name: &str) -> PathBuf {
+/// A scratch directory, removed when dropped.
+struct TempDir(PathBuf);
+
+impl std::ops::Deref for TempDir {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn temp_dir(name: &str) -> TempDir {
     let dir = std::env::temp_dir().join(format!("wrist-search-{}-{name}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    dir
+    TempDir(dir)
 }
 
 fn wrist(args: &[&str]) -> Result<(), String> {

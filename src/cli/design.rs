@@ -229,3 +229,25 @@ fn check_ranges(grid: &DesignGrid) -> Result<(), String> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::parse_list;
+
+    #[test]
+    fn lists_and_ranges() {
+        let range = parse_list("--fx", "8:24:2").unwrap();
+        assert_eq!(
+            range,
+            vec![8.0, 10.0, 12.0, 14.0, 16.0, 18.0, 20.0, 22.0, 24.0]
+        );
+        assert_eq!(parse_list("--fx", "14, 16").unwrap(), vec![14.0, 16.0]);
+        assert_eq!(parse_list("--fx", "1e-8:3e-8:1e-8").unwrap().len(), 3);
+        for bad in [
+            "", "14,,16", "0,14", "-1", "8:24", "24:8:1", "8:24:0", "a:b:c",
+        ] {
+            let e = parse_list("--fx", bad).unwrap_err();
+            assert!(e.starts_with("--fx"), "{e}");
+        }
+    }
+}

@@ -22,7 +22,7 @@ use crate::simulation::{Configuration, Simulation};
 ///   far below any clearance worth studying, so straight segments between samples are exact
 ///   enough;
 /// - it is a whole number of the paper's 0.2 ms RK4 steps, so a fixed-step solver keeps the
-///   paper's grid, and a whole fraction of 1/gcd(fx, fy) for integer carriers.
+///   paper's grid (an event solver steps to the switchings whatever the step).
 pub const STEP: f64 = 0.4e-3;
 
 /// Smallest regularisation speed of the friction law, m/s (see [`SurfaceFriction`]).
