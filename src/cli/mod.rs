@@ -1,8 +1,10 @@
 //! The `wrist` command: one file per subcommand. The CLI parses arguments, reads files and
 //! calls the library; it holds no physics.
 
+pub mod design;
 pub mod parameters;
 pub mod phase;
+pub mod search;
 pub mod simulate;
 pub mod sweep;
 
@@ -19,6 +21,7 @@ use clap::{Parser, Subcommand};
 ///   wrist simulate --duration 2 --output run.csv --plot run.png
 ///   wrist sweep --output-dir out      (Fig. 6)
 ///   wrist phase --output-dir out      (Fig. 7)
+///   wrist search --clearance 20e-6 --error-radius 0.5e-3   (time to find a hole)
 ///   wrist parameters                  (every parameter, input and output)
 #[derive(Debug, Parser)]
 #[command(name = "wrist", version, verbatim_doc_comment)]
@@ -33,6 +36,8 @@ pub enum Command {
     Sweep(sweep::Args),
     Phase(phase::Args),
     Parameters(parameters::Args),
+    Search(search::Args),
+    Design(design::Args),
 }
 
 /// Runs a parsed command line.
@@ -42,5 +47,7 @@ pub fn run(cli: Cli) -> Result<(), String> {
         Command::Sweep(args) => sweep::run(args),
         Command::Phase(args) => phase::run(args),
         Command::Parameters(args) => parameters::run(args),
+        Command::Search(args) => search::run(args),
+        Command::Design(args) => design::run(args),
     }
 }
