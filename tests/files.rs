@@ -262,3 +262,43 @@ fn simulate_with_a_bad_file_fails_and_leaves_the_old_output_untouched() {
         .collect();
     assert_eq!(leftovers.len(), 3, "no temporary files left: {leftovers:?}");
 }
+
+/// A 1 GiB file (sparse: no disk is used) is refused at once, naming the file and the line,
+/// without being buffered whole; as rig settings it is refused by its size.
+#[test]
+fn a_one_gigabyte_file_is_refused_quickly_with_its_name() {
+    use std::io::Write;
+    let dir = scratch("huge");
+    let huge = dir.join("huge.csv");
+    let mut file = std::fs::File::create(&huge).unwrap();
+    file.write_all(b"time,x.ref\n0,0\n").unwrap();
+    file.set_len(1 << 30).unwrap();
+    let started = std::time::Instant::now();
+    let e = data::load(&huge).unwrap_err();
+    assert_eq!(e.location, Location::Line(3), "{e}");
+    assert!(
+        e.to_string().contains("huge.csv") && e.to_string().contains("longer than"),
+        "{e}"
+    );
+    let e = rig::load(&huge).unwrap_err();
+    assert!(
+        e.to_string().contains("huge.csv") && e.to_string().contains("bytes"),
+        "{e}"
+    );
+    assert!(
+        started.elapsed().as_secs() < 10,
+        "refusing took {:?}",
+        started.elapsed()
+    );
+    let output = dir.join("out.csv");
+    let run = wrist(&[
+        "simulate",
+        "--input",
+        huge.to_str().unwrap(),
+        "--duration",
+        "0.1",
+        "--output",
+        output.to_str().unwrap(),
+    ]);
+    assert!(!run.status.success() && !output.exists());
+}

@@ -5,7 +5,7 @@
 
 use std::path::Path;
 
-use super::{FileError, Location};
+use super::{FileError, LineLimited, LineTooLong, Location};
 use crate::model::Inputs;
 use crate::simulation::InputTable;
 use crate::variables::{self, Causality};
@@ -53,21 +53,57 @@ pub fn load(path: &Path) -> Result<Record, FileError> {
 
 /// Parses data from `reader` (named `path` in messages).
 pub fn parse(reader: impl std::io::Read, path: &Path) -> Result<Record, FileError> {
+    parse_limited(LineLimited::new(reader), path).map_err(|e| e.into_file_error(path))
+}
+
+/// A data error, or a line too long to be data (found by the reader, below csv).
+enum ParseError {
+    File(FileError),
+    Csv(csv::Error, usize),
+}
+
+impl From<FileError> for ParseError {
+    fn from(e: FileError) -> Self {
+        ParseError::File(e)
+    }
+}
+
+impl ParseError {
+    fn into_file_error(self, path: &Path) -> FileError {
+        match self {
+            ParseError::File(e) => e,
+            ParseError::Csv(e, line) => {
+                if let csv::ErrorKind::Io(io) = e.kind() {
+                    if let Some(LineTooLong(n)) =
+                        io.get_ref().and_then(|i| i.downcast_ref::<LineTooLong>())
+                    {
+                        return FileError::new(
+                            path,
+                            Location::Line(*n),
+                            LineTooLong(*n).to_string(),
+                        );
+                    }
+                }
+                FileError::new(path, Location::Line(line), format!("unreadable: {e}"))
+            }
+        }
+    }
+}
+
+fn parse_limited(reader: impl std::io::Read, path: &Path) -> Result<Record, ParseError> {
     let mut csv = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)
         .trim(csv::Trim::All)
         .from_reader(reader);
-    let headers = csv
-        .headers()
-        .map_err(|e| FileError::new(path, Location::Line(1), format!("unreadable header: {e}")))?
-        .clone();
+    let headers = csv.headers().map_err(|e| ParseError::Csv(e, 1))?.clone();
     if headers.is_empty() || headers.iter().all(str::is_empty) {
         return Err(FileError::new(
             path,
             Location::File,
             "empty file: a header row `time,x.ref,...` is required",
-        ));
+        )
+        .into());
     }
     let mut record = Record {
         times: Vec::new(),
@@ -78,9 +114,7 @@ pub fn parse(reader: impl std::io::Read, path: &Path) -> Result<Record, FileErro
     let columns = classify(&headers, path, &mut record)?;
     for (index, row) in csv.records().enumerate() {
         let line = index + 2;
-        let row = row.map_err(|e| {
-            FileError::new(path, Location::Line(line), format!("unreadable row: {e}"))
-        })?;
+        let row = row.map_err(|e| ParseError::Csv(e, line))?;
         if row.len() < headers.len() {
             return Err(FileError::new(
                 path,
@@ -90,16 +124,13 @@ pub fn parse(reader: impl std::io::Read, path: &Path) -> Result<Record, FileErro
                     row.len(),
                     headers.len()
                 ),
-            ));
+            )
+            .into());
         }
         read_row(&row, &columns, &headers, line, path, &mut record)?;
     }
     if record.times.is_empty() {
-        return Err(FileError::new(
-            path,
-            Location::File,
-            "no data rows after the header",
-        ));
+        return Err(FileError::new(path, Location::File, "no data rows after the header").into());
     }
     Ok(record)
 }

@@ -48,6 +48,65 @@ impl fmt::Display for FileError {
 
 impl std::error::Error for FileError {}
 
+/// The longest line a data file may have: a row of every FMU variable is under 2 KiB, so a
+/// longer line is not data (a binary file, a file without line breaks) and is refused before
+/// it is buffered whole.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// The error a [`LineLimited`] reader gives, with the 1-based number of the offending line.
+#[derive(Debug)]
+pub struct LineTooLong(pub usize);
+
+impl fmt::Display for LineTooLong {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "line {} is longer than {} bytes: not a data file",
+            self.0, MAX_LINE_BYTES
+        )
+    }
+}
+
+impl std::error::Error for LineTooLong {}
+
+/// A reader that fails with [`LineTooLong`] as soon as a line exceeds [`MAX_LINE_BYTES`].
+pub struct LineLimited<R> {
+    inner: R,
+    line: usize,
+    line_bytes: usize,
+}
+
+impl<R> LineLimited<R> {
+    pub fn new(inner: R) -> Self {
+        Self {
+            inner,
+            line: 1,
+            line_bytes: 0,
+        }
+    }
+}
+
+impl<R: std::io::Read> std::io::Read for LineLimited<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &byte in &buf[..n] {
+            if byte == b'\n' {
+                self.line += 1;
+                self.line_bytes = 0;
+            } else {
+                self.line_bytes += 1;
+                if self.line_bytes > MAX_LINE_BYTES {
+                    return Err(std::io::Error::new(
+                        std::io::ErrorKind::InvalidData,
+                        LineTooLong(self.line),
+                    ));
+                }
+            }
+        }
+        Ok(n)
+    }
+}
+
 /// Writes `path` atomically: `write` fills a temporary file beside it, which replaces
 /// `path` only when `write` succeeded. On failure `path` is untouched and no temporary file
 /// is left.

@@ -7,8 +7,21 @@ use super::{FileError, Location};
 use crate::simulation::Configuration;
 use crate::variables::{self, Causality};
 
+/// Size above which a file cannot be rig settings (every parameter is under 10 KiB).
+pub const MAX_RIG_BYTES: u64 = 1 << 20;
+
 /// Reads a rig-settings file on top of the default configuration.
 pub fn load(path: &Path) -> Result<Configuration, FileError> {
+    let size = std::fs::metadata(path)
+        .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?
+        .len();
+    if size > MAX_RIG_BYTES {
+        return Err(FileError::new(
+            path,
+            Location::File,
+            format!("{size} bytes: rig settings are a few hundred lines at most (limit {MAX_RIG_BYTES} bytes); is this the right file?"),
+        ));
+    }
     let text = std::fs::read_to_string(path)
         .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?;
     parse(&text, path, Configuration::default())
