@@ -81,6 +81,12 @@ pub struct AxisOutputs {
     pub valve2: f64,
     /// Friction force on the piston, N.
     pub friction: f64,
+    /// What the gap sensor reads, m: the position, or its lagging reading under
+    /// `sensor_lag`.
+    pub sensor_position: f64,
+    /// Pressure at the valves' supply ports, Pa: Ps, or the supply volume's under
+    /// `supply_dynamics` (the same for both axes).
+    pub p_supply: f64,
 }
 
 /// Outputs of the wrist at one instant.
@@ -163,6 +169,8 @@ impl Simulation {
                     valve1: f64::from(u8::from(d.valve1.open)),
                     valve2: f64::from(u8::from(d.valve2.open)),
                     friction: signals[i].friction,
+                    sensor_position: self.wrist.axes[i].sensed_position(y),
+                    p_supply: self.wrist.supply_pressure_of(&self.state.y),
                 }
             }),
         }

@@ -537,7 +537,173 @@ fn build() -> Vec<Variable> {
             );
         }
     }
+    append_effects(&mut push);
     table
+}
+
+/// Per-axis parameters of the optional effects (issue 4, `formats.md` section 3), appended
+/// after every earlier variable so that no value reference moves. Each is off at its
+/// default; `WristParams::check_consistency` states the "0 = off, else at least ..." rules
+/// a range cannot.
+fn effect_axis_parameters() -> Vec<AxisParameter> {
+    vec![
+        axis_parameter!(
+            internal_leakage,
+            "kg/(s.Pa)",
+            0.0,
+            1e-8,
+            "effect internal_leakage: laminar conductance of the piston seal, chamber 1 to 2 (0: sealed)"
+        ),
+        axis_parameter!(
+            external_leakage,
+            "kg/(s.Pa)",
+            0.0,
+            1e-8,
+            "effect external_leakage: laminar conductance of each chamber to the atmosphere (0: sealed)"
+        ),
+        axis_parameter!(
+            polytropic_exponent,
+            "1",
+            0.0,
+            2.0,
+            "effect heat_transfer: polytropic exponent n in eq. 7, 1 (isothermal) to k (0: adiabatic k, the paper)"
+        ),
+        axis_parameter!(
+            tube_volume,
+            "m3",
+            0.0,
+            1e-3,
+            "effect tube_dynamics: volume of each valve-chamber line, taken out of V0 (0: lumped, the paper)"
+        ),
+        axis_parameter!(
+            tube_time_constant,
+            "s",
+            0.0,
+            1.0,
+            "effect tube_dynamics: time constant of each line against its resistance (used when tube_volume > 0)"
+        ),
+        axis_parameter!(
+            valve_time_constant,
+            "s",
+            0.0,
+            1.0,
+            "effect valve_dynamics: first-order spool travel time constant after the delay (0: instantaneous)"
+        ),
+        axis_parameter!(
+            sensor_time_constant,
+            "s",
+            0.0,
+            1.0,
+            "effect sensor_lag: first-order time constant of the gap sensor (0: ideal sensor)"
+        ),
+        axis_parameter!(
+            constant_load,
+            "N",
+            -1e3,
+            1e3,
+            "effect constant_load: undeclared steady force added to the load, positive pushes towards +"
+        ),
+        axis_parameter!(
+            friction_pressure_coefficient,
+            "N/Pa",
+            0.0,
+            1e-4,
+            "effect pressure_dependent_friction: Coulomb friction growth per Pa of chamber gauge pressure (sum of both chambers)"
+        ),
+    ]
+}
+
+/// Wrist-wide parameters of the optional effects, appended like `effect_axis_parameters`.
+fn effect_global_parameters() -> Vec<GlobalParameter> {
+    vec![
+        (
+            "supply_volume",
+            "m3",
+            0.0,
+            1.0,
+            "effect supply_dynamics: volume behind the regulator shared by all valves (0: ideal supply)",
+            |c| c.params.supply_volume,
+            |c, v| c.params.supply_volume = v,
+        ),
+        (
+            "supply_orifice_area",
+            "m2",
+            0.0,
+            1e-6,
+            "effect supply_dynamics: effective orifice area of the regulator refilling the supply volume",
+            |c| c.params.supply_orifice_area,
+            |c, v| c.params.supply_orifice_area = v,
+        ),
+    ]
+}
+
+/// Per-axis outputs of the optional effects, appended like `effect_axis_parameters`.
+fn effect_axis_outputs() -> Vec<AxisSignal> {
+    vec![
+        (
+            "sensor_position",
+            "m",
+            "gap sensor reading: the position, lagging under sensor_lag (what a rig records)",
+            Variability::Continuous,
+            |o| o.sensor_position,
+        ),
+        (
+            "p_supply",
+            "Pa",
+            "absolute pressure at the valves' supply ports: supply_pressure, or the supply volume's under supply_dynamics",
+            Variability::Continuous,
+            |o| o.p_supply,
+        ),
+    ]
+}
+
+/// Appends the variables of the optional effects: outputs, wrist-wide parameters, per-axis
+/// parameters.
+fn append_effects(
+    push: &mut impl FnMut(String, Variability, &'static str, &'static str, (f64, f64), Access),
+) {
+    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+        for (name, unit, description, variability, get) in effect_axis_outputs() {
+            let access = Access::Output { axis, get };
+            push(
+                format!("{prefix}.{name}"),
+                variability,
+                unit,
+                description,
+                (-INF, INF),
+                access,
+            );
+        }
+    }
+    for (name, unit, min, max, description, get, set) in effect_global_parameters() {
+        let access = Access::Parameter { get, set };
+        push(
+            name.to_string(),
+            Variability::Fixed,
+            unit,
+            description,
+            (min, max),
+            access,
+        );
+    }
+    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+        for p in effect_axis_parameters() {
+            let access = Access::AxisParameter {
+                axis,
+                get: p.get,
+                set: p.set,
+            };
+            let name = format!("{prefix}.{}", p.name);
+            push(
+                name,
+                Variability::Fixed,
+                p.unit,
+                p.description,
+                (p.min, p.max),
+                access,
+            );
+        }
+    }
 }
 
 /// The table, built once.

@@ -1,22 +1,26 @@
 //! One axis of the wrist: PI controller (eq. 1), PWM modulator (eqs. 2-3), two 3-way valves
 //! with delays, two orifice paths (eq. 8), two chambers (eq. 7) and the piston (eq. 9).
 //!
-//! The continuous state of an axis is `[x, v, P1, P2, I]` (see the index constants); the
-//! discrete state (comparator output, spools, stick mode) is [`AxisDiscrete`]. Derivatives
-//! hold the discrete state fixed; the solver calls the discrete updates at the instants the
-//! discrete state may change.
+//! The continuous state of an axis is `[x, v, P1, P2, I, x_s, Pt1, Pt2, xi1, xi2]` (see the
+//! index constants): the paper's five states, then the states of the optional effects
+//! (issue 4), which keep their initial values while their effect is off: the sensor reading
+//! (`sensor_lag`), the line pressures (`tube_dynamics`) and the spool openings
+//! (`valve_dynamics`). The discrete state (comparator output, spools, stick mode) is
+//! [`AxisDiscrete`]. Derivatives hold the discrete state fixed; the solver calls the
+//! discrete updates at the instants the discrete state may change.
 
 use super::chamber;
 use super::controller::PiController;
+use super::effects::AxisEffects;
 use super::friction::FrictionLaw;
 use super::orifice::OrificeLaw;
 use super::params::{AxisParams, Gas};
 use super::piston::{Mode, Piston};
-use super::pwm;
 use super::valve::Valve;
+use super::{heat_transfer, leakage, load, pwm, sensor, spool};
 
 /// Number of continuous states of one axis.
-pub const AXIS_STATES: usize = 5;
+pub const AXIS_STATES: usize = 10;
 /// Index of the position x (m).
 pub const X: usize = 0;
 /// Index of the velocity v (m/s).
@@ -27,6 +31,16 @@ pub const P1: usize = 2;
 pub const P2: usize = 3;
 /// Index of the PI integral `integral Ks (xd - x) dt` (V s).
 pub const INTEGRAL: usize = 4;
+/// Index of the gap sensor reading x_s (m), effect `sensor_lag` (`sensor.rs`).
+pub const SENSOR: usize = 5;
+/// Index of the pressure in the line to chamber 1 (Pa), effect `tube_dynamics` (`tube.rs`).
+pub const LINE1: usize = 6;
+/// Index of the pressure in the line to chamber 2 (Pa).
+pub const LINE2: usize = 7;
+/// Index of the opening of valve 1's spool (0..1), effect `valve_dynamics` (`spool.rs`).
+pub const SPOOL1: usize = 8;
+/// Index of the opening of valve 2's spool (0..1).
+pub const SPOOL2: usize = 9;
 
 /// Continuous state of one axis.
 pub type AxisState = [f64; AXIS_STATES];
@@ -81,10 +95,15 @@ pub struct AxisModel {
     tau_off: f64,
     p1_initial: f64,
     p2_initial: f64,
+    pub effects: AxisEffects,
 }
 
 impl AxisModel {
     pub fn new(p: &AxisParams, gas: &Gas, supply_pressure: f64, atmospheric_pressure: f64) -> Self {
+        // Effect `heat_transfer`: a polytropic exponent replaces k in eq. (7), once, here.
+        let n = heat_transfer::exponent(p.polytropic_exponent, gas.heat_capacity_ratio);
+        let n_r_ts = n * gas.gas_constant * gas.supply_temperature;
+        let effects = AxisEffects::new(p, n_r_ts);
         Self {
             piston: Piston {
                 mass: p.mass,
@@ -106,9 +125,10 @@ impl AxisModel {
             },
             orifice: OrificeLaw::new(gas),
             orifice_area: p.orifice_area,
-            dead_volume: p.dead_volume,
-            k: gas.heat_capacity_ratio,
-            k_r_ts: gas.heat_capacity_ratio * gas.gas_constant * gas.supply_temperature,
+            // V0 of the chamber itself: V0 less the line volume when the line is modelled.
+            dead_volume: p.dead_volume - effects.line.map_or(0.0, |line| line.volume),
+            k: n,
+            k_r_ts: n_r_ts,
             supply_pressure,
             atmospheric_pressure,
             carrier_amplitude: p.carrier_amplitude,
@@ -117,6 +137,7 @@ impl AxisModel {
             tau_off: p.valve_delay_off,
             p1_initial: p.p1_initial,
             p2_initial: p.p2_initial,
+            effects,
         }
     }
 
@@ -126,15 +147,18 @@ impl AxisModel {
         let x0 = input
             .reference
             .clamp(-self.piston.half_stroke, self.piston.half_stroke);
-        let y = [x0, 0.0, self.p1_initial, self.p2_initial, 0.0];
+        let (p1, p2) = (self.p1_initial, self.p2_initial);
+        let mut y = [x0, 0.0, p1, p2, 0.0, x0, p1, p2, 0.0, 0.0];
         let s1 = pwm::s1(self.control(&y, input), self.carrier(t0));
+        y[SPOOL1] = f64::from(u8::from(s1));
+        y[SPOOL2] = f64::from(u8::from(!s1));
         let mut discrete = AxisDiscrete {
             s1,
             valve1: Valve::settled(s1),
             valve2: Valve::settled(!s1),
             mode: Mode::Slip,
         };
-        if self.piston.sticks(0.0, 0.0, self.drive(&y, input)) {
+        if self.piston_at(&y).sticks(0.0, 0.0, self.drive(&y, input)) {
             discrete.mode = Mode::Stick;
         }
         (y, discrete)
@@ -149,28 +173,83 @@ impl AxisModel {
     /// Control input u of eq. (1), V.
     #[inline]
     pub fn control(&self, y: &AxisState, input: AxisInput) -> f64 {
-        self.controller.output(input.reference, y[X], y[INTEGRAL])
+        self.controller
+            .output(input.reference, self.sensed_position(y), y[INTEGRAL])
     }
 
-    /// Driving force `A (P1 - P2) + Fl` of eq. (9), N.
+    /// The position the gap sensor reports and the PI controller sees, m: x itself, or the
+    /// lagging reading x_s under `sensor_lag`.
+    #[inline]
+    pub fn sensed_position(&self, y: &AxisState) -> f64 {
+        if self.effects.sensor_time_constant > 0.0 {
+            y[SENSOR]
+        } else {
+            y[X]
+        }
+    }
+
+    /// Driving force `A (P1 - P2) + Fl` of eq. (9), N (with `constant_load` in Fl).
     #[inline]
     pub fn drive(&self, y: &AxisState, input: AxisInput) -> f64 {
-        self.piston.drive(y[P1], y[P2], input.load)
+        let load = load::total(input.load, self.effects.constant_load);
+        self.piston.drive(y[P1], y[P2], load)
+    }
+
+    /// The piston with the friction of the chamber pressures in `y`: the paper's, or the
+    /// pressure-loaded one under `pressure_dependent_friction`.
+    #[inline]
+    pub fn piston_at(&self, y: &AxisState) -> Piston {
+        let c = self.effects.friction_pressure_coefficient;
+        if c == 0.0 {
+            return self.piston;
+        }
+        let gauge = (y[P1] - self.atmospheric_pressure).max(0.0)
+            + (y[P2] - self.atmospheric_pressure).max(0.0);
+        Piston {
+            friction: self.piston.friction.pressure_loaded(c, gauge),
+            ..self.piston
+        }
     }
 
     /// Mass flow into a chamber at pressure `p` through its valve (eq. 8): from the supply
     /// when the valve is open, from the atmosphere (negative: exhaust) when it is closed.
     #[inline]
     fn chamber_inflow(&self, valve_open: bool, p: f64) -> f64 {
+        self.valve_inflow(valve_open, self.supply_pressure, p)
+    }
+
+    /// As `chamber_inflow`, with the supply at `supply` (Pa).
+    #[inline]
+    fn valve_inflow(&self, valve_open: bool, supply: f64, p: f64) -> f64 {
         let source = if valve_open {
-            self.supply_pressure
+            supply
         } else {
             self.atmospheric_pressure
         };
         self.orifice.mass_flow(self.orifice_area, source, p)
     }
 
-    /// Right-hand side of the axis with the discrete state held: eqs. (1), (7), (8), (9).
+    /// Mass flow through a valve into its port at pressure `port`, and the part of it drawn
+    /// from the supply at `supply`, kg/s. With `valve_dynamics` the spool at `opening`
+    /// splits Ae between the supply path and the exhaust path (`spool.rs`).
+    #[inline]
+    fn valve_flow(&self, open: bool, opening: f64, supply: f64, port: f64) -> (f64, f64) {
+        if self.effects.valve_time_constant > 0.0 {
+            let xi = opening.clamp(0.0, 1.0);
+            let from_supply = self.orifice.mass_flow(xi * self.orifice_area, supply, port);
+            let from_atmosphere = self.orifice.mass_flow(
+                (1.0 - xi) * self.orifice_area,
+                self.atmospheric_pressure,
+                port,
+            );
+            return (from_supply + from_atmosphere, from_supply);
+        }
+        let flow = self.valve_inflow(open, supply, port);
+        (flow, if open { flow } else { 0.0 })
+    }
+
+    /// Right-hand side of the axis with the discrete state held: eqs. (1), (7), (8), (9),
+    /// with the supply at its constant Ps.
     #[inline]
     pub fn derivatives(
         &self,
@@ -179,21 +258,83 @@ impl AxisModel {
         input: AxisInput,
         dy: &mut AxisState,
     ) {
+        self.derivatives_supplied(y, d, input, self.supply_pressure, dy);
+    }
+
+    /// Right-hand side of the axis with the valves fed at `supply` (Pa): eqs. (1), (7),
+    /// (8), (9) and the effects that are on. Returns the mass flow the axis draws from the
+    /// supply, kg/s (for `supply_dynamics`).
+    #[inline]
+    pub fn derivatives_supplied(
+        &self,
+        y: &AxisState,
+        d: &AxisDiscrete,
+        input: AxisInput,
+        supply: f64,
+        dy: &mut AxisState,
+    ) -> f64 {
+        let e = &self.effects;
         let (x, v) = (y[X], y[V]);
         let (acceleration, velocity) = match d.mode {
             Mode::Stick => (0.0, 0.0),
-            Mode::Slip => (self.piston.acceleration(v, self.drive(y, input)), v),
+            Mode::Slip => (self.piston_at(y).acceleration(v, self.drive(y, input)), v),
         };
         let area = self.piston.area;
-        let m1 = self.chamber_inflow(d.valve1.open, y[P1]);
-        let m2 = self.chamber_inflow(d.valve2.open, y[P2]);
+        // The valve ports are the chambers, or the lines under `tube_dynamics`.
+        let (port1, port2) = match e.line {
+            Some(_) => (y[LINE1], y[LINE2]),
+            None => (y[P1], y[P2]),
+        };
+        let (valve1, drawn1) = self.valve_flow(d.valve1.open, y[SPOOL1], supply, port1);
+        let (valve2, drawn2) = self.valve_flow(d.valve2.open, y[SPOOL2], supply, port2);
+        let (mut m1, mut m2) = (valve1, valve2);
+        (dy[LINE1], dy[LINE2]) = (0.0, 0.0);
+        if let Some(line) = e.line {
+            (m1, m2) = (line.flow(y[LINE1], y[P1]), line.flow(y[LINE2], y[P2]));
+            dy[LINE1] = chamber::pressure_rate(
+                self.k,
+                self.k_r_ts,
+                y[LINE1],
+                line.volume,
+                0.0,
+                valve1 - m1,
+            );
+            dy[LINE2] = chamber::pressure_rate(
+                self.k,
+                self.k_r_ts,
+                y[LINE2],
+                line.volume,
+                0.0,
+                valve2 - m2,
+            );
+        }
+        if e.leaks {
+            let across = leakage::laminar_flow(e.internal_leakage, y[P1], y[P2]);
+            let patm = self.atmospheric_pressure;
+            m1 -= across + leakage::laminar_flow(e.external_leakage, y[P1], patm);
+            m2 += across - leakage::laminar_flow(e.external_leakage, y[P2], patm);
+        }
         let v1 = chamber::volume(self.dead_volume, area, 1.0, x);
         let v2 = chamber::volume(self.dead_volume, area, -1.0, x);
         dy[X] = velocity;
         dy[V] = acceleration;
         dy[P1] = chamber::pressure_rate(self.k, self.k_r_ts, y[P1], v1, area * velocity, m1);
         dy[P2] = chamber::pressure_rate(self.k, self.k_r_ts, y[P2], v2, -area * velocity, m2);
-        dy[INTEGRAL] = self.controller.integral_rate(input.reference, x);
+        dy[INTEGRAL] = self
+            .controller
+            .integral_rate(input.reference, self.sensed_position(y));
+        dy[SENSOR] = match e.sensor_time_constant {
+            tau if tau > 0.0 => sensor::reading_rate(tau, x, y[SENSOR]),
+            _ => 0.0,
+        };
+        (dy[SPOOL1], dy[SPOOL2]) = match e.valve_time_constant {
+            tau if tau > 0.0 => (
+                spool::opening_rate(tau, d.valve1.open, y[SPOOL1]),
+                spool::opening_rate(tau, d.valve2.open, y[SPOOL2]),
+            ),
+            _ => (0.0, 0.0),
+        };
+        drawn1 + drawn2
     }
 
     /// Applies the spool movements due at or before `t`. Returns whether a spool moved.
@@ -225,7 +366,7 @@ impl AxisModel {
     /// Stick -> slip when the driving force exceeds the breakaway force. Returns whether the
     /// mode changed.
     pub fn release_if_driven(&self, y: &AxisState, input: AxisInput, d: &mut AxisDiscrete) -> bool {
-        if d.mode == Mode::Stick && self.piston.breaks_loose(y[X], self.drive(y, input)) {
+        if d.mode == Mode::Stick && self.piston_at(y).breaks_loose(y[X], self.drive(y, input)) {
             d.mode = Mode::Slip;
             return true;
         }
@@ -252,7 +393,10 @@ impl AxisModel {
             d.mode = Mode::Stick;
             return true;
         }
-        if self.piston.sticks(v_before, y[V], self.drive(y, input)) {
+        if self
+            .piston_at(y)
+            .sticks(v_before, y[V], self.drive(y, input))
+        {
             y[V] = 0.0;
             d.mode = Mode::Stick;
             return true;
@@ -263,13 +407,11 @@ impl AxisModel {
     /// Signals that are not states: control input, mass flows, friction force.
     pub fn signals(&self, y: &AxisState, d: &AxisDiscrete, input: AxisInput) -> AxisSignals {
         let drive = self.drive(y, input);
+        let law = self.piston_at(y).friction;
         let friction = match d.mode {
             // Static friction holds whatever drives the piston, up to the stop's reaction.
-            Mode::Stick => drive.clamp(
-                -self.piston.friction.breakaway(),
-                self.piston.friction.breakaway(),
-            ),
-            Mode::Slip => self.piston.friction.sliding_force(y[V], drive),
+            Mode::Stick => drive.clamp(-law.breakaway(), law.breakaway()),
+            Mode::Slip => law.sliding_force(y[V], drive),
         };
         AxisSignals {
             control: self.control(y, input),

@@ -48,3 +48,30 @@ impl FrictionLaw {
         direction * self.magnitude(v.abs())
     }
 }
+
+/// Effect `pressure_dependent_friction` (issue 4): seal friction that grows with chamber
+/// pressure. Not in the paper, whose Fig. 4 law is the same at every pressure. A lip seal is
+/// pressed against its running surface by the pressure behind it, so its Coulomb friction
+/// grows with the gauge pressures of the chambers it seals; measurements on pneumatic
+/// cylinders show a friction that rises about linearly with pressure (G. Belforte et al.,
+/// "Measurement of friction force in pneumatic cylinders", Tribotest 10(1), 2003; the
+/// friction-rig data of `formats.md` section 4):
+///
+/// ```text
+/// Fcoul(P1, P2) = Fcoul + c_p (max(P1 - Patm, 0) + max(P2 - Patm, 0))
+/// ```
+///
+/// with `c_p` in N/Pa (`friction_pressure_coefficient`, an effective seal area). The stiction
+/// excess Fstic stays as in Fig. 4, so the breakaway force grows by the same amount.
+/// `c_p = 0` is the paper's law.
+impl FrictionLaw {
+    /// The law with its Coulomb level raised by `coefficient * gauge_sum`, where
+    /// `gauge_sum` is the sum of the (non-negative) gauge pressures of both chambers, Pa.
+    #[inline]
+    pub fn pressure_loaded(self, coefficient: f64, gauge_sum: f64) -> Self {
+        Self {
+            coulomb: self.coulomb + coefficient * gauge_sum,
+            ..self
+        }
+    }
+}

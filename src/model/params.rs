@@ -86,6 +86,35 @@ pub struct AxisParams {
     pub p1_initial: f64,
     /// Initial pressure of chamber 2, Pa absolute (as `p1_initial`).
     pub p2_initial: f64,
+    // Optional effects (issue 4, `formats.md` section 3). Each is off at its default, which
+    // is exactly the paper's model; the physics is in the file named in each comment.
+    /// Effect `internal_leakage`: conductance C_i of the leak across the piston seal,
+    /// kg/(s Pa) (`leakage.rs`). Default 0: sealed piston.
+    pub internal_leakage: f64,
+    /// Effect `external_leakage`: conductance C_e of the leak of each chamber to the
+    /// atmosphere, kg/(s Pa), the same for both chambers (`leakage.rs`). Default 0.
+    pub external_leakage: f64,
+    /// Effect `heat_transfer`: polytropic exponent n replacing k in eq. (7), between 1
+    /// (isothermal) and k (adiabatic) (`heat_transfer.rs`). Default 0: the paper's k.
+    pub polytropic_exponent: f64,
+    /// Effect `tube_dynamics`: volume V_t of each valve-chamber line, m^3, taken out of V0
+    /// (`tube.rs`). Default 0: the paper's lumped volume.
+    pub tube_volume: f64,
+    /// Effect `tube_dynamics`: time constant tau_t of each line against its resistance, s
+    /// (`tube.rs`). Used only when `tube_volume > 0`; default 1 ms (a line of some 0.3 m).
+    pub tube_time_constant: f64,
+    /// Effect `valve_dynamics`: time constant tau_v of the spool travel, s (`spool.rs`).
+    /// Default 0: the paper's instantaneous switch after the delay.
+    pub valve_time_constant: f64,
+    /// Effect `sensor_lag`: time constant tau_s of the gap sensor, s (`sensor.rs`).
+    /// Default 0: the paper's ideal sensor.
+    pub sensor_time_constant: f64,
+    /// Effect `constant_load`: undeclared constant force F_c added to the load F_l of
+    /// eq. (9), N, positive pushes towards + (`load.rs`). Default 0.
+    pub constant_load: f64,
+    /// Effect `pressure_dependent_friction`: growth c_p of the Coulomb friction with the sum
+    /// of the chambers' gauge pressures, N/Pa (`friction.rs`). Default 0: Fig. 4 as is.
+    pub friction_pressure_coefficient: f64,
 }
 
 impl AxisParams {
@@ -144,6 +173,15 @@ impl AxisParams {
             sensor_gain: 10.0 / CM,
             p1_initial: mid_pressure,
             p2_initial: mid_pressure,
+            internal_leakage: 0.0,
+            external_leakage: 0.0,
+            polytropic_exponent: 0.0,
+            tube_volume: 0.0,
+            tube_time_constant: 1e-3,
+            valve_time_constant: 0.0,
+            sensor_time_constant: 0.0,
+            constant_load: 0.0,
+            friction_pressure_coefficient: 0.0,
         }
     }
 }
@@ -172,7 +210,28 @@ pub struct WristParams {
     pub atmospheric_pressure: f64,
     pub x: AxisParams,
     pub y: AxisParams,
+    /// Effect `supply_dynamics`: volume V_s behind the regulator that both axes' valves draw
+    /// from, m^3 (`supply.rs`). Default 0: the paper's ideal supply at Ps.
+    pub supply_volume: f64,
+    /// Effect `supply_dynamics`: effective orifice area A_r through which the regulator
+    /// refills V_s from Ps, m^2 (`supply.rs`). Used only when `supply_volume > 0`; default
+    /// 1e-6 m^2 (about 20 times the flow control valves' Ae).
+    pub supply_orifice_area: f64,
 }
+
+/// Shortest time constant an effect may have (sensor, spool), s. The paper's RK4 step of
+/// 0.2 ms is stable on a lag of `tau` only for `h / tau` below 2.78, so a shorter `tau`
+/// would make the explicit integrator blow up; lags that short are also invisible at the
+/// rig's 3 ms sampling. With a step longer than 0.2 ms, keep every time constant above
+/// half the step.
+pub const MIN_EFFECT_TIME_CONSTANT: f64 = 1e-4;
+/// Shortest line time constant, s: the line's fastest mode is `(1 + V_t / V_chamber) /
+/// tau_t`, at most `2 / tau_t` under the volume bound below, so twice the shortest lag.
+pub const MIN_TUBE_TIME_CONSTANT: f64 = 2.0 * MIN_EFFECT_TIME_CONSTANT;
+/// Smallest finite supply volume, m^3 (10 cm^3, a couple of metres of 2.5 mm line): a
+/// smaller one would refill faster than the 0.2 ms step can follow at the largest legal
+/// regulator orifice.
+pub const MIN_SUPPLY_VOLUME: f64 = 1e-5;
 
 impl Default for WristParams {
     /// The Fig. 7 configuration: Table 1 with x at 14 Hz, y at 16 Hz.
@@ -183,6 +242,8 @@ impl Default for WristParams {
             atmospheric_pressure: ATMOSPHERIC_PRESSURE,
             x: AxisParams::paper_x(),
             y: AxisParams::paper_y(),
+            supply_volume: 0.0,
+            supply_orifice_area: 1e-6,
         }
     }
 }
@@ -220,6 +281,52 @@ impl WristParams {
                 return Err(format!(
                     "{prefix}.dead_volume ({} m3) must exceed {prefix}.piston_area * {prefix}.stroke / 2 ({swept} m3): a chamber would vanish at the end stop (eq. 7: V0 - A x > 0)",
                     a.dead_volume
+                ));
+            }
+            a.check_effects(prefix, self.gas.heat_capacity_ratio)?;
+        }
+        if self.supply_volume != 0.0 && self.supply_volume < MIN_SUPPLY_VOLUME {
+            return Err(format!(
+                "supply_volume ({} m3) must be 0 (ideal supply) or at least {MIN_SUPPLY_VOLUME} m3",
+                self.supply_volume
+            ));
+        }
+        Ok(())
+    }
+}
+
+impl AxisParams {
+    /// The constraints of the optional effects that a range cannot state ("0 = off, else at
+    /// least ..."). `Err` names the parameter.
+    fn check_effects(&self, prefix: &str, k: f64) -> Result<(), String> {
+        let n = self.polytropic_exponent;
+        if n != 0.0 && !(1.0..=k).contains(&n) {
+            return Err(format!(
+                "{prefix}.polytropic_exponent ({n}) must be 0 (adiabatic, the paper) or between 1 (isothermal) and heat_capacity_ratio ({k})"
+            ));
+        }
+        for (name, tau) in [
+            ("valve_time_constant", self.valve_time_constant),
+            ("sensor_time_constant", self.sensor_time_constant),
+        ] {
+            if tau != 0.0 && tau < MIN_EFFECT_TIME_CONSTANT {
+                return Err(format!(
+                    "{prefix}.{name} ({tau} s) must be 0 (off) or at least {MIN_EFFECT_TIME_CONSTANT} s"
+                ));
+            }
+        }
+        if self.tube_volume > 0.0 {
+            let chamber = self.dead_volume - 0.5 * self.stroke * self.piston_area;
+            if self.tube_volume > 0.5 * chamber {
+                return Err(format!(
+                    "{prefix}.tube_volume ({} m3) must be at most half the smallest chamber volume {prefix}.dead_volume - {prefix}.piston_area * {prefix}.stroke / 2 ({chamber} m3): the line is part of V0",
+                    self.tube_volume
+                ));
+            }
+            if self.tube_time_constant < MIN_TUBE_TIME_CONSTANT {
+                return Err(format!(
+                    "{prefix}.tube_time_constant ({} s) must be at least {MIN_TUBE_TIME_CONSTANT} s when {prefix}.tube_volume > 0",
+                    self.tube_time_constant
                 ));
             }
         }

@@ -1,15 +1,24 @@
 //! The two-axis wrist: two independent axes (x and y), each with its own parameters, sharing
-//! the supply and the atmosphere. The paper couples nothing else between the axes.
+//! the supply and the atmosphere. The paper couples nothing else between the axes; the
+//! optional `supply_dynamics` effect (issue 4, `supply.rs`) couples them through the supply
+//! volume they share.
 
 use super::axis::{AxisDiscrete, AxisInput, AxisModel, AxisSignals, AxisState, AXIS_STATES};
+use super::orifice::OrificeLaw;
 use super::params::WristParams;
+use super::supply::Supply;
 
 /// Number of axes.
 pub const AXES: usize = 2;
 /// Number of continuous states of the wrist.
-pub const STATES: usize = AXES * AXIS_STATES;
+pub const STATES: usize = AXES * AXIS_STATES + 1;
+/// Index of the supply pressure (Pa) in the wrist state, after the axes; it stays at Ps
+/// unless `supply_dynamics` is on.
+pub const SUPPLY: usize = AXES * AXIS_STATES;
 
-/// Continuous state: axis x in `[0..5]`, axis y in `[5..10]` (layout of `axis.rs`).
+/// Continuous state: axis x in `[0..AXIS_STATES]`, axis y in
+/// `[AXIS_STATES..2 AXIS_STATES]` (layout of `axis.rs`), then the supply pressure at
+/// [`SUPPLY`].
 pub type ContinuousState = [f64; STATES];
 
 /// Inputs of the wrist, per axis (index 0 = x, 1 = y).
@@ -53,6 +62,7 @@ fn axis_slice_mut(y: &mut ContinuousState, i: usize) -> &mut AxisState {
 pub struct Wrist {
     pub params: WristParams,
     pub axes: [AxisModel; AXES],
+    pub supply: Supply,
 }
 
 impl Wrist {
@@ -65,9 +75,18 @@ impl Wrist {
                 params.atmospheric_pressure,
             )
         };
+        let gas = &params.gas;
+        let supply = Supply::new(
+            params.supply_pressure,
+            params.supply_volume,
+            params.supply_orifice_area,
+            gas.heat_capacity_ratio * gas.gas_constant * gas.supply_temperature,
+            OrificeLaw::new(gas),
+        );
         Self {
             axes: [axis(&params.x), axis(&params.y)],
             params,
+            supply,
         }
     }
 
@@ -80,6 +99,7 @@ impl Wrist {
             axis_slice_mut(&mut y, i).copy_from_slice(&ya);
             discrete[i] = da;
         }
+        y[SUPPLY] = self.params.supply_pressure;
         WristState { y, discrete }
     }
 
@@ -92,10 +112,30 @@ impl Wrist {
         inputs: &Inputs,
         dy: &mut ContinuousState,
     ) {
+        let supply = self.supply_pressure_of(y);
+        let mut drawn = 0.0;
         for (i, axis) in self.axes.iter().enumerate() {
             let mut da = [0.0; AXIS_STATES];
-            axis.derivatives(axis_slice(y, i), &discrete[i], inputs.axes[i], &mut da);
+            let input = inputs.axes[i];
+            drawn +=
+                axis.derivatives_supplied(axis_slice(y, i), &discrete[i], input, supply, &mut da);
             axis_slice_mut(dy, i).copy_from_slice(&da);
+        }
+        dy[SUPPLY] = if self.supply.is_dynamic() {
+            self.supply.pressure_rate(y[SUPPLY], drawn)
+        } else {
+            0.0
+        };
+    }
+
+    /// The pressure at the valves' supply ports, Pa: Ps, or the supply volume's pressure
+    /// under `supply_dynamics`.
+    #[inline]
+    pub fn supply_pressure_of(&self, y: &ContinuousState) -> f64 {
+        if self.supply.is_dynamic() {
+            y[SUPPLY]
+        } else {
+            self.params.supply_pressure
         }
     }
 

@@ -1,0 +1,47 @@
+//! The constants of the optional physical effects of one axis (issue 4, `formats.md`
+//! section 3), precomputed once per parameter set. Every effect is off by default; an effect
+//! that is off is one predictable branch in the right-hand side and leaves the paper's
+//! arithmetic untouched. The physics of each effect is in the file of its physical part:
+//! `leakage.rs`, `heat_transfer.rs`, `tube.rs`, `spool.rs`, `sensor.rs`, `load.rs`,
+//! `friction.rs` (pressure-dependent friction) and `supply.rs` (shared by the axes).
+
+use super::params::AxisParams;
+use super::tube::Line;
+
+/// Effect constants of one axis.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AxisEffects {
+    /// C_i, kg/(s Pa) (`leakage.rs`).
+    pub internal_leakage: f64,
+    /// C_e, kg/(s Pa) (`leakage.rs`).
+    pub external_leakage: f64,
+    /// Whether either leak is there.
+    pub leaks: bool,
+    /// The valve-chamber lines (`tube.rs`), when modelled.
+    pub line: Option<Line>,
+    /// tau_v, s; 0: instantaneous spool (`spool.rs`).
+    pub valve_time_constant: f64,
+    /// tau_s, s; 0: ideal sensor (`sensor.rs`).
+    pub sensor_time_constant: f64,
+    /// F_c, N (`load.rs`).
+    pub constant_load: f64,
+    /// c_p, N/Pa (`friction.rs`).
+    pub friction_pressure_coefficient: f64,
+}
+
+impl AxisEffects {
+    /// The effects of `p`; `n_r_ts` is `n R Ts` of the chambers.
+    pub fn new(p: &AxisParams, n_r_ts: f64) -> Self {
+        Self {
+            internal_leakage: p.internal_leakage,
+            external_leakage: p.external_leakage,
+            leaks: p.internal_leakage != 0.0 || p.external_leakage != 0.0,
+            line: (p.tube_volume > 0.0)
+                .then(|| Line::new(p.tube_volume, p.tube_time_constant, n_r_ts)),
+            valve_time_constant: p.valve_time_constant,
+            sensor_time_constant: p.sensor_time_constant,
+            constant_load: p.constant_load,
+            friction_pressure_coefficient: p.friction_pressure_coefficient,
+        }
+    }
+}

@@ -1,0 +1,64 @@
+//! The air supply (effect `supply_dynamics`, issue 4).
+//!
+//! The paper takes the supply pressure Ps as constant (Table 1: "regulated by an air
+//! regulator") and names the supply's dynamics as the likely cause of the difference
+//! between Fig. 7.1 and Fig. 7.2 ("un-modeled dynamics e.g. that of the air supply").
+//! With the effect on, the valves of both axes draw from one finite volume V_s behind the
+//! regulator, which refills it through an effective orifice A_r from the regulated pressure
+//! Ps (eq. 8 again):
+//!
+//! ```text
+//! dP_sup/dt = n R Ts (m_regulator - sum m_valves) / V_s     (eq. 7, rigid volume)
+//! m_regulator = W(A_r, Ps, P_sup)                           (eq. 8)
+//! ```
+//!
+//! The valves see P_sup instead of Ps. `supply_volume = 0` is the paper's ideal supply.
+
+use super::orifice::OrificeLaw;
+
+/// The supply volume and its regulator orifice, precomputed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Supply {
+    /// Ps, the regulated pressure upstream of the regulator orifice, Pa.
+    pub regulated_pressure: f64,
+    /// V_s, m^3 (0: ideal supply).
+    pub volume: f64,
+    /// A_r, m^2.
+    pub orifice_area: f64,
+    /// `k R Ts / V_s` (0 when the supply is ideal).
+    gain: f64,
+    orifice: OrificeLaw,
+}
+
+impl Supply {
+    pub fn new(
+        regulated_pressure: f64,
+        volume: f64,
+        orifice_area: f64,
+        k_r_ts: f64,
+        orifice: OrificeLaw,
+    ) -> Self {
+        Self {
+            regulated_pressure,
+            volume,
+            orifice_area,
+            gain: if volume > 0.0 { k_r_ts / volume } else { 0.0 },
+            orifice,
+        }
+    }
+
+    /// Whether the supply has a finite volume (the effect is on).
+    #[inline]
+    pub fn is_dynamic(&self) -> bool {
+        self.volume > 0.0
+    }
+
+    /// Rate of the supply pressure `p` when the valves draw `drawn` kg/s, Pa/s.
+    #[inline]
+    pub fn pressure_rate(&self, p: f64, drawn: f64) -> f64 {
+        let refill = self
+            .orifice
+            .mass_flow(self.orifice_area, self.regulated_pressure, p);
+        self.gain * (refill - drawn)
+    }
+}
