@@ -487,9 +487,11 @@ fn pressure_dependent_friction_holds_a_load_the_paper_friction_cannot() {
 #[test]
 fn supply_pressure_sags_while_valves_draw_and_more_through_a_smaller_regulator() {
     let sag = |area: f64| {
-        let mut p = WristParams::default();
-        p.supply_volume = 2e-5;
-        p.supply_orifice_area = area;
+        let p = WristParams {
+            supply_volume: 2e-5,
+            supply_orifice_area: area,
+            ..WristParams::default()
+        };
         let t = pressures(p, &constant(rest()), 1.0, 1e-3);
         let ps = t.signal(0, |o| o.p_supply);
         assert_eq!(ps[0], p.supply_pressure, "starts at Ps");
