@@ -197,7 +197,7 @@ impl AxisModel {
 
     /// The piston with the friction of the chamber pressures in `y`: the paper's, or the
     /// pressure-loaded one under `pressure_dependent_friction`.
-    #[inline]
+    #[inline(always)]
     pub fn piston_at(&self, y: &AxisState) -> Piston {
         let c = self.effects.friction_pressure_coefficient;
         if c == 0.0 {
