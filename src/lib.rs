@@ -6,9 +6,11 @@
 //! - [`io`]: rig settings, data and output files.
 //! - [`plot`]: PNG plots.
 //! - [`cli`]: the `wrist` command.
+//! - [`identify_wrist`]: equation-error identification on wrist data (issue 4).
 //! - [`variables`]: the one table of every parameter, input and output.
 
 pub mod cli;
+pub mod identify_wrist;
 pub mod io;
 pub mod model;
 pub mod plot;

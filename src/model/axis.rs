@@ -69,7 +69,9 @@ pub struct AxisDiscrete {
 pub struct AxisSignals {
     /// Control input u of eq. (1), V.
     pub control: f64,
-    /// Mass flows into chambers 1 and 2, kg/s.
+    /// Mass flows through valves 1 and 2 into their ports with the supply at Ps, kg/s (the
+    /// flows of the optional effects, leaks, lines, spool travel, supply sag, are not in
+    /// them).
     pub mass_flow1: f64,
     pub mass_flow2: f64,
     /// Friction force acting on the piston (against the motion), N.

@@ -1,0 +1,27 @@
+//! Identification on wrist data (issue 4): equation error where pressures are measured.
+//!
+//! The output-error landscape of the PWM wrist is razor-sharp (the switch times depend on
+//! the state), so least squares on simulated trajectories from nominal starts lands in wrong
+//! minima. Equation error avoids simulating: with the chamber pressures and the position
+//! measured, every term of eq. (7) and eq. (9) can be evaluated sample by sample, and
+//! whatever the paper's model leaves unexplained is regressed on the terms each candidate
+//! effect would add:
+//!
+//! 1. [`valves`]: the valve states are reconstructed from the measured position, the
+//!    reference, the PI gains, the known carrier and the delays (eqs. 1-3, `valve.rs`).
+//! 2. [`smoothing`]: position and pressures are smoothed and differentiated by local
+//!    quadratic least squares (a Savitzky-Golay filter that also takes non-uniform times).
+//! 3. [`equation_error`]: the chamber flow residual `m_measured - m_valve` (eq. 7 solved for
+//!    the mass flow, eq. 8 for the valve's share) and the force residual of eq. (9), away
+//!    from valve transitions and end stops, are regressed on each candidate's terms
+//!    ([`regression`]: least squares with heteroskedasticity- and autocorrelation-consistent
+//!    standard errors, since smoothing correlates neighbouring samples).
+//!
+//! The result is, per candidate, a coefficient with its standard error: evidence to rank
+//! the candidates and a start for output-error polishing. Position-only data cannot be
+//! treated this way (no pressures); it needs output error with a state estimate.
+
+pub mod equation_error;
+pub mod regression;
+pub mod smoothing;
+pub mod valves;

@@ -1,0 +1,154 @@
+//! Equation-error identification (`src/identify_wrist/`) on the synthetic rig data of
+//! `tests/common/rig_generator.rs`.
+
+mod common;
+
+use common::rig_generator::{
+    generate_csv, simulate_truth, standard_cases, true_baseline, truth, Case, TrueEffect,
+};
+use vibratory_wrist::identify_wrist::equation_error::{
+    chamber_flows, piston_forces, Analysis, AxisData, Settings,
+};
+use vibratory_wrist::io::data::{self, Record};
+use vibratory_wrist::model::orifice::OrificeLaw;
+use vibratory_wrist::model::WristParams;
+
+fn record(case: &Case) -> Record {
+    data::parse(
+        generate_csv(case).as_bytes(),
+        std::path::Path::new(&case.name),
+    )
+    .expect("parses")
+}
+
+fn analyse(record: &Record, axis: usize) -> (Analysis, Analysis) {
+    let prefix = ["x", "y"][axis];
+    let col = |name: &str| {
+        record
+            .column(&format!("{prefix}.{name}"))
+            .expect(name)
+            .to_vec()
+    };
+    let reference: Vec<f64> = record
+        .inputs
+        .iter()
+        .map(|i| i.axes[axis].reference)
+        .collect();
+    let load: Vec<f64> = record.inputs.iter().map(|i| i.axes[axis].load).collect();
+    let (position, p1, p2) = (col("position"), col("p1"), col("p2"));
+    let data = AxisData {
+        times: &record.times,
+        reference: &reference,
+        load: &load,
+        position: &position,
+        p1: &p1,
+        p2: &p2,
+    };
+    let params = WristParams::default();
+    let s = Settings::default();
+    (
+        chamber_flows(&data, &params, axis, &s).expect("chamber regression"),
+        piston_forces(&data, &params, axis, &s).expect("force regression"),
+    )
+}
+
+fn show(a: &Analysis) -> String {
+    a.terms
+        .iter()
+        .map(|t| format!("{} = {:.3e} (t {:.1})", t.name, t.coefficient, t.t()))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn case(effect: Option<TrueEffect>) -> Case {
+    standard_cases()
+        .into_iter()
+        .find(|c| c.effect == effect && c.pressures)
+        .expect("a case with pressures")
+}
+
+/// The least-squares projection of a true leak flow `flow(P_a, P_b)` onto the laminar
+/// candidate's regressor `P_a - P_b` over the noise-free record: the laminar conductance
+/// that best stands for the true orifice.
+fn equivalent_conductance(pairs: &[(f64, f64)], flow: impl Fn(f64, f64) -> f64) -> f64 {
+    let num: f64 = pairs.iter().map(|&(a, b)| flow(a, b) * (a - b)).sum();
+    let den: f64 = pairs.iter().map(|&(a, b)| (a - b) * (a - b)).sum();
+    num / den
+}
+
+#[test]
+fn internal_leak_through_an_orifice_is_found_with_its_equivalent_conductance() {
+    let case = case(Some(TrueEffect::OrificeInternalLeak));
+    let (flows, _) = analyse(&record(&case), 0);
+    eprintln!("{}", show(&flows));
+    let term = flows.term("internal_leakage").unwrap();
+    let truth = simulate_truth(&case, true_baseline(), true);
+    let orifice = OrificeLaw::new(&WristParams::default().gas);
+    let pairs: Vec<(f64, f64)> = truth.p1[0]
+        .iter()
+        .copied()
+        .zip(truth.p2[0].iter().copied())
+        .collect();
+    let expected = equivalent_conductance(&pairs, |a, b| {
+        orifice.mass_flow(truth::INTERNAL_LEAK_AREA, a, b)
+    });
+    eprintln!("internal: {} vs equivalent {expected}", term.coefficient);
+    assert!(term.t() > 10.0, "significant");
+    assert!((term.coefficient / expected - 1.0).abs() < 0.15);
+    // The other effects' terms stay small next to it.
+    assert!(flows.term("external_leakage").unwrap().t().abs() < term.t() / 5.0);
+}
+
+#[test]
+fn external_leak_through_an_orifice_is_found_with_its_equivalent_conductance() {
+    let case = case(Some(TrueEffect::OrificeExternalLeak));
+    let (flows, _) = analyse(&record(&case), 0);
+    eprintln!("{}", show(&flows));
+    let term = flows.term("external_leakage").unwrap();
+    let truth = simulate_truth(&case, true_baseline(), true);
+    let params = WristParams::default();
+    let orifice = OrificeLaw::new(&params.gas);
+    let patm = params.atmospheric_pressure;
+    let pairs: Vec<(f64, f64)> = truth.p1[0]
+        .iter()
+        .chain(&truth.p2[0])
+        .map(|&p| (p, patm))
+        .collect();
+    let expected = equivalent_conductance(&pairs, |a, b| {
+        orifice.mass_flow(truth::EXTERNAL_LEAK_AREA, a, b)
+    });
+    eprintln!("external: {} vs equivalent {expected}", term.coefficient);
+    assert!(term.t() > 10.0, "significant");
+    assert!((term.coefficient / expected - 1.0).abs() < 0.15);
+    assert!(flows.term("internal_leakage").unwrap().t().abs() < term.t() / 5.0);
+}
+
+#[test]
+fn undeclared_tilt_and_spring_are_found_as_a_constant_load() {
+    let case = case(Some(TrueEffect::TiltAndSpring));
+    let (_, forces) = analyse(&record(&case), 0);
+    eprintln!("{}", show(&forces));
+    let term = forces.term("constant_load").unwrap();
+    let truth = simulate_truth(&case, true_baseline(), true);
+    let mean_x = truth.position[0].iter().sum::<f64>() / truth.position[0].len() as f64;
+    let mass = WristParams::default().x.mass;
+    let expected = -mass * 9.80665 * truth::TILT.sin() - truth::HOSE_SPRING * mean_x;
+    eprintln!("load: {} N vs {expected} N", term.coefficient);
+    assert!(term.t().abs() > 10.0);
+    assert!((term.coefficient / expected - 1.0).abs() < 0.05);
+}
+
+#[test]
+fn a_record_without_effect_shows_no_significant_leak_or_load() {
+    let case = case(None);
+    let (flows, forces) = analyse(&record(&case), 0);
+    eprintln!("{}\n{}", show(&flows), show(&forces));
+    for (analysis, name) in [
+        (&flows, "internal_leakage"),
+        (&flows, "external_leakage"),
+        (&forces, "constant_load"),
+    ] {
+        let t = analysis.term(name).unwrap().t();
+        assert!(t.abs() < 5.0, "{name}: t = {t}");
+    }
+}
