@@ -7,7 +7,7 @@ use common::rig_generator::{
     generate_csv, simulate_truth, standard_cases, true_baseline, truth, Case, TrueEffect,
 };
 use vibratory_wrist::identify_wrist::equation_error::{
-    chamber_flows, piston_forces, Analysis, AxisData, Settings,
+    chamber_flows, piston_forces, Analysis, AxisSignals, Settings,
 };
 use vibratory_wrist::io::data::{self, Record};
 use vibratory_wrist::model::orifice::OrificeLaw;
@@ -22,28 +22,8 @@ fn record(case: &Case) -> Record {
 }
 
 fn analyse(record: &Record, axis: usize) -> (Analysis, Analysis) {
-    let prefix = ["x", "y"][axis];
-    let col = |name: &str| {
-        record
-            .column(&format!("{prefix}.{name}"))
-            .expect(name)
-            .to_vec()
-    };
-    let reference: Vec<f64> = record
-        .inputs
-        .iter()
-        .map(|i| i.axes[axis].reference)
-        .collect();
-    let load: Vec<f64> = record.inputs.iter().map(|i| i.axes[axis].load).collect();
-    let (position, p1, p2) = (col("position"), col("p1"), col("p2"));
-    let data = AxisData {
-        times: &record.times,
-        reference: &reference,
-        load: &load,
-        position: &position,
-        p1: &p1,
-        p2: &p2,
-    };
+    let signals = AxisSignals::from_record(record, axis).expect("position and pressures");
+    let data = signals.data(&record.times);
     let params = WristParams::default();
     let s = Settings::default();
     (

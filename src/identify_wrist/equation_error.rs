@@ -249,3 +249,49 @@ pub fn piston_forces(
     }
     analysis(&names, &columns, &y, 2 * h + 2)
 }
+
+/// The signals of one axis of a measured record, owned (see [`AxisSignals::data`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisSignals {
+    pub reference: Vec<f64>,
+    pub load: Vec<f64>,
+    pub position: Vec<f64>,
+    pub p1: Vec<f64>,
+    pub p2: Vec<f64>,
+}
+
+impl AxisSignals {
+    /// Axis `axis` (0 = x, 1 = y) of `record`; `None` when its position or either chamber
+    /// pressure was not measured (equation error needs the pressures).
+    pub fn from_record(record: &crate::io::data::Record, axis: usize) -> Option<Self> {
+        let prefix = crate::variables::AXIS_NAMES[axis];
+        let column = |name: &str| {
+            record
+                .column(&format!("{prefix}.{name}"))
+                .map(<[f64]>::to_vec)
+        };
+        Some(Self {
+            reference: record
+                .inputs
+                .iter()
+                .map(|i| i.axes[axis].reference)
+                .collect(),
+            load: record.inputs.iter().map(|i| i.axes[axis].load).collect(),
+            position: column("position")?,
+            p1: column("p1")?,
+            p2: column("p2")?,
+        })
+    }
+
+    /// The borrowed view the analyses take, with the record's `times`.
+    pub fn data<'a>(&'a self, times: &'a [f64]) -> AxisData<'a> {
+        AxisData {
+            times,
+            reference: &self.reference,
+            load: &self.load,
+            position: &self.position,
+            p1: &self.p1,
+            p2: &self.p2,
+        }
+    }
+}
