@@ -654,3 +654,32 @@ fn illegal_effect_settings_are_errors_naming_the_parameter() {
         .to_string();
     assert!(error.contains("x.tube_time_constant"), "{error}");
 }
+
+#[test]
+fn effect_parameters_round_trip_through_the_rig_toml_and_the_variable_table() {
+    let mut c = Configuration::default();
+    for axis in 0..2 {
+        for effect in EFFECTS {
+            effect_on(effect, &mut c.params, axis);
+        }
+    }
+    let text = rig::to_toml(&c, "all effects on");
+    let back = rig::parse(&text, Path::new("calibrated.toml"), Configuration::default())
+        .expect("the written TOML is valid rig settings");
+    assert_eq!(back, c);
+    // Set through the table by name, as an FMU importer or a rig TOML does.
+    let mut d = Configuration::default();
+    for (name, value) in [
+        ("x.internal_leakage", 1e-11),
+        ("y.sensor_time_constant", 2e-3),
+        ("supply_volume", 1e-4),
+    ] {
+        let v = variables::by_name(name).unwrap();
+        v.check(value).expect("in range");
+        assert!(v.set_parameter(&mut d, value));
+        assert_eq!(v.parameter(&d), Some(value));
+    }
+    assert_eq!(d.params.x.internal_leakage, 1e-11);
+    assert_eq!(d.params.y.sensor_time_constant, 2e-3);
+    assert_eq!(d.params.supply_volume, 1e-4);
+}
