@@ -664,8 +664,12 @@ fn effect_parameters_round_trip_through_the_rig_toml_and_the_variable_table() {
         }
     }
     let text = rig::to_toml(&c, "all effects on");
-    let back = rig::parse(&text, Path::new("calibrated.toml"), Configuration::default())
-        .expect("the written TOML is valid rig settings");
+    let back = rig::parse(
+        &text,
+        Path::new("calibrated.toml"),
+        Configuration::default(),
+    )
+    .expect("the written TOML is valid rig settings");
     assert_eq!(back, c);
     // Set through the table by name, as an FMU importer or a rig TOML does.
     let mut d = Configuration::default();

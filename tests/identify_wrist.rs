@@ -9,9 +9,13 @@ use common::rig_generator::{
 use vibratory_wrist::identify_wrist::equation_error::{
     chamber_flows, piston_forces, Analysis, AxisSignals, Settings,
 };
+use vibratory_wrist::identify_wrist::shooting::{
+    prediction_error, PredictionError, Settings as ShootingSettings,
+};
 use vibratory_wrist::io::data::{self, Record};
 use vibratory_wrist::model::orifice::OrificeLaw;
 use vibratory_wrist::model::WristParams;
+use vibratory_wrist::solver::SolverSettings;
 
 fn record(case: &Case) -> Record {
     data::parse(
@@ -131,4 +135,111 @@ fn a_record_without_effect_shows_no_significant_leak_or_load() {
         let t = analysis.term(name).unwrap().t();
         assert!(t.abs() < 5.0, "{name}: t = {t}");
     }
+}
+
+/// Sets one candidate effect on both axes.
+fn with_candidate(mut p: WristParams, effect: &str, value: f64) -> WristParams {
+    for a in [&mut p.x, &mut p.y] {
+        match effect {
+            "internal_leakage" => a.internal_leakage = value,
+            "external_leakage" => a.external_leakage = value,
+            "heat_transfer" => a.polytropic_exponent = value,
+            "tube_dynamics" => {
+                a.tube_volume = value;
+                a.tube_time_constant = truth::LINE_TIME_CONSTANT;
+            }
+            "valve_dynamics" => a.valve_time_constant = value,
+            "sensor_lag" => a.sensor_time_constant = value,
+            "constant_load" => a.constant_load = value,
+            "pressure_dependent_friction" => a.friction_pressure_coefficient = value,
+            _ => {}
+        }
+    }
+    if effect == "supply_dynamics" {
+        p.supply_volume = truth::SUPPLY_VOLUME;
+        p.supply_orifice_area = value;
+    }
+    p
+}
+
+/// Candidate settings of the physical size of the generator's truths (the candidates'
+/// equations differ from the truths', so these are stand-ins, not the truths' values).
+const CANDIDATES: [(&str, f64); 9] = [
+    ("internal_leakage", 4e-11),
+    ("external_leakage", 1e-11),
+    ("heat_transfer", 1.25),
+    ("tube_dynamics", truth::LINE_VOLUME),
+    ("valve_dynamics", 2e-3),
+    ("sensor_lag", 5e-3),
+    ("constant_load", -5.0),
+    ("pressure_dependent_friction", 3e-6),
+    ("supply_dynamics", 1e-7),
+];
+
+/// Multiple-shooting error of `params` relative to the baseline's, averaged over x.position
+/// and x.p1.
+fn relative_score(record: &Record, params: &WristParams, base: &PredictionError) -> f64 {
+    let e = prediction_error(
+        record,
+        params,
+        SolverSettings::default(),
+        &ShootingSettings::default(),
+    )
+    .expect("scored");
+    let ratio = |c: &str| e.of(c).unwrap() / base.of(c).unwrap();
+    0.5 * (ratio("x.position") + ratio("x.p1"))
+}
+
+#[test]
+fn multiple_shooting_scores_the_right_candidate_best_and_none_on_the_null_record() {
+    // Scored with the true baseline parameters: calibrating them is the pipeline's first
+    // step and not what this test is about.
+    let base_params = true_baseline();
+    let mut lines = String::new();
+    for effect in [
+        Some(TrueEffect::OrificeInternalLeak),
+        Some(TrueEffect::OrificeExternalLeak),
+        Some(TrueEffect::RampedValve),
+        Some(TrueEffect::TiltAndSpring),
+        Some(TrueEffect::SegmentedLine),
+        Some(TrueEffect::RegulatorSupply),
+        Some(TrueEffect::NonlinearPressureFriction),
+        None,
+    ] {
+        let case = case(effect);
+        let record = record(&case);
+        let base = prediction_error(
+            &record,
+            &base_params,
+            SolverSettings::default(),
+            &ShootingSettings::default(),
+        )
+        .expect("scored");
+        let scores: Vec<(&str, f64)> = CANDIDATES
+            .iter()
+            .map(|&(name, value)| {
+                (
+                    name,
+                    relative_score(&record, &with_candidate(base_params, name, value), &base),
+                )
+            })
+            .collect();
+        let (best, best_score) = scores
+            .iter()
+            .copied()
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        lines.push_str(&format!(
+            "{:<42} best {best} {best_score:.2}: {scores:.2?}\n",
+            case.name
+        ));
+        match effect {
+            Some(e) => {
+                assert_eq!(best, e.candidate(), "{}: {scores:?}", case.name);
+                assert!(best_score < 0.7, "{}: {best_score}", case.name);
+            }
+            None => assert!(best_score > 0.9, "null: {best} scores {best_score}"),
+        }
+    }
+    eprintln!("{lines}");
 }

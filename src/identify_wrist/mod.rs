@@ -23,5 +23,6 @@
 
 pub mod equation_error;
 pub mod regression;
+pub mod shooting;
 pub mod smoothing;
 pub mod valves;

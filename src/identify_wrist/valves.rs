@@ -9,11 +9,24 @@ use crate::model::params::AxisParams;
 use crate::model::pwm;
 use crate::model::valve::Valve;
 
+/// The controller and valve state at one sample, enough to restart the model there.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Snapshot {
+    /// Comparator output S1.
+    pub s1: bool,
+    /// Both valves, with the transitions under way.
+    pub valves: [Valve; 2],
+    /// The PI integral state, V s.
+    pub integral: f64,
+}
+
 /// The reconstructed valve states of one axis.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct ValveTrack {
     /// At each sample: whether valve 1 and valve 2 connect their chamber to the supply.
     pub open: Vec<[bool; 2]>,
+    /// At each sample: the full controller and valve state.
+    pub snapshots: Vec<Snapshot>,
     /// The times at which each valve's spool moved.
     pub transitions: [Vec<f64>; 2],
 }
@@ -50,6 +63,11 @@ pub fn reconstruct(
     let mut valves = [Valve::settled(s1), Valve::settled(!s1)];
     let mut integral = 0.0;
     track.open.push([valves[0].open, valves[1].open]);
+    track.snapshots.push(Snapshot {
+        s1,
+        valves,
+        integral,
+    });
     for k in 1..times.len() {
         let (t0, t1) = (times[k - 1], times[k]);
         let steps = ((t1 - t0) / grid).ceil().max(1.0) as usize;
@@ -81,6 +99,11 @@ pub fn reconstruct(
             }
         }
         track.open.push([valves[0].open, valves[1].open]);
+        track.snapshots.push(Snapshot {
+            s1,
+            valves,
+            integral,
+        });
     }
     track
 }
