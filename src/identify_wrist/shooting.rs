@@ -117,18 +117,24 @@ pub fn prediction_error(
         for axis in &axes {
             restart(&mut sim, axis, start, &inputs.at(t0));
         }
-        for k in start + 1..=start + s.horizon {
-            sim.advance_to(times[k], &inputs);
-            let out = sim.outputs(&inputs.at(times[k]));
-            for (a, axis) in axes.iter().enumerate() {
+        let span = start + 1..=start + s.horizon;
+        for (k, &t) in times
+            .iter()
+            .enumerate()
+            .take(*span.end() + 1)
+            .skip(*span.start())
+        {
+            sim.advance_to(t, &inputs);
+            let out = sim.outputs(&inputs.at(t));
+            for (sums, axis) in squares.iter_mut().zip(&axes) {
                 let o = out.axes[axis.index];
-                let e = [
+                let errors = [
                     o.sensor_position - axis.signals.position[k],
                     o.p1 - axis.signals.p1[k],
                     o.p2 - axis.signals.p2[k],
                 ];
-                for c in 0..3 {
-                    squares[a][c] += e[c] * e[c];
+                for (sum, e) in sums.iter_mut().zip(errors) {
+                    *sum += e * e;
                 }
             }
             count += 1;
