@@ -610,6 +610,13 @@ fn effect_axis_parameters() -> Vec<AxisParameter> {
             1e-4,
             "effect pressure_dependent_friction: Coulomb friction growth per Pa of chamber gauge pressure (sum of both chambers)"
         ),
+        axis_parameter!(
+            wall_heat_conductance,
+            "W/K",
+            0.0,
+            1.0,
+            "effect heat_transfer, wall form: heat conductance hA of each chamber's air to its walls (0: adiabatic)"
+        ),
     ]
 }
 

@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use vibratory_wrist::io::{data, rig};
-use vibratory_wrist::model::axis::{LINE1, LINE2, P1, P2, X};
+use vibratory_wrist::model::axis::{LINE1, LINE2, P1, P2, T1, T2, X};
 use vibratory_wrist::model::wrist::SUPPLY;
 use vibratory_wrist::model::{AxisInput, Inputs, WristParams};
 use vibratory_wrist::simulation::{
@@ -124,6 +124,7 @@ fn every_effect_parameter_is_an_fmu_parameter_off_by_default() {
         "x.sensor_time_constant",
         "x.constant_load",
         "x.friction_pressure_coefficient",
+        "x.wall_heat_conductance",
         "y.internal_leakage",
         "y.friction_pressure_coefficient",
     ] {
@@ -294,6 +295,50 @@ fn heat_transfer_makes_a_sealed_compression_polytropic() {
     }
     // The stiffer the gas (larger n), the less the load compresses it.
     assert!(finals[0] < finals[1] && finals[1] < finals[2], "{finals:?}");
+}
+
+#[test]
+fn wall_heat_flow_brings_a_sealed_compression_to_the_isothermal_state() {
+    // Sealed chambers, no friction, a load pushes the piston: at first the air is
+    // compressed nearly adiabatically and warms, then the walls take the heat away and
+    // the air ends isothermal at Ts with P V = P0 V0 (its mass is sealed in), at the
+    // position of the isothermal (n = 1) polytropic model.
+    let settle = |configure: &dyn Fn(&mut WristParams)| {
+        let mut p = WristParams::default();
+        p.x.orifice_area = 0.0;
+        (p.x.coulomb_friction, p.x.stiction_friction) = (0.0, 0.0);
+        p.x.viscous_friction = 200.0;
+        configure(&mut p);
+        let load = Inputs {
+            axes: [
+                AxisInput {
+                    reference: 0.0,
+                    load: -15.0,
+                },
+                AxisInput::default(),
+            ],
+        };
+        let mut sim = Simulation::new(p, SolverSettings::default(), 0.0, &load);
+        let mut hottest: f64 = 0.0;
+        for k in 1..=800 {
+            sim.advance_to(k as f64 * 1e-2, &load);
+            hottest = hottest.max(sim.state.axis(0)[T1]);
+        }
+        (p, *sim.state.axis(0), hottest)
+    };
+    let (p, walled, hottest) = settle(&|p| p.x.wall_heat_conductance = 0.02);
+    let (_, isothermal, _) = settle(&|p| p.x.polytropic_exponent = 1.0);
+    let ts = p.gas.supply_temperature;
+    assert!(
+        hottest > ts + 1.0,
+        "the compressed chamber warms first: {hottest} K"
+    );
+    assert!((walled[T1] - ts).abs() < 1e-3 && (walled[T2] - ts).abs() < 1e-3);
+    let (a, v0, p0) = (p.x.piston_area, p.x.dead_volume, p.x.p1_initial);
+    let x = walled[X];
+    assert!((walled[P1] * (v0 + a * x) / (p0 * v0) - 1.0).abs() < 1e-6);
+    assert!((walled[P2] * (v0 - a * x) / (p0 * v0) - 1.0).abs() < 1e-6);
+    assert!((x - isothermal[X]).abs() < 1e-7, "{x} vs {}", isothermal[X]);
 }
 
 /// Chamber 1 charged from the atmosphere, piston held: the time P1 needs to reach
@@ -590,6 +635,9 @@ fn extreme_legal_parameters_stay_physical() {
     });
     add("isothermal", &|p| p.x.polytropic_exponent = 1.0);
     add("adiabatic given", &|p| p.x.polytropic_exponent = 1.4);
+    add("largest wall heat flow", &|p| {
+        p.x.wall_heat_conductance = max("x.wall_heat_conductance")
+    });
     add("largest line, fastest", &|p| {
         let chamber = p.x.dead_volume - 0.5 * p.x.stroke * p.x.piston_area;
         p.x.tube_volume = 0.5 * chamber;
@@ -639,6 +687,10 @@ fn illegal_effect_settings_are_errors_naming_the_parameter() {
         ("y.polytropic_exponent", "1.5"),
         ("x.sensor_time_constant", "1e-5"),
         ("y.valve_time_constant", "1e-6"),
+        (
+            "x.wall_heat_conductance",
+            "0.1\n\"x.polytropic_exponent\" = 1.2",
+        ),
         ("supply_volume", "1e-7"),
         ("x.tube_volume", "1e-6"),
     ] {

@@ -143,7 +143,7 @@ fn with_candidate(mut p: WristParams, effect: &str, value: f64) -> WristParams {
         match effect {
             "internal_leakage" => a.internal_leakage = value,
             "external_leakage" => a.external_leakage = value,
-            "heat_transfer" => a.polytropic_exponent = value,
+            "heat_transfer" => a.wall_heat_conductance = value,
             "tube_dynamics" => {
                 a.tube_volume = value;
                 a.tube_time_constant = truth::LINE_TIME_CONSTANT;
@@ -167,7 +167,7 @@ fn with_candidate(mut p: WristParams, effect: &str, value: f64) -> WristParams {
 const CANDIDATES: [(&str, f64); 9] = [
     ("internal_leakage", 4e-11),
     ("external_leakage", 1e-11),
-    ("heat_transfer", 1.25),
+    ("heat_transfer", 0.2),
     ("tube_dynamics", truth::LINE_VOLUME),
     ("valve_dynamics", 2e-3),
     ("sensor_lag", 5e-3),
@@ -199,7 +199,9 @@ fn multiple_shooting_scores_the_right_candidate_best_and_none_on_the_null_record
     for effect in [
         Some(TrueEffect::OrificeInternalLeak),
         Some(TrueEffect::OrificeExternalLeak),
+        Some(TrueEffect::WallHeatTransfer),
         Some(TrueEffect::RampedValve),
+        Some(TrueEffect::SecondOrderSensor),
         Some(TrueEffect::TiltAndSpring),
         Some(TrueEffect::SegmentedLine),
         Some(TrueEffect::RegulatorSupply),

@@ -11,15 +11,15 @@
 //! (smoothed) v, the valve reconstruction the PI integral and the valves with the
 //! transitions under way, and the effects' own states start at their equilibrium with the
 //! measured ones (sensor reading at x, line pressures at the chamber's, spools at their
-//! valve's state). The supply pressure, which no rig measures and which changes slowly, is
-//! carried over from the end of the previous prediction (Ps at the first).
+//! valve's state). The supply pressure and the chamber temperatures, which no rig measures,
+//! are carried over from the end of the previous prediction (Ps and Ts at the first).
 
 use super::equation_error::AxisSignals;
 use super::smoothing::local_quadratic;
 use super::valves::{reconstruct, ValveTrack};
 use crate::io::data::Record;
 use crate::model::axis::{
-    AXIS_STATES, INTEGRAL, LINE1, LINE2, P1, P2, SENSOR, SPOOL1, SPOOL2, V, X,
+    AXIS_STATES, INTEGRAL, LINE1, LINE2, P1, P2, SENSOR, SPOOL1, SPOOL2, T1, T2, V, X,
 };
 use crate::model::piston::Mode;
 use crate::model::wrist::SUPPLY;
@@ -110,12 +110,16 @@ pub fn prediction_error(
     let mut count = 0;
     let mut start = h;
     let mut supply = params.supply_pressure;
+    let ts = params.gas.supply_temperature;
+    let mut temperatures = vec![[ts, ts]; axes.len()];
     while start + s.horizon < times.len() - h {
         let t0 = times[start];
         let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
         sim.state.y[SUPPLY] = supply;
-        for axis in &axes {
+        for (axis, t) in axes.iter().zip(&temperatures) {
             restart(&mut sim, axis, start, &inputs.at(t0));
+            let o = axis.index * AXIS_STATES;
+            (sim.state.y[o + T1], sim.state.y[o + T2]) = (t[0], t[1]);
         }
         let span = start + 1..=start + s.horizon;
         for (k, &t) in times
@@ -140,6 +144,10 @@ pub fn prediction_error(
             count += 1;
         }
         supply = sim.state.y[SUPPLY];
+        for (axis, t) in axes.iter().zip(temperatures.iter_mut()) {
+            let o = axis.index * AXIS_STATES;
+            *t = [sim.state.y[o + T1], sim.state.y[o + T2]];
+        }
         start += s.horizon;
     }
     let mut rms = Vec::new();
@@ -165,16 +173,18 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     let snapshot = axis.valves.snapshots[k];
     let o = axis.index * AXIS_STATES;
     let y = &mut sim.state.y;
-    let (x, p1, p2) = (
-        axis.x[k].value.clamp(-half_stroke, half_stroke),
-        axis.p1[k].value,
-        axis.p2[k].value,
-    );
+    let measured = axis.x[k];
+    // The rig records the sensor reading; under a first-order sensor lag the piston runs
+    // ahead of it: x = x_s + tau dx_s/dt (and v likewise).
+    let tau = model.effects.sensor_time_constant;
+    let x = (measured.value + tau * measured.rate).clamp(-half_stroke, half_stroke);
+    let v = measured.rate + tau * measured.curvature;
+    let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
     y[o + X] = x;
-    y[o + V] = axis.x[k].rate;
+    y[o + V] = v;
     (y[o + P1], y[o + P2]) = (p1, p2);
     y[o + INTEGRAL] = snapshot.integral;
-    y[o + SENSOR] = x;
+    y[o + SENSOR] = measured.value.clamp(-half_stroke, half_stroke);
     (y[o + LINE1], y[o + LINE2]) = (p1, p2);
     y[o + SPOOL1] = f64::from(u8::from(snapshot.valves[0].open));
     y[o + SPOOL2] = f64::from(u8::from(snapshot.valves[1].open));
@@ -187,7 +197,7 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     let held = model
         .piston_at(&state)
         .sticks(0.0, 0.0, model.drive(&state, input));
-    d.mode = if axis.x[k].rate.abs() < 2e-3 && held {
+    d.mode = if v.abs() < 2e-3 && held {
         y[o + V] = 0.0;
         Mode::Stick
     } else {

@@ -1,11 +1,11 @@
 //! One axis of the wrist: PI controller (eq. 1), PWM modulator (eqs. 2-3), two 3-way valves
 //! with delays, two orifice paths (eq. 8), two chambers (eq. 7) and the piston (eq. 9).
 //!
-//! The continuous state of an axis is `[x, v, P1, P2, I, x_s, Pt1, Pt2, xi1, xi2]` (see the
-//! index constants): the paper's five states, then the states of the optional effects
-//! (issue 4), which keep their initial values while their effect is off: the sensor reading
-//! (`sensor_lag`), the line pressures (`tube_dynamics`) and the spool openings
-//! (`valve_dynamics`). The discrete state (comparator output, spools, stick mode) is
+//! The continuous state of an axis is `[x, v, P1, P2, I, x_s, Pt1, Pt2, xi1, xi2, T1, T2]`
+//! (see the index constants): the paper's five states, then the states of the optional
+//! effects (issue 4), which keep their initial values while their effect is off: the sensor
+//! reading (`sensor_lag`), the line pressures (`tube_dynamics`), the spool openings
+//! (`valve_dynamics`) and the chamber temperatures (`heat_transfer`, wall form). The discrete state (comparator output, spools, stick mode) is
 //! [`AxisDiscrete`]. Derivatives hold the discrete state fixed; the solver calls the
 //! discrete updates at the instants the discrete state may change.
 
@@ -20,7 +20,7 @@ use super::valve::Valve;
 use super::{heat_transfer, leakage, load, pwm, sensor, spool};
 
 /// Number of continuous states of one axis.
-pub const AXIS_STATES: usize = 10;
+pub const AXIS_STATES: usize = 12;
 /// Index of the position x (m).
 pub const X: usize = 0;
 /// Index of the velocity v (m/s).
@@ -41,6 +41,10 @@ pub const LINE2: usize = 7;
 pub const SPOOL1: usize = 8;
 /// Index of the opening of valve 2's spool (0..1).
 pub const SPOOL2: usize = 9;
+/// Index of the air temperature of chamber 1 (K), effect `heat_transfer` (wall form).
+pub const T1: usize = 10;
+/// Index of the air temperature of chamber 2 (K).
+pub const T2: usize = 11;
 
 /// Continuous state of one axis.
 pub type AxisState = [f64; AXIS_STATES];
@@ -89,6 +93,8 @@ pub struct AxisModel {
     dead_volume: f64,
     k: f64,
     k_r_ts: f64,
+    gas_constant: f64,
+    temperature: f64,
     supply_pressure: f64,
     atmospheric_pressure: f64,
     carrier_amplitude: f64,
@@ -131,6 +137,8 @@ impl AxisModel {
             dead_volume: p.dead_volume - effects.line.map_or(0.0, |line| line.volume),
             k: n,
             k_r_ts: n_r_ts,
+            gas_constant: gas.gas_constant,
+            temperature: gas.supply_temperature,
             supply_pressure,
             atmospheric_pressure,
             carrier_amplitude: p.carrier_amplitude,
@@ -150,7 +158,8 @@ impl AxisModel {
             .reference
             .clamp(-self.piston.half_stroke, self.piston.half_stroke);
         let (p1, p2) = (self.p1_initial, self.p2_initial);
-        let mut y = [x0, 0.0, p1, p2, 0.0, x0, p1, p2, 0.0, 0.0];
+        let ts = self.temperature;
+        let mut y = [x0, 0.0, p1, p2, 0.0, x0, p1, p2, 0.0, 0.0, ts, ts];
         let s1 = pwm::s1(self.control(&y, input), self.carrier(t0));
         y[SPOOL1] = f64::from(u8::from(s1));
         y[SPOOL2] = f64::from(u8::from(!s1));
@@ -320,8 +329,14 @@ impl AxisModel {
         let v2 = chamber::volume(self.dead_volume, area, -1.0, x);
         dy[X] = velocity;
         dy[V] = acceleration;
-        dy[P1] = chamber::pressure_rate(self.k, self.k_r_ts, y[P1], v1, area * velocity, m1);
-        dy[P2] = chamber::pressure_rate(self.k, self.k_r_ts, y[P2], v2, -area * velocity, m2);
+        if e.wall_heat_conductance > 0.0 {
+            (dy[P1], dy[T1]) = self.wall_rates(y[P1], y[T1], v1, area * velocity, m1);
+            (dy[P2], dy[T2]) = self.wall_rates(y[P2], y[T2], v2, -area * velocity, m2);
+        } else {
+            dy[P1] = chamber::pressure_rate(self.k, self.k_r_ts, y[P1], v1, area * velocity, m1);
+            dy[P2] = chamber::pressure_rate(self.k, self.k_r_ts, y[P2], v2, -area * velocity, m2);
+            (dy[T1], dy[T2]) = (0.0, 0.0);
+        }
         dy[INTEGRAL] = self
             .controller
             .integral_rate(input.reference, self.sensed_position(y));
@@ -337,6 +352,22 @@ impl AxisModel {
             _ => (0.0, 0.0),
         };
         drawn1 + drawn2
+    }
+
+    /// Pressure and temperature rates of a chamber under wall heat flow (`heat_transfer.rs`).
+    #[inline]
+    fn wall_rates(&self, p: f64, t: f64, volume: f64, volume_rate: f64, m: f64) -> (f64, f64) {
+        heat_transfer::wall_rates(
+            self.k,
+            self.gas_constant,
+            self.temperature,
+            self.effects.wall_heat_conductance,
+            p,
+            t,
+            volume,
+            volume_rate,
+            m,
+        )
     }
 
     /// Applies the spool movements due at or before `t`. Returns whether a spool moved.

@@ -27,6 +27,8 @@ pub struct AxisEffects {
     pub constant_load: f64,
     /// c_p, N/Pa (`friction.rs`).
     pub friction_pressure_coefficient: f64,
+    /// h A, W/K; 0: no chamber temperature (`heat_transfer.rs`).
+    pub wall_heat_conductance: f64,
 }
 
 impl AxisEffects {
@@ -42,6 +44,7 @@ impl AxisEffects {
             sensor_time_constant: p.sensor_time_constant,
             constant_load: p.constant_load,
             friction_pressure_coefficient: p.friction_pressure_coefficient,
+            wall_heat_conductance: p.wall_heat_conductance,
         }
     }
 }

@@ -15,8 +15,9 @@
 //! ```
 //!
 //! The parameter `polytropic_exponent` is n; 0 means "not given": the paper's k. Being a
-//! constant, it is folded into the chamber constants once per parameter set, so this effect
-//! costs nothing in the right-hand side.
+//! constant, it is folded into the chamber constants once per parameter set, so this form
+//! costs nothing in the right-hand side. The other form, wall heat flow with a chamber
+//! temperature state, is [`wall_rates`].
 
 /// The exponent of eq. (7): `polytropic_exponent` when given (> 0), else the adiabatic `k`.
 #[inline]
@@ -26,4 +27,44 @@ pub fn exponent(polytropic_exponent: f64, heat_capacity_ratio: f64) -> f64 {
     } else {
         heat_capacity_ratio
     }
+}
+
+/// The second form of the effect: wall heat flow (`wall_heat_conductance`, W/K). The chamber
+/// air gets a temperature T of its own (a state), exchanges `h A (Ts - T)` with the walls
+/// (taken at Ts), receives inflow at Ts and loses outflow at T (first law for an open
+/// volume of ideal gas; the net flow decides the direction, an approximation when leaks and
+/// valve flows oppose each other). This is the chamber model Carneiro & de Almeida compare
+/// the polytropic one with:
+///
+/// ```text
+/// dP/dt = (k R T_flow m + (k - 1) hA (Ts - T) - k P dV/dt) / V,  T_flow = Ts (m > 0) or T
+/// dT/dt = T (dP/dt / P + (dV/dt) / V - m / M),                   M = P V / (R T)
+/// ```
+///
+/// With hA = 0 and T = Ts this is eq. (7). Returns `(dP/dt, dT/dt)`.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn wall_rates(
+    k: f64,
+    gas_constant: f64,
+    wall_temperature: f64,
+    conductance: f64,
+    pressure: f64,
+    temperature: f64,
+    volume: f64,
+    volume_rate: f64,
+    mass_flow: f64,
+) -> (f64, f64) {
+    let carried = if mass_flow > 0.0 {
+        wall_temperature
+    } else {
+        temperature
+    };
+    let heat = conductance * (wall_temperature - temperature);
+    let dp = (k * gas_constant * carried * mass_flow + (k - 1.0) * heat
+        - k * pressure * volume_rate)
+        / volume;
+    let mass = pressure * volume / (gas_constant * temperature);
+    let dt = temperature * (dp / pressure + volume_rate / volume - mass_flow / mass);
+    (dp, dt)
 }

@@ -115,6 +115,11 @@ pub struct AxisParams {
     /// Effect `pressure_dependent_friction`: growth c_p of the Coulomb friction with the sum
     /// of the chambers' gauge pressures, N/Pa (`friction.rs`). Default 0: Fig. 4 as is.
     pub friction_pressure_coefficient: f64,
+    /// Effect `heat_transfer`, wall form: heat conductance h A between each chamber's air
+    /// and its walls (at Ts), W/K; gives each chamber a temperature state
+    /// (`heat_transfer.rs`). Default 0: adiabatic, the paper. Not together with
+    /// `polytropic_exponent`.
+    pub wall_heat_conductance: f64,
 }
 
 impl AxisParams {
@@ -182,6 +187,7 @@ impl AxisParams {
             sensor_time_constant: 0.0,
             constant_load: 0.0,
             friction_pressure_coefficient: 0.0,
+            wall_heat_conductance: 0.0,
         }
     }
 }
@@ -303,6 +309,11 @@ impl AxisParams {
         if n != 0.0 && !(1.0..=k).contains(&n) {
             return Err(format!(
                 "{prefix}.polytropic_exponent ({n}) must be 0 (adiabatic, the paper) or between 1 (isothermal) and heat_capacity_ratio ({k})"
+            ));
+        }
+        if self.wall_heat_conductance > 0.0 && n != 0.0 {
+            return Err(format!(
+                "{prefix}.wall_heat_conductance and {prefix}.polytropic_exponent are two forms of heat_transfer: give one"
             ));
         }
         for (name, tau) in [

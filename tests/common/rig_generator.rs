@@ -12,7 +12,7 @@
 //! | regulator valve opening with the pressure error, fed from an 8 bar line, into a supply volume | `supply_dynamics`: fixed regulator orifice from Ps |
 //! | turbulent leak through an orifice across the piston (eq. 8) | `internal_leakage`: laminar C_i (P1 - P2) |
 //! | turbulent leak through an orifice to the atmosphere (eq. 8) | `external_leakage`: laminar C_e (P - Patm) |
-//! | energy balance with chamber temperature, wall heat flow h A (T_w - T), outflow at T | `heat_transfer`: polytropic exponent |
+//! | energy balance per flow (each inflow at its source's temperature, outflow at T), wall heat flow with a convection coefficient growing with the flow, h A (1 + |m| / m_ref) | `heat_transfer`: polytropic exponent, or constant h A with the net flow's temperature |
 //! | line of four volumes and four resistances (an RC ladder) | `tube_dynamics`: one lumped line |
 //! | linear spool ramp, closing delay growing with chamber pressure | `valve_dynamics`: first-order spool |
 //! | second-order sensor (40 Hz, damping 0.8) | `sensor_lag`: first-order |
@@ -100,8 +100,10 @@ pub mod truth {
     /// Leak orifices (effective areas), m^2.
     pub const INTERNAL_LEAK_AREA: f64 = 4e-9;
     pub const EXTERNAL_LEAK_AREA: f64 = 3e-9;
-    /// Wall heat conductance h A of each chamber, W/K.
+    /// Wall heat conductance h A of each chamber at rest, W/K, and the mass flow that
+    /// doubles it (forced convection), kg/s.
     pub const WALL_CONDUCTANCE: f64 = 0.05;
+    pub const WALL_FLOW_REFERENCE: f64 = 2e-5;
     /// Line: volume (taken out of V0), RC time constant of the whole line, s; segments.
     pub const LINE_VOLUME: f64 = 0.4e-6;
     pub const LINE_TIME_CONSTANT: f64 = 2.5e-3;
@@ -582,7 +584,8 @@ impl TrueWrist {
             enthalpy += m * if m > 0.0 { ts } else { temperature };
             mass_rate += m;
         }
-        let heat = truth::WALL_CONDUCTANCE * (ts - temperature);
+        let stirring: f64 = flows.iter().map(|m| m.abs()).sum::<f64>() / truth::WALL_FLOW_REFERENCE;
+        let heat = truth::WALL_CONDUCTANCE * (1.0 + stirring) * (ts - temperature);
         let dp = (k * r * enthalpy + (k - 1.0) * heat - k * p * volume_rate) / volume;
         let mass = p * volume / (r * temperature);
         let dt = temperature * (dp / p + volume_rate / volume - mass_rate / mass);
