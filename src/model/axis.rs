@@ -243,7 +243,7 @@ impl AxisModel {
     /// Mass flow through a valve into its port at pressure `port`, and the part of it drawn
     /// from the supply at `supply`, kg/s. With `valve_dynamics` the spool at `opening`
     /// splits Ae between the supply path and the exhaust path (`spool.rs`).
-    #[inline]
+    #[inline(always)]
     fn valve_flow(&self, open: bool, opening: f64, supply: f64, port: f64) -> (f64, f64) {
         if self.effects.valve_time_constant > 0.0 {
             let xi = opening.clamp(0.0, 1.0);
@@ -284,6 +284,9 @@ impl AxisModel {
         supply: f64,
         dy: &mut AxisState,
     ) -> f64 {
+        if self.effects.none {
+            return self.paper_derivatives(y, d, input, supply, dy);
+        }
         let e = &self.effects;
         let (x, v) = (y[X], y[V]);
         let (acceleration, velocity) = match d.mode {
@@ -352,6 +355,40 @@ impl AxisModel {
             _ => (0.0, 0.0),
         };
         drawn1 + drawn2
+    }
+
+    /// `derivatives_supplied` with every effect off: eqs. (1), (7), (8), (9) exactly as the
+    /// paper has them, the effects' states held. Returns the flow drawn from the supply.
+    #[inline(always)]
+    fn paper_derivatives(
+        &self,
+        y: &AxisState,
+        d: &AxisDiscrete,
+        input: AxisInput,
+        supply: f64,
+        dy: &mut AxisState,
+    ) -> f64 {
+        let (x, v) = (y[X], y[V]);
+        let (acceleration, velocity) = match d.mode {
+            Mode::Stick => (0.0, 0.0),
+            Mode::Slip => {
+                let drive = self.piston.drive(y[P1], y[P2], input.load);
+                (self.piston.acceleration(v, drive), v)
+            }
+        };
+        let area = self.piston.area;
+        let m1 = self.valve_inflow(d.valve1.open, supply, y[P1]);
+        let m2 = self.valve_inflow(d.valve2.open, supply, y[P2]);
+        let v1 = chamber::volume(self.dead_volume, area, 1.0, x);
+        let v2 = chamber::volume(self.dead_volume, area, -1.0, x);
+        dy[X] = velocity;
+        dy[V] = acceleration;
+        dy[P1] = chamber::pressure_rate(self.k, self.k_r_ts, y[P1], v1, area * velocity, m1);
+        dy[P2] = chamber::pressure_rate(self.k, self.k_r_ts, y[P2], v2, -area * velocity, m2);
+        dy[INTEGRAL] = self.controller.integral_rate(input.reference, x);
+        dy[SENSOR..].fill(0.0);
+        let drawn = |open: bool, m: f64| if open { m } else { 0.0 };
+        drawn(d.valve1.open, m1) + drawn(d.valve2.open, m2)
     }
 
     /// Pressure and temperature rates of a chamber under wall heat flow (`heat_transfer.rs`).

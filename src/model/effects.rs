@@ -29,12 +29,15 @@ pub struct AxisEffects {
     pub friction_pressure_coefficient: f64,
     /// h A, W/K; 0: no chamber temperature (`heat_transfer.rs`).
     pub wall_heat_conductance: f64,
+    /// Whether every effect of the axis is off: the right-hand side then takes the paper's
+    /// own short path (the polytropic exponent, folded into the constants, needs no other).
+    pub none: bool,
 }
 
 impl AxisEffects {
     /// The effects of `p`; `n_r_ts` is `n R Ts` of the chambers.
     pub fn new(p: &AxisParams, n_r_ts: f64) -> Self {
-        Self {
+        let mut effects = Self {
             internal_leakage: p.internal_leakage,
             external_leakage: p.external_leakage,
             leaks: p.internal_leakage != 0.0 || p.external_leakage != 0.0,
@@ -45,6 +48,15 @@ impl AxisEffects {
             constant_load: p.constant_load,
             friction_pressure_coefficient: p.friction_pressure_coefficient,
             wall_heat_conductance: p.wall_heat_conductance,
-        }
+            none: false,
+        };
+        effects.none = !effects.leaks
+            && effects.line.is_none()
+            && effects.valve_time_constant == 0.0
+            && effects.sensor_time_constant == 0.0
+            && effects.constant_load == 0.0
+            && effects.friction_pressure_coefficient == 0.0
+            && effects.wall_heat_conductance == 0.0;
+        effects
     }
 }

@@ -115,11 +115,9 @@ impl Wrist {
         let supply = self.supply_pressure_of(y);
         let mut drawn = 0.0;
         for (i, axis) in self.axes.iter().enumerate() {
-            let mut da = [0.0; AXIS_STATES];
             let input = inputs.axes[i];
-            drawn +=
-                axis.derivatives_supplied(axis_slice(y, i), &discrete[i], input, supply, &mut da);
-            axis_slice_mut(dy, i).copy_from_slice(&da);
+            let da = axis_slice_mut(dy, i);
+            drawn += axis.derivatives_supplied(axis_slice(y, i), &discrete[i], input, supply, da);
         }
         dy[SUPPLY] = if self.supply.is_dynamic() {
             self.supply.pressure_rate(y[SUPPLY], drawn)
