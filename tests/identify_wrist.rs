@@ -245,3 +245,61 @@ fn multiple_shooting_scores_the_right_candidate_best_and_none_on_the_null_record
     }
     eprintln!("{lines}");
 }
+
+#[test]
+fn local_quadratic_smoothing_is_exact_on_a_parabola_with_uneven_samples() {
+    use vibratory_wrist::identify_wrist::smoothing::local_quadratic;
+    let times: Vec<f64> = (0..40)
+        .map(|k| 0.003 * k as f64 + 1e-4 * ((k * 7) % 5) as f64)
+        .collect();
+    let values: Vec<f64> = times.iter().map(|t| 2.0 - 3.0 * t + 50.0 * t * t).collect();
+    for (k, local) in local_quadratic(&times, &values, 2).iter().enumerate() {
+        let t = times[k];
+        assert!((local.value - values[k]).abs() < 1e-9);
+        assert!((local.rate - (-3.0 + 100.0 * t)).abs() < 1e-7);
+        assert!((local.curvature - 100.0).abs() < 1e-5);
+    }
+}
+
+#[test]
+fn valve_states_reconstructed_from_the_position_match_the_simulated_valves() {
+    use vibratory_wrist::identify_wrist::valves::reconstruct;
+    use vibratory_wrist::simulation::simulate;
+    // The model's own run, sampled at 3 ms: the reconstruction from position and reference
+    // alone (eqs. 1-3 and the delays) must give the spool states the model had.
+    let case = Case::new(None, 1, false, 1);
+    let (times, inputs) = common::rig_generator::sampled_inputs(&case);
+    let table = vibratory_wrist::simulation::InputTable::new(times.clone(), inputs.clone());
+    let params = WristParams::default();
+    let run = simulate(
+        params,
+        SolverSettings::default(),
+        &table,
+        case.duration,
+        case.interval,
+    );
+    let position = run.signal(0, |o| o.position);
+    let reference: Vec<f64> = inputs.iter().map(|i| i.axes[0].reference).collect();
+    let track = reconstruct(&times, &reference, &position, &params.x, 2e-4);
+    let simulated: Vec<[bool; 2]> = run
+        .outputs
+        .iter()
+        .map(|o| [o.axes[0].valve1 > 0.5, o.axes[0].valve2 > 0.5])
+        .collect();
+    let agree = track
+        .open
+        .iter()
+        .zip(&simulated)
+        .filter(|(a, b)| a == b)
+        .count();
+    let fraction = agree as f64 / times.len() as f64;
+    eprintln!(
+        "valve states agree on {:.1} % of the samples",
+        100.0 * fraction
+    );
+    assert!(fraction > 0.97, "{fraction}");
+    assert!(
+        track.transitions[0].len() > 100,
+        "the valves switch all the time"
+    );
+}

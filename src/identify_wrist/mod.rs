@@ -17,9 +17,17 @@
 //!    ([`regression`]: least squares with heteroskedasticity- and autocorrelation-consistent
 //!    standard errors, since smoothing correlates neighbouring samples).
 //!
-//! The result is, per candidate, a coefficient with its standard error: evidence to rank
-//! the candidates and a start for output-error polishing. Position-only data cannot be
-//! treated this way (no pressures); it needs output error with a state estimate.
+//! 4. [`shooting`]: multiple shooting, the model restarted from the measured state every
+//!    `horizon` samples (about one carrier period) and scored on its short predictions:
+//!    the score that compares the baseline with each candidate, smooth in the parameters
+//!    because the predictions stay phase-locked to the measured PWM.
+//!
+//! Equation error gives, per candidate, a coefficient with its standard error: evidence to
+//! rank the candidates and a start for the multiple-shooting fit. It is not conclusive on
+//! its own: a line (tube) or a sagging supply also shows up there as an apparent leak to
+//! the atmosphere, which the multiple-shooting score then rejects. Position-only data can be
+//! treated by neither (both restart or regress on the pressures); it needs output error
+//! with a state estimate.
 
 pub mod equation_error;
 pub mod regression;
