@@ -303,3 +303,47 @@ fn valve_states_reconstructed_from_the_position_match_the_simulated_valves() {
         "the valves switch all the time"
     );
 }
+
+#[test]
+fn fitted_candidates_name_every_true_effect_and_none_on_the_null_record() {
+    use vibratory_wrist::identify_wrist::candidates::fit_all;
+    let mut lines = String::new();
+    for case in standard_cases().into_iter().filter(|c| c.pressures) {
+        let record = record(&case);
+        let (_, fitted) =
+            fit_all(&record, &true_baseline(), &ShootingSettings::default()).expect("scored");
+        let best = &fitted[0];
+        lines.push_str(&format!(
+            "{:<42} {} = {:.3e}: {:.2} (next {} {:.2})\n",
+            case.name, best.effect, best.value, best.score, fitted[1].effect, fitted[1].score
+        ));
+        match case.effect {
+            Some(effect) => {
+                assert_eq!(best.effect, effect.candidate(), "{}", case.name);
+                assert!(best.score < 0.75, "{}: {}", case.name, best.score);
+            }
+            None => assert!(best.score > 0.9, "null: {} {}", best.effect, best.score),
+        }
+        // Where the truth has a lumped equivalent, the fitted value is close to it: the
+        // line's total volume, and a second-order sensor's delay 2 zeta / omega.
+        match case.effect {
+            Some(TrueEffect::SegmentedLine) => {
+                assert!(
+                    (best.value / truth::LINE_VOLUME - 1.0).abs() < 0.25,
+                    "{}",
+                    best.value
+                )
+            }
+            Some(TrueEffect::SecondOrderSensor) => {
+                let delay = 2.0 * truth::SENSOR_DAMPING / truth::SENSOR_OMEGA;
+                assert!(
+                    (best.value / delay - 1.0).abs() < 0.25,
+                    "{} vs {delay}",
+                    best.value
+                )
+            }
+            _ => {}
+        }
+    }
+    eprintln!("{lines}");
+}

@@ -29,6 +29,7 @@
 //! treated by neither (both restart or regress on the pressures); it needs output error
 //! with a state estimate.
 
+pub mod candidates;
 pub mod equation_error;
 pub mod regression;
 pub mod shooting;

@@ -1,0 +1,268 @@
+//! The candidate library on wrist data: each effect of `formats.md` section 3 with the
+//! parameter that sets its strength, fitted by the multiple-shooting score ([`shooting`]).
+//!
+//! The fit of one candidate is one-dimensional: a coarse grid over the parameter's range
+//! (logarithmic for rates and conductances), then golden-section refinement around the best
+//! grid point. Candidates run in parallel (rayon). A candidate's score is its
+//! prediction error relative to the baseline's, averaged over the measured columns (1:
+//! no better; below 1: better). Calibrating the baseline parameters (friction, viscous, ...)
+//! comes before this and is not done here.
+//!
+//! [`shooting`]: super::shooting
+
+use rayon::prelude::*;
+
+use super::shooting::{prediction_error, PredictionError, Settings};
+use crate::io::data::Record;
+use crate::model::WristParams;
+use crate::solver::SolverSettings;
+
+/// How a candidate's parameter is searched.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Scale {
+    Linear,
+    Logarithmic,
+}
+
+impl Scale {
+    /// The search coordinate of a parameter value.
+    fn coordinate(self, value: f64) -> f64 {
+        match self {
+            Scale::Linear => value,
+            Scale::Logarithmic => value.ln(),
+        }
+    }
+
+    /// The parameter value of a search coordinate.
+    fn value_at(self, u: f64) -> f64 {
+        match self {
+            Scale::Linear => u,
+            Scale::Logarithmic => u.exp(),
+        }
+    }
+}
+
+/// One candidate: its effect name, the parameter that sets its strength on both axes, the
+/// range searched, and the other parameters it needs (fixed).
+#[derive(Debug, Clone, Copy)]
+pub struct Candidate {
+    pub effect: &'static str,
+    /// Parameter name without the axis prefix (`internal_leakage`) or a wrist-wide one.
+    pub parameter: &'static str,
+    pub per_axis: bool,
+    pub range: (f64, f64),
+    pub scale: Scale,
+    /// Fixed companions: (name, per_axis, value).
+    pub fixed: &'static [(&'static str, bool, f64)],
+}
+
+/// The library. Ranges are the physically plausible ones for the paper's rig; fixed
+/// companions are typical values (the line's and the supply's second parameter), which a
+/// later joint fit may free.
+pub const LIBRARY: [Candidate; 9] = [
+    Candidate {
+        effect: "supply_dynamics",
+        parameter: "supply_orifice_area",
+        per_axis: false,
+        range: (1e-9, 1e-6),
+        scale: Scale::Logarithmic,
+        fixed: &[("supply_volume", false, 3e-5)],
+    },
+    Candidate {
+        effect: "internal_leakage",
+        parameter: "internal_leakage",
+        per_axis: true,
+        range: (1e-13, 1e-9),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+    },
+    Candidate {
+        effect: "external_leakage",
+        parameter: "external_leakage",
+        per_axis: true,
+        range: (1e-13, 1e-9),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+    },
+    Candidate {
+        effect: "heat_transfer",
+        parameter: "wall_heat_conductance",
+        per_axis: true,
+        range: (1e-3, 1.0),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+    },
+    Candidate {
+        effect: "tube_dynamics",
+        parameter: "tube_volume",
+        per_axis: true,
+        range: (2e-8, 6e-7),
+        scale: Scale::Logarithmic,
+        fixed: &[("tube_time_constant", true, 2.5e-3)],
+    },
+    Candidate {
+        effect: "valve_dynamics",
+        parameter: "valve_time_constant",
+        per_axis: true,
+        range: (1e-4, 2e-2),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+    },
+    Candidate {
+        effect: "sensor_lag",
+        parameter: "sensor_time_constant",
+        per_axis: true,
+        range: (1e-4, 2e-2),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+    },
+    Candidate {
+        effect: "constant_load",
+        parameter: "constant_load",
+        per_axis: true,
+        range: (-20.0, 20.0),
+        scale: Scale::Linear,
+        fixed: &[],
+    },
+    Candidate {
+        effect: "pressure_dependent_friction",
+        parameter: "friction_pressure_coefficient",
+        per_axis: true,
+        range: (1e-8, 1e-4),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+    },
+];
+
+impl Candidate {
+    /// `params` with this candidate at `value` (and its fixed companions), through the
+    /// variable table, on every axis.
+    pub fn apply(&self, params: &WristParams, value: f64) -> WristParams {
+        let mut c = crate::simulation::Configuration {
+            params: *params,
+            solver: SolverSettings::default(),
+        };
+        let mut set = |name: &str, per_axis: bool, v: f64| {
+            let names: Vec<String> = if per_axis {
+                crate::variables::AXIS_NAMES
+                    .iter()
+                    .map(|prefix| format!("{prefix}.{name}"))
+                    .collect()
+            } else {
+                vec![name.to_string()]
+            };
+            for n in names {
+                let variable = crate::variables::by_name(&n).expect("a parameter of the table");
+                variable.set_parameter(&mut c, v);
+            }
+        };
+        for &(name, per_axis, v) in self.fixed {
+            set(name, per_axis, v);
+        }
+        set(self.parameter, self.per_axis, value);
+        c.params
+    }
+}
+
+/// A fitted candidate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fitted {
+    pub effect: &'static str,
+    pub parameter: &'static str,
+    pub value: f64,
+    /// Prediction error relative to the baseline's (mean over measured columns).
+    pub score: f64,
+    pub error: PredictionError,
+}
+
+/// Mean over columns of `e / base`.
+pub fn relative(e: &PredictionError, base: &PredictionError) -> f64 {
+    let ratios: Vec<f64> = base
+        .rms
+        .iter()
+        .filter_map(|(c, b)| e.of(c).map(|v| v / b.max(f64::MIN_POSITIVE)))
+        .collect();
+    ratios.iter().sum::<f64>() / ratios.len().max(1) as f64
+}
+
+/// Fits every candidate of `LIBRARY` on `record` on top of `params`, best first. `None`
+/// when the record cannot be scored (no axis with position and pressures).
+pub fn fit_all(
+    record: &Record,
+    params: &WristParams,
+    settings: &Settings,
+) -> Option<(PredictionError, Vec<Fitted>)> {
+    let solver = SolverSettings::default();
+    let base = prediction_error(record, params, solver, settings)?;
+    let mut fitted: Vec<Fitted> = LIBRARY
+        .par_iter()
+        .map(|candidate| fit_one(record, params, settings, candidate, &base))
+        .collect();
+    fitted.sort_by(|a, b| a.score.total_cmp(&b.score));
+    Some((base, fitted))
+}
+
+/// Grid then golden section on one candidate.
+fn fit_one(
+    record: &Record,
+    params: &WristParams,
+    settings: &Settings,
+    candidate: &Candidate,
+    base: &PredictionError,
+) -> Fitted {
+    let solver = SolverSettings::default();
+    let (lo, hi) = candidate.range;
+    let scale = candidate.scale;
+    let to = |v: f64| scale.coordinate(v);
+    let from = |u: f64| scale.value_at(u);
+    let evaluate = |u: f64| {
+        let value = from(u);
+        let e = prediction_error(record, &candidate.apply(params, value), solver, settings)
+            .expect("scored once, scored always");
+        (relative(&e, base), e)
+    };
+    let (a, b) = (to(lo), to(hi));
+    let points = 7;
+    let grid: Vec<f64> = (0..points)
+        .map(|k| a + (b - a) * k as f64 / (points - 1) as f64)
+        .collect();
+    let scores: Vec<(f64, PredictionError)> = grid.iter().map(|&u| evaluate(u)).collect();
+    let best = (0..points)
+        .min_by(|&i, &j| scores[i].0.total_cmp(&scores[j].0))
+        .expect("a grid");
+    let (mut left, mut right) = (
+        grid[best.saturating_sub(1)],
+        grid[(best + 1).min(points - 1)],
+    );
+    let mut best_u = grid[best];
+    let (mut best_score, mut best_error) = scores[best].clone();
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let mut x1 = right - ratio * (right - left);
+    let mut x2 = left + ratio * (right - left);
+    let (mut f1, mut f2) = (evaluate(x1), evaluate(x2));
+    for _ in 0..6 {
+        if f1.0 < f2.0 {
+            right = x2;
+            (x2, f2) = (x1, f1);
+            x1 = right - ratio * (right - left);
+            f1 = evaluate(x1);
+        } else {
+            left = x1;
+            (x1, f1) = (x2, f2);
+            x2 = left + ratio * (right - left);
+            f2 = evaluate(x2);
+        }
+    }
+    for (u, f) in [(x1, f1), (x2, f2)] {
+        if f.0 < best_score {
+            (best_u, best_score, best_error) = (u, f.0, f.1);
+        }
+    }
+    Fitted {
+        effect: candidate.effect,
+        parameter: candidate.parameter,
+        value: from(best_u),
+        score: best_score,
+        error: best_error,
+    }
+}
