@@ -167,7 +167,7 @@ fn fig6_magnitudes_agree_between_the_solvers_within_the_rk4_error() {
 }
 
 /// Reference steps beyond the stroke, a ramp and a load: every output stays finite, the
-/// piston inside its stroke (at an end stop exactly, at rest), the pressures between the
+/// piston inside its stroke (at an end stop, never moving into it), the pressures between the
 /// atmosphere and the supply (adiabatic compression can overshoot a little).
 #[test]
 fn no_nan_and_physical_bounds_under_steps_ramps_and_end_stops() {
@@ -211,7 +211,11 @@ fn no_nan_and_physical_bounds_under_steps_ramps_and_end_stops() {
             );
             if a.position.abs() == h {
                 reached_stop = true;
-                assert_eq!(a.velocity, 0.0, "moving at the end stop at {t}");
+                assert!(
+                    a.velocity * a.position <= 0.0,
+                    "moving into the end stop at {t}: v = {}",
+                    a.velocity
+                );
             }
             for pressure in [a.p1, a.p2] {
                 assert!(

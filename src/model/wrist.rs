@@ -1,17 +1,26 @@
 //! The two-axis wrist: two independent axes (x and y), each with its own parameters, sharing
-//! the supply and the atmosphere. The paper couples nothing else between the axes.
+//! the supply and the atmosphere. The paper couples nothing else between the axes; the
+//! optional `supply_dynamics` effect (issue 4, `supply.rs`) couples them through the supply
+//! volume they share.
 
 use super::axis::{
     AxisDiscrete, AxisInput, AxisModel, AxisSignals, AxisState, SlipHold, AXIS_STATES,
 };
+use super::orifice::OrificeLaw;
 use super::params::WristParams;
+use super::supply::Supply;
 
 /// Number of axes.
 pub const AXES: usize = 2;
 /// Number of continuous states of the wrist.
-pub const STATES: usize = AXES * AXIS_STATES;
+pub const STATES: usize = AXES * AXIS_STATES + 1;
+/// Index of the supply pressure (Pa) in the wrist state, after the axes; it stays at Ps
+/// unless `supply_dynamics` is on.
+pub const SUPPLY: usize = AXES * AXIS_STATES;
 
-/// Continuous state: axis x in `[0..5]`, axis y in `[5..10]` (layout of `axis.rs`).
+/// Continuous state: axis x in `[0..AXIS_STATES]`, axis y in
+/// `[AXIS_STATES..2 AXIS_STATES]` (layout of `axis.rs`), then the supply pressure at
+/// [`SUPPLY`].
 pub type ContinuousState = [f64; STATES];
 
 /// Inputs of the wrist, per axis (index 0 = x, 1 = y).
@@ -55,6 +64,7 @@ fn axis_slice_mut(y: &mut ContinuousState, i: usize) -> &mut AxisState {
 pub struct Wrist {
     pub params: WristParams,
     pub axes: [AxisModel; AXES],
+    pub supply: Supply,
 }
 
 impl Wrist {
@@ -67,9 +77,18 @@ impl Wrist {
                 params.atmospheric_pressure,
             )
         };
+        let gas = &params.gas;
+        let supply = Supply::new(
+            params.supply_pressure,
+            params.supply_volume,
+            params.supply_orifice_area,
+            gas.heat_capacity_ratio * gas.gas_constant * gas.supply_temperature,
+            OrificeLaw::new(gas),
+        );
         Self {
             axes: [axis(&params.x), axis(&params.y)],
             params,
+            supply,
         }
     }
 
@@ -82,6 +101,7 @@ impl Wrist {
             axis_slice_mut(&mut y, i).copy_from_slice(&ya);
             discrete[i] = da;
         }
+        y[SUPPLY] = self.params.supply_pressure;
         WristState { y, discrete }
     }
 
@@ -94,10 +114,28 @@ impl Wrist {
         inputs: &Inputs,
         dy: &mut ContinuousState,
     ) {
+        let supply = self.supply_pressure_of(y);
+        let mut drawn = 0.0;
         for (i, axis) in self.axes.iter().enumerate() {
-            let mut da = [0.0; AXIS_STATES];
-            axis.derivatives(axis_slice(y, i), &discrete[i], inputs.axes[i], &mut da);
-            axis_slice_mut(dy, i).copy_from_slice(&da);
+            let input = inputs.axes[i];
+            let da = axis_slice_mut(dy, i);
+            drawn += axis.derivatives_supplied(axis_slice(y, i), &discrete[i], input, supply, da);
+        }
+        dy[SUPPLY] = if self.supply.is_dynamic() {
+            self.supply.pressure_rate(y[SUPPLY], drawn)
+        } else {
+            0.0
+        };
+    }
+
+    /// The pressure at the valves' supply ports, Pa: Ps, or the supply volume's pressure
+    /// under `supply_dynamics`.
+    #[inline]
+    pub fn supply_pressure_of(&self, y: &ContinuousState) -> f64 {
+        if self.supply.is_dynamic() {
+            y[SUPPLY]
+        } else {
+            self.params.supply_pressure
         }
     }
 
@@ -166,7 +204,9 @@ impl Wrist {
         std::array::from_fn(|i| self.axes[i].slip_hold(state.axis(i), inputs.axes[i]))
     }
 
-    /// Right-hand side with the discrete state and the friction branches held.
+    /// Right-hand side with the discrete state and the friction branches held: the model's
+    /// `derivatives` (every effect that is on included), with the sliding acceleration of
+    /// each axis taken on its held branch of the Fig. 4 law.
     #[inline]
     pub fn derivatives_held(
         &self,
@@ -176,11 +216,12 @@ impl Wrist {
         holds: &[SlipHold; AXES],
         dy: &mut ContinuousState,
     ) {
+        self.derivatives(y, discrete, inputs, dy);
         for (i, axis) in self.axes.iter().enumerate() {
-            let mut da = [0.0; AXIS_STATES];
-            let input = inputs.axes[i];
-            axis.derivatives_held(axis_slice(y, i), &discrete[i], input, &holds[i], &mut da);
-            axis_slice_mut(dy, i).copy_from_slice(&da);
+            let ya = axis_slice(y, i);
+            if let Some(a) = axis.held_acceleration(ya, &discrete[i], inputs.axes[i], &holds[i]) {
+                dy[i * AXIS_STATES + super::axis::V] = a;
+            }
         }
     }
 
@@ -255,12 +296,24 @@ impl Wrist {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// Nominal magnitude of every state (for absolute tolerances).
+    /// Brings an interpolated state back into the stroke: between a solver's steps the
+    /// piston position is read from an interpolant, which may pass an end stop by its
+    /// (tolerated) error while the integrated solution does not.
+    pub fn confine(&self, y: &mut ContinuousState) {
+        for (i, axis) in self.axes.iter().enumerate() {
+            let h = axis.piston.half_stroke;
+            let x = &mut y[i * AXIS_STATES + super::axis::X];
+            *x = x.clamp(-h, h);
+        }
+    }
+
+    /// Nominal magnitude of every state (for absolute tolerances); the supply's is Ps.
     pub fn state_scales(&self) -> ContinuousState {
         let mut s = [0.0; STATES];
         for (i, axis) in self.axes.iter().enumerate() {
             axis_slice_mut(&mut s, i).copy_from_slice(&axis.state_scales());
         }
+        s[SUPPLY] = self.params.supply_pressure;
         s
     }
 

@@ -187,7 +187,7 @@ impl EventIntegrator {
         while self.t < t_end {
             self.step(wrist, inputs);
         }
-        self.write_state_at(t_end, state);
+        self.write_state_at(wrist, t_end, state);
         let report = self.reported.get_or_insert(Report {
             time: t_end,
             state: *state,
@@ -254,11 +254,13 @@ impl EventIntegrator {
         (limit.max(MIN_PREDICTED * h), g0)
     }
 
-    /// Writes the state at `t` in the last step (or the current state at its end).
-    fn write_state_at(&self, t: f64, state: &mut WristState) {
+    /// Writes the state at `t` in the last step (or the current state at its end). An
+    /// interpolated state is confined to the model's domain (`Wrist::confine`).
+    fn write_state_at(&self, wrist: &Wrist, t: f64, state: &mut WristState) {
         match &self.segment {
             Some(s) if t < self.t => {
                 state.y = s.dense.at(t);
+                wrist.confine(&mut state.y);
                 for (i, d) in state.discrete.iter_mut().enumerate() {
                     *d = match s.switches[i] {
                         Some((ts, switched)) if ts <= t => switched,
@@ -454,10 +456,25 @@ impl Search<'_> {
             let y = if s >= t1 { *y1 } else { self.dense.at(s) };
             let g = self.indicators(inputs, s, &y);
             if g.iter().any(|&v| v < 0.0) {
-                let root = (0..INDICATORS)
+                let mut root = (0..INDICATORS)
                     .filter(|&i| g[i] < 0.0)
                     .map(|i| self.refine(inputs, i, s_prev, g_prev[i], s, g[i]))
                     .fold(s, f64::min);
+                // An indicator can dip below zero and come back between two samples (x
+                // grazing an end stop reverses v inside the interval): whatever is
+                // negative at the root crossed before it, so look again before it.
+                for _ in 0..INDICATORS {
+                    let y = if root >= t1 { *y1 } else { self.dense.at(root) };
+                    let g_root = self.indicators(inputs, root, &y);
+                    let earlier = (0..INDICATORS)
+                        .filter(|&i| g_root[i] < 0.0 && g_prev[i] >= 0.0)
+                        .map(|i| self.refine(inputs, i, s_prev, g_prev[i], root, g_root[i]))
+                        .fold(root, f64::min);
+                    if earlier >= root - ROOT_TOLERANCE {
+                        break;
+                    }
+                    root = earlier;
+                }
                 return Some(root);
             }
             if s >= t1 {
