@@ -4,11 +4,13 @@
 //! - [`solver`]: the integrators.
 //! - [`simulation`]: inputs -> model -> solver -> outputs.
 //! - [`io`]: rig settings, data and output files.
+//! - [`identify`]: residual analysis, candidate effects, fitting, reports.
 //! - [`plot`]: PNG plots.
 //! - [`cli`]: the `wrist` command.
 //! - [`variables`]: the one table of every parameter, input and output.
 
 pub mod cli;
+pub mod identify;
 pub mod io;
 pub mod model;
 pub mod plot;

@@ -1,6 +1,7 @@
 //! The `wrist` command: one file per subcommand. The CLI parses arguments, reads files and
 //! calls the library; it holds no physics.
 
+pub mod identify;
 pub mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -20,11 +21,13 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     Simulate(simulate::Args),
+    Identify(identify::Args),
 }
 
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Identify(args) => identify::run(args),
     }
 }

@@ -1,0 +1,143 @@
+//! `wrist identify`: what does the paper's model miss in measured data, and how much better
+//! is it once that is added. Two experiment kinds (`formats.md` sections 3 and 4):
+//!
+//! ```text
+//! wrist identify --data MEASURED.csv --config RIG.toml --report REPORT.json \
+//!                [--plots DIR] [--calibrated CALIBRATED.toml]
+//! wrist identify --friction-rig FILE... --bore 0.025 --report REPORT.json [--plots DIR]
+//! ```
+//!
+//! The report is written last and atomically: on any error there is no report file.
+
+use std::path::PathBuf;
+
+use crate::identify::friction_rig::{self, Options};
+use crate::identify::plots;
+use crate::identify::report::{Criteria, Report};
+
+/// Identify the effect the model lacks from measured data, with evidence.
+///
+/// Fits the baseline model, analyses its residual, fits each candidate effect, scores all on
+/// data the fits never saw and accepts the best only when it clearly earns its place
+/// (`"effect": null` otherwise). Writes a JSON report and prints a before/after table.
+#[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("kind").required(true).args(["data", "friction_rig"])))]
+pub struct Args {
+    /// Measured wrist record (CSV, formats.md section 1).
+    #[arg(long, value_name = "MEASURED.csv", requires = "config")]
+    pub data: Option<PathBuf>,
+    /// Rig settings of the measured record (TOML, formats.md section 2).
+    #[arg(long, value_name = "RIG.toml", requires = "data")]
+    pub config: Option<PathBuf>,
+    /// Where to write the calibrated rig settings (with --data).
+    #[arg(long, value_name = "CALIBRATED.toml", requires = "data")]
+    pub calibrated: Option<PathBuf>,
+    /// Friction-rig files (formats.md section 4), all pressure levels of one seal type;
+    /// fitted jointly.
+    #[arg(long = "friction-rig", value_name = "FILE", num_args = 1.., requires = "bore")]
+    pub friction_rig: Vec<PathBuf>,
+    /// Bore diameter of the friction-rig cylinder, m.
+    #[arg(long, value_name = "M")]
+    pub bore: Option<f64>,
+    /// Identification report (JSON, formats.md section 3).
+    #[arg(long, value_name = "REPORT.json")]
+    pub report: PathBuf,
+    /// Directory for PNG plots (created if missing).
+    #[arg(long, value_name = "DIR")]
+    pub plots: Option<PathBuf>,
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    if args.data.is_some() {
+        return wrist_data(&args);
+    }
+    friction_rig(&args)
+}
+
+/// Identification on wrist records: not built yet. It fails before reading anything, so no
+/// file is written.
+fn wrist_data(_args: &Args) -> Result<(), String> {
+    Err(
+        "wrist identify --data: identification on measured wrist records is not yet \
+         implemented; only the friction-rig kind (--friction-rig FILE... --bore M) is \
+         available"
+            .to_string(),
+    )
+}
+
+fn friction_rig(args: &Args) -> Result<(), String> {
+    let bore = args.bore.unwrap_or(f64::NAN);
+    if !(bore > 0.0 && bore.is_finite()) {
+        return Err(format!(
+            "--bore must be a positive diameter in m, got {bore}"
+        ));
+    }
+    let files = args
+        .friction_rig
+        .iter()
+        .map(|path| friction_rig::load(path))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
+    let options = Options {
+        bore,
+        criteria: Criteria::default(),
+    };
+    let identification = friction_rig::identify(&files, &options).map_err(|e| e.to_string())?;
+    if let Some(dir) = &args.plots {
+        plots::write(dir, &identification).map_err(|e| e.to_string())?;
+    }
+    identification
+        .report
+        .write(&args.report)
+        .map_err(|e| e.to_string())?;
+    print!("{}", table(&identification.report));
+    Ok(())
+}
+
+/// The short before/after table printed after a run.
+pub fn table(report: &Report) -> String {
+    let column = friction_rig::COLUMN;
+    let after_name = report.effect.as_deref().unwrap_or("none accepted");
+    let get =
+        |values: &crate::identify::report::Values| values.get(column).copied().unwrap_or(f64::NAN);
+    let mut out = format!(
+        "{} samples ({} fit, {} validation); column {column} (N)\n",
+        report.samples, report.fit_samples, report.validation_samples
+    );
+    out += &format!("{:<22}{:>14}{:>14}\n", "", "baseline", "after");
+    out += &format!(
+        "{:<22}{:>14.4}{:>14.4}\n",
+        "fit RMSE",
+        get(&report.baseline.rmse),
+        get(&report.after.rmse)
+    );
+    out += &format!(
+        "{:<22}{:>14.4}{:>14.4}\n",
+        "validation RMSE",
+        get(&report.baseline.validation_rmse),
+        get(&report.after.validation_rmse)
+    );
+    out += &format!(
+        "{:<22}{:>14.3}{:>14.3}\n",
+        "residual whiteness",
+        get(&report.baseline.residual_whiteness),
+        get(&report.after.residual_whiteness)
+    );
+    out += &format!("effect: {after_name}\n");
+    out += "candidates (rank by residual score):\n";
+    let mut candidates: Vec<_> = report.candidates.iter().collect();
+    candidates.sort_by_key(|c| c.rank);
+    for c in candidates {
+        out += &format!(
+            "  {}. {:<30} score {:.3}  validation RMSE {:.4} ({:+.1} %)  {}\n",
+            c.rank,
+            c.effect,
+            c.residual_score,
+            get(&c.validation_rmse),
+            -100.0 * c.validation_improvement,
+            if c.accepted { "ACCEPTED" } else { "" }
+        );
+    }
+    out += &format!("{}\n", report.confidence.statement);
+    out
+}

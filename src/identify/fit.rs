@@ -1,0 +1,263 @@
+//! Nonlinear least squares: Levenberg-Marquardt (the `levenberg-marquardt` crate, MINPACK's
+//! algorithm on nalgebra) with a finite-difference Jacobian, scaled and sign-constrained
+//! parameters, and several starts where the problem is not convex.
+//!
+//! Parameters are fitted in scaled internal coordinates z so that every one is of order 1:
+//! a free parameter is `theta = scale * z`, a non-negative one `theta = scale * z^2` (it can
+//! reach 0 exactly, never go below). The caller gives each parameter a typical magnitude.
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::{DMatrix, DVector, Dyn, Owned};
+use rayon::prelude::*;
+
+/// One parameter to fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameter {
+    pub name: String,
+    pub start: f64,
+    /// Typical magnitude (> 0); sets the finite-difference step and the conditioning.
+    pub scale: f64,
+    pub non_negative: bool,
+}
+
+impl Parameter {
+    pub fn free(name: &str, start: f64, scale: f64) -> Self {
+        Self {
+            name: name.to_string(),
+            start,
+            scale,
+            non_negative: false,
+        }
+    }
+
+    pub fn non_negative(name: &str, start: f64, scale: f64) -> Self {
+        Self {
+            non_negative: true,
+            ..Self::free(name, start, scale)
+        }
+    }
+
+    fn to_internal(&self, theta: f64) -> f64 {
+        if self.non_negative {
+            (theta.max(0.0) / self.scale).sqrt()
+        } else {
+            theta / self.scale
+        }
+    }
+
+    fn to_physical(&self, z: f64) -> f64 {
+        if self.non_negative {
+            self.scale * z * z
+        } else {
+            self.scale * z
+        }
+    }
+}
+
+/// Result of a fit.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fit {
+    /// Fitted parameters, physical units, in the order given.
+    pub params: Vec<f64>,
+    /// Sum of squared residuals at the optimum.
+    pub sum_of_squares: f64,
+    pub residual_count: usize,
+    /// Whether Levenberg-Marquardt reported a regular termination.
+    pub converged: bool,
+    pub evaluations: usize,
+}
+
+impl Fit {
+    pub fn rmse(&self) -> f64 {
+        (self.sum_of_squares / self.residual_count.max(1) as f64).sqrt()
+    }
+
+    /// Bayesian information criterion `n ln(RSS/n) + k ln n` (Gaussian errors, k fitted
+    /// parameters). With coloured residuals it overstates the evidence: compare BICs, do not
+    /// read them as probabilities.
+    pub fn bic(&self) -> f64 {
+        bic(self.sum_of_squares, self.residual_count, self.params.len())
+    }
+}
+
+/// BIC of a least-squares fit with `k` parameters on `n` residuals.
+pub fn bic(sum_of_squares: f64, n: usize, k: usize) -> f64 {
+    let n = n.max(1) as f64;
+    n * (sum_of_squares.max(f64::MIN_POSITIVE) / n).ln() + k as f64 * n.ln()
+}
+
+struct Problem<'a, R> {
+    residual: &'a R,
+    parameters: &'a [Parameter],
+    n_residuals: usize,
+    z: DVector<f64>,
+}
+
+impl<R: Fn(&[f64], &mut [f64])> Problem<'_, R> {
+    fn physical(&self, z: &DVector<f64>) -> Vec<f64> {
+        self.parameters
+            .iter()
+            .zip(z.iter())
+            .map(|(p, &z)| p.to_physical(z))
+            .collect()
+    }
+
+    fn evaluate(&self, z: &DVector<f64>) -> Option<DVector<f64>> {
+        let mut out = vec![0.0; self.n_residuals];
+        (self.residual)(&self.physical(z), &mut out);
+        out.iter()
+            .all(|r| r.is_finite())
+            .then(|| DVector::from_vec(out))
+    }
+}
+
+impl<R: Fn(&[f64], &mut [f64])> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, R> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, z: &DVector<f64>) {
+        self.z.copy_from(z);
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.z.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        self.evaluate(&self.z)
+    }
+
+    /// Forward differences in the scaled coordinates (step 1e-7 of an order-1 quantity:
+    /// about the square root of the residuals' relative rounding error).
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        let h = 1e-7;
+        let at = self.evaluate(&self.z)?;
+        let mut jacobian = DMatrix::zeros(self.n_residuals, self.z.len());
+        for j in 0..self.z.len() {
+            let mut plus = self.z.clone();
+            plus[j] += h;
+            let column = (self.evaluate(&plus)? - &at) / h;
+            jacobian.set_column(j, &column);
+        }
+        Some(jacobian)
+    }
+}
+
+/// Minimises the sum of squares of `residual(params, out)` (which fills `out`, of length
+/// `n_residuals`) from the parameters' starts.
+pub fn least_squares<R>(residual: &R, n_residuals: usize, parameters: &[Parameter]) -> Fit
+where
+    R: Fn(&[f64], &mut [f64]),
+{
+    let z0 = DVector::from_iterator(
+        parameters.len(),
+        parameters.iter().map(|p| p.to_internal(p.start)),
+    );
+    let problem = Problem {
+        residual,
+        parameters,
+        n_residuals,
+        z: z0,
+    };
+    let (problem, report) = LevenbergMarquardt::new()
+        .with_patience(40)
+        .minimize(problem);
+    let params = problem.physical(&problem.z);
+    let sum_of_squares = problem
+        .evaluate(&problem.z)
+        .map_or(f64::INFINITY, |r| r.norm_squared());
+    Fit {
+        params,
+        sum_of_squares,
+        residual_count: n_residuals,
+        converged: report.termination.was_successful(),
+        evaluations: report.number_of_evaluations,
+    }
+}
+
+/// Fits from every start (each a full set of start values, in the order of `parameters`),
+/// in parallel, and keeps the lowest sum of squares.
+pub fn multi_start<R>(
+    residual: &R,
+    n_residuals: usize,
+    parameters: &[Parameter],
+    starts: &[Vec<f64>],
+) -> Fit
+where
+    R: Fn(&[f64], &mut [f64]) + Sync,
+{
+    starts
+        .par_iter()
+        .map(|start| {
+            let with_start: Vec<Parameter> = parameters
+                .iter()
+                .zip(start)
+                .map(|(p, &s)| Parameter {
+                    start: s,
+                    ..p.clone()
+                })
+                .collect();
+            least_squares(residual, n_residuals, &with_start)
+        })
+        .min_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares))
+        .unwrap_or_else(|| least_squares(residual, n_residuals, parameters))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recovers_an_exponential_decay() {
+        // y = 3 exp(-0.7 t) + 0.5, exact data: the fit must return the generating values.
+        let t: Vec<f64> = (0..50).map(|i| i as f64 * 0.1).collect();
+        let y: Vec<f64> = t.iter().map(|t| 3.0 * (-0.7 * t).exp() + 0.5).collect();
+        let residual = |p: &[f64], out: &mut [f64]| {
+            for ((o, t), y) in out.iter_mut().zip(&t).zip(&y) {
+                *o = p[0] * (-p[1] * t).exp() + p[2] - y;
+            }
+        };
+        let parameters = [
+            Parameter::free("a", 1.0, 1.0),
+            Parameter::non_negative("k", 0.1, 1.0),
+            Parameter::free("c", 0.0, 1.0),
+        ];
+        let fit = least_squares(&residual, t.len(), &parameters);
+        for (got, want) in fit.params.iter().zip([3.0, 0.7, 0.5]) {
+            assert!((got - want).abs() < 1e-6, "{:?}", fit.params);
+        }
+        assert!(fit.rmse() < 1e-8);
+    }
+
+    #[test]
+    fn a_non_negative_parameter_stops_at_zero() {
+        // The unconstrained optimum is -2; the constrained one is 0.
+        let residual = |p: &[f64], out: &mut [f64]| {
+            out[0] = p[0] + 2.0;
+        };
+        let fit = least_squares(&residual, 1, &[Parameter::non_negative("a", 1.0, 1.0)]);
+        assert!(fit.params[0] >= 0.0 && fit.params[0] < 1e-6, "{:?}", fit);
+    }
+
+    #[test]
+    fn multi_start_escapes_a_local_minimum() {
+        // r0 = (p - 2)(p + 2.2) vanishes at 2 and -2.2; r1 = 0.3 (p - 2) makes p = 2 the only
+        // zero-cost minimum, leaving a local one near -2.2 that traps a start at -3.
+        let residual = |p: &[f64], out: &mut [f64]| {
+            out[0] = (p[0] - 2.0) * (p[0] + 2.2);
+            out[1] = 0.3 * (p[0] - 2.0);
+        };
+        let parameters = [Parameter::free("p", -3.0, 1.0)];
+        let single = least_squares(&residual, 2, &parameters);
+        let multi = multi_start(&residual, 2, &parameters, &[vec![-3.0], vec![3.0]]);
+        assert!(single.sum_of_squares > 1e-3, "{single:?}");
+        assert!((multi.params[0] - 2.0).abs() < 1e-6, "{multi:?}");
+    }
+
+    #[test]
+    fn bic_penalises_parameters() {
+        assert!(bic(1.0, 100, 3) > bic(1.0, 100, 2));
+        assert!((bic(100.0, 100, 0) - 0.0).abs() < 1e-12);
+    }
+}

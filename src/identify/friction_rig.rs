@@ -1,0 +1,898 @@
+//! The friction-rig experiment (`formats.md` section 4): a cylinder pulled in and out through
+//! its stroke by a test machine at constant chamber pressure, one file per pressure level.
+//!
+//! # File format
+//! Whitespace separated, no header, 7 numeric columns: time (ms), laser (V), pressure (V),
+//! force (V), position (mm), chamber pressure (bar, gauge), machine force (N). Blank lines
+//! are skipped; any other row with a non-numeric or non-finite cell, fewer or more than 7
+//! cells, or a time that does not increase is an error naming the file and the line.
+//! The first [`START_UP_SAMPLES`] rows are dropped as start-up values, as the data's authors
+//! do (Zillen et al., README of the data).
+//!
+//! # Friction and its sign
+//! The data's authors define friction as `p A - F` (A = pi (bore/2)^2, p = bar * 1e5 Pa). On
+//! these files `p A - F` is negative while the position increases and positive while it
+//! decreases: the machine pushes harder than the air while it drives the piston towards
+//! larger positions. The force against the motion (eq. 9's `Fr`, which has the sign of the
+//! velocity) is therefore `Fr = F - p A`, and that is the signal fitted here
+//! (`pA_minus_F = -Fr`).
+//!
+//! # Velocity
+//! The position (0.001 mm resolution, occasional single-sample spikes) is first median
+//! filtered over 5 samples (removes the spikes), then differentiated by a local quadratic
+//! least-squares fit over +-8 samples (about +-80 ms) at the actual sample times: the
+//! Savitzky-Golay derivative, generalised to the rig's slightly uneven sampling.
+//!
+//! # What is fitted
+//! Samples slower than [`MIN_SPEED`] are left out: they are the reversals at the ends of the
+//! stroke, where the seal is in pre-sliding (elastic) deformation and friction is not a
+//! function of velocity at all, which no static friction-velocity law (Fig. 4 included) can
+//! describe. Runs are found from the position signal (see [`split_runs`]); the last 30 % of
+//! the runs of every file (runs 8-10 of ten) are the validation part, never used in a fit.
+
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+
+use super::fit::{self, Parameter};
+use super::report::{
+    self, Candidate, Confidence, Criteria, DataSource, ModelSummary, Report, Score, Values, Window,
+};
+use super::residual;
+use crate::io::{FileError, Location};
+use crate::model::friction::FrictionLaw;
+
+/// Rows dropped at the start of every file (the authors' start-up values).
+pub const START_UP_SAMPLES: usize = 15;
+/// Slowest speed fitted, m/s (see the module documentation).
+pub const MIN_SPEED: f64 = 2e-3;
+/// Share of each file's runs held out for validation (rounded, at least one run).
+pub const VALIDATION_FRACTION: f64 = 0.3;
+/// Half-width of the median filter and of the derivative window, samples.
+const MEDIAN_HALF_WIDTH: usize = 2;
+const DERIVATIVE_HALF_WIDTH: usize = 8;
+/// Name of the fitted column in the report.
+pub const COLUMN: &str = "friction";
+
+/// One row of a rig file, SI: s, m, Pa gauge, N.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Row {
+    pub time: f64,
+    pub position: f64,
+    pub pressure: f64,
+    pub force: f64,
+}
+
+/// A parsed rig file (start-up rows already dropped).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigFile {
+    pub path: PathBuf,
+    pub rows: Vec<Row>,
+}
+
+const COLUMNS: usize = 7;
+const COLUMN_NAMES: &str = "time (ms), laser (V), pressure (V), force (V), position (mm), \
+                            pressure (bar, gauge), force (N)";
+
+/// Reads and checks one rig file.
+pub fn load(path: &Path) -> Result<RigFile, FileError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?;
+    parse(path, &text)
+}
+
+/// Parses the text of a rig file (see the module documentation for the rules).
+pub fn parse(path: &Path, text: &str) -> Result<RigFile, FileError> {
+    let mut rows = Vec::new();
+    let mut previous_time: Option<f64> = None;
+    for (index, line) in text.lines().enumerate() {
+        let number = index + 1;
+        let error = |message: String| FileError::new(path, Location::Line(number), message);
+        if line.trim().is_empty() {
+            continue;
+        }
+        let cells: Vec<&str> = line.split_whitespace().collect();
+        if cells.len() != COLUMNS {
+            return Err(error(format!(
+                "{} columns, expected {COLUMNS}: {COLUMN_NAMES}",
+                cells.len()
+            )));
+        }
+        let mut values = [0.0; COLUMNS];
+        for (column, (cell, value)) in cells.iter().zip(values.iter_mut()).enumerate() {
+            *value = cell
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    error(format!(
+                        "column {}: \"{cell}\" is not a finite number",
+                        column + 1
+                    ))
+                })?;
+        }
+        let time = values[0];
+        if let Some(before) = previous_time.filter(|&t| time <= t) {
+            return Err(error(format!(
+                "time {time} ms does not increase (previous row: {before} ms)"
+            )));
+        }
+        previous_time = Some(time);
+        rows.push(Row {
+            time: time * 1e-3,
+            position: values[4] * 1e-3,
+            pressure: values[5] * 1e5,
+            force: values[6],
+        });
+    }
+    if rows.len() <= START_UP_SAMPLES + 2 * DERIVATIVE_HALF_WIDTH {
+        return Err(FileError::new(
+            path,
+            Location::File,
+            format!(
+                "{} data rows: too few (the first {START_UP_SAMPLES} are start-up values)",
+                rows.len()
+            ),
+        ));
+    }
+    rows.drain(..START_UP_SAMPLES);
+    Ok(RigFile {
+        path: path.to_path_buf(),
+        rows,
+    })
+}
+
+/// One prepared sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    pub time: f64,
+    pub position: f64,
+    pub velocity: f64,
+    /// Gauge pressure, Pa.
+    pub pressure: f64,
+    /// `Fr = F - p A`, N (the force against the motion).
+    pub friction: f64,
+    pub file: usize,
+    /// Run index within the file, 0-based.
+    pub run: usize,
+    pub validation: bool,
+    /// Fast enough to be fitted (|v| >= MIN_SPEED).
+    pub used: bool,
+}
+
+/// Median of the position over +-MEDIAN_HALF_WIDTH samples (shrinking at the ends).
+fn median_filter(x: &[f64]) -> Vec<f64> {
+    (0..x.len())
+        .map(|i| {
+            let lo = i.saturating_sub(MEDIAN_HALF_WIDTH);
+            let hi = (i + MEDIAN_HALF_WIDTH + 1).min(x.len());
+            let mut w = x[lo..hi].to_vec();
+            w.sort_by(f64::total_cmp);
+            w[w.len() / 2]
+        })
+        .collect()
+}
+
+/// Derivative at each sample of a local quadratic least-squares fit over
+/// +-DERIVATIVE_HALF_WIDTH samples at the actual times (Savitzky-Golay for uneven sampling).
+fn local_quadratic_derivative(t: &[f64], x: &[f64]) -> Vec<f64> {
+    (0..x.len())
+        .map(|i| {
+            let lo = i.saturating_sub(DERIVATIVE_HALF_WIDTH);
+            let hi = (i + DERIVATIVE_HALF_WIDTH + 1).min(x.len());
+            let mut normal = nalgebra::Matrix3::<f64>::zeros();
+            let mut rhs = nalgebra::Vector3::<f64>::zeros();
+            for j in lo..hi {
+                let d = t[j] - t[i];
+                let basis = nalgebra::Vector3::new(1.0, d, d * d);
+                normal += basis * basis.transpose();
+                rhs += basis * x[j];
+            }
+            normal
+                .lu()
+                .solve(&rhs)
+                .map_or(0.0, |coefficients| coefficients[1])
+        })
+        .collect()
+}
+
+/// Run boundaries (start index of each run, plus the end) from the smoothed position: a run
+/// is one stroke up and back down; it ends at the lowest point after the position falls
+/// through mid-stroke, i.e. at the lower reversal. The last run ends at the end of the file.
+pub fn split_runs(position: &[f64]) -> Vec<usize> {
+    let (lo, hi) = position
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    let mid = 0.5 * (lo + hi);
+    let crossings = |down: bool| -> Vec<usize> {
+        (1..position.len())
+            .filter(|&i| {
+                let (a, b) = (position[i - 1], position[i]);
+                if down {
+                    a >= mid && b < mid
+                } else {
+                    a < mid && b >= mid
+                }
+            })
+            .collect()
+    };
+    let (downs, ups) = (crossings(true), crossings(false));
+    let mut bounds = vec![0];
+    for &d in downs.iter().take(downs.len().saturating_sub(1)) {
+        let next_up = ups
+            .iter()
+            .copied()
+            .find(|&u| u > d)
+            .unwrap_or(position.len());
+        let lowest = (d..next_up)
+            .min_by(|&a, &b| position[a].total_cmp(&position[b]))
+            .unwrap_or(d);
+        bounds.push(lowest);
+    }
+    bounds.push(position.len());
+    bounds
+}
+
+/// Friction, velocity, runs and fit/validation split of one file.
+fn prepare(file: &RigFile, index: usize, area: f64) -> Result<(Vec<Sample>, usize), FileError> {
+    let t: Vec<f64> = file.rows.iter().map(|r| r.time).collect();
+    let x: Vec<f64> = file.rows.iter().map(|r| r.position).collect();
+    let smooth = median_filter(&x);
+    let v = local_quadratic_derivative(&t, &smooth);
+    let bounds = split_runs(&smooth);
+    let runs = bounds.len() - 1;
+    if runs < 2 {
+        return Err(FileError::new(
+            &file.path,
+            Location::File,
+            format!(
+                "found {runs} run(s) in the position signal; at least 2 strokes in and out \
+                 are needed to hold some out for validation"
+            ),
+        ));
+    }
+    let validation_runs = ((runs as f64 * VALIDATION_FRACTION).round() as usize).clamp(1, runs - 1);
+    let first_validation = runs - validation_runs;
+    let mut samples = Vec::with_capacity(file.rows.len());
+    for run in 0..runs {
+        let range = bounds[run]..bounds[run + 1];
+        for (row, &velocity) in file.rows[range.clone()].iter().zip(&v[range]) {
+            samples.push(Sample {
+                time: row.time,
+                position: row.position,
+                velocity,
+                pressure: row.pressure,
+                friction: row.force - row.pressure * area,
+                file: index,
+                run,
+                validation: run >= first_validation,
+                used: velocity.abs() >= MIN_SPEED,
+            });
+        }
+    }
+    Ok((samples, runs))
+}
+
+/// Candidate effects for this experiment. Each adds terms to the Fig. 4 law plus eq. 9's
+/// viscous `B v`; `None` is the baseline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Effect {
+    /// Coulomb and stiction levels linear in the chamber gauge pressure:
+    /// `Fcoul(p) = Fcoul + c_c p`, `Fstic(p) = Fstic + c_s p`. The seal's normal force is its
+    /// pre-squeeze plus the pressure acting on the seal's flank, so Coulomb friction
+    /// `mu N` grows linearly with p (Parker O-Ring Handbook ORD 5700: running friction =
+    /// compression part + `f_H` times the projected area; Belforte, Mattiazzo, Mauro and
+    /// Tokashiki, "Measurement of friction force in pneumatic cylinders", Tribotest 10
+    /// (2003): friction of pneumatic seals rises about linearly with pressure). Both levels
+    /// get a coefficient because breakaway and running friction need not scale alike.
+    PressureDependentFriction,
+    /// An undeclared steady force `F0` (a spring, gravity, a sensor offset). While sliding
+    /// it is the same as friction that is stronger in one direction than the other.
+    ConstantLoad,
+    /// The pressure acts on an area other than the nominal bore: `(A_eff - A) p`, a force
+    /// that grows with pressure but does not change sign with the motion (bore tolerance of
+    /// a printed cylinder, a gauge error). The honest rival of pressure-dependent friction.
+    EffectiveArea,
+    /// Coulomb friction varying along the stroke: `Fcoul + c_x (x - x_mid)` (bore taper,
+    /// wear, rod bending).
+    PositionDependentFriction,
+}
+
+impl Effect {
+    pub const ALL: [Effect; 4] = [
+        Effect::PressureDependentFriction,
+        Effect::ConstantLoad,
+        Effect::EffectiveArea,
+        Effect::PositionDependentFriction,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Effect::PressureDependentFriction => "pressure_dependent_friction",
+            Effect::ConstantLoad => "constant_load",
+            Effect::EffectiveArea => "effective_area",
+            Effect::PositionDependentFriction => "position_dependent_friction",
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            Effect::PressureDependentFriction => {
+                "Fcoul + c_c p and Fstic + c_s p in the Fig. 4 law (p gauge chamber pressure)"
+            }
+            Effect::ConstantLoad => {
+                "Fr(v) + F0: a steady undeclared force (or a direction asymmetry)"
+            }
+            Effect::EffectiveArea => {
+                "Fr(v) + dA p: the pressure acts on A + dA, not on the bore area"
+            }
+            Effect::PositionDependentFriction => "Fcoul + c_x (x - x_mid) in the Fig. 4 law",
+        }
+    }
+
+    /// The effect's own parameters (fitted along with the baseline's), starting at "absent".
+    fn parameters(self) -> Vec<Parameter> {
+        match self {
+            Effect::PressureDependentFriction => vec![
+                Parameter::free("coulomb_pressure_coefficient", 0.0, 1e-5),
+                Parameter::free("stiction_pressure_coefficient", 0.0, 1e-5),
+            ],
+            Effect::ConstantLoad => vec![Parameter::free("constant_load", 0.0, 1.0)],
+            Effect::EffectiveArea => vec![Parameter::free("area_correction", 0.0, 1e-5)],
+            Effect::PositionDependentFriction => {
+                vec![Parameter::free("coulomb_position_coefficient", 0.0, 100.0)]
+            }
+        }
+    }
+}
+
+/// Baseline parameters: the Fig. 4 law and eq. 9's viscous coefficient, all >= 0, named as
+/// the FMU parameters of an axis.
+fn baseline_parameters() -> Vec<Parameter> {
+    vec![
+        Parameter::non_negative("coulomb_friction", 3.0, 5.0),
+        Parameter::non_negative("stiction_friction", 3.0, 5.0),
+        Parameter::non_negative("stribeck_rate", 350.0, 300.0),
+        Parameter::non_negative("stribeck_velocity", 5.4e-3, 5e-3),
+        Parameter::non_negative("viscous_friction", 100.0, 300.0),
+    ]
+}
+
+/// Model of `Fr = F - p A` for one sample: Fig. 4 (sign of v times the magnitude) + B v
+/// (eq. 9), with the effect's terms. `theta` holds the baseline parameters then the
+/// effect's.
+fn predict(effect: Option<Effect>, theta: &[f64], s: &Sample, mid_position: f64) -> f64 {
+    let mut coulomb = theta[0];
+    let mut stiction = theta[1];
+    let mut offset = 0.0;
+    match effect {
+        None => {}
+        Some(Effect::PressureDependentFriction) => {
+            coulomb += theta[5] * s.pressure;
+            stiction += theta[6] * s.pressure;
+        }
+        Some(Effect::ConstantLoad) => offset = theta[5],
+        Some(Effect::EffectiveArea) => offset = theta[5] * s.pressure,
+        Some(Effect::PositionDependentFriction) => {
+            coulomb += theta[5] * (s.position - mid_position)
+        }
+    }
+    let law = FrictionLaw {
+        coulomb,
+        stiction,
+        decay_rate: theta[2],
+        plateau_velocity: theta[3],
+    };
+    law.sliding_force(s.velocity, s.velocity) + theta[4] * s.velocity + offset
+}
+
+/// A fitted model's prediction of `Fr` for a sample.
+pub fn prediction(model: &Fitted, s: &Sample, mid_position: f64) -> f64 {
+    predict(model.effect, &model.params, s, mid_position)
+}
+
+/// Options of the analysis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Bore diameter, m.
+    pub bore: f64,
+    pub criteria: Criteria,
+}
+
+/// A fitted model with its residuals on every sample.
+#[derive(Debug, Clone)]
+pub struct Fitted {
+    pub effect: Option<Effect>,
+    pub names: Vec<String>,
+    pub params: Vec<f64>,
+    pub fit: fit::Fit,
+    /// `measured - model` for every sample (used or not).
+    pub residual: Vec<f64>,
+}
+
+/// Everything the analysis found: the report (without file paths of outputs) and what the
+/// plots need.
+#[derive(Debug, Clone)]
+pub struct Identification {
+    pub report: Report,
+    pub samples: Vec<Sample>,
+    pub baseline: Fitted,
+    pub after: Fitted,
+    pub mid_position: f64,
+    pub pressure_levels: Vec<f64>,
+}
+
+/// Starts of the multi-start fit: the Fig. 4 law is not convex in (fs, fv) (the plateau
+/// edge moves across the data), so a grid over them, the levels from the data.
+fn starts(parameters: &[Parameter], friction_level: f64, from: Option<&[f64]>) -> Vec<Vec<f64>> {
+    let mut starts = Vec::new();
+    for (rate, plateau) in [
+        (30.0, 1e-3),
+        (30.0, 5e-3),
+        (300.0, 1e-3),
+        (300.0, 5e-3),
+        (3000.0, 5e-3),
+    ] {
+        {
+            let mut s: Vec<f64> = parameters.iter().map(|p| p.start).collect();
+            s[0] = 0.5 * friction_level;
+            s[1] = 0.5 * friction_level;
+            s[2] = rate;
+            s[3] = plateau;
+            starts.push(s);
+        }
+    }
+    if let Some(previous) = from {
+        let mut s: Vec<f64> = parameters.iter().map(|p| p.start).collect();
+        s[..previous.len()].copy_from_slice(previous);
+        starts.push(s);
+    }
+    starts
+}
+
+fn fit_model(
+    effect: Option<Effect>,
+    samples: &[Sample],
+    mid: f64,
+    baseline: Option<&[f64]>,
+) -> Fitted {
+    let mut parameters = baseline_parameters();
+    if let Some(e) = effect {
+        parameters.extend(e.parameters());
+    }
+    let fitted: Vec<&Sample> = samples.iter().filter(|s| s.used && !s.validation).collect();
+    let residual = |theta: &[f64], out: &mut [f64]| {
+        for (o, s) in out.iter_mut().zip(&fitted) {
+            *o = s.friction - predict(effect, theta, s, mid);
+        }
+    };
+    let level = median(fitted.iter().map(|s| s.friction.abs()).collect());
+    let starts = starts(&parameters, level, baseline);
+    let fit = fit::multi_start(&residual, fitted.len(), &parameters, &starts);
+    let residual = samples
+        .iter()
+        .map(|s| s.friction - predict(effect, &fit.params, s, mid))
+        .collect();
+    Fitted {
+        effect,
+        names: parameters.iter().map(|p| p.name.clone()).collect(),
+        params: fit.params.clone(),
+        fit,
+        residual,
+    }
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Residual values of the used samples of one part, split into segments (contiguous used
+/// samples of one run of one file).
+fn segments<'a>(samples: &[Sample], residual: &'a [f64], validation: bool) -> Vec<&'a [f64]> {
+    let mut out = Vec::new();
+    let mut start: Option<usize> = None;
+    for i in 0..=samples.len() {
+        let inside = i < samples.len() && samples[i].used && samples[i].validation == validation;
+        let same = start.is_some_and(|s| {
+            i < samples.len()
+                && samples[s].file == samples[i].file
+                && samples[s].run == samples[i].run
+        });
+        match (start, inside && (start.is_none() || same)) {
+            (None, true) => start = Some(i),
+            (Some(_), true) => {}
+            (Some(s), false) => {
+                out.push(&residual[s..i]);
+                start = inside.then_some(i);
+            }
+            (None, false) => {}
+        }
+    }
+    out
+}
+
+fn rmse(samples: &[Sample], residual: &[f64], validation: bool) -> f64 {
+    let (sum, n) = samples
+        .iter()
+        .zip(residual)
+        .filter(|(s, _)| s.used && s.validation == validation)
+        .fold((0.0, 0usize), |(sum, n), (_, r)| (sum + r * r, n + 1));
+    (sum / n.max(1) as f64).sqrt()
+}
+
+fn one(value: f64) -> Values {
+    Values::from([(COLUMN.to_string(), value)])
+}
+
+fn summary(m: &Fitted, samples: &[Sample], lags: usize) -> (ModelSummary, Score) {
+    let validation = segments(samples, &m.residual, true);
+    let w = residual::whiteness(&validation, lags);
+    let r = residual::autocorrelation(&validation, lags);
+    let score = Score {
+        validation_rmse: rmse(samples, &m.residual, true),
+        bic: m.fit.bic(),
+        whiteness: w.fraction_inside,
+        mean_square_autocorrelation: w.mean_square,
+    };
+    let summary = ModelSummary {
+        parameters: m
+            .names
+            .iter()
+            .cloned()
+            .zip(m.params.iter().copied())
+            .collect(),
+        rmse: one(rmse(samples, &m.residual, false)),
+        validation_rmse: one(score.validation_rmse),
+        residual_whiteness: one(w.fraction_inside),
+        residual_autocorrelation_mean_square: one(w.mean_square),
+        residual_autocorrelation: [(COLUMN.to_string(), r)].into(),
+    };
+    (summary, score)
+}
+
+/// Sensitivities of the model output to every parameter of the candidate model (the
+/// baseline's and the effect's own) at the fitted baseline with the effect absent, on the
+/// used fit samples: the regressors of the score (Lagrange-multiplier) test. The baseline's
+/// columns are included so that the effect's terms are judged net of what re-adjusting the
+/// baseline parameters could do with them.
+fn sensitivities(effect: Effect, baseline: &[f64], samples: &[&Sample], mid: f64) -> Vec<Vec<f64>> {
+    let mut parameters = baseline_parameters();
+    parameters.extend(effect.parameters());
+    let mut theta: Vec<f64> = baseline.to_vec();
+    theta.extend(effect.parameters().iter().map(|p| p.start));
+    (0..parameters.len())
+        .map(|j| {
+            let h = parameters[j].scale * 1e-4;
+            let mut plus = theta.clone();
+            plus[j] += h;
+            samples
+                .iter()
+                .map(|s| {
+                    (predict(Some(effect), &plus, s, mid) - predict(Some(effect), &theta, s, mid))
+                        / h
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// Correlations of the baseline residual (used samples, fit and validation) with the
+/// signals an engineer would look at first.
+fn correlations(samples: &[Sample], residual: &[f64]) -> Values {
+    let used: Vec<(&Sample, f64)> = samples
+        .iter()
+        .zip(residual.iter().copied())
+        .filter(|(s, _)| s.used)
+        .collect();
+    let e: Vec<f64> = used.iter().map(|u| u.1).collect();
+    let signal = |f: fn(&Sample) -> f64| -> Vec<f64> { used.iter().map(|u| f(u.0)).collect() };
+    let direction = |s: &Sample| s.velocity.signum();
+    [
+        ("pressure", signal(|s| s.pressure)),
+        ("velocity", signal(|s| s.velocity)),
+        ("position", signal(|s| s.position)),
+        ("direction", signal(direction)),
+        (
+            "pressure_x_direction",
+            signal(|s| s.pressure * s.velocity.signum()),
+        ),
+        (
+            "position_x_direction",
+            signal(|s| s.position * s.velocity.signum()),
+        ),
+    ]
+    .into_iter()
+    .map(|(name, sig)| (name.to_string(), residual::correlation(&e, &sig)))
+    .collect()
+}
+
+/// Runs the whole analysis on the files of one seal type (all pressure levels jointly).
+pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, FileError> {
+    let area = std::f64::consts::PI * (0.5 * options.bore).powi(2);
+    let mut samples = Vec::new();
+    let mut method = vec![
+        format!("friction Fr = F - p A with A = pi (bore/2)^2 = {area:.4e} m^2 (the force against the motion; the authors' p A - F is -Fr)"),
+        format!("first {START_UP_SAMPLES} rows of each file dropped (start-up values)"),
+        "velocity: 5-sample median of the position, then the derivative of a local quadratic least-squares fit over +-8 samples".to_string(),
+        format!("samples slower than {} mm/s left out (reversals, pre-sliding)", MIN_SPEED * 1e3),
+        "baseline: Fig. 4 law + B v, fitted to all pressure levels jointly; multi-start Levenberg-Marquardt".to_string(),
+        format!("whiteness over lags 1..={} of the validation residual, 99 % band 2.576/sqrt(N)", options.criteria.whiteness_lags),
+    ];
+    let mut all_fit_runs = std::collections::BTreeSet::new();
+    let mut all_validation_runs = std::collections::BTreeSet::new();
+    for (index, file) in files.iter().enumerate() {
+        let (prepared, runs) = prepare(file, index, area)?;
+        let first_validation = prepared
+            .iter()
+            .find(|s| s.validation)
+            .map_or(runs, |s| s.run);
+        all_fit_runs.extend(1..=first_validation);
+        all_validation_runs.extend(first_validation + 1..=runs);
+        method.push(format!(
+            "{}: {runs} runs, fit runs 1-{first_validation}, validation runs {}-{runs}, mean pressure {:.3} bar",
+            file.path.display(),
+            first_validation + 1,
+            prepared.iter().map(|s| s.pressure).sum::<f64>() / prepared.len() as f64 * 1e-5
+        ));
+        samples.extend(prepared);
+    }
+    let count = |validation: bool| {
+        samples
+            .iter()
+            .filter(|s| s.used && s.validation == validation)
+            .count()
+    };
+    let (fit_samples, validation_samples) = (count(false), count(true));
+    let min_samples = 50;
+    if fit_samples < min_samples || validation_samples < min_samples {
+        let path = files.first().map_or_else(PathBuf::new, |f| f.path.clone());
+        return Err(FileError::new(
+            &path,
+            Location::File,
+            format!("only {fit_samples} fit and {validation_samples} validation samples faster than {} mm/s; need {min_samples} of each", MIN_SPEED * 1e3),
+        ));
+    }
+    let used_positions: Vec<f64> = samples
+        .iter()
+        .filter(|s| s.used)
+        .map(|s| s.position)
+        .collect();
+    let mid = used_positions.iter().sum::<f64>() / used_positions.len() as f64;
+    let lags = options.criteria.whiteness_lags;
+
+    let baseline = fit_model(None, &samples, mid, None);
+    let (baseline_summary, baseline_score) = summary(&baseline, &samples, lags);
+    let fit_used: Vec<&Sample> = samples.iter().filter(|s| s.used && !s.validation).collect();
+    let fit_residual: Vec<f64> = samples
+        .iter()
+        .zip(&baseline.residual)
+        .filter(|(s, _)| s.used && !s.validation)
+        .map(|(_, r)| *r)
+        .collect();
+    // Score = share of the baseline residual that the candidate's terms explain beyond what
+    // the baseline's own sensitivities explain (non-zero for those only through the kinks
+    // of the Fig. 4 law and parameters held at their bounds).
+    let base_columns = baseline_parameters().len();
+    let explained = |e: Effect, columns: usize| {
+        let mut s = sensitivities(e, &baseline.params, &fit_used, mid);
+        s.truncate(columns);
+        residual::explained_fraction(&fit_residual, &s)
+    };
+    let baseline_explained = explained(Effect::ConstantLoad, base_columns);
+    let scores: Vec<f64> = Effect::ALL
+        .iter()
+        .map(|&e| (explained(e, usize::MAX) - baseline_explained).max(0.0))
+        .collect();
+    let fitted: Vec<Fitted> = Effect::ALL
+        .par_iter()
+        .map(|&e| fit_model(Some(e), &samples, mid, Some(&baseline.params)))
+        .collect();
+    let summaries: Vec<(ModelSummary, Score)> =
+        fitted.iter().map(|m| summary(m, &samples, lags)).collect();
+    let candidate_scores: Vec<Score> = summaries.iter().map(|s| s.1).collect();
+    let (accepted, verdicts) =
+        report::decide(&options.criteria, &baseline_score, &candidate_scores);
+    let mut order: Vec<usize> = (0..scores.len()).collect();
+    order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
+    let candidates: Vec<Candidate> = Effect::ALL
+        .iter()
+        .enumerate()
+        .map(|(i, e)| {
+            let (s, score) = &summaries[i];
+            Candidate {
+                effect: e.name().to_string(),
+                description: e.description().to_string(),
+                parameters: s.parameters.clone(),
+                rmse: s.rmse.clone(),
+                validation_rmse: s.validation_rmse.clone(),
+                residual_whiteness: s.residual_whiteness.clone(),
+                residual_autocorrelation_mean_square: s
+                    .residual_autocorrelation_mean_square
+                    .clone(),
+                bic: score.bic,
+                residual_score: scores[i],
+                rank: order.iter().position(|&o| o == i).unwrap_or(0) + 1,
+                validation_improvement: report::improvement(
+                    baseline_score.validation_rmse,
+                    score.validation_rmse,
+                ),
+                accepted: accepted == Some(i),
+                verdict: verdicts[i].clone(),
+            }
+        })
+        .collect();
+    let confidence = confidence(&candidates, accepted, &options.criteria);
+    let (after, after_summary) = match accepted {
+        Some(i) => (fitted[i].clone(), summaries[i].0.clone()),
+        None => (baseline.clone(), baseline_summary.clone()),
+    };
+    let mut pressure_levels: Vec<f64> = (0..files.len())
+        .map(|f| {
+            let p: Vec<f64> = samples
+                .iter()
+                .filter(|s| s.file == f)
+                .map(|s| s.pressure)
+                .collect();
+            p.iter().sum::<f64>() / p.len().max(1) as f64
+        })
+        .collect();
+    pressure_levels.sort_by(f64::total_cmp);
+    let report = Report {
+        kind: "friction_rig".to_string(),
+        data: DataSource::Many(files.iter().map(|f| f.path.display().to_string()).collect()),
+        samples: fit_samples + validation_samples,
+        fit_samples,
+        validation_samples,
+        fit_window: Window::Runs {
+            runs: all_fit_runs.into_iter().collect(),
+        },
+        validation_window: Window::Runs {
+            runs: all_validation_runs.into_iter().collect(),
+        },
+        method,
+        baseline: baseline_summary,
+        residual_correlations: [(
+            COLUMN.to_string(),
+            correlations(&samples, &baseline.residual),
+        )]
+        .into(),
+        candidates,
+        criteria: options.criteria.clone(),
+        effect: accepted.map(|i| Effect::ALL[i].name().to_string()),
+        after: after_summary,
+        confidence,
+        calibrated_parameters: None,
+    };
+    Ok(Identification {
+        report,
+        samples,
+        baseline,
+        after,
+        mid_position: mid,
+        pressure_levels,
+    })
+}
+
+fn confidence(
+    candidates: &[Candidate],
+    accepted: Option<usize>,
+    criteria: &Criteria,
+) -> Confidence {
+    let mut order: Vec<usize> = (0..candidates.len()).collect();
+    order.sort_by(|&a, &b| {
+        candidates[b]
+            .validation_improvement
+            .total_cmp(&candidates[a].validation_improvement)
+    });
+    let best = order.first().map(|&i| &candidates[i]);
+    let runner = order.get(1).map(|&i| &candidates[i]);
+    let best_improvement = best.map_or(0.0, |c| c.validation_improvement);
+    let statement = match (accepted, best, runner) {
+        (Some(i), _, Some(r)) => format!(
+            "{} lowers the validation RMSE by {:.0} % on runs the fit never saw (threshold {:.0} %); the next best explanation, {}, by {:.0} %. The residual correlations point the same way (rank {} of {}). BIC values assume white errors and overstate the evidence; the validation split is the test to trust.",
+            candidates[i].effect,
+            100.0 * candidates[i].validation_improvement,
+            100.0 * criteria.min_validation_improvement,
+            r.effect,
+            100.0 * r.validation_improvement,
+            candidates[i].rank,
+            candidates.len()
+        ),
+        (None, Some(b), _) => format!(
+            "no candidate earns its place: the best, {}, lowers the validation RMSE by {:.1} % (threshold {:.0} %): {}",
+            b.effect,
+            100.0 * b.validation_improvement,
+            100.0 * criteria.min_validation_improvement,
+            b.verdict
+        ),
+        _ => "no candidates were fitted".to_string(),
+    };
+    let runner = if accepted.is_some() {
+        runner
+    } else {
+        order.get(1).map(|&i| &candidates[i])
+    };
+    Confidence {
+        statement,
+        best_improvement,
+        runner_up: runner.map(|r| r.effect.clone()),
+        runner_up_improvement: runner.map(|r| r.validation_improvement),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_si_units_and_drops_the_start_up_rows() {
+        let text: String = (0..40)
+            .map(|i| {
+                format!(
+                    "{}\t3.5\t0.5\t1.0\t{}\t2.0\t100.0\n",
+                    i * 10,
+                    i as f64 * 0.5
+                )
+            })
+            .collect();
+        let file = parse(Path::new("f.csv"), &text).unwrap();
+        assert_eq!(file.rows.len(), 40 - START_UP_SAMPLES);
+        let first = file.rows[0];
+        assert!((first.time - 0.15).abs() < 1e-12); // 150 ms
+        assert!((first.position - 7.5e-3).abs() < 1e-12); // 7.5 mm
+        assert!((first.pressure - 2e5).abs() < 1e-9); // 2 bar gauge
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        let good = "0 1 1 1 1 1 1\n";
+        let e = parse(Path::new("f.csv"), &format!("{good}10 1 1 x 1 1 1\n")).unwrap_err();
+        assert_eq!(e.location, Location::Line(2));
+        let e = parse(Path::new("f.csv"), &format!("{good}{good}")).unwrap_err();
+        assert_eq!(e.location, Location::Line(2));
+        let e = parse(Path::new("f.csv"), &format!("{good}\n20 1 1 1 1 1\n")).unwrap_err();
+        assert_eq!(e.location, Location::Line(3));
+        assert_eq!(
+            parse(Path::new("f.csv"), "").unwrap_err().location,
+            Location::File
+        );
+    }
+
+    #[test]
+    fn derivative_of_a_parabola_is_exact_at_uneven_times() {
+        let t: Vec<f64> = (0..40)
+            .map(|i| i as f64 * 0.01 + if i % 3 == 0 { 0.002 } else { 0.0 })
+            .collect();
+        let x: Vec<f64> = t.iter().map(|t| 1.0 + 2.0 * t - 3.0 * t * t).collect();
+        let v = local_quadratic_derivative(&t, &x);
+        for (t, v) in t.iter().zip(v) {
+            assert!((v - (2.0 - 6.0 * t)).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn finds_every_stroke_of_a_triangle_wave() {
+        // Five in-out strokes, starting part-way up the first.
+        let x: Vec<f64> = (0..1000)
+            .map(|i| {
+                let phase = (i as f64 / 200.0 + 0.3).fract();
+                if phase < 0.5 {
+                    phase
+                } else {
+                    1.0 - phase
+                }
+            })
+            .collect();
+        let bounds = split_runs(&x);
+        assert_eq!(bounds.len() - 1, 5, "{bounds:?}");
+        for b in &bounds[1..bounds.len() - 1] {
+            assert!(x[*b] < 0.01, "boundary at x = {}", x[*b]);
+        }
+    }
+}

@@ -1,0 +1,16 @@
+//! Identification: closes the loop between the model and measured data. Fits the paper's
+//! model (the baseline) to data, analyses what it leaves in the residual, fits each
+//! candidate effect with the baseline's parameters, scores it on data the fit never saw and
+//! accepts one only when it clearly earns its place.
+//!
+//! - [`fit`]: nonlinear least squares (Levenberg-Marquardt, multi-start).
+//! - [`residual`]: autocorrelation and whiteness, cross-correlation, spectrum, score test.
+//! - [`report`]: the JSON report (`formats.md` section 3) and the acceptance rule.
+//! - [`friction_rig`]: the friction-rig experiment kind (`formats.md` section 4).
+//! - [`plots`]: PNG plots of a friction-rig identification.
+
+pub mod fit;
+pub mod friction_rig;
+pub mod plots;
+pub mod report;
+pub mod residual;
