@@ -142,14 +142,16 @@ impl Noise {
 /// position mm, pressure bar gauge, force N): a test machine drives the piston through a
 /// 35 mm stroke ten times, in at `speed_in` and out at `speed_out` with a first-order
 /// approach to each speed (time constant 50 ms), sampled every 10 ms. The machine force is
-/// p A + the friction `friction(v, p)` + 0.3 N sensor noise; the pressure wanders by
-/// 0.02 bar (regulator) and is read with 0.003 bar noise; the position with 2 um.
+/// p A + the friction `friction(v, p, t)` + coloured force noise (AR(1), coefficient 0.95
+/// per sample, 0.5 N standard deviation: seal stick-slip texture and machine vibration, as
+/// coloured as the real rig's residual); the pressure wanders by about 0.02 bar (regulator)
+/// and is read with 0.003 bar noise; the position with 2 um.
 fn synthetic_file(
     path: &Path,
     bar: f64,
     speeds: (f64, f64),
     seed: u64,
-    friction: impl Fn(f64, f64) -> f64,
+    friction: impl Fn(f64, f64, f64) -> f64,
 ) {
     let area = std::f64::consts::PI * (BORE / 2.0).powi(2);
     let mut noise = Noise(seed);
@@ -159,6 +161,7 @@ fn synthetic_file(
     let mut runs = 0;
     let mut text = String::new();
     let mut wander = 0.0;
+    let mut coloured = 0.0;
     while runs < 10 {
         let target = if inward { speeds.0 } else { -speeds.1 };
         v += (target - v) * dt / tau;
@@ -171,7 +174,8 @@ fn synthetic_file(
         }
         wander = 0.98 * wander + 0.02 * 0.02e5 * noise.gaussian() * 7.0;
         let p = bar * 1e5 + wander;
-        let force = p * area + friction(v, p) + 0.3 * noise.gaussian();
+        coloured = 0.95 * coloured + (1.0f64 - 0.95 * 0.95).sqrt() * 0.5 * noise.gaussian();
+        let force = p * area + friction(v, p, t) + coloured;
         let p_read = p + 0.003e5 * noise.gaussian();
         let x_read = x + 2e-6 * noise.gaussian();
         text += &format!(
@@ -198,7 +202,10 @@ fn fig4(v: f64, coulomb: f64, stiction: f64) -> f64 {
     v.signum() * magnitude + viscous * v
 }
 
-fn synthetic_set(name: &str, friction: impl Fn(f64, f64) -> f64 + Copy) -> (PathBuf, Vec<PathBuf>) {
+fn synthetic_set(
+    name: &str,
+    friction: impl Fn(f64, f64, f64) -> f64 + Copy,
+) -> (PathBuf, Vec<PathBuf>) {
     let dir = scratch(name);
     // Different machine speeds per file and direction, as on the real rig.
     let speeds = [
@@ -222,8 +229,13 @@ fn synthetic_set(name: &str, friction: impl Fn(f64, f64) -> f64 + Copy) -> (Path
 
 #[test]
 fn pure_fig4_friction_names_no_effect() {
-    // Coulomb 4 N, stiction 2 N at every pressure: nothing for any candidate to find.
-    let (dir, files) = synthetic_set("null", |v, _p| fig4(v, 4.0, 2.0));
+    // Coulomb 4 N, stiction 2 N at every pressure, drifting by +-4 % over a file (seal
+    // warming up, lubricant spreading): parameter drift and coloured noise only, nothing for
+    // any candidate to find.
+    let (dir, files) = synthetic_set("null", |v, _p, t| {
+        let drift = 1.0 + 0.04 * (2.0 * std::f64::consts::PI * t / 70.0).sin();
+        fig4(v, 4.0 * drift, 2.0 * drift)
+    });
     let report_path = dir.join("report.json");
     let out = identify(&files, &report_path, None);
     assert!(
@@ -249,7 +261,7 @@ fn pure_fig4_friction_names_no_effect() {
 fn friction_growing_with_pressure_by_a_power_law_is_traced() {
     // Friction levels growing as p^0.6 (not the candidate's linear law), the seal preload
     // setting the level at zero pressure.
-    let (dir, files) = synthetic_set("power", |v, p| {
+    let (dir, files) = synthetic_set("power", |v, p, _t| {
         let bar = p.max(0.0) * 1e-5;
         fig4(v, 2.0 + 2.5 * bar.powf(0.6), 1.0 + 0.8 * bar.powf(0.6))
     });

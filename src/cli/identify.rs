@@ -123,6 +123,12 @@ pub fn table(report: &Report) -> String {
         get(&report.baseline.residual_whiteness),
         get(&report.after.residual_whiteness)
     );
+    out += &format!(
+        "{:<22}{:>14.3}{:>14.3}\n",
+        "residual mean r_k^2",
+        get(&report.baseline.residual_autocorrelation_mean_square),
+        get(&report.after.residual_autocorrelation_mean_square)
+    );
     out += &format!("effect: {after_name}\n");
     out += "candidates (rank by residual score):\n";
     let mut candidates: Vec<_> = report.candidates.iter().collect();

@@ -298,14 +298,19 @@ pub enum Effect {
     /// Coulomb friction varying along the stroke: `Fcoul + c_x (x - x_mid)` (bore taper,
     /// wear, rod bending).
     PositionDependentFriction,
+    /// An undeclared spring: `k (x - x_mid)`, a force along the stroke that does not change
+    /// sign with the motion (a hose or cable pulling on the rod, a pressure that changes
+    /// with the chamber volume faster than the regulator follows).
+    SpringLoad,
 }
 
 impl Effect {
-    pub const ALL: [Effect; 4] = [
+    pub const ALL: [Effect; 5] = [
         Effect::PressureDependentFriction,
         Effect::ConstantLoad,
         Effect::EffectiveArea,
         Effect::PositionDependentFriction,
+        Effect::SpringLoad,
     ];
 
     pub fn name(self) -> &'static str {
@@ -314,6 +319,7 @@ impl Effect {
             Effect::ConstantLoad => "constant_load",
             Effect::EffectiveArea => "effective_area",
             Effect::PositionDependentFriction => "position_dependent_friction",
+            Effect::SpringLoad => "spring_load",
         }
     }
 
@@ -329,6 +335,7 @@ impl Effect {
                 "Fr(v) + dA p: the pressure acts on A + dA, not on the bore area"
             }
             Effect::PositionDependentFriction => "Fcoul + c_x (x - x_mid) in the Fig. 4 law",
+            Effect::SpringLoad => "Fr(v) + k (x - x_mid): an undeclared spring along the stroke",
         }
     }
 
@@ -344,6 +351,7 @@ impl Effect {
             Effect::PositionDependentFriction => {
                 vec![Parameter::free("coulomb_position_coefficient", 0.0, 100.0)]
             }
+            Effect::SpringLoad => vec![Parameter::free("spring_stiffness", 0.0, 100.0)],
         }
     }
 }
@@ -378,6 +386,7 @@ fn predict(effect: Option<Effect>, theta: &[f64], s: &Sample, mid_position: f64)
         Some(Effect::PositionDependentFriction) => {
             coulomb += theta[5] * (s.position - mid_position)
         }
+        Some(Effect::SpringLoad) => offset = theta[5] * (s.position - mid_position),
     }
     let law = FrictionLaw {
         coulomb,
@@ -658,6 +667,18 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
             format!("only {fit_samples} fit and {validation_samples} validation samples faster than {} mm/s; need {min_samples} of each", MIN_SPEED * 1e3),
         ));
     }
+    let mut speeds: Vec<f64> = samples
+        .iter()
+        .filter(|s| s.used)
+        .map(|s| s.velocity.abs())
+        .collect();
+    speeds.sort_by(f64::total_cmp);
+    let percentile = |q: f64| speeds[((speeds.len() - 1) as f64 * q) as usize] * 1e3;
+    method.push(format!(
+        "fitted speeds: 5-95 % range {:.1}-{:.1} mm/s; where the data hold few distinct speeds the Fig. 4 shape (fs, fv and the split between Fcoul and Fstic) is weakly identified: read it as a fit, not as the seal's Stribeck curve",
+        percentile(0.05),
+        percentile(0.95)
+    ));
     let used_positions: Vec<f64> = samples
         .iter()
         .filter(|s| s.used)
@@ -794,16 +815,28 @@ fn confidence(
     let runner = order.get(1).map(|&i| &candidates[i]);
     let best_improvement = best.map_or(0.0, |c| c.validation_improvement);
     let statement = match (accepted, best, runner) {
-        (Some(i), _, Some(r)) => format!(
-            "{} lowers the validation RMSE by {:.0} % on runs the fit never saw (threshold {:.0} %); the next best explanation, {}, by {:.0} %. The residual correlations point the same way (rank {} of {}). BIC values assume white errors and overstate the evidence; the validation split is the test to trust.",
-            candidates[i].effect,
-            100.0 * candidates[i].validation_improvement,
-            100.0 * criteria.min_validation_improvement,
-            r.effect,
-            100.0 * r.validation_improvement,
-            candidates[i].rank,
-            candidates.len()
-        ),
+        (Some(i), _, Some(r)) => {
+            let c = &candidates[i];
+            let ranking = if c.rank == 1 {
+                "the residual analysis ranked it first, before any candidate was fitted".to_string()
+            } else {
+                format!("the residual analysis (linearised at the baseline) ranked it {} of {}; the fits decided", c.rank, candidates.len())
+            };
+            let colour = match c.residual_whiteness.get(COLUMN) {
+                Some(&w) if w < 0.5 => format!(
+                    " The residual is whiter but still coloured (whiteness {w:.2}): structure no candidate explains remains, so the fitted coefficients carry more uncertainty than their BIC suggests."
+                ),
+                _ => String::new(),
+            };
+            format!(
+                "{} lowers the validation RMSE by {:.0} % on runs the fit never saw (threshold {:.0} %); the next best explanation, {}, by {:.0} %; {ranking}.{colour} BIC values assume white errors and overstate the evidence; the validation split is the test to trust.",
+                c.effect,
+                100.0 * c.validation_improvement,
+                100.0 * criteria.min_validation_improvement,
+                r.effect,
+                100.0 * r.validation_improvement,
+            )
+        }
         (None, Some(b), _) => format!(
             "no candidate earns its place: the best, {}, lowers the validation RMSE by {:.1} % (threshold {:.0} %): {}",
             b.effect,
@@ -812,11 +845,6 @@ fn confidence(
             b.verdict
         ),
         _ => "no candidates were fitted".to_string(),
-    };
-    let runner = if accepted.is_some() {
-        runner
-    } else {
-        order.get(1).map(|&i| &candidates[i])
     };
     Confidence {
         statement,

@@ -91,9 +91,10 @@ pub struct Criteria {
 }
 
 impl Default for Criteria {
-    /// 10 %: well above what the extra parameters of a wrong candidate gain on data they
-    /// did not see (the null tests of `tests/identify_friction_rig.rs` stay below 2 %),
-    /// small enough not to miss an effect half the size of the 20-30 % cases.
+    /// 10 %: far above what the extra parameters of a wrong candidate gain on data they did
+    /// not see (in the null test of `tests/identify_friction_rig.rs`, Fig. 4 friction with
+    /// drift and coloured noise, every candidate gains less than 1 %), small enough not to
+    /// miss an effect of half the size of the 20-30 % cases.
     fn default() -> Self {
         Self {
             min_validation_improvement: 0.10,
