@@ -67,6 +67,37 @@ fn check_seal(seal: &str) {
         String::from_utf8_lossy(&out.stderr)
     );
     let report = read_report(&report_path);
+    // Every field formats.md section 3 requires.
+    for key in [
+        "data",
+        "samples",
+        "fit_window",
+        "validation_window",
+        "baseline",
+        "candidates",
+        "effect",
+        "after",
+        "calibrated_parameters",
+    ] {
+        assert!(report.get(key).is_some(), "{seal}: no {key}");
+    }
+    for block in [&report["baseline"], &report["after"]] {
+        for key in [
+            "parameters",
+            "rmse",
+            "validation_rmse",
+            "residual_whiteness",
+        ] {
+            assert!(block.get(key).is_some(), "{seal}: no {key}");
+        }
+        let w = block["residual_whiteness"]["friction"].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&w));
+    }
+    for c in report["candidates"].as_array().unwrap() {
+        for key in ["effect", "parameters", "validation_rmse", "bic", "accepted"] {
+            assert!(c.get(key).is_some(), "{seal}: candidate without {key}");
+        }
+    }
     assert_eq!(report["effect"], "pressure_dependent_friction", "{seal}");
     let before = friction_rmse(&report["baseline"], "validation_rmse");
     let after = friction_rmse(&report["after"], "validation_rmse");

@@ -561,6 +561,7 @@ fn summary(m: &Fitted, samples: &[Sample], lags: usize) -> (ModelSummary, Score)
         residual_whiteness: one(w.fraction_inside),
         residual_autocorrelation_mean_square: one(w.mean_square),
         residual_autocorrelation: [(COLUMN.to_string(), r)].into(),
+        bic: score.bic,
     };
     (summary, score)
 }

@@ -49,6 +49,8 @@ pub struct ModelSummary {
     pub residual_autocorrelation_mean_square: Values,
     /// Validation residual autocorrelation r_0..=r_L, per column (for plots and checks).
     pub residual_autocorrelation: BTreeMap<String, Vec<f64>>,
+    /// BIC on the fit part, n ln(RSS/n) + k ln n (lower is better).
+    pub bic: f64,
 }
 
 /// One candidate effect, fitted together with the baseline parameters.
@@ -275,6 +277,17 @@ mod tests {
         assert!(verdicts[0].starts_with("rejected"), "{verdicts:?}");
         let (chosen, _) = decide(&criteria, &baseline, &[small]);
         assert_eq!(chosen, None);
+    }
+
+    #[test]
+    fn only_the_best_validating_candidate_is_accepted() {
+        let criteria = Criteria::default();
+        let baseline = score(1.0, 100.0, 0.2, 0.5);
+        let good = score(0.8, 50.0, 0.3, 0.3);
+        let better = score(0.6, 60.0, 0.3, 0.3);
+        let (chosen, verdicts) = decide(&criteria, &baseline, &[good, better]);
+        assert_eq!(chosen, Some(1));
+        assert!(verdicts[0].starts_with("passes"), "{verdicts:?}");
     }
 
     #[test]
