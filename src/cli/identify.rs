@@ -39,6 +39,10 @@ pub struct Args {
     /// Bore diameter of the friction-rig cylinder, m.
     #[arg(long, value_name = "M")]
     pub bore: Option<f64>,
+    /// Friction rig: slowest speed fitted, m/s; slower samples (the reversals, where the
+    /// seal is in pre-sliding) are left out.
+    #[arg(long, value_name = "M/S", default_value_t = friction_rig::MIN_SPEED, requires = "bore")]
+    pub min_speed: f64,
     /// Identification report (JSON, formats.md section 3).
     #[arg(long, value_name = "REPORT.json")]
     pub report: PathBuf,
@@ -72,6 +76,12 @@ fn friction_rig(args: &Args) -> Result<(), String> {
             "--bore must be a positive diameter in m, got {bore}"
         ));
     }
+    if !(args.min_speed >= 0.0 && args.min_speed.is_finite()) {
+        return Err(format!(
+            "--min-speed must be a speed >= 0 in m/s, got {}",
+            args.min_speed
+        ));
+    }
     let files = args
         .friction_rig
         .iter()
@@ -80,6 +90,7 @@ fn friction_rig(args: &Args) -> Result<(), String> {
         .map_err(|e| e.to_string())?;
     let options = Options {
         bore,
+        min_speed: args.min_speed,
         criteria: Criteria::default(),
     };
     let identification = friction_rig::identify(&files, &options).map_err(|e| e.to_string())?;

@@ -24,7 +24,7 @@
 //! Savitzky-Golay derivative, generalised to the rig's slightly uneven sampling.
 //!
 //! # What is fitted
-//! Samples slower than [`MIN_SPEED`] are left out: they are the reversals at the ends of the
+//! Samples slower than [`MIN_SPEED`] (default of [`Options::min_speed`]) are left out: they are the reversals at the ends of the
 //! stroke, where the seal is in pre-sliding (elastic) deformation and friction is not a
 //! function of velocity at all, which no static friction-velocity law (Fig. 4 included) can
 //! describe. Runs are found from the position signal (see [`split_runs`]); the last 30 % of
@@ -44,7 +44,7 @@ use crate::model::friction::FrictionLaw;
 
 /// Rows dropped at the start of every file (the authors' start-up values).
 pub const START_UP_SAMPLES: usize = 15;
-/// Slowest speed fitted, m/s (see the module documentation).
+/// Default slowest speed fitted, m/s (see the module documentation).
 pub const MIN_SPEED: f64 = 2e-3;
 /// Share of each file's runs held out for validation (rounded, at least one run).
 pub const VALIDATION_FRACTION: f64 = 0.3;
@@ -156,7 +156,7 @@ pub struct Sample {
     /// Run index within the file, 0-based.
     pub run: usize,
     pub validation: bool,
-    /// Fast enough to be fitted (|v| >= MIN_SPEED).
+    /// Fast enough to be fitted (|v| >= Options::min_speed).
     pub used: bool,
 }
 
@@ -236,7 +236,12 @@ pub fn split_runs(position: &[f64]) -> Vec<usize> {
 }
 
 /// Friction, velocity, runs and fit/validation split of one file.
-fn prepare(file: &RigFile, index: usize, area: f64) -> Result<(Vec<Sample>, usize), FileError> {
+fn prepare(
+    file: &RigFile,
+    index: usize,
+    area: f64,
+    min_speed: f64,
+) -> Result<(Vec<Sample>, usize), FileError> {
     let t: Vec<f64> = file.rows.iter().map(|r| r.time).collect();
     let x: Vec<f64> = file.rows.iter().map(|r| r.position).collect();
     let smooth = median_filter(&x);
@@ -268,7 +273,7 @@ fn prepare(file: &RigFile, index: usize, area: f64) -> Result<(Vec<Sample>, usiz
                 file: index,
                 run,
                 validation: run >= first_validation,
-                used: velocity.abs() >= MIN_SPEED,
+                used: velocity.abs() >= min_speed,
             });
         }
     }
@@ -407,6 +412,8 @@ pub fn prediction(model: &Fitted, s: &Sample, mid_position: f64) -> f64 {
 pub struct Options {
     /// Bore diameter, m.
     pub bore: f64,
+    /// Slowest speed fitted, m/s (default [`MIN_SPEED`]).
+    pub min_speed: f64,
     pub criteria: Criteria,
 }
 
@@ -426,6 +433,7 @@ pub struct Fitted {
 #[derive(Debug, Clone)]
 pub struct Identification {
     pub report: Report,
+    pub min_speed: f64,
     pub samples: Vec<Sample>,
     pub baseline: Fitted,
     pub after: Fitted,
@@ -630,14 +638,14 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
         format!("friction Fr = F - p A with A = pi (bore/2)^2 = {area:.4e} m^2 (the force against the motion; the authors' p A - F is -Fr)"),
         format!("first {START_UP_SAMPLES} rows of each file dropped (start-up values)"),
         "velocity: 5-sample median of the position, then the derivative of a local quadratic least-squares fit over +-8 samples".to_string(),
-        format!("samples slower than {} mm/s left out (reversals, pre-sliding)", MIN_SPEED * 1e3),
+        format!("samples slower than {} mm/s left out (reversals, pre-sliding)", options.min_speed * 1e3),
         "baseline: Fig. 4 law + B v, fitted to all pressure levels jointly; multi-start Levenberg-Marquardt".to_string(),
         format!("whiteness over lags 1..={} of the validation residual, 99 % band 2.576/sqrt(N)", options.criteria.whiteness_lags),
     ];
     let mut all_fit_runs = std::collections::BTreeSet::new();
     let mut all_validation_runs = std::collections::BTreeSet::new();
     for (index, file) in files.iter().enumerate() {
-        let (prepared, runs) = prepare(file, index, area)?;
+        let (prepared, runs) = prepare(file, index, area, options.min_speed)?;
         let first_validation = prepared
             .iter()
             .find(|s| s.validation)
@@ -665,7 +673,7 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
         return Err(FileError::new(
             &path,
             Location::File,
-            format!("only {fit_samples} fit and {validation_samples} validation samples faster than {} mm/s; need {min_samples} of each", MIN_SPEED * 1e3),
+            format!("only {fit_samples} fit and {validation_samples} validation samples faster than {} mm/s; need {min_samples} of each", options.min_speed * 1e3),
         ));
     }
     let mut speeds: Vec<f64> = samples
@@ -793,6 +801,7 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
     };
     Ok(Identification {
         report,
+        min_speed: options.min_speed,
         samples,
         baseline,
         after,

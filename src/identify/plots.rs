@@ -106,7 +106,7 @@ fn friction_vs_velocity(area: &Area, id: &Identification) -> DrawResult {
     // Model curves against velocity at each level's mean pressure and the mid position.
     let grid: Vec<f64> = (0..=400)
         .map(|k| x_range.0 + (x_range.1 - x_range.0) * k as f64 / 400.0)
-        .filter(|v| v.abs() * 1e-3 >= super::friction_rig::MIN_SPEED * 0.5)
+        .filter(|v| v.abs() * 1e-3 >= id.min_speed * 0.5)
         .collect();
     let curve = |model: &super::friction_rig::Fitted, p: f64| -> Vec<Vec<(f64, f64)>> {
         let value = |v: f64| {
