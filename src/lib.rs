@@ -6,6 +6,7 @@
 //! - [`io`]: rig settings, data and output files.
 //! - [`identify`]: residual analysis, candidate effects, fitting, reports.
 //! - [`plot`]: PNG plots.
+//! - [`search`]: the search for a chamferless hole: time-to-find, probability, coverage.
 //! - [`cli`]: the `wrist` command.
 //! - [`variables`]: the one table of every parameter, input and output.
 
@@ -14,6 +15,8 @@ pub mod identify;
 pub mod io;
 pub mod model;
 pub mod plot;
+pub mod search;
 pub mod simulation;
 pub mod solver;
+pub mod studies;
 pub mod variables;

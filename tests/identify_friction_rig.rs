@@ -393,3 +393,8 @@ fn wrist_records_are_not_yet_implemented_and_write_nothing() {
     assert!(!report.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_file_without_line_breaks_is_refused_at_line_1() {
+    bad_file("no-breaks", 1, |rows| *rows = vec!["1".repeat(2 << 20)]);
+}

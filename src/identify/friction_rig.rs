@@ -74,20 +74,43 @@ const COLUMNS: usize = 7;
 const COLUMN_NAMES: &str = "time (ms), laser (V), pressure (V), force (V), position (mm), \
                             pressure (bar, gauge), force (N)";
 
-/// Reads and checks one rig file.
+/// Reads and checks one rig file. Lines longer than [`crate::io::MAX_LINE_BYTES`] are
+/// refused before they are buffered (a file without line breaks is not rig data).
 pub fn load(path: &Path) -> Result<RigFile, FileError> {
-    let text = std::fs::read_to_string(path)
+    use std::io::BufRead;
+    let file = std::fs::File::open(path)
         .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?;
-    parse(path, &text)
+    let reader = std::io::BufReader::new(crate::io::LineLimited::new(file));
+    parse_lines(path, reader.lines())
 }
 
 /// Parses the text of a rig file (see the module documentation for the rules).
 pub fn parse(path: &Path, text: &str) -> Result<RigFile, FileError> {
+    parse_lines(path, text.lines().map(|l| Ok(l.to_string())))
+}
+
+fn parse_lines(
+    path: &Path,
+    lines: impl Iterator<Item = std::io::Result<String>>,
+) -> Result<RigFile, FileError> {
     let mut rows = Vec::new();
     let mut previous_time: Option<f64> = None;
-    for (index, line) in text.lines().enumerate() {
+    for (index, line) in lines.enumerate() {
         let number = index + 1;
         let error = |message: String| FileError::new(path, Location::Line(number), message);
+        let line = line.map_err(|e| {
+            match e
+                .get_ref()
+                .and_then(|e| e.downcast_ref::<crate::io::LineTooLong>())
+            {
+                Some(too_long) => FileError::new(
+                    path,
+                    Location::Line(too_long.0),
+                    "longer than 1 MiB: not a rig data file",
+                ),
+                None => error(format!("cannot read: {e}")),
+            }
+        })?;
         if line.trim().is_empty() {
             continue;
         }
