@@ -4,6 +4,7 @@
 //! - [`solver`]: the integrators.
 //! - [`simulation`]: inputs -> model -> solver -> outputs.
 //! - [`io`]: rig settings, data and output files.
+//! - [`identify`]: residual analysis, candidate effects, fitting, reports.
 //! - [`plot`]: PNG plots.
 //! - [`search`]: the search for a chamferless hole: time-to-find, probability, coverage.
 //! - [`cli`]: the `wrist` command.
@@ -11,6 +12,7 @@
 //! - [`variables`]: the one table of every parameter, input and output.
 
 pub mod cli;
+pub mod identify;
 pub mod identify_wrist;
 pub mod io;
 pub mod model;

@@ -2,6 +2,7 @@
 //! calls the library; it holds no physics.
 
 pub mod design;
+pub mod identify;
 pub mod parameters;
 pub mod phase;
 pub mod search;
@@ -23,6 +24,7 @@ use clap::{Parser, Subcommand};
 ///   wrist phase --output-dir out      (Fig. 7)
 ///   wrist search --clearance 20e-6 --error-radius 0.5e-3   (time to find a hole)
 ///   wrist parameters                  (every parameter, input and output)
+///   wrist identify --friction-rig FILE... --bore 0.025 --report report.json   (friction from rig data)
 #[derive(Debug, Parser)]
 #[command(name = "wrist", version, verbatim_doc_comment)]
 pub struct Cli {
@@ -33,6 +35,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     Simulate(simulate::Args),
+    Identify(identify::Args),
     Sweep(sweep::Args),
     Phase(phase::Args),
     Parameters(parameters::Args),
@@ -44,6 +47,7 @@ pub enum Command {
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Identify(args) => identify::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Phase(args) => phase::run(args),
         Command::Parameters(args) => parameters::run(args),
