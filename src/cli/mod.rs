@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod design;
+pub mod identify;
 pub mod parameters;
 pub mod phase;
 pub mod search;
@@ -24,6 +25,7 @@ use clap::{Parser, Subcommand};
 ///   wrist phase --output-dir out      (Fig. 7)
 ///   wrist search --clearance 20e-6 --error-radius 0.5e-3   (time to find a hole)
 ///   wrist parameters                  (every parameter, input and output)
+///   wrist identify --friction-rig FILE... --bore 0.025 --report report.json   (friction from rig data)
 ///   wrist bench --output-dir out      (work-precision study of the solvers)
 #[derive(Debug, Parser)]
 #[command(name = "wrist", version, verbatim_doc_comment)]
@@ -35,6 +37,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     Simulate(simulate::Args),
+    Identify(identify::Args),
     Sweep(sweep::Args),
     Phase(phase::Args),
     Parameters(parameters::Args),
@@ -47,6 +50,7 @@ pub enum Command {
 pub fn run(cli: Cli) -> Result<(), String> {
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
+        Command::Identify(args) => identify::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Phase(args) => phase::run(args),
         Command::Parameters(args) => parameters::run(args),
