@@ -7,8 +7,15 @@
 //! - [`plot`]: PNG plots.
 //! - [`cli`]: the `wrist` command.
 //! - [`variables`]: the one table of every parameter, input and output.
+//! - [`fmi`]: one FMU instance without the C ABI, the model description, state snapshots.
+//! - [`fmi2`], [`fmi3`]: the C ABI of FMI 2.0 and FMI 3.0 (the only `unsafe` code, with
+//!   [`ffi`]).
 
 pub mod cli;
+pub mod ffi;
+pub mod fmi;
+pub mod fmi2;
+pub mod fmi3;
 pub mod io;
 pub mod model;
 pub mod plot;

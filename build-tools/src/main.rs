@@ -4,11 +4,15 @@
 //!   into `out/`.
 //! - `cargo run --release -p build-tools -- test`: every test: Rust (unit, integration, doc),
 //!   then the Python tests against the built FMUs in a local venv it makes itself.
+//! - `cargo run --release -p build-tools -- fmu [--config RIG.toml] [--out DIR]`: the two
+//!   FMUs only (default `out/`).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use clap::{Parser, Subcommand};
+
+mod fmu;
 
 #[derive(Parser)]
 #[command(about = "Builds, demos and tests vibratory-wrist")]
@@ -23,6 +27,16 @@ enum Task {
     All,
     /// Run every test: cargo test, then the Python tests (fmpy, ...) in `target/venv`.
     Test,
+    /// Build VibratoryWrist-fmi2.fmu and VibratoryWrist-fmi3.fmu (and refresh the committed
+    /// model descriptions in modelDescription/).
+    Fmu {
+        /// Rig settings (TOML, formats.md section 2) baked into the FMUs' start values.
+        #[arg(long, value_name = "RIG.toml")]
+        config: Option<PathBuf>,
+        /// Folder for the .fmu files.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> std::process::ExitCode {
@@ -30,6 +44,15 @@ fn main() -> std::process::ExitCode {
     let result = match Cli::parse().task {
         Task::All => all(&root),
         Task::Test => test(&root),
+        Task::Fmu { config, out } => {
+            let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
+            fmu::build(
+                &root,
+                config.map(|c| cwd.join(c)).as_deref(),
+                &cwd.join(out),
+            )
+            .map(|_| ())
+        }
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -48,7 +71,7 @@ fn workspace_root() -> PathBuf {
 }
 
 /// Runs a command in `dir`, failing with its description when it does not succeed.
-fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String> {
+pub(crate) fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String> {
     eprintln!("build-tools: {program} {}", args.join(" "));
     let status = Command::new(program)
         .args(args)
@@ -69,7 +92,7 @@ fn wrist(root: &Path) -> PathBuf {
 fn all(root: &Path) -> Result<(), String> {
     run(root, "cargo", &["build", "--release", "--bin", "wrist"])?;
     let out = root.join("out");
-    std::fs::create_dir_all(&out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    fmu::build(root, None, &out)?;
     let wrist = wrist(root);
     let wrist = wrist.to_str().expect("utf-8 path");
     run(root, wrist, &["sweep", "--output-dir", "out"])?;
@@ -80,6 +103,8 @@ fn all(root: &Path) -> Result<(), String> {
 
 fn test(root: &Path) -> Result<(), String> {
     run(root, "cargo", &["test", "--release", "--workspace"])?;
+    // The Python tests step the FMUs of target/fmu.
+    fmu::build(root, None, &root.join("target/fmu"))?;
     python_tests(root)
 }
 

@@ -41,7 +41,7 @@ pub struct AxisInput {
 }
 
 /// Discrete state of one axis: plain data, copied by value.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct AxisDiscrete {
     /// Comparator output S1 (eq. 3): true is +1 (valve 1 commanded on, valve 2 off).
     pub s1: bool,

@@ -13,7 +13,7 @@
 use super::friction::FrictionLaw;
 
 /// Whether the piston slides or is held (by static friction or an end stop).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Mode {
     #[default]
     Slip,

@@ -14,7 +14,7 @@
 pub const MAX_PENDING: usize = 8;
 
 /// One scheduled spool movement.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Transition {
     pub time: f64,
     pub open: bool,
@@ -22,7 +22,7 @@ pub struct Transition {
 
 /// Spool position plus the transitions already under way. Plain data: copied by value for
 /// FMU state snapshots.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Valve {
     /// Whether the spool connects the chamber to the supply now.
     pub open: bool,

@@ -19,7 +19,7 @@ pub struct Inputs {
 }
 
 /// Full state: continuous and discrete. Plain data, so a snapshot is a copy.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WristState {
     pub y: ContinuousState,
     pub discrete: [AxisDiscrete; AXES],

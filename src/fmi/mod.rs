@@ -1,0 +1,507 @@
+//! The FMI-agnostic core of one FMU instance: the configuration, the current inputs, the
+//! simulation, the state of the standard's state machine, logging, get/set through the
+//! variable table ([`crate::variables`]) and state snapshots.
+//!
+//! The C layers (`crate::fmi2`, `crate::fmi3`) translate each standard's calls onto this
+//! core and decide which call is legal in which [`State`]; the core checks values (range,
+//! NaN, causality, variability) and runs the model. Nothing here is `unsafe` and nothing
+//! here is physics.
+
+pub mod model_description;
+pub mod resources;
+pub mod snapshot;
+
+use crate::model::Inputs;
+use crate::simulation::{Configuration, InputSignal, Outputs, Simulation};
+use crate::variables::{self, Causality, ValueKind, Variable};
+
+/// Name of the model and of its shared library (`binaries/<platform>/VibratoryWrist.so`).
+pub const MODEL_IDENTIFIER: &str = "VibratoryWrist";
+
+/// Value reference of the independent variable `time` of the FMI 3.0 model description
+/// (FMI 3.0 requires one). It lies far past the variable table, which grows by appending.
+pub const TIME_VALUE_REFERENCE: u32 = 1_000_000;
+
+/// The states of the FMI state machines that a co-simulation FMU without event mode goes
+/// through (FMI 2.0 section 4.2.4, FMI 3.0 section 4.2). `StepMode` is FMI 2.0's
+/// "stepComplete" and FMI 3.0's "Step Mode".
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum State {
+    Instantiated,
+    InitializationMode,
+    StepMode,
+    Terminated,
+    /// A call failed with Error: only get, reset, free and logging are allowed.
+    Error,
+    /// A call failed with Fatal: only free is allowed.
+    Fatal,
+}
+
+/// Status of a call, common to both standards (same order and numbers as `fmi2Status` /
+/// `fmi3Status` for the values used here).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
+
+/// Log categories of both model descriptions (the standard's names).
+pub const LOG_CATEGORIES: [(&str, &str); 5] = [
+    (
+        "logEvents",
+        "Instantiation, initialization, steps, resets, state snapshots",
+    ),
+    ("logStatusWarning", "Calls that return Warning"),
+    (
+        "logStatusError",
+        "Calls that return Error: rejected calls and bad values",
+    ),
+    ("logStatusFatal", "Calls that return Fatal"),
+    ("logAll", "Every message"),
+];
+
+/// Index of a log category in [`LOG_CATEGORIES`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Category {
+    Events = 0,
+    StatusWarning = 1,
+    StatusError = 2,
+    StatusFatal = 3,
+    All = 4,
+}
+
+impl Category {
+    pub fn name(self) -> &'static str {
+        LOG_CATEGORIES[self as usize].0
+    }
+
+    /// The category a message of this status goes to.
+    pub fn of_status(status: Status) -> Self {
+        match status {
+            Status::Ok | Status::Discard => Category::Events,
+            Status::Warning => Category::StatusWarning,
+            Status::Error => Category::StatusError,
+            Status::Fatal => Category::StatusFatal,
+        }
+    }
+}
+
+/// Where log messages go: the importer's callback, wrapped by the C layer.
+pub type LogSink = Box<dyn Fn(Status, &'static str, &str)>;
+
+/// The logger of one instance: the importer's callback, called only when logging is on and
+/// the message's category is enabled.
+pub struct Logger {
+    sink: Option<LogSink>,
+    on: bool,
+    enabled: [bool; LOG_CATEGORIES.len()],
+}
+
+impl Logger {
+    pub fn new(sink: Option<LogSink>, on: bool) -> Self {
+        Self {
+            sink,
+            on,
+            enabled: [true; LOG_CATEGORIES.len()],
+        }
+    }
+
+    /// `setDebugLogging`: logging on or off; with categories, only those (and `logAll`
+    /// means every one); without, all. An unknown category is an error naming it.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
+        let mut enabled = [categories.is_empty(); LOG_CATEGORIES.len()];
+        for name in categories {
+            let index = LOG_CATEGORIES
+                .iter()
+                .position(|(n, _)| n == name)
+                .ok_or_else(|| {
+                    format!(
+                        "unknown log category \"{name}\"; the categories are {}",
+                        LOG_CATEGORIES.map(|(n, _)| n).join(", ")
+                    )
+                })?;
+            if index == Category::All as usize {
+                enabled = [true; LOG_CATEGORIES.len()];
+            }
+            enabled[index] = true;
+        }
+        self.on = on;
+        self.enabled = enabled;
+        Ok(())
+    }
+
+    pub fn log(&self, status: Status, category: Category, message: &str) {
+        if !self.on {
+            return;
+        }
+        if !(self.enabled[category as usize] || self.enabled[Category::All as usize]) {
+            return;
+        }
+        if let Some(sink) = &self.sink {
+            sink(status, category.name(), message);
+        }
+    }
+}
+
+/// Start, stop and tolerance of the experiment (`setupExperiment` in FMI 2.0,
+/// `enterInitializationMode` in FMI 3.0).
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct Experiment {
+    pub start: f64,
+    pub stop: Option<f64>,
+    /// Relative tolerance the importer asked for. The fixed-step RK4 has no use for it; it
+    /// is kept for an error-controlled solver.
+    pub tolerance: Option<f64>,
+}
+
+/// Inputs held over a communication step, or extrapolated linearly from the derivatives
+/// an FMI 2.0 importer gave with `fmi2SetRealInputDerivatives` (`canInterpolateInputs`).
+struct StepInputs {
+    t0: f64,
+    at_t0: Inputs,
+    derivatives: Inputs,
+}
+
+impl InputSignal for StepInputs {
+    fn at(&self, t: f64) -> Inputs {
+        let dt = t - self.t0;
+        let mut inputs = self.at_t0;
+        for (axis, d) in inputs.axes.iter_mut().zip(&self.derivatives.axes) {
+            axis.reference += d.reference * dt;
+            axis.load += d.load * dt;
+        }
+        inputs
+    }
+}
+
+/// One FMU instance, without the C ABI.
+#[derive(Clone)]
+pub struct Instance {
+    /// The configuration an instance starts from: the defaults, or the rig settings baked
+    /// into the FMU's resources. `reset` goes back to it.
+    pub base: Configuration,
+    pub configuration: Configuration,
+    pub inputs: Inputs,
+    /// Time derivatives of the inputs (FMI 2.0 input derivatives of order 1), zero unless set.
+    pub input_derivatives: Inputs,
+    pub experiment: Experiment,
+    pub state: State,
+    /// The running simulation, from `exitInitializationMode` on.
+    pub simulation: Option<Simulation>,
+}
+
+impl Instance {
+    pub fn new(base: Configuration) -> Self {
+        Self {
+            base,
+            configuration: base,
+            inputs: Inputs::default(),
+            input_derivatives: Inputs::default(),
+            experiment: Experiment::default(),
+            state: State::Instantiated,
+            simulation: None,
+        }
+    }
+
+    /// `reset`: the instance as it was just after instantiation.
+    pub fn reset(&mut self) {
+        *self = Self::new(self.base);
+    }
+
+    /// The current time: the simulation's, or the start time before it runs.
+    pub fn time(&self) -> f64 {
+        self.simulation
+            .as_ref()
+            .map_or(self.experiment.start, |s| s.time)
+    }
+
+    /// The variable with value reference `vr` and the expected kind, or an error naming why.
+    pub fn variable(vr: u32, kind: ValueKind) -> Result<&'static Variable, String> {
+        let variable = variables::by_value_reference(vr)
+            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+        if variable.kind != kind {
+            return Err(format!(
+                "{} (value reference {vr}) is {:?}, not {kind:?}",
+                variable.name, variable.kind
+            ));
+        }
+        Ok(variable)
+    }
+
+    /// The value of variable `vr` (of `kind`).
+    pub fn get(&self, vr: u32, kind: ValueKind) -> Result<f64, String> {
+        if vr == TIME_VALUE_REFERENCE && kind == ValueKind::Real {
+            return Ok(self.time());
+        }
+        let variable = Self::variable(vr, kind)?;
+        let value = match variable.causality() {
+            Causality::Parameter => variable.parameter(&self.configuration),
+            Causality::Input => variable.input(&self.inputs),
+            Causality::Output => variable.output(&self.outputs()),
+        };
+        Ok(value.expect("the accessor of the variable's causality"))
+    }
+
+    /// Sets variable `vr` (of `kind`) to `value`: parameters before `exitInitializationMode`
+    /// only (variability fixed), inputs in Instantiated, Initialization and Step Mode, outputs
+    /// never; NaN, infinite or out-of-range values are refused naming the variable.
+    pub fn set(&mut self, vr: u32, kind: ValueKind, value: f64) -> Result<(), String> {
+        let variable = Self::variable(vr, kind)?;
+        let before_exit = matches!(self.state, State::Instantiated | State::InitializationMode);
+        match variable.causality() {
+            Causality::Output => {
+                return Err(format!(
+                    "{} is an output: it cannot be set",
+                    variable.name
+                ))
+            }
+            Causality::Parameter if !before_exit => {
+                return Err(format!(
+                    "{} is a fixed parameter: it can be set only before exitInitializationMode (state is {:?})",
+                    variable.name, self.state
+                ))
+            }
+            _ => {}
+        }
+        variable.check(value)?;
+        match variable.causality() {
+            Causality::Parameter => variable.set_parameter(&mut self.configuration, value),
+            _ => variable.set_input(&mut self.inputs, value),
+        };
+        Ok(())
+    }
+
+    /// Sets the time derivative of input `vr` (FMI 2.0 `fmi2SetRealInputDerivatives`, order 1).
+    pub fn set_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<(), String> {
+        let variable = Self::variable(vr, ValueKind::Real)?;
+        if variable.causality() != Causality::Input {
+            return Err(format!("{} is not an input", variable.name));
+        }
+        if order != 1 {
+            return Err(format!(
+                "input derivatives of order {order} are not supported (maxOrder is 1)"
+            ));
+        }
+        if !value.is_finite() {
+            return Err(format!(
+                "derivative of {} must be finite, got {value}",
+                variable.name
+            ));
+        }
+        variable.set_input(&mut self.input_derivatives, value);
+        Ok(())
+    }
+
+    /// The outputs now: of the running simulation, or, during initialization, of the
+    /// initial state the current parameters and inputs give.
+    pub fn outputs(&self) -> Outputs {
+        match &self.simulation {
+            Some(simulation) => simulation.outputs(&self.inputs),
+            None => self.initial_simulation().outputs(&self.inputs),
+        }
+    }
+
+    fn initial_simulation(&self) -> Simulation {
+        Simulation::new(
+            self.configuration.params,
+            self.configuration.solver,
+            self.experiment.start,
+            &self.inputs,
+        )
+    }
+
+    /// Start, stop time and tolerance; refused when they contradict each other.
+    pub fn setup_experiment(&mut self, experiment: Experiment) -> Result<(), String> {
+        if !experiment.start.is_finite() {
+            return Err(format!(
+                "startTime must be finite, got {}",
+                experiment.start
+            ));
+        }
+        if let Some(stop) = experiment.stop {
+            if !(stop >= experiment.start) {
+                return Err(format!(
+                    "stopTime {stop} is before startTime {}",
+                    experiment.start
+                ));
+            }
+        }
+        if let Some(tolerance) = experiment.tolerance {
+            if !(tolerance > 0.0 && tolerance.is_finite()) {
+                return Err(format!("tolerance must be positive, got {tolerance}"));
+            }
+        }
+        self.experiment = experiment;
+        Ok(())
+    }
+
+    /// `exitInitializationMode`: checks the parameters as a whole and starts the simulation
+    /// at the start time in the default initial state for the current inputs.
+    pub fn exit_initialization(&mut self) -> Result<(), String> {
+        self.configuration.params.check_consistency()?;
+        self.simulation = Some(self.initial_simulation());
+        Ok(())
+    }
+
+    /// `doStep`: advances from `current` (which must be the instance's time) by `step` with
+    /// the model's own solver in sub-steps, inputs held (or extrapolated with their
+    /// derivatives) over the step. A step ending past the stop time is refused.
+    pub fn do_step(&mut self, current: f64, step: f64) -> Result<(), String> {
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(format!(
+                "communicationStepSize must be positive and finite, got {step}"
+            ));
+        }
+        let now = self.time();
+        if !current.is_finite() || (current - now).abs() > time_slack(now) {
+            return Err(format!(
+                "currentCommunicationPoint {current} is not the FMU's time {now}"
+            ));
+        }
+        let end = current + step;
+        if let Some(stop) = self.experiment.stop {
+            if end > stop + time_slack(stop) {
+                return Err(format!(
+                    "the step ends at {end}, past the stopTime {stop} set at initialization"
+                ));
+            }
+        }
+        let signal = StepInputs {
+            t0: current,
+            at_t0: self.inputs,
+            derivatives: self.input_derivatives,
+        };
+        let simulation = self
+            .simulation
+            .as_mut()
+            .ok_or("no simulation: exitInitializationMode was not called")?;
+        simulation.advance_to(end, &signal);
+        Ok(())
+    }
+}
+
+/// One instance as the C layers hold it: its name (copied at instantiation), its logger and
+/// the core.
+pub struct Component {
+    pub name: String,
+    pub logger: Logger,
+    pub core: Instance,
+}
+
+impl Component {
+    /// `Err` naming the call and the state when `call` is not allowed in the current state.
+    pub fn check_state(&self, call: &str, allowed: &[State]) -> Result<(), String> {
+        if allowed.contains(&self.core.state) {
+            Ok(())
+        } else {
+            Err(format!(
+                "{call} is not allowed in state {:?} (allowed in: {allowed:?})",
+                self.core.state
+            ))
+        }
+    }
+
+    /// Logs a message of `status` in the category of that status.
+    pub fn log(&self, status: Status, message: &str) {
+        self.logger
+            .log(status, Category::of_status(status), message);
+    }
+
+    /// Logs an event (category `logEvents`).
+    pub fn event(&self, message: &str) {
+        self.logger.log(Status::Ok, Category::Events, message);
+    }
+}
+
+/// Runs `f`, turning a panic into `Err` with the panic's message, so that no panic unwinds
+/// into the importer's C code.
+pub fn guarded<R>(f: impl FnOnce() -> R) -> Result<R, String> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
+        payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".to_string())
+    })
+}
+
+/// Rounding an importer may accumulate when it adds up step sizes: 1e-9 relative.
+fn time_slack(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vr(name: &str) -> u32 {
+        variables::by_name(name).unwrap().value_reference
+    }
+
+    #[test]
+    fn refuses_values_outside_the_declared_range_naming_the_variable() {
+        let mut instance = Instance::new(Configuration::default());
+        let error = instance
+            .set(vr("x.mass"), ValueKind::Real, f64::NAN)
+            .unwrap_err();
+        assert!(error.contains("x.mass"), "{error}");
+        let error = instance
+            .set(vr("x.ref"), ValueKind::Real, f64::INFINITY)
+            .unwrap_err();
+        assert!(error.contains("x.ref"), "{error}");
+        assert!(instance
+            .set(vr("x.position"), ValueKind::Real, 0.0)
+            .is_err());
+    }
+
+    #[test]
+    fn parameters_are_fixed_after_initialization_but_inputs_are_not() {
+        let mut instance = Instance::new(Configuration::default());
+        instance.set(vr("x.mass"), ValueKind::Real, 3.15).unwrap();
+        instance.exit_initialization().unwrap();
+        instance.state = State::StepMode;
+        assert!(instance.set(vr("x.mass"), ValueKind::Real, 2.0).is_err());
+        instance.set(vr("x.ref"), ValueKind::Real, 1e-3).unwrap();
+        assert_eq!(instance.get(vr("x.mass"), ValueKind::Real), Ok(3.15));
+    }
+
+    #[test]
+    fn step_past_stop_time_and_non_positive_steps_are_refused() {
+        let mut instance = Instance::new(Configuration::default());
+        instance
+            .setup_experiment(Experiment {
+                start: 0.0,
+                stop: Some(0.01),
+                tolerance: None,
+            })
+            .unwrap();
+        instance.exit_initialization().unwrap();
+        assert!(instance.do_step(0.0, 0.0).is_err());
+        assert!(instance.do_step(0.0, -1e-3).is_err());
+        assert!(instance.do_step(0.0, 0.02).is_err());
+        instance.do_step(0.0, 0.01).unwrap();
+        assert!(instance.do_step(0.0, 1e-3).is_err(), "time is now 0.01");
+    }
+
+    #[test]
+    fn a_panic_becomes_an_error_message() {
+        let result: Result<(), String> = guarded(|| panic!("boom {}", 42));
+        assert_eq!(result, Err("boom 42".to_string()));
+        assert_eq!(guarded(|| 7), Ok(7));
+    }
+
+    #[test]
+    fn unknown_log_category_is_named() {
+        let mut logger = Logger::new(None, true);
+        let error = logger
+            .set_debug_logging(true, &["logNothing".to_string()])
+            .unwrap_err();
+        assert!(error.contains("logNothing"));
+        logger
+            .set_debug_logging(true, &["logEvents".to_string()])
+            .unwrap();
+    }
+}

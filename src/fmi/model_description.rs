@@ -1,0 +1,713 @@
+//! The `modelDescription.xml` of the FMI 2.0 and the FMI 3.0 FMU, generated from the
+//! variable table with serde + quick-xml, and the GUID / instantiation token derived from
+//! the same table.
+//!
+//! Element order is the one the standards' XSDs require:
+//! - FMI 2.0 (`fmi2ModelDescription.xsd`): CoSimulation, UnitDefinitions, LogCategories,
+//!   DefaultExperiment, ModelVariables, ModelStructure (Outputs, InitialUnknowns).
+//! - FMI 3.0 (`fmi3ModelDescription.xsd`): CoSimulation, UnitDefinitions, LogCategories,
+//!   DefaultExperiment, ModelVariables, ModelStructure (Output, InitialUnknown).
+//!
+//! No generation date is written, so the output is a pure function of the table and the
+//! start values (the committed files are compared with it by a test).
+
+use std::sync::OnceLock;
+
+use serde::Serialize;
+
+use super::{LOG_CATEGORIES, MODEL_IDENTIFIER, TIME_VALUE_REFERENCE};
+use crate::simulation::Configuration;
+use crate::variables::{self, Causality, ValueKind, Variability, Variable};
+
+/// The default experiment of both model descriptions, s.
+pub const DEFAULT_START: f64 = 0.0;
+pub const DEFAULT_STOP: f64 = 2.0;
+pub const DEFAULT_STEP: f64 = 1e-3;
+
+const DESCRIPTION: &str = "PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)";
+
+/// SI base-unit exponents of a unit symbol of the table, in the order of FMI's `BaseUnit`
+/// attributes (kg, m, s, A, K). `None` for a symbol this list does not know: add it here.
+pub fn base_unit(symbol: &str) -> Option<[i32; 5]> {
+    Some(match symbol {
+        "kg" => [1, 0, 0, 0, 0],
+        "m" => [0, 1, 0, 0, 0],
+        "m2" => [0, 2, 0, 0, 0],
+        "m3" => [0, 3, 0, 0, 0],
+        "s" => [0, 0, 1, 0, 0],
+        "Hz" => [0, 0, -1, 0, 0],
+        "K" => [0, 0, 0, 0, 1],
+        "N" => [1, 1, -2, 0, 0],
+        "Pa" => [1, -1, -2, 0, 0],
+        "V" => [1, 2, -3, -1, 0],
+        "V/m" => [1, 1, -3, -1, 0],
+        "N.s/m" => [1, 0, -1, 0, 0],
+        "s/m" => [0, -1, 1, 0, 0],
+        "m/s" => [0, 1, -1, 0, 0],
+        "J/(kg.K)" => [0, 2, -2, 0, -1],
+        _ => return None,
+    })
+}
+
+/// The GUID of the FMU (FMI 2.0 `guid`, FMI 3.0 `instantiationToken`): a name-based UUID
+/// of every variable's name, value reference, type, causality and variability. Any change
+/// to the interface changes it, so an FMU whose XML and binary disagree refuses to start.
+pub fn guid() -> &'static str {
+    static GUID: OnceLock<String> = OnceLock::new();
+    GUID.get_or_init(|| {
+        let mut key = String::from(MODEL_IDENTIFIER);
+        for v in variables::table() {
+            key.push_str(&format!(
+                "\n{}|{}|{:?}|{:?}|{:?}",
+                v.name,
+                v.value_reference,
+                v.kind,
+                v.causality(),
+                v.variability
+            ));
+        }
+        let id = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_OID, key.as_bytes());
+        format!("{{{id}}}")
+    })
+}
+
+/// An XML number: shortest text that reads back as the same `f64`.
+fn number(value: f64) -> String {
+    if value == value.trunc() && value.abs() < 1e15 {
+        format!("{value:.1}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
+fn finite(value: f64) -> Option<String> {
+    value.is_finite().then(|| number(value))
+}
+
+fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Continuous => "continuous",
+        Variability::Discrete => "discrete",
+    }
+}
+
+/// The unit attribute of a variable: none for dimensionless and integer variables.
+fn unit_of(v: &Variable) -> Option<String> {
+    (v.kind == ValueKind::Real && v.unit != "1").then(|| v.unit.to_string())
+}
+
+/// Start value of a variable in the model description: the parameter's value in
+/// `configuration`, zero for inputs, none for outputs.
+fn start_of(v: &Variable, configuration: &Configuration) -> Option<String> {
+    let value = match v.causality() {
+        Causality::Output => return None,
+        Causality::Input => v.start()?,
+        Causality::Parameter => v.parameter(configuration)?,
+    };
+    Some(match v.kind {
+        ValueKind::Real => number(value),
+        ValueKind::Integer => format!("{}", value as i64),
+    })
+}
+
+fn integer_bound(value: f64) -> Option<String> {
+    value.is_finite().then(|| format!("{}", value as i64))
+}
+
+#[derive(Serialize)]
+struct Unit {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "BaseUnit")]
+    base: BaseUnit,
+}
+
+#[derive(Serialize)]
+struct BaseUnit {
+    #[serde(rename = "@kg", skip_serializing_if = "Option::is_none")]
+    kg: Option<i32>,
+    #[serde(rename = "@m", skip_serializing_if = "Option::is_none")]
+    m: Option<i32>,
+    #[serde(rename = "@s", skip_serializing_if = "Option::is_none")]
+    s: Option<i32>,
+    #[serde(rename = "@A", skip_serializing_if = "Option::is_none")]
+    a: Option<i32>,
+    #[serde(rename = "@K", skip_serializing_if = "Option::is_none")]
+    k: Option<i32>,
+}
+
+#[derive(Serialize)]
+struct UnitDefinitions {
+    #[serde(rename = "Unit")]
+    units: Vec<Unit>,
+}
+
+/// Every unit the variables use, in order of first use.
+fn unit_definitions() -> Result<UnitDefinitions, String> {
+    let mut units: Vec<Unit> = Vec::new();
+    for v in variables::table() {
+        let Some(name) = unit_of(v) else { continue };
+        if units.iter().any(|u| u.name == name) {
+            continue;
+        }
+        let e = base_unit(&name).ok_or_else(|| {
+            format!(
+                "{}: unit \"{name}\" has no SI base-unit definition in model_description::base_unit",
+                v.name
+            )
+        })?;
+        let nonzero = |x: i32| (x != 0).then_some(x);
+        units.push(Unit {
+            name,
+            base: BaseUnit {
+                kg: nonzero(e[0]),
+                m: nonzero(e[1]),
+                s: nonzero(e[2]),
+                a: nonzero(e[3]),
+                k: nonzero(e[4]),
+            },
+        });
+    }
+    Ok(UnitDefinitions { units })
+}
+
+#[derive(Serialize)]
+struct Category {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct LogCategories {
+    #[serde(rename = "Category")]
+    categories: Vec<Category>,
+}
+
+fn log_categories() -> LogCategories {
+    LogCategories {
+        categories: LOG_CATEGORIES
+            .iter()
+            .map(|&(name, description)| Category { name, description })
+            .collect(),
+    }
+}
+
+#[derive(Serialize)]
+struct DefaultExperiment {
+    #[serde(rename = "@startTime")]
+    start: String,
+    #[serde(rename = "@stopTime")]
+    stop: String,
+    #[serde(rename = "@stepSize")]
+    step: String,
+}
+
+fn default_experiment() -> DefaultExperiment {
+    DefaultExperiment {
+        start: number(DEFAULT_START),
+        stop: number(DEFAULT_STOP),
+        step: number(DEFAULT_STEP),
+    }
+}
+
+/// Outputs are computed from the state: they are initial unknowns, as their default
+/// `initial = calculated` requires.
+fn outputs() -> impl Iterator<Item = &'static Variable> {
+    variables::of_causality(Causality::Output)
+}
+
+// ---------------------------------------------------------------- FMI 2.0
+
+mod fmi2 {
+    use super::*;
+
+    #[derive(Serialize)]
+    #[serde(rename = "fmiModelDescription")]
+    pub struct ModelDescription {
+        #[serde(rename = "@fmiVersion")]
+        pub fmi_version: &'static str,
+        #[serde(rename = "@modelName")]
+        pub model_name: &'static str,
+        #[serde(rename = "@guid")]
+        pub guid: &'static str,
+        #[serde(rename = "@description")]
+        pub description: &'static str,
+        #[serde(rename = "@version")]
+        pub version: &'static str,
+        #[serde(rename = "@generationTool")]
+        pub generation_tool: String,
+        #[serde(rename = "@variableNamingConvention")]
+        pub naming: &'static str,
+        #[serde(rename = "@numberOfEventIndicators")]
+        pub event_indicators: u32,
+        #[serde(rename = "CoSimulation")]
+        pub co_simulation: CoSimulation,
+        #[serde(rename = "UnitDefinitions")]
+        pub units: UnitDefinitions,
+        #[serde(rename = "LogCategories")]
+        pub log_categories: LogCategories,
+        #[serde(rename = "DefaultExperiment")]
+        pub default_experiment: DefaultExperiment,
+        #[serde(rename = "ModelVariables")]
+        pub variables: ModelVariables,
+        #[serde(rename = "ModelStructure")]
+        pub structure: ModelStructure,
+    }
+
+    #[derive(Serialize)]
+    pub struct CoSimulation {
+        #[serde(rename = "@modelIdentifier")]
+        pub model_identifier: &'static str,
+        #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+        pub variable_step: bool,
+        #[serde(rename = "@canInterpolateInputs")]
+        pub interpolate_inputs: bool,
+        #[serde(rename = "@maxOutputDerivativeOrder")]
+        pub max_output_derivative_order: u32,
+        #[serde(rename = "@canGetAndSetFMUstate")]
+        pub get_set_state: bool,
+        #[serde(rename = "@canSerializeFMUstate")]
+        pub serialize_state: bool,
+        #[serde(rename = "@providesDirectionalDerivative")]
+        pub directional_derivative: bool,
+    }
+
+    #[derive(Serialize)]
+    pub struct ModelVariables {
+        #[serde(rename = "ScalarVariable")]
+        pub variables: Vec<ScalarVariable>,
+    }
+
+    #[derive(Serialize)]
+    pub struct ScalarVariable {
+        #[serde(rename = "@name")]
+        pub name: String,
+        #[serde(rename = "@valueReference")]
+        pub value_reference: u32,
+        #[serde(rename = "@description")]
+        pub description: &'static str,
+        #[serde(rename = "@causality")]
+        pub causality: &'static str,
+        #[serde(rename = "@variability")]
+        pub variability: &'static str,
+        #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+        pub initial: Option<&'static str>,
+        #[serde(rename = "$value")]
+        pub value: Value,
+    }
+
+    #[derive(Serialize)]
+    pub enum Value {
+        Real(Real),
+        Integer(Integer),
+    }
+
+    #[derive(Serialize)]
+    pub struct Real {
+        #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+        pub unit: Option<String>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        pub min: Option<String>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        pub max: Option<String>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        pub start: Option<String>,
+    }
+
+    #[derive(Serialize)]
+    pub struct Integer {
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        pub min: Option<String>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        pub max: Option<String>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        pub start: Option<String>,
+    }
+
+    #[derive(Serialize)]
+    pub struct ModelStructure {
+        #[serde(rename = "Outputs")]
+        pub outputs: Unknowns,
+        #[serde(rename = "InitialUnknowns")]
+        pub initial_unknowns: Unknowns,
+    }
+
+    #[derive(Serialize)]
+    pub struct Unknowns {
+        #[serde(rename = "Unknown")]
+        pub unknowns: Vec<Unknown>,
+    }
+
+    #[derive(Serialize)]
+    pub struct Unknown {
+        #[serde(rename = "@index")]
+        pub index: usize,
+    }
+
+    pub fn variable(v: &Variable, configuration: &Configuration) -> ScalarVariable {
+        let value = match v.kind {
+            ValueKind::Real => Value::Real(Real {
+                unit: unit_of(v),
+                min: finite(v.min),
+                max: finite(v.max),
+                start: start_of(v, configuration),
+            }),
+            ValueKind::Integer => Value::Integer(Integer {
+                min: integer_bound(v.min),
+                max: integer_bound(v.max),
+                start: start_of(v, configuration),
+            }),
+        };
+        ScalarVariable {
+            name: v.name.clone(),
+            value_reference: v.value_reference,
+            description: v.description,
+            causality: causality_name(v.causality()),
+            variability: variability_name(v.variability),
+            initial: (v.causality() == Causality::Parameter).then_some("exact"),
+            value,
+        }
+    }
+}
+
+/// The FMI 2.0 model description with the parameters of `configuration` as start values.
+pub fn fmi2(configuration: &Configuration) -> Result<String, String> {
+    let table = variables::table();
+    // ModelStructure indices are 1-based positions in ModelVariables, which lists the
+    // table in order.
+    let index = |v: &Variable| {
+        1 + table
+            .iter()
+            .position(|t| t.value_reference == v.value_reference)
+            .expect("in the table")
+    };
+    let unknowns = || fmi2::Unknowns {
+        unknowns: outputs()
+            .map(|v| fmi2::Unknown { index: index(v) })
+            .collect(),
+    };
+    let description = fmi2::ModelDescription {
+        fmi_version: "2.0",
+        model_name: MODEL_IDENTIFIER,
+        guid: guid(),
+        description: DESCRIPTION,
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: generation_tool(),
+        naming: "structured",
+        event_indicators: 0,
+        co_simulation: fmi2::CoSimulation {
+            model_identifier: MODEL_IDENTIFIER,
+            variable_step: true,
+            interpolate_inputs: true,
+            max_output_derivative_order: 0,
+            get_set_state: true,
+            serialize_state: true,
+            directional_derivative: false,
+        },
+        units: unit_definitions()?,
+        log_categories: log_categories(),
+        default_experiment: default_experiment(),
+        variables: fmi2::ModelVariables {
+            variables: table
+                .iter()
+                .map(|v| fmi2::variable(v, configuration))
+                .collect(),
+        },
+        structure: fmi2::ModelStructure {
+            outputs: unknowns(),
+            initial_unknowns: unknowns(),
+        },
+    };
+    to_xml(&description)
+}
+
+// ---------------------------------------------------------------- FMI 3.0
+
+mod fmi3 {
+    use super::*;
+
+    #[derive(Serialize)]
+    #[serde(rename = "fmiModelDescription")]
+    pub struct ModelDescription {
+        #[serde(rename = "@fmiVersion")]
+        pub fmi_version: &'static str,
+        #[serde(rename = "@modelName")]
+        pub model_name: &'static str,
+        #[serde(rename = "@instantiationToken")]
+        pub token: &'static str,
+        #[serde(rename = "@description")]
+        pub description: &'static str,
+        #[serde(rename = "@version")]
+        pub version: &'static str,
+        #[serde(rename = "@generationTool")]
+        pub generation_tool: String,
+        #[serde(rename = "@variableNamingConvention")]
+        pub naming: &'static str,
+        #[serde(rename = "CoSimulation")]
+        pub co_simulation: CoSimulation,
+        #[serde(rename = "UnitDefinitions")]
+        pub units: UnitDefinitions,
+        #[serde(rename = "LogCategories")]
+        pub log_categories: LogCategories,
+        #[serde(rename = "DefaultExperiment")]
+        pub default_experiment: DefaultExperiment,
+        #[serde(rename = "ModelVariables")]
+        pub variables: ModelVariables,
+        #[serde(rename = "ModelStructure")]
+        pub structure: ModelStructure,
+    }
+
+    #[derive(Serialize)]
+    pub struct CoSimulation {
+        #[serde(rename = "@modelIdentifier")]
+        pub model_identifier: &'static str,
+        #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+        pub variable_step: bool,
+        #[serde(rename = "@canGetAndSetFMUState")]
+        pub get_set_state: bool,
+        #[serde(rename = "@canSerializeFMUState")]
+        pub serialize_state: bool,
+        #[serde(rename = "@hasEventMode")]
+        pub event_mode: bool,
+        #[serde(rename = "@providesIntermediateUpdate")]
+        pub intermediate_update: bool,
+        #[serde(rename = "@canReturnEarlyAfterIntermediateUpdate")]
+        pub return_early: bool,
+    }
+
+    #[derive(Serialize)]
+    pub struct ModelVariables {
+        #[serde(rename = "$value")]
+        pub variables: Vec<ModelVariable>,
+    }
+
+    #[derive(Serialize)]
+    pub enum ModelVariable {
+        Float64(Float64),
+        Int32(Int32),
+    }
+
+    #[derive(Serialize)]
+    pub struct Float64 {
+        #[serde(rename = "@name")]
+        pub name: String,
+        #[serde(rename = "@valueReference")]
+        pub value_reference: u32,
+        #[serde(rename = "@description")]
+        pub description: &'static str,
+        #[serde(rename = "@causality")]
+        pub causality: &'static str,
+        #[serde(rename = "@variability")]
+        pub variability: &'static str,
+        #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+        pub initial: Option<&'static str>,
+        #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+        pub unit: Option<String>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        pub min: Option<String>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        pub max: Option<String>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        pub start: Option<String>,
+    }
+
+    #[derive(Serialize)]
+    pub struct Int32 {
+        #[serde(rename = "@name")]
+        pub name: String,
+        #[serde(rename = "@valueReference")]
+        pub value_reference: u32,
+        #[serde(rename = "@description")]
+        pub description: &'static str,
+        #[serde(rename = "@causality")]
+        pub causality: &'static str,
+        #[serde(rename = "@variability")]
+        pub variability: &'static str,
+        #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+        pub initial: Option<&'static str>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        pub min: Option<String>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        pub max: Option<String>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        pub start: Option<String>,
+    }
+
+    #[derive(Serialize)]
+    pub struct ModelStructure {
+        #[serde(rename = "$value")]
+        pub entries: Vec<StructureEntry>,
+    }
+
+    #[derive(Serialize)]
+    pub enum StructureEntry {
+        Output(Reference),
+        InitialUnknown(Reference),
+    }
+
+    #[derive(Serialize)]
+    pub struct Reference {
+        #[serde(rename = "@valueReference")]
+        pub value_reference: u32,
+    }
+
+    /// The independent variable FMI 3.0 requires.
+    pub fn time() -> ModelVariable {
+        ModelVariable::Float64(Float64 {
+            name: "time".into(),
+            value_reference: TIME_VALUE_REFERENCE,
+            description: "simulation time",
+            causality: "independent",
+            variability: "continuous",
+            initial: None,
+            unit: Some("s".into()),
+            min: None,
+            max: None,
+            start: None,
+        })
+    }
+
+    pub fn variable(v: &Variable, configuration: &Configuration) -> ModelVariable {
+        let initial = (v.causality() == Causality::Parameter).then_some("exact");
+        let (name, vr) = (v.name.clone(), v.value_reference);
+        let (causality, variability) = (
+            causality_name(v.causality()),
+            variability_name(v.variability),
+        );
+        match v.kind {
+            ValueKind::Real => ModelVariable::Float64(Float64 {
+                name,
+                value_reference: vr,
+                description: v.description,
+                causality,
+                variability,
+                initial,
+                unit: unit_of(v),
+                min: finite(v.min),
+                max: finite(v.max),
+                start: start_of(v, configuration),
+            }),
+            ValueKind::Integer => ModelVariable::Int32(Int32 {
+                name,
+                value_reference: vr,
+                description: v.description,
+                causality,
+                variability,
+                initial,
+                min: integer_bound(v.min),
+                max: integer_bound(v.max),
+                start: start_of(v, configuration),
+            }),
+        }
+    }
+}
+
+/// The FMI 3.0 model description with the parameters of `configuration` as start values.
+pub fn fmi3(configuration: &Configuration) -> Result<String, String> {
+    let reference = |v: &Variable| fmi3::Reference {
+        value_reference: v.value_reference,
+    };
+    let entries = outputs()
+        .map(|v| fmi3::StructureEntry::Output(reference(v)))
+        .chain(outputs().map(|v| fmi3::StructureEntry::InitialUnknown(reference(v))))
+        .collect();
+    let description = fmi3::ModelDescription {
+        fmi_version: "3.0",
+        model_name: MODEL_IDENTIFIER,
+        token: guid(),
+        description: DESCRIPTION,
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: generation_tool(),
+        naming: "structured",
+        co_simulation: fmi3::CoSimulation {
+            model_identifier: MODEL_IDENTIFIER,
+            variable_step: true,
+            get_set_state: true,
+            serialize_state: true,
+            event_mode: false,
+            intermediate_update: false,
+            return_early: false,
+        },
+        units: unit_definitions()?,
+        log_categories: log_categories(),
+        default_experiment: default_experiment(),
+        variables: fmi3::ModelVariables {
+            variables: std::iter::once(fmi3::time())
+                .chain(
+                    variables::table()
+                        .iter()
+                        .map(|v| fmi3::variable(v, configuration)),
+                )
+                .collect(),
+        },
+        structure: fmi3::ModelStructure { entries },
+    };
+    to_xml(&description)
+}
+
+fn generation_tool() -> String {
+    format!("vibratory-wrist {}", env!("CARGO_PKG_VERSION"))
+}
+
+fn to_xml(value: &impl Serialize) -> Result<String, String> {
+    let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let mut serializer = quick_xml::se::Serializer::new(&mut xml);
+    serializer.indent(' ', 2);
+    value
+        .serialize(serializer)
+        .map_err(|e| format!("cannot write the model description: {e}"))?;
+    xml.push('\n');
+    Ok(xml)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_unit_of_the_table_has_base_units() {
+        unit_definitions().unwrap();
+    }
+
+    #[test]
+    fn numbers_read_back_exactly() {
+        for x in [
+            0.0,
+            2.0,
+            1e-3,
+            5.089e-8,
+            0.1 + 0.2,
+            588399.0,
+            1e300,
+            -3.25e-7,
+        ] {
+            assert_eq!(number(x).parse::<f64>().unwrap(), x, "{}", number(x));
+        }
+    }
+
+    #[test]
+    fn newtons_are_kg_m_per_s2() {
+        assert_eq!(base_unit("N"), Some([1, 1, -2, 0, 0]));
+        assert_eq!(base_unit("Pa"), Some([1, -1, -2, 0, 0]));
+    }
+
+    #[test]
+    fn guid_has_the_braced_uuid_form() {
+        let g = guid();
+        assert!(
+            g.starts_with('{') && g.ends_with('}') && g.len() == 38,
+            "{g}"
+        );
+    }
+}

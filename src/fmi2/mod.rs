@@ -1,0 +1,821 @@
+//! The FMI 2.0 C ABI: every function of `fmi2Functions.h`, co-simulation offered,
+//! model exchange refused with Error and a log message.
+//!
+//! Each function checks the FMI 2.0 co-simulation state machine (section 4.2.4 of the
+//! standard), translates its arguments onto [`crate::fmi::Instance`] and catches every
+//! panic. No physics here.
+
+#![allow(
+    non_snake_case,
+    non_camel_case_types,
+    non_upper_case_globals,
+    clippy::missing_safety_doc
+)]
+
+use std::ffi::{c_char, c_int, c_uint, c_void};
+
+use crate::ffi::{c_string, non_null, slice, slice_mut, string};
+use crate::fmi::{
+    guarded, model_description, resources, snapshot, Component, Experiment, Instance, LogSink,
+    Logger, State, Status,
+};
+use crate::variables::ValueKind;
+
+pub type fmi2Component = *mut c_void;
+pub type fmi2ComponentEnvironment = *mut c_void;
+pub type fmi2FMUstate = *mut c_void;
+pub type fmi2ValueReference = c_uint;
+pub type fmi2Real = f64;
+pub type fmi2Integer = c_int;
+pub type fmi2Boolean = c_int;
+pub type fmi2String = *const c_char;
+pub type fmi2Byte = c_char;
+pub type fmi2Status = c_int;
+pub type fmi2Type = c_int;
+pub type fmi2StatusKind = c_int;
+
+pub const fmi2OK: fmi2Status = 0;
+pub const fmi2Warning: fmi2Status = 1;
+pub const fmi2Discard: fmi2Status = 2;
+pub const fmi2Error: fmi2Status = 3;
+pub const fmi2Fatal: fmi2Status = 4;
+pub const fmi2CoSimulation: fmi2Type = 1;
+const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
+const fmi2Terminated: fmi2StatusKind = 3;
+
+pub type fmi2CallbackLogger = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
+
+#[repr(C)]
+pub struct fmi2CallbackFunctions {
+    pub logger: Option<fmi2CallbackLogger>,
+    pub allocateMemory: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    pub freeMemory: Option<unsafe extern "C" fn(*mut c_void)>,
+    pub stepFinished: Option<unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2Status)>,
+    pub componentEnvironment: fmi2ComponentEnvironment,
+}
+
+#[repr(C)]
+pub struct fmi2EventInfo {
+    pub newDiscreteStatesNeeded: fmi2Boolean,
+    pub terminateSimulation: fmi2Boolean,
+    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
+    pub valuesOfContinuousStatesChanged: fmi2Boolean,
+    pub nextEventTimeDefined: fmi2Boolean,
+    pub nextEventTime: fmi2Real,
+}
+
+fn code(status: Status) -> fmi2Status {
+    match status {
+        Status::Ok => fmi2OK,
+        Status::Warning => fmi2Warning,
+        Status::Discard => fmi2Discard,
+        Status::Error => fmi2Error,
+        Status::Fatal => fmi2Fatal,
+    }
+}
+
+// States in which each group of calls is allowed (FMI 2.0, table in section 4.2.4;
+// stepComplete, stepFailed and stepCanceled are `StepMode` here, since steps never fail
+// asynchronously).
+use State::{Error as ErrorState, InitializationMode, Instantiated, StepMode, Terminated};
+const ANY: &[State] = &[
+    Instantiated,
+    InitializationMode,
+    StepMode,
+    Terminated,
+    ErrorState,
+];
+const SETUP: &[State] = &[Instantiated];
+const INIT: &[State] = &[InitializationMode];
+const STEP: &[State] = &[StepMode];
+const GET: &[State] = &[InitializationMode, StepMode, Terminated, ErrorState];
+const SET: &[State] = &[Instantiated, InitializationMode, StepMode];
+const STATUS: &[State] = &[StepMode, Terminated];
+/// Calls of capabilities this FMU does not offer: allowed nowhere.
+const NEVER: &[State] = &[];
+
+/// Runs `body` on the component behind `c` when `name` is allowed in its state, logs and
+/// returns Error otherwise; a panic puts the instance in the Error state.
+unsafe fn call(
+    c: fmi2Component,
+    name: &str,
+    allowed: &[State],
+    body: impl FnOnce(&mut Component) -> Result<Status, String>,
+) -> fmi2Status {
+    if c.is_null() {
+        return fmi2Error;
+    }
+    let component = c.cast::<Component>();
+    let result = guarded(|| {
+        let component = &mut *component;
+        component.check_state(name, allowed)?;
+        body(component)
+    });
+    let component = &mut *component;
+    match result {
+        Ok(Ok(status)) => code(status),
+        Ok(Err(message)) => {
+            component.log(Status::Error, &format!("{name}: {message}"));
+            fmi2Error
+        }
+        Err(panic) => {
+            component.core.state = State::Error;
+            component.log(Status::Error, &format!("{name}: internal error: {panic}"));
+            fmi2Error
+        }
+    }
+}
+
+/// Calls of capabilities this FMU does not offer (model exchange, directional derivatives).
+unsafe fn unsupported(c: fmi2Component, name: &str, what: &str) -> fmi2Status {
+    call(c, name, ANY, |_| {
+        Err(format!(
+            "{what} is not supported by this FMU (co-simulation only)"
+        ))
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+#[no_mangle]
+pub extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    loggingOn: fmi2Boolean,
+    nCategories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    call(c, "fmi2SetDebugLogging", ANY, |component| {
+        let names = slice(categories, nCategories, "categories")?
+            .iter()
+            .map(|&p| string(p).ok_or("a category is NULL"))
+            .collect::<Result<Vec<_>, _>>()?;
+        component
+            .logger
+            .set_debug_logging(loggingOn != 0, &names)
+            .map(|()| Status::Ok)
+    })
+}
+
+/// The importer's logger as a sink: instance name and environment pointer handed back,
+/// the message passed as `%s` argument so that `%` in it is printed, not interpreted.
+fn sink(logger: fmi2CallbackLogger, environment: fmi2ComponentEnvironment, name: &str) -> LogSink {
+    let name = c_string(name);
+    Box::new(move |status, category, message| {
+        let category = c_string(category);
+        let message = c_string(message);
+        unsafe {
+            logger(
+                environment,
+                name.as_ptr(),
+                code(status),
+                category.as_ptr(),
+                c"%s".as_ptr(),
+                message.as_ptr(),
+            )
+        }
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instanceName: fmi2String,
+    fmuType: fmi2Type,
+    fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    loggingOn: fmi2Boolean,
+) -> fmi2Component {
+    guarded(|| {
+        let functions = functions.as_ref()?;
+        let name = string(instanceName).unwrap_or_default();
+        let logger = Logger::new(
+            functions
+                .logger
+                .map(|l| sink(l, functions.componentEnvironment, &name)),
+            loggingOn != 0,
+        );
+        // Messages of a failed instantiation are logged whether or not logging is on: the
+        // importer has no instance to ask.
+        let fail = |message: String| {
+            let mut loud = Logger::new(
+                functions
+                    .logger
+                    .map(|l| sink(l, functions.componentEnvironment, &name)),
+                true,
+            );
+            let _ = loud.set_debug_logging(true, &[]);
+            loud.log(
+                Status::Error,
+                crate::fmi::Category::StatusError,
+                &format!("fmi2Instantiate: {message}"),
+            );
+            None
+        };
+        if instanceName.is_null() {
+            return fail("instanceName is NULL".into());
+        }
+        if fmuType != fmi2CoSimulation {
+            return fail(format!(
+                "fmuType {fmuType}: this FMU offers co-simulation (fmi2CoSimulation) only"
+            ));
+        }
+        let token = string(fmuGUID).unwrap_or_default();
+        if token != model_description::guid() {
+            return fail(format!(
+                "GUID \"{token}\" does not match this FMU's {}: the model description and the binary are of different builds",
+                model_description::guid()
+            ));
+        }
+        let folder = string(fmuResourceLocation).and_then(|uri| resources::folder_of_uri(&uri));
+        let base = match resources::base_configuration(folder.as_deref()) {
+            Ok(base) => base,
+            Err(message) => return fail(message),
+        };
+        let component = Component {
+            name: name.clone(),
+            logger,
+            core: Instance::new(base),
+        };
+        component.event(&format!("fmi2Instantiate: instance \"{name}\" created"));
+        Some(Box::into_raw(Box::new(component)).cast::<c_void>())
+    })
+    .ok()
+    .flatten()
+    .unwrap_or(std::ptr::null_mut())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    let _ = guarded(|| drop(Box::from_raw(c.cast::<Component>())));
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    toleranceDefined: fmi2Boolean,
+    tolerance: fmi2Real,
+    startTime: fmi2Real,
+    stopTimeDefined: fmi2Boolean,
+    stopTime: fmi2Real,
+) -> fmi2Status {
+    call(c, "fmi2SetupExperiment", SETUP, |component| {
+        component.core.setup_experiment(Experiment {
+            start: startTime,
+            stop: (stopTimeDefined != 0).then_some(stopTime),
+            tolerance: (toleranceDefined != 0).then_some(tolerance),
+        })?;
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    call(c, "fmi2EnterInitializationMode", SETUP, |component| {
+        component.core.state = InitializationMode;
+        component.event("fmi2EnterInitializationMode");
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    call(c, "fmi2ExitInitializationMode", INIT, |component| {
+        component.core.exit_initialization()?;
+        component.core.state = StepMode;
+        component.event("fmi2ExitInitializationMode");
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    call(c, "fmi2Terminate", STEP, |component| {
+        component.core.state = Terminated;
+        component.event("fmi2Terminate");
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    call(c, "fmi2Reset", ANY, |component| {
+        component.core.reset();
+        component.event("fmi2Reset");
+        Ok(Status::Ok)
+    })
+}
+
+/// Gets values of `kind` into `value` through the core, converted by `convert`.
+unsafe fn get<T>(
+    c: fmi2Component,
+    name: &str,
+    kind: Option<ValueKind>,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    convert: impl Fn(f64) -> T,
+) -> fmi2Status {
+    call(c, name, GET, |component| {
+        let vrs = slice(vr, nvr, "vr")?;
+        let values = slice_mut(value, nvr, "value")?;
+        for (&vr, value) in vrs.iter().zip(values) {
+            let kind =
+                kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))?;
+            *value = convert(component.core.get(vr, kind)?);
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// Sets values of `kind` from `value` through the core.
+unsafe fn set<T: Copy>(
+    c: fmi2Component,
+    name: &str,
+    kind: Option<ValueKind>,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    convert: impl Fn(T) -> f64,
+) -> fmi2Status {
+    call(c, name, SET, |component| {
+        let vrs = slice(vr, nvr, "vr")?;
+        let values = slice(value, nvr, "value")?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let kind =
+                kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))?;
+            component.core.set(vr, kind, convert(value))?;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    get(
+        c,
+        "fmi2GetReal",
+        Some(ValueKind::Real),
+        vr,
+        nvr,
+        value,
+        |v| v,
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    get(
+        c,
+        "fmi2GetInteger",
+        Some(ValueKind::Integer),
+        vr,
+        nvr,
+        value,
+        |v| v as fmi2Integer,
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    get(c, "fmi2GetBoolean", None, vr, nvr, value, |_| 0)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    get(c, "fmi2GetString", None, vr, nvr, value, |_| {
+        std::ptr::null()
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    set(
+        c,
+        "fmi2SetReal",
+        Some(ValueKind::Real),
+        vr,
+        nvr,
+        value,
+        |v| v,
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    set(
+        c,
+        "fmi2SetInteger",
+        Some(ValueKind::Integer),
+        vr,
+        nvr,
+        value,
+        f64::from,
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    set(c, "fmi2SetBoolean", None, vr, nvr, value, f64::from)
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    set(c, "fmi2SetString", None, vr, nvr, value, |_| f64::NAN)
+}
+
+/// A saved FMU state: a copy of the core, tagged so that a foreign pointer is refused.
+struct SavedState {
+    tag: u64,
+    instance: Instance,
+}
+
+const STATE_TAG: u64 = 0x5657_4649_3253_5441; // "VWFI2STA"
+
+unsafe fn saved<'a>(state: fmi2FMUstate) -> Result<&'a mut SavedState, String> {
+    let saved = state
+        .cast::<SavedState>()
+        .as_mut()
+        .ok_or("FMUstate is NULL")?;
+    if saved.tag != STATE_TAG {
+        return Err("FMUstate was not made by this FMU".into());
+    }
+    Ok(saved)
+}
+
+/// Stores `instance` in `*target`: in the state already there, or in a new one.
+unsafe fn store(target: *mut fmi2FMUstate, instance: Instance) -> Result<(), String> {
+    non_null(target, "FMUstate")?;
+    if (*target).is_null() {
+        let state = Box::new(SavedState {
+            tag: STATE_TAG,
+            instance,
+        });
+        *target = Box::into_raw(state).cast();
+    } else {
+        saved(*target)?.instance = instance;
+    }
+    Ok(())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    call(c, "fmi2GetFMUstate", ANY, |component| {
+        store(FMUstate, component.core.clone())?;
+        component.event("fmi2GetFMUstate");
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
+    call(c, "fmi2SetFMUstate", ANY, |component| {
+        component.core = saved(FMUstate)?.instance.clone();
+        component.event("fmi2SetFMUstate");
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    call(c, "fmi2FreeFMUstate", ANY, |_| {
+        non_null(FMUstate, "FMUstate")?;
+        if !(*FMUstate).is_null() {
+            saved(*FMUstate)?;
+            drop(Box::from_raw((*FMUstate).cast::<SavedState>()));
+            *FMUstate = std::ptr::null_mut();
+        }
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    call(c, "fmi2SerializedFMUstateSize", ANY, |_| {
+        non_null(size, "size")?;
+        *size = snapshot::to_bytes(&saved(FMUstate)?.instance).len();
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    call(c, "fmi2SerializeFMUstate", ANY, |_| {
+        let bytes = snapshot::to_bytes(&saved(FMUstate)?.instance);
+        if size < bytes.len() {
+            return Err(format!(
+                "size {size} is too small: the state needs {} bytes (fmi2SerializedFMUstateSize)",
+                bytes.len()
+            ));
+        }
+        let target = slice_mut(serializedState.cast::<u8>(), bytes.len(), "serializedState")?;
+        target.copy_from_slice(&bytes);
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
+    call(c, "fmi2DeSerializeFMUstate", ANY, |_| {
+        let bytes = slice(serializedState.cast::<u8>(), size, "serializedState")?;
+        store(FMUstate, snapshot::from_bytes(bytes)?)?;
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _vUnknown_ref: *const fmi2ValueReference,
+    _nUnknown: usize,
+    _vKnown_ref: *const fmi2ValueReference,
+    _nKnown: usize,
+    _dvKnown: *const fmi2Real,
+    _dvUnknown: *mut fmi2Real,
+) -> fmi2Status {
+    unsupported(
+        c,
+        "fmi2GetDirectionalDerivative",
+        "providesDirectionalDerivative",
+    )
+}
+
+// ------------------------------------------------------------ model exchange: not offered
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    unsupported(c, "fmi2EnterEventMode", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(
+    c: fmi2Component,
+    _eventInfo: *mut fmi2EventInfo,
+) -> fmi2Status {
+    unsupported(c, "fmi2NewDiscreteStates", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    unsupported(c, "fmi2EnterContinuousTimeMode", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    _enterEventMode: *mut fmi2Boolean,
+    _terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    unsupported(c, "fmi2CompletedIntegratorStep", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
+    unsupported(c, "fmi2SetTime", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetContinuousStates(
+    c: fmi2Component,
+    _x: *const fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
+    unsupported(c, "fmi2SetContinuousStates", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDerivatives(
+    c: fmi2Component,
+    _derivatives: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
+    unsupported(c, "fmi2GetDerivatives", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    _eventIndicators: *mut fmi2Real,
+    _ni: usize,
+) -> fmi2Status {
+    unsupported(c, "fmi2GetEventIndicators", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetContinuousStates(
+    c: fmi2Component,
+    _x: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
+    unsupported(c, "fmi2GetContinuousStates", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    _x_nominal: *mut fmi2Real,
+    _nx: usize,
+) -> fmi2Status {
+    unsupported(c, "fmi2GetNominalsOfContinuousStates", "model exchange")
+}
+
+// ------------------------------------------------------------------------ co-simulation
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    call(c, "fmi2SetRealInputDerivatives", SET, |component| {
+        let vrs = slice(vr, nvr, "vr")?;
+        let orders = slice(order, nvr, "order")?;
+        let values = slice(value, nvr, "value")?;
+        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+            component.core.set_input_derivative(vr, order, value)?;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    unsupported(
+        c,
+        "fmi2GetRealOutputDerivatives",
+        "output derivatives (maxOutputDerivativeOrder = 0)",
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    currentCommunicationPoint: fmi2Real,
+    communicationStepSize: fmi2Real,
+    _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+) -> fmi2Status {
+    call(c, "fmi2DoStep", STEP, |component| {
+        component
+            .core
+            .do_step(currentCommunicationPoint, communicationStepSize)?;
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    call(c, "fmi2CancelStep", NEVER, |_| Ok(Status::Ok))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    _s: fmi2StatusKind,
+    _value: *mut fmi2Status,
+) -> fmi2Status {
+    call(c, "fmi2GetStatus", STATUS, |_| {
+        Err("no step is pending: fmi2DoStep never returns fmi2Pending".into())
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    call(c, "fmi2GetRealStatus", STATUS, |component| {
+        non_null(value, "value")?;
+        if s != fmi2LastSuccessfulTime {
+            return Err(format!("status kind {s} has no Real value"));
+        }
+        *value = component.core.time();
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
+    call(c, "fmi2GetIntegerStatus", STATUS, |_| {
+        Err(format!("status kind {s} has no Integer value"))
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    call(c, "fmi2GetBooleanStatus", STATUS, |_| {
+        non_null(value, "value")?;
+        if s != fmi2Terminated {
+            return Err(format!("status kind {s} has no Boolean value"));
+        }
+        // The wrist never asks to end the simulation.
+        *value = 0;
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
+    call(c, "fmi2GetStringStatus", STATUS, |_| {
+        Err(format!("status kind {s} has no String value"))
+    })
+}

@@ -1,0 +1,1060 @@
+//! The FMI 3.0 C ABI: every function of `fmi3Functions.h`; co-simulation without event
+//! mode is offered, model exchange, scheduled execution, clocks and the other types'
+//! getters and setters return Error with a log message.
+//!
+//! Each function checks the FMI 3.0 co-simulation state machine (section 4.2 of the
+//! standard; `hasEventMode = false`, so Initialization Mode leads straight to Step Mode),
+//! translates its arguments onto [`crate::fmi::Instance`] and catches every panic. No
+//! physics here.
+
+#![allow(
+    non_snake_case,
+    non_camel_case_types,
+    non_upper_case_globals,
+    clippy::missing_safety_doc,
+    clippy::too_many_arguments
+)]
+
+use std::ffi::{c_char, c_void};
+
+use crate::ffi::{c_string, non_null, slice, slice_mut, string};
+use crate::fmi::{
+    guarded, model_description, resources, snapshot, Component, Experiment, Instance, LogSink,
+    Logger, State, Status,
+};
+use crate::variables::ValueKind;
+
+pub type fmi3Instance = *mut c_void;
+pub type fmi3InstanceEnvironment = *mut c_void;
+pub type fmi3FMUState = *mut c_void;
+pub type fmi3ValueReference = u32;
+pub type fmi3Float32 = f32;
+pub type fmi3Float64 = f64;
+pub type fmi3Int8 = i8;
+pub type fmi3UInt8 = u8;
+pub type fmi3Int16 = i16;
+pub type fmi3UInt16 = u16;
+pub type fmi3Int32 = i32;
+pub type fmi3UInt32 = u32;
+pub type fmi3Int64 = i64;
+pub type fmi3UInt64 = u64;
+pub type fmi3Boolean = bool;
+pub type fmi3Char = c_char;
+pub type fmi3String = *const fmi3Char;
+pub type fmi3Byte = u8;
+pub type fmi3Binary = *const fmi3Byte;
+pub type fmi3Clock = bool;
+pub type fmi3Status = i32;
+pub type fmi3DependencyKind = i32;
+pub type fmi3IntervalQualifier = i32;
+
+pub const fmi3OK: fmi3Status = 0;
+pub const fmi3Warning: fmi3Status = 1;
+pub const fmi3Discard: fmi3Status = 2;
+pub const fmi3Error: fmi3Status = 3;
+pub const fmi3Fatal: fmi3Status = 4;
+
+pub type fmi3LogMessageCallback =
+    unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String);
+pub type fmi3IntermediateUpdateCallback = unsafe extern "C" fn(
+    fmi3InstanceEnvironment,
+    fmi3Float64,
+    fmi3Boolean,
+    fmi3Boolean,
+    fmi3Boolean,
+    fmi3Boolean,
+    *mut fmi3Boolean,
+    *mut fmi3Float64,
+);
+pub type fmi3ClockUpdateCallback = unsafe extern "C" fn(fmi3InstanceEnvironment);
+pub type fmi3LockPreemptionCallback = unsafe extern "C" fn();
+pub type fmi3UnlockPreemptionCallback = unsafe extern "C" fn();
+
+fn code(status: Status) -> fmi3Status {
+    match status {
+        Status::Ok => fmi3OK,
+        Status::Warning => fmi3Warning,
+        Status::Discard => fmi3Discard,
+        Status::Error => fmi3Error,
+        Status::Fatal => fmi3Fatal,
+    }
+}
+
+// States in which each group of calls is allowed (FMI 3.0 section 4.2, co-simulation
+// without event mode).
+use State::{Error as ErrorState, InitializationMode, Instantiated, StepMode, Terminated};
+const ANY: &[State] = &[
+    Instantiated,
+    InitializationMode,
+    StepMode,
+    Terminated,
+    ErrorState,
+];
+const SETUP: &[State] = &[Instantiated];
+const INIT: &[State] = &[InitializationMode];
+const STEP: &[State] = &[StepMode];
+const GET: &[State] = &[InitializationMode, StepMode, Terminated, ErrorState];
+const SET: &[State] = &[Instantiated, InitializationMode, StepMode];
+
+/// Runs `body` on the component behind `instance` when `name` is allowed in its state, logs
+/// and returns Error otherwise; a panic puts the instance in the Error state.
+unsafe fn call(
+    instance: fmi3Instance,
+    name: &str,
+    allowed: &[State],
+    body: impl FnOnce(&mut Component) -> Result<Status, String>,
+) -> fmi3Status {
+    if instance.is_null() {
+        return fmi3Error;
+    }
+    let component = instance.cast::<Component>();
+    let result = guarded(|| {
+        let component = &mut *component;
+        component.check_state(name, allowed)?;
+        body(component)
+    });
+    let component = &mut *component;
+    match result {
+        Ok(Ok(status)) => code(status),
+        Ok(Err(message)) => {
+            component.log(Status::Error, &format!("{name}: {message}"));
+            fmi3Error
+        }
+        Err(panic) => {
+            component.core.state = State::Error;
+            component.log(Status::Error, &format!("{name}: internal error: {panic}"));
+            fmi3Error
+        }
+    }
+}
+
+/// Calls of capabilities this FMU does not offer.
+unsafe fn unsupported(instance: fmi3Instance, name: &str, what: &str) -> fmi3Status {
+    call(instance, name, ANY, |_| {
+        Err(format!(
+            "{what} is not supported by this FMU (co-simulation without event mode only)"
+        ))
+    })
+}
+
+#[no_mangle]
+pub extern "C" fn fmi3GetVersion() -> *const c_char {
+    c"3.0".as_ptr()
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetDebugLogging(
+    instance: fmi3Instance,
+    loggingOn: fmi3Boolean,
+    nCategories: usize,
+    categories: *const fmi3String,
+) -> fmi3Status {
+    call(instance, "fmi3SetDebugLogging", ANY, |component| {
+        let names = slice(categories, nCategories, "categories")?
+            .iter()
+            .map(|&p| string(p).ok_or("a category is NULL"))
+            .collect::<Result<Vec<_>, _>>()?;
+        component
+            .logger
+            .set_debug_logging(loggingOn, &names)
+            .map(|()| Status::Ok)
+    })
+}
+
+/// The importer's logger as a sink, with the environment pointer handed back.
+fn sink(logger: fmi3LogMessageCallback, environment: fmi3InstanceEnvironment) -> LogSink {
+    Box::new(move |status, category, message| {
+        let category = c_string(category);
+        let message = c_string(message);
+        unsafe {
+            logger(
+                environment,
+                code(status),
+                category.as_ptr(),
+                message.as_ptr(),
+            )
+        }
+    })
+}
+
+/// Logs the failure of an instantiation (whether or not logging is on: the importer has
+/// no instance to ask) and returns NULL.
+fn failed(
+    logger: Option<fmi3LogMessageCallback>,
+    environment: fmi3InstanceEnvironment,
+    call: &str,
+    message: &str,
+) -> fmi3Instance {
+    let loud = Logger::new(logger.map(|l| sink(l, environment)), true);
+    loud.log(
+        Status::Error,
+        crate::fmi::Category::StatusError,
+        &format!("{call}: {message}"),
+    );
+    std::ptr::null_mut()
+}
+
+/// The resources folder of an FMI 3.0 `resourcePath` (a path, usually with a trailing
+/// separator; a `file:` URI is accepted too).
+fn resource_folder(path: Option<String>) -> Option<std::path::PathBuf> {
+    let path = path?;
+    if path.starts_with("file:") {
+        return resources::folder_of_uri(&path);
+    }
+    Some(std::path::PathBuf::from(path))
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+    _instanceName: fmi3String,
+    _instantiationToken: fmi3String,
+    _resourcePath: fmi3String,
+    _visible: fmi3Boolean,
+    _loggingOn: fmi3Boolean,
+    instanceEnvironment: fmi3InstanceEnvironment,
+    logMessage: Option<fmi3LogMessageCallback>,
+) -> fmi3Instance {
+    guarded(|| {
+        failed(
+            logMessage,
+            instanceEnvironment,
+            "fmi3InstantiateModelExchange",
+            "this FMU offers co-simulation only",
+        )
+    })
+    .unwrap_or(std::ptr::null_mut())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
+    _instanceName: fmi3String,
+    _instantiationToken: fmi3String,
+    _resourcePath: fmi3String,
+    _visible: fmi3Boolean,
+    _loggingOn: fmi3Boolean,
+    instanceEnvironment: fmi3InstanceEnvironment,
+    logMessage: Option<fmi3LogMessageCallback>,
+    _clockUpdate: Option<fmi3ClockUpdateCallback>,
+    _lockPreemption: Option<fmi3LockPreemptionCallback>,
+    _unlockPreemption: Option<fmi3UnlockPreemptionCallback>,
+) -> fmi3Instance {
+    guarded(|| {
+        failed(
+            logMessage,
+            instanceEnvironment,
+            "fmi3InstantiateScheduledExecution",
+            "this FMU offers co-simulation only",
+        )
+    })
+    .unwrap_or(std::ptr::null_mut())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
+    instanceName: fmi3String,
+    instantiationToken: fmi3String,
+    resourcePath: fmi3String,
+    _visible: fmi3Boolean,
+    loggingOn: fmi3Boolean,
+    eventModeUsed: fmi3Boolean,
+    _earlyReturnAllowed: fmi3Boolean,
+    _requiredIntermediateVariables: *const fmi3ValueReference,
+    _nRequiredIntermediateVariables: usize,
+    instanceEnvironment: fmi3InstanceEnvironment,
+    logMessage: Option<fmi3LogMessageCallback>,
+    _intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
+) -> fmi3Instance {
+    const CALL: &str = "fmi3InstantiateCoSimulation";
+    guarded(|| {
+        let fail = |message: String| failed(logMessage, instanceEnvironment, CALL, &message);
+        let Some(name) = string(instanceName) else {
+            return fail("instanceName is NULL".into());
+        };
+        if eventModeUsed {
+            return fail("eventModeUsed: this FMU has no event mode (hasEventMode = false)".into());
+        }
+        let token = string(instantiationToken).unwrap_or_default();
+        if token != model_description::guid() {
+            return fail(format!(
+                "instantiationToken \"{token}\" does not match this FMU's {}: the model description and the binary are of different builds",
+                model_description::guid()
+            ));
+        }
+        let folder = resource_folder(string(resourcePath));
+        let base = match resources::base_configuration(folder.as_deref()) {
+            Ok(base) => base,
+            Err(message) => return fail(message),
+        };
+        let component = Component {
+            name: name.clone(),
+            logger: Logger::new(logMessage.map(|l| sink(l, instanceEnvironment)), loggingOn),
+            core: Instance::new(base),
+        };
+        component.event(&format!("{CALL}: instance \"{name}\" created"));
+        Box::into_raw(Box::new(component)).cast::<c_void>()
+    })
+    .unwrap_or(std::ptr::null_mut())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
+    if instance.is_null() {
+        return;
+    }
+    let _ = guarded(|| drop(Box::from_raw(instance.cast::<Component>())));
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterInitializationMode(
+    instance: fmi3Instance,
+    toleranceDefined: fmi3Boolean,
+    tolerance: fmi3Float64,
+    startTime: fmi3Float64,
+    stopTimeDefined: fmi3Boolean,
+    stopTime: fmi3Float64,
+) -> fmi3Status {
+    call(
+        instance,
+        "fmi3EnterInitializationMode",
+        SETUP,
+        |component| {
+            component.core.setup_experiment(Experiment {
+                start: startTime,
+                stop: stopTimeDefined.then_some(stopTime),
+                tolerance: toleranceDefined.then_some(tolerance),
+            })?;
+            component.core.state = InitializationMode;
+            component.event("fmi3EnterInitializationMode");
+            Ok(Status::Ok)
+        },
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
+    call(instance, "fmi3ExitInitializationMode", INIT, |component| {
+        component.core.exit_initialization()?;
+        component.core.state = StepMode;
+        component.event("fmi3ExitInitializationMode");
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(instance, "fmi3EnterEventMode", "event mode")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
+    call(instance, "fmi3Terminate", STEP, |component| {
+        component.core.state = Terminated;
+        component.event("fmi3Terminate");
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
+    call(instance, "fmi3Reset", ANY, |component| {
+        component.core.reset();
+        component.event("fmi3Reset");
+        Ok(Status::Ok)
+    })
+}
+
+/// Gets scalars of `kind` (`None`: a type no variable has) into `values`.
+unsafe fn get<T>(
+    instance: fmi3Instance,
+    name: &str,
+    kind: Option<ValueKind>,
+    (vr, nvr): (*const fmi3ValueReference, usize),
+    (values, n_values): (*mut T, usize),
+    convert: impl Fn(f64) -> T,
+) -> fmi3Status {
+    call(instance, name, GET, |component| {
+        if n_values != nvr {
+            return Err(format!(
+                "nValues = {n_values} but {nvr} scalar variables were asked for"
+            ));
+        }
+        let vrs = slice(vr, nvr, "valueReferences")?;
+        let values = slice_mut(values, nvr, "values")?;
+        for (&vr, value) in vrs.iter().zip(values) {
+            let kind =
+                kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))?;
+            *value = convert(component.core.get(vr, kind)?);
+        }
+        Ok(Status::Ok)
+    })
+}
+
+/// Sets scalars of `kind` (`None`: a type no variable has) from `values`.
+unsafe fn set<T: Copy>(
+    instance: fmi3Instance,
+    name: &str,
+    kind: Option<ValueKind>,
+    (vr, nvr): (*const fmi3ValueReference, usize),
+    (values, n_values): (*const T, usize),
+    convert: impl Fn(T) -> f64,
+) -> fmi3Status {
+    call(instance, name, SET, |component| {
+        if n_values != nvr {
+            return Err(format!(
+                "nValues = {n_values} but {nvr} scalar variables were given"
+            ));
+        }
+        let vrs = slice(vr, nvr, "valueReferences")?;
+        let values = slice(values, nvr, "values")?;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let kind =
+                kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))?;
+            component.core.set(vr, kind, convert(value))?;
+        }
+        Ok(Status::Ok)
+    })
+}
+
+macro_rules! getters_and_setters {
+    ($(($get:ident, $set:ident, $t:ty, $kind:expr, $from:expr, $to:expr)),* $(,)?) => {$(
+        #[no_mangle]
+        pub unsafe extern "C" fn $get(
+            instance: fmi3Instance,
+            valueReferences: *const fmi3ValueReference,
+            nValueReferences: usize,
+            values: *mut $t,
+            nValues: usize,
+        ) -> fmi3Status {
+            get(instance, stringify!($get), $kind, (valueReferences, nValueReferences), (values, nValues), $from)
+        }
+
+        #[no_mangle]
+        pub unsafe extern "C" fn $set(
+            instance: fmi3Instance,
+            valueReferences: *const fmi3ValueReference,
+            nValueReferences: usize,
+            values: *const $t,
+            nValues: usize,
+        ) -> fmi3Status {
+            set(instance, stringify!($set), $kind, (valueReferences, nValueReferences), (values, nValues), $to)
+        }
+    )*};
+}
+
+getters_and_setters!(
+    (
+        fmi3GetFloat64,
+        fmi3SetFloat64,
+        fmi3Float64,
+        Some(ValueKind::Real),
+        |v| v,
+        |v| v
+    ),
+    (
+        fmi3GetInt32,
+        fmi3SetInt32,
+        fmi3Int32,
+        Some(ValueKind::Integer),
+        |v| v as fmi3Int32,
+        f64::from
+    ),
+    (
+        fmi3GetFloat32,
+        fmi3SetFloat32,
+        fmi3Float32,
+        None,
+        |v| v as f32,
+        f64::from
+    ),
+    (fmi3GetInt8, fmi3SetInt8, fmi3Int8, None, |_| 0, f64::from),
+    (
+        fmi3GetUInt8,
+        fmi3SetUInt8,
+        fmi3UInt8,
+        None,
+        |_| 0,
+        f64::from
+    ),
+    (
+        fmi3GetInt16,
+        fmi3SetInt16,
+        fmi3Int16,
+        None,
+        |_| 0,
+        f64::from
+    ),
+    (
+        fmi3GetUInt16,
+        fmi3SetUInt16,
+        fmi3UInt16,
+        None,
+        |_| 0,
+        f64::from
+    ),
+    (
+        fmi3GetUInt32,
+        fmi3SetUInt32,
+        fmi3UInt32,
+        None,
+        |_| 0,
+        f64::from
+    ),
+    (
+        fmi3GetInt64,
+        fmi3SetInt64,
+        fmi3Int64,
+        None,
+        |_| 0,
+        |v| v as f64
+    ),
+    (
+        fmi3GetUInt64,
+        fmi3SetUInt64,
+        fmi3UInt64,
+        None,
+        |_| 0,
+        |v| v as f64
+    ),
+    (
+        fmi3GetBoolean,
+        fmi3SetBoolean,
+        fmi3Boolean,
+        None,
+        |_| false,
+        |v| f64::from(u8::from(v))
+    ),
+    (
+        fmi3GetString,
+        fmi3SetString,
+        fmi3String,
+        None,
+        |_| std::ptr::null(),
+        |_| f64::NAN
+    ),
+);
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetBinary(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    _valueSizes: *mut usize,
+    values: *mut fmi3Binary,
+    nValues: usize,
+) -> fmi3Status {
+    get(
+        instance,
+        "fmi3GetBinary",
+        None,
+        (valueReferences, nValueReferences),
+        (values, nValues),
+        |_| std::ptr::null(),
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetBinary(
+    instance: fmi3Instance,
+    valueReferences: *const fmi3ValueReference,
+    nValueReferences: usize,
+    _valueSizes: *const usize,
+    values: *const fmi3Binary,
+    nValues: usize,
+) -> fmi3Status {
+    set(
+        instance,
+        "fmi3SetBinary",
+        None,
+        (valueReferences, nValueReferences),
+        (values, nValues),
+        |_| f64::NAN,
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetClock(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _values: *mut fmi3Clock,
+) -> fmi3Status {
+    unsupported(instance, "fmi3GetClock", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetClock(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _values: *const fmi3Clock,
+) -> fmi3Status {
+    unsupported(instance, "fmi3SetClock", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
+    instance: fmi3Instance,
+    _valueReference: fmi3ValueReference,
+    _nDependencies: *mut usize,
+) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3GetNumberOfVariableDependencies",
+        "variable dependencies",
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetVariableDependencies(
+    instance: fmi3Instance,
+    _dependent: fmi3ValueReference,
+    _elementIndicesOfDependent: *mut usize,
+    _independents: *mut fmi3ValueReference,
+    _elementIndicesOfIndependents: *mut usize,
+    _dependencyKinds: *mut fmi3DependencyKind,
+    _nDependencies: usize,
+) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3GetVariableDependencies",
+        "variable dependencies",
+    )
+}
+
+/// A saved FMU state: a copy of the core, tagged so that a foreign pointer is refused.
+struct SavedState {
+    tag: u64,
+    instance: Instance,
+}
+
+const STATE_TAG: u64 = 0x5657_4649_3353_5441; // "VWFI3STA"
+
+unsafe fn saved<'a>(state: fmi3FMUState) -> Result<&'a mut SavedState, String> {
+    let saved = state
+        .cast::<SavedState>()
+        .as_mut()
+        .ok_or("FMUState is NULL")?;
+    if saved.tag != STATE_TAG {
+        return Err("FMUState was not made by this FMU".into());
+    }
+    Ok(saved)
+}
+
+unsafe fn store(target: *mut fmi3FMUState, instance: Instance) -> Result<(), String> {
+    non_null(target, "FMUState")?;
+    if (*target).is_null() {
+        let state = Box::new(SavedState {
+            tag: STATE_TAG,
+            instance,
+        });
+        *target = Box::into_raw(state).cast();
+    } else {
+        saved(*target)?.instance = instance;
+    }
+    Ok(())
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetFMUState(
+    instance: fmi3Instance,
+    FMUState: *mut fmi3FMUState,
+) -> fmi3Status {
+    call(instance, "fmi3GetFMUState", ANY, |component| {
+        store(FMUState, component.core.clone())?;
+        component.event("fmi3GetFMUState");
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetFMUState(
+    instance: fmi3Instance,
+    FMUState: fmi3FMUState,
+) -> fmi3Status {
+    call(instance, "fmi3SetFMUState", ANY, |component| {
+        component.core = saved(FMUState)?.instance.clone();
+        component.event("fmi3SetFMUState");
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3FreeFMUState(
+    instance: fmi3Instance,
+    FMUState: *mut fmi3FMUState,
+) -> fmi3Status {
+    call(instance, "fmi3FreeFMUState", ANY, |_| {
+        non_null(FMUState, "FMUState")?;
+        if !(*FMUState).is_null() {
+            saved(*FMUState)?;
+            drop(Box::from_raw((*FMUState).cast::<SavedState>()));
+            *FMUState = std::ptr::null_mut();
+        }
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
+    instance: fmi3Instance,
+    FMUState: fmi3FMUState,
+    size: *mut usize,
+) -> fmi3Status {
+    call(instance, "fmi3SerializedFMUStateSize", ANY, |_| {
+        non_null(size, "size")?;
+        *size = snapshot::to_bytes(&saved(FMUState)?.instance).len();
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SerializeFMUState(
+    instance: fmi3Instance,
+    FMUState: fmi3FMUState,
+    serializedState: *mut fmi3Byte,
+    size: usize,
+) -> fmi3Status {
+    call(instance, "fmi3SerializeFMUState", ANY, |_| {
+        let bytes = snapshot::to_bytes(&saved(FMUState)?.instance);
+        if size < bytes.len() {
+            return Err(format!(
+                "size {size} is too small: the state needs {} bytes (fmi3SerializedFMUStateSize)",
+                bytes.len()
+            ));
+        }
+        slice_mut(serializedState, bytes.len(), "serializedState")?.copy_from_slice(&bytes);
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3DeserializeFMUState(
+    instance: fmi3Instance,
+    serializedState: *const fmi3Byte,
+    size: usize,
+    FMUState: *mut fmi3FMUState,
+) -> fmi3Status {
+    call(instance, "fmi3DeserializeFMUState", ANY, |_| {
+        let bytes = slice(serializedState, size, "serializedState")?;
+        store(FMUState, snapshot::from_bytes(bytes)?)?;
+        Ok(Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
+    instance: fmi3Instance,
+    _unknowns: *const fmi3ValueReference,
+    _nUnknowns: usize,
+    _knowns: *const fmi3ValueReference,
+    _nKnowns: usize,
+    _seed: *const fmi3Float64,
+    _nSeed: usize,
+    _sensitivity: *mut fmi3Float64,
+    _nSensitivity: usize,
+) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3GetDirectionalDerivative",
+        "directional derivatives",
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetAdjointDerivative(
+    instance: fmi3Instance,
+    _unknowns: *const fmi3ValueReference,
+    _nUnknowns: usize,
+    _knowns: *const fmi3ValueReference,
+    _nKnowns: usize,
+    _seed: *const fmi3Float64,
+    _nSeed: usize,
+    _sensitivity: *mut fmi3Float64,
+    _nSensitivity: usize,
+) -> fmi3Status {
+    unsupported(instance, "fmi3GetAdjointDerivative", "adjoint derivatives")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3EnterConfigurationMode",
+        "configuration mode (there are no structural parameters)",
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3ExitConfigurationMode",
+        "configuration mode (there are no structural parameters)",
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetIntervalDecimal(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _intervals: *mut fmi3Float64,
+    _qualifiers: *mut fmi3IntervalQualifier,
+) -> fmi3Status {
+    unsupported(instance, "fmi3GetIntervalDecimal", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetIntervalFraction(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _counters: *mut fmi3UInt64,
+    _resolutions: *mut fmi3UInt64,
+    _qualifiers: *mut fmi3IntervalQualifier,
+) -> fmi3Status {
+    unsupported(instance, "fmi3GetIntervalFraction", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetShiftDecimal(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _shifts: *mut fmi3Float64,
+) -> fmi3Status {
+    unsupported(instance, "fmi3GetShiftDecimal", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetShiftFraction(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _counters: *mut fmi3UInt64,
+    _resolutions: *mut fmi3UInt64,
+) -> fmi3Status {
+    unsupported(instance, "fmi3GetShiftFraction", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetIntervalDecimal(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _intervals: *const fmi3Float64,
+) -> fmi3Status {
+    unsupported(instance, "fmi3SetIntervalDecimal", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetIntervalFraction(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _counters: *const fmi3UInt64,
+    _resolutions: *const fmi3UInt64,
+) -> fmi3Status {
+    unsupported(instance, "fmi3SetIntervalFraction", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetShiftDecimal(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _shifts: *const fmi3Float64,
+) -> fmi3Status {
+    unsupported(instance, "fmi3SetShiftDecimal", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetShiftFraction(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _counters: *const fmi3UInt64,
+    _resolutions: *const fmi3UInt64,
+) -> fmi3Status {
+    unsupported(instance, "fmi3SetShiftFraction", "clocks")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
+    unsupported(instance, "fmi3EvaluateDiscreteStates", "event mode")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+    instance: fmi3Instance,
+    _discreteStatesNeedUpdate: *mut fmi3Boolean,
+    _terminateSimulation: *mut fmi3Boolean,
+    _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+    _valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+    _nextEventTimeDefined: *mut fmi3Boolean,
+    _nextEventTime: *mut fmi3Float64,
+) -> fmi3Status {
+    unsupported(instance, "fmi3UpdateDiscreteStates", "event mode")
+}
+
+// ------------------------------------------------------------ model exchange: not offered
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(instance, "fmi3EnterContinuousTimeMode", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+    instance: fmi3Instance,
+    _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+    _enterEventMode: *mut fmi3Boolean,
+    _terminateSimulation: *mut fmi3Boolean,
+) -> fmi3Status {
+    unsupported(instance, "fmi3CompletedIntegratorStep", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64) -> fmi3Status {
+    unsupported(instance, "fmi3SetTime", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetContinuousStates(
+    instance: fmi3Instance,
+    _continuousStates: *const fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    unsupported(instance, "fmi3SetContinuousStates", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+    instance: fmi3Instance,
+    _derivatives: *mut fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3GetContinuousStateDerivatives",
+        "model exchange",
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetEventIndicators(
+    instance: fmi3Instance,
+    _eventIndicators: *mut fmi3Float64,
+    _nEventIndicators: usize,
+) -> fmi3Status {
+    unsupported(instance, "fmi3GetEventIndicators", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetContinuousStates(
+    instance: fmi3Instance,
+    _continuousStates: *mut fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    unsupported(instance, "fmi3GetContinuousStates", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+    instance: fmi3Instance,
+    _nominals: *mut fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3GetNominalsOfContinuousStates",
+        "model exchange",
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+    instance: fmi3Instance,
+    _nEventIndicators: *mut usize,
+) -> fmi3Status {
+    unsupported(instance, "fmi3GetNumberOfEventIndicators", "model exchange")
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+    instance: fmi3Instance,
+    _nContinuousStates: *mut usize,
+) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3GetNumberOfContinuousStates",
+        "model exchange",
+    )
+}
+
+// ------------------------------------------------------------------------ co-simulation
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3EnterStepMode",
+        "event mode (Step Mode follows initialization directly)",
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetOutputDerivatives(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _orders: *const fmi3Int32,
+    _values: *mut fmi3Float64,
+    _nValues: usize,
+) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3GetOutputDerivatives",
+        "output derivatives (maxOutputDerivativeOrder = 0)",
+    )
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3DoStep(
+    instance: fmi3Instance,
+    currentCommunicationPoint: fmi3Float64,
+    communicationStepSize: fmi3Float64,
+    _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+    eventHandlingNeeded: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+    earlyReturn: *mut fmi3Boolean,
+    lastSuccessfulTime: *mut fmi3Float64,
+) -> fmi3Status {
+    call(instance, "fmi3DoStep", STEP, |component| {
+        non_null(eventHandlingNeeded, "eventHandlingNeeded")?;
+        non_null(terminateSimulation, "terminateSimulation")?;
+        non_null(earlyReturn, "earlyReturn")?;
+        non_null(lastSuccessfulTime, "lastSuccessfulTime")?;
+        let result = component
+            .core
+            .do_step(currentCommunicationPoint, communicationStepSize);
+        *eventHandlingNeeded = false;
+        *terminateSimulation = false;
+        *earlyReturn = false;
+        *lastSuccessfulTime = component.core.time();
+        result.map(|()| Status::Ok)
+    })
+}
+
+#[no_mangle]
+pub unsafe extern "C" fn fmi3ActivateModelPartition(
+    instance: fmi3Instance,
+    _clockReference: fmi3ValueReference,
+    _activationTime: fmi3Float64,
+) -> fmi3Status {
+    unsupported(
+        instance,
+        "fmi3ActivateModelPartition",
+        "scheduled execution",
+    )
+}
