@@ -39,6 +39,22 @@ const FLAVOURS: [Flavour; 2] = [
     },
 ];
 
+/// Warns when a committed model description is not what the generator writes (the test
+/// `committed_model_descriptions_are_the_generated_ones` fails then too).
+fn warn_if_model_descriptions_are_stale(root: &Path) -> Result<(), String> {
+    for flavour in &FLAVOURS {
+        let xml = (flavour.generate)(&Configuration::default())?;
+        let committed = std::fs::read_to_string(root.join(flavour.committed)).unwrap_or_default();
+        if committed != xml {
+            eprintln!(
+                "build-tools: warning: {} is stale; run `cargo run --release -p build-tools -- model-descriptions` and commit it",
+                flavour.committed
+            );
+        }
+    }
+    Ok(())
+}
+
 /// The committed model descriptions (default start values), regenerated.
 pub fn write_model_descriptions(root: &Path) -> Result<(), String> {
     for flavour in &FLAVOURS {
@@ -63,9 +79,9 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathB
         Some(path) => rig::load(path).map_err(|e| e.to_string())?,
         None => Configuration::default(),
     };
-    write_model_descriptions(root)?;
-    let library = stripped_library(root)?;
+    warn_if_model_descriptions_are_stale(root)?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let library = stripped_library(root, out)?;
     let documentation = documentation(root, &configuration)?;
     let rig_file = config.map(|path| {
         rig::to_toml(
@@ -108,9 +124,10 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathB
 
 /// The release cdylib without debug information (`objcopy --strip-debug`), or as built
 /// when objcopy is missing.
-fn stripped_library(root: &Path) -> Result<Vec<u8>, String> {
+fn stripped_library(root: &Path, out: &Path) -> Result<Vec<u8>, String> {
     let built = root.join("target/release/libvibratory_wrist.so");
-    let stripped = root.join("target/release/VibratoryWrist.stripped.so");
+    // In the output folder: builds into different folders may run at the same time.
+    let stripped = out.join(".VibratoryWrist.stripped.so");
     let ok = std::process::Command::new("objcopy")
         .arg("--strip-debug")
         .arg(&built)
@@ -119,7 +136,9 @@ fn stripped_library(root: &Path) -> Result<Vec<u8>, String> {
         .map(|s| s.success())
         .unwrap_or(false);
     let source = if ok { &stripped } else { &built };
-    std::fs::read(source).map_err(|e| format!("cannot read {}: {e}", source.display()))
+    let bytes = std::fs::read(source).map_err(|e| format!("cannot read {}: {e}", source.display()));
+    let _ = std::fs::remove_file(&stripped);
+    bytes
 }
 
 fn zip_into(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {

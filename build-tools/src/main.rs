@@ -27,8 +27,10 @@ enum Task {
     All,
     /// Run every test: cargo test, then the Python tests (fmpy, ...) in `target/venv`.
     Test,
-    /// Build VibratoryWrist-fmi2.fmu and VibratoryWrist-fmi3.fmu (and refresh the committed
-    /// model descriptions in modelDescription/).
+    /// Rewrite the committed model descriptions modelDescription/fmi{2,3}/modelDescription.xml
+    /// from the variable table (a test fails while they differ).
+    ModelDescriptions,
+    /// Build VibratoryWrist-fmi2.fmu and VibratoryWrist-fmi3.fmu.
     Fmu {
         /// Rig settings (TOML, formats.md section 2) baked into the FMUs' start values.
         #[arg(long, value_name = "RIG.toml")]
@@ -44,6 +46,7 @@ fn main() -> std::process::ExitCode {
     let result = match Cli::parse().task {
         Task::All => all(&root),
         Task::Test => test(&root),
+        Task::ModelDescriptions => fmu::write_model_descriptions(&root),
         Task::Fmu { config, out } => {
             let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
             fmu::build(

@@ -122,7 +122,11 @@ unsafe fn call(
     match result {
         Ok(Ok(status)) => code(status),
         Ok(Err(message)) => {
-            component.log(Status::Error, &format!("{name}: {message}"));
+            let state = component.core.state;
+            component.log(
+                Status::Error,
+                &format!("{name} (state {state:?}): {message}"),
+            );
             fmi2Error
         }
         Err(panic) => {

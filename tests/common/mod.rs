@@ -1,0 +1,55 @@
+//! Shared by the FMU tests: builds both FMUs once per test binary with the project's own
+//! packager (`build-tools fmu`), so `cargo test` alone works on a clean checkout.
+
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+pub fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Paths of `VibratoryWrist-fmi2.fmu` and `VibratoryWrist-fmi3.fmu`, built into
+/// `target/fmu-tests/<name>` (one folder per test binary: they run in parallel).
+pub fn fmus(name: &str) -> (PathBuf, PathBuf) {
+    static BUILT: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
+    BUILT.get_or_init(|| build(name, None)).clone()
+}
+
+/// Builds the FMUs into `target/fmu-tests/<name>`, with rig settings baked in when given.
+pub fn build(name: &str, config: Option<&Path>) -> (PathBuf, PathBuf) {
+    let out = root().join("target/fmu-tests").join(name);
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut command = Command::new(cargo);
+    command
+        .current_dir(root())
+        .args([
+            "run",
+            "--release",
+            "-q",
+            "-p",
+            "build-tools",
+            "--",
+            "fmu",
+            "--out",
+        ])
+        .arg(&out);
+    if let Some(config) = config {
+        command.arg("--config").arg(config);
+    }
+    let status = command.status().expect("cargo runs");
+    assert!(status.success(), "build-tools fmu failed: {status}");
+    (
+        out.join("VibratoryWrist-fmi2.fmu"),
+        out.join("VibratoryWrist-fmi3.fmu"),
+    )
+}
+
+/// Unzips `fmu` into a fresh temporary folder.
+pub fn unzip(fmu: &Path) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().expect("temporary folder");
+    fmi_rs::zip::extract_zip_archive(fmu, &dir).expect("the FMU is a zip archive");
+    dir
+}

@@ -1,0 +1,251 @@
+//! Each built FMU loaded by an independent master (the `fmi-rs` crate, the Rust sibling of
+//! fmpy): its model description validates, it instantiates, initializes and steps, and its
+//! outputs equal the native simulator's for the same parameters and inputs.
+//!
+//! Inputs are held over each communication step by a co-simulation master, so the native
+//! reference is driven the same way: `Simulation::advance_to` over each communication
+//! interval with the inputs of its start, to the end time the master computes (current
+//! time plus step size). The model is sensitive to the last bit of the step end times: the
+//! comparator is sampled on the RK4 grid, so `(k + 1) * h` instead of `k * h + h` changes
+//! the valve timing and moves x by ~2e-5 m within a second.
+
+mod common;
+
+use fmi_rs::fmi2::builder::FMU2Builder;
+use fmi_rs::fmi2::types::fmi2Status;
+use fmi_rs::fmi3::builder::FMU3Builder;
+use fmi_rs::fmi3::types::fmi3Status;
+use vibratory_wrist::model::{AxisInput, Inputs};
+use vibratory_wrist::simulation::{Configuration, Simulation};
+
+const STEP: f64 = 1e-3;
+const STEPS: usize = 800;
+
+/// The input schedule of the comparison: reference steps on both axes and a load on x.
+fn inputs_at(t: f64) -> Inputs {
+    Inputs {
+        axes: [
+            AxisInput {
+                reference: if t >= 0.2 { 1.0e-3 } else { 0.0 },
+                load: if t >= 0.45 { 8.0 } else { 0.0 },
+            },
+            AxisInput {
+                reference: if t >= 0.1 { -0.5e-3 } else { 0.0 },
+                load: 0.0,
+            },
+        ],
+    }
+}
+
+/// Parameters set through the FMU (by the names of its model description) and the same
+/// parameters set directly in the native configuration.
+const PARAMETERS: [(&str, f64); 3] = [
+    ("x.mass", 3.15),
+    ("x.carrier_frequency", 10.0),
+    ("y.orifice_area", 8.461e-8),
+];
+
+fn native_configuration() -> Configuration {
+    let mut c = Configuration::default();
+    c.params.x.mass = 3.15;
+    c.params.x.carrier_frequency = 10.0;
+    c.params.y.orifice_area = 8.461e-8;
+    c
+}
+
+const OUTPUTS: [&str; 4] = ["x.position", "y.position", "x.p1", "y.p2"];
+
+/// The native outputs at every communication point (after each step).
+fn native() -> Vec<[f64; 4]> {
+    let c = native_configuration();
+    let mut sim = Simulation::new(c.params, c.solver, 0.0, &inputs_at(0.0));
+    (0..STEPS)
+        .map(|k| {
+            let t = k as f64 * STEP;
+            // The end of the step as a master computes it: current time plus step size.
+            sim.advance_to(t + STEP, &inputs_at(t));
+            let o = sim.outputs(&inputs_at(t));
+            [
+                o.axes[0].position,
+                o.axes[1].position,
+                o.axes[0].p1,
+                o.axes[1].p2,
+            ]
+        })
+        .collect()
+}
+
+fn input_values(t: f64) -> [f64; 4] {
+    let i = inputs_at(t);
+    [
+        i.axes[0].reference,
+        i.axes[0].load,
+        i.axes[1].reference,
+        i.axes[1].load,
+    ]
+}
+
+const INPUTS: [&str; 4] = ["x.ref", "x.load", "y.ref", "y.load"];
+
+fn assert_matches_native(fmu: &[[f64; 4]]) {
+    let native = native();
+    assert_eq!(fmu.len(), native.len());
+    let max_dx = fmu
+        .iter()
+        .zip(&native)
+        .map(|(a, b)| (a[0] - b[0]).abs().max((a[1] - b[1]).abs()))
+        .fold(0.0, f64::max);
+    assert!(max_dx <= 1e-12, "max |dx| = {max_dx} m");
+    let max_dp = fmu
+        .iter()
+        .zip(&native)
+        .map(|(a, b)| (a[2] - b[2]).abs().max((a[3] - b[3]).abs()))
+        .fold(0.0, f64::max);
+    assert!(max_dp <= 1e-6, "max |dp| = {max_dp} Pa");
+    // The run exercises the model: the x axis followed its reference step and the load.
+    let x_end = native.last().unwrap()[0];
+    assert!(x_end > 0.3e-3, "x ends at {x_end} m");
+}
+
+#[test]
+fn fmi2_fmu_in_fmi_rs_reproduces_the_native_simulator() {
+    let (fmu2, _) = common::fmus("importers");
+    let builder = FMU2Builder::new(&fmu2).expect("fmi-rs opens the FMU");
+    let problems = builder.model_description.validate();
+    assert!(
+        problems.is_empty(),
+        "fmi-rs finds problems: {:?}",
+        problems.iter().map(|p| &p.message).collect::<Vec<_>>()
+    );
+    let md = &builder.model_description;
+    let vr = |name: &str| md.variable_by_name(name).unwrap().valueReference;
+    let fmu = builder.instantiate_cs("wrist").expect("instantiates");
+    assert_eq!(fmu.setupExperiment(None, 0.0, Some(1.0)), fmi2Status::Ok);
+    assert_eq!(fmu.enterInitializationMode(), fmi2Status::Ok);
+    for (name, value) in PARAMETERS {
+        assert_eq!(fmu.setReal(&[vr(name)], &[value]), fmi2Status::Ok);
+    }
+    let input_vrs = INPUTS.map(vr);
+    let output_vrs = OUTPUTS.map(vr);
+    assert_eq!(fmu.setReal(&input_vrs, &input_values(0.0)), fmi2Status::Ok);
+    assert_eq!(fmu.exitInitializationMode(), fmi2Status::Ok);
+    let mut results = Vec::new();
+    for k in 0..STEPS {
+        let t = k as f64 * STEP;
+        assert_eq!(fmu.setReal(&input_vrs, &input_values(t)), fmi2Status::Ok);
+        assert_eq!(fmu.doStep(t, STEP, 1), fmi2Status::Ok, "step at {t}");
+        let mut values = [0.0; 4];
+        assert_eq!(fmu.getReal(&output_vrs, &mut values), fmi2Status::Ok);
+        results.push(values);
+    }
+    assert_eq!(fmu.terminate(), fmi2Status::Ok);
+    assert_matches_native(&results);
+}
+
+#[test]
+fn fmi3_fmu_in_fmi_rs_reproduces_the_native_simulator() {
+    let (_, fmu3) = common::fmus("importers");
+    let mut builder = FMU3Builder::new(&fmu3).expect("fmi-rs opens the FMU");
+    // The model description says hasEventMode = false; FMI 3.0 requires the FMU to refuse
+    // eventModeUsed = true then (fmi-rs asks for it by default).
+    assert_eq!(
+        builder
+            .model_description
+            .coSimulation
+            .as_ref()
+            .map(|cs| cs.hasEventMode),
+        Some(false)
+    );
+    builder.eventModeUsed = false;
+    let problems = builder.model_description.validate();
+    assert!(
+        problems.is_empty(),
+        "fmi-rs finds problems: {:?}",
+        problems.iter().map(|p| &p.message).collect::<Vec<_>>()
+    );
+    let md = &builder.model_description;
+    let vr = |name: &str| md.variable_by_name(name).unwrap().valueReference;
+    let fmu = builder.instantiate_cs("wrist").expect("instantiates");
+    assert_eq!(
+        fmu.enterInitializationMode(None, 0.0, Some(1.0)),
+        fmi3Status::Ok
+    );
+    for (name, value) in PARAMETERS {
+        assert_eq!(fmu.setFloat64(&[vr(name)], &[value]), fmi3Status::Ok);
+    }
+    let input_vrs = INPUTS.map(vr);
+    let output_vrs = OUTPUTS.map(vr);
+    assert_eq!(
+        fmu.setFloat64(&input_vrs, &input_values(0.0)),
+        fmi3Status::Ok
+    );
+    assert_eq!(fmu.exitInitializationMode(), fmi3Status::Ok);
+    let mut results = Vec::new();
+    let (mut event, mut terminate, mut early, mut last) = (false, false, false, 0.0);
+    for k in 0..STEPS {
+        let t = k as f64 * STEP;
+        assert_eq!(fmu.setFloat64(&input_vrs, &input_values(t)), fmi3Status::Ok);
+        let status = fmu.doStep(
+            t,
+            STEP,
+            true,
+            &mut event,
+            &mut terminate,
+            &mut early,
+            &mut last,
+        );
+        assert_eq!(status, fmi3Status::Ok, "step at {t}");
+        assert!(!event && !terminate && !early);
+        assert_eq!(last, t + STEP);
+        let mut values = [0.0; 4];
+        assert_eq!(fmu.getFloat64(&output_vrs, &mut values), fmi3Status::Ok);
+        results.push(values);
+    }
+    assert_eq!(fmu.terminate(), fmi3Status::Ok);
+    assert_matches_native(&results);
+}
+
+/// Runtime dependencies of the packaged library, from its ELF dynamic section.
+fn needed_libraries(fmu: &std::path::Path, platform: &str) -> Vec<String> {
+    let dir = common::unzip(fmu);
+    let library = dir
+        .path()
+        .join(format!("binaries/{platform}/VibratoryWrist.so"));
+    let output = std::process::Command::new("readelf")
+        .arg("-d")
+        .arg(&library)
+        .output()
+        .expect("readelf (binutils) runs");
+    assert!(output.status.success());
+    String::from_utf8_lossy(&output.stdout)
+        .lines()
+        .filter(|line| line.contains("(NEEDED)"))
+        .filter_map(|line| line.split('[').nth(1))
+        .map(|rest| rest.trim_end_matches(']').to_string())
+        .collect()
+}
+
+#[test]
+fn the_libraries_need_only_glibc() {
+    // glibc's own parts: since glibc 2.34 libpthread, libdl and librt are inside libc.so.6.
+    const GLIBC: [&str; 6] = [
+        "libc.so.6",
+        "libm.so.6",
+        "libpthread.so.0",
+        "libdl.so.2",
+        "librt.so.1",
+        "ld-linux-x86-64.so.2",
+    ];
+    let (fmu2, fmu3) = common::fmus("importers");
+    for (fmu, platform) in [(fmu2, "linux64"), (fmu3, "x86_64-linux")] {
+        let needed = needed_libraries(&fmu, platform);
+        assert!(needed.contains(&"libc.so.6".to_string()), "{needed:?}");
+        for library in &needed {
+            assert!(
+                GLIBC.contains(&library.as_str()),
+                "{} needs {library} (all: {needed:?})",
+                fmu.display()
+            );
+        }
+    }
+}

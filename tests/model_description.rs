@@ -1,0 +1,88 @@
+//! The committed model descriptions are what the generator writes from the variable table,
+//! and they say what the standards require of them.
+
+use vibratory_wrist::fmi::model_description;
+use vibratory_wrist::simulation::Configuration;
+use vibratory_wrist::variables::{self, Causality};
+
+fn committed(version: &str) -> String {
+    let path = format!(
+        "{}/modelDescription/{version}/modelDescription.xml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+#[test]
+fn committed_model_descriptions_are_the_generated_ones() {
+    let defaults = Configuration::default();
+    for (version, generated) in [
+        ("fmi2", model_description::fmi2(&defaults).unwrap()),
+        ("fmi3", model_description::fmi3(&defaults).unwrap()),
+    ] {
+        assert!(
+            committed(version) == generated,
+            "modelDescription/{version}/modelDescription.xml is stale: run \
+             `cargo run --release -p build-tools -- model-descriptions` and commit it"
+        );
+    }
+}
+
+#[test]
+fn every_variable_of_the_table_is_declared_with_its_value_reference() {
+    for version in ["fmi2", "fmi3"] {
+        let xml = committed(version);
+        for v in variables::table() {
+            let declaration = format!(
+                "name=\"{}\" valueReference=\"{}\"",
+                v.name, v.value_reference
+            );
+            assert!(xml.contains(&declaration), "{version}: {declaration}");
+        }
+        assert!(xml.contains(model_description::guid()));
+    }
+}
+
+#[test]
+fn fmi2_lists_every_output_as_output_and_initial_unknown_by_index() {
+    let xml = committed("fmi2");
+    let structure = &xml[xml.find("<ModelStructure>").unwrap()..];
+    let outputs = variables::of_causality(Causality::Output).count();
+    assert_eq!(structure.matches("<Unknown index=").count(), 2 * outputs);
+    // Element order required by fmi2ModelDescription.xsd.
+    let order = [
+        "<CoSimulation",
+        "<UnitDefinitions>",
+        "<LogCategories>",
+        "<DefaultExperiment",
+        "<ModelVariables>",
+        "<ModelStructure>",
+        "<Outputs>",
+        "<InitialUnknowns>",
+    ];
+    let positions: Vec<usize> = order.iter().map(|e| xml.find(e).unwrap()).collect();
+    assert!(positions.windows(2).all(|w| w[0] < w[1]), "{positions:?}");
+}
+
+#[test]
+fn fmi3_declares_the_independent_time_and_the_capabilities() {
+    let xml = committed("fmi3");
+    assert!(xml.contains("causality=\"independent\""));
+    for flag in [
+        "canHandleVariableCommunicationStepSize=\"true\"",
+        "canGetAndSetFMUState=\"true\"",
+        "canSerializeFMUState=\"true\"",
+        "hasEventMode=\"false\"",
+    ] {
+        assert!(xml.contains(flag), "{flag}");
+    }
+    for category in [
+        "logEvents",
+        "logStatusWarning",
+        "logStatusError",
+        "logStatusFatal",
+        "logAll",
+    ] {
+        assert!(xml.contains(&format!("<Category name=\"{category}\"")));
+    }
+}
