@@ -55,19 +55,19 @@
     <Category name="logStatusFatal" description="Calls that return Fatal"/>
     <Category name="logAll" description="Every message"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0" stopTime="2.0" stepSize="1e-3"/>
+  <DefaultExperiment startTime="0" stopTime="2" stepSize="1e-3"/>
   <ModelVariables>
     <ScalarVariable name="x.ref" valueReference="0" description="reference position x_d (eq. 1)" causality="input" variability="continuous">
-      <Real unit="m" min="-1.0" max="1.0" start="0.0"/>
+      <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="x.load" valueReference="1" description="external load F_l (eq. 9), positive pushes towards +" causality="input" variability="continuous">
-      <Real unit="N" min="-100000.0" max="100000.0" start="0.0"/>
+      <Real unit="N" min="-1e5" max="1e5" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="y.ref" valueReference="2" description="reference position x_d (eq. 1)" causality="input" variability="continuous">
-      <Real unit="m" min="-1.0" max="1.0" start="0.0"/>
+      <Real unit="m" min="-1" max="1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="y.load" valueReference="3" description="external load F_l (eq. 9), positive pushes towards +" causality="input" variability="continuous">
-      <Real unit="N" min="-100000.0" max="100000.0" start="0.0"/>
+      <Real unit="N" min="-1e5" max="1e5" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="x.position" valueReference="4" description="piston position x from mid-stroke" causality="output" variability="continuous">
       <Real unit="m"/>
@@ -118,142 +118,142 @@
       <Real unit="N"/>
     </ScalarVariable>
     <ScalarVariable name="supply_pressure" valueReference="20" description="supply pressure Ps, absolute (Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="1.0" max="100000000.0" start="588399.0"/>
+      <Real unit="Pa" min="1" max="1e8" start="588399"/>
     </ScalarVariable>
     <ScalarVariable name="atmospheric_pressure" valueReference="21" description="atmospheric pressure Patm, absolute (Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="1.0" max="100000000.0" start="9.80665e4"/>
+      <Real unit="Pa" min="1" max="1e8" start="98066.5"/>
     </ScalarVariable>
     <ScalarVariable name="supply_temperature" valueReference="22" description="stagnation temperature Ts of the air (section 3)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="K" min="1.0" max="10000.0" start="2.9815e2"/>
+      <Real unit="K" min="1" max="1e4" start="298.15"/>
     </ScalarVariable>
     <ScalarVariable name="heat_capacity_ratio" valueReference="23" description="specific heat ratio k of the air (section 3)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="1.0001e0" max="2.0" start="1.4e0"/>
+      <Real min="1.0001" max="2" start="1.4"/>
     </ScalarVariable>
     <ScalarVariable name="gas_constant" valueReference="24" description="gas constant R of the air" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="J/(kg.K)" min="1.0" max="100000.0" start="2.8705e2"/>
+      <Real unit="J/(kg.K)" min="1" max="1e5" start="287.05"/>
     </ScalarVariable>
     <ScalarVariable name="step_size" valueReference="25" description="step of the paper's fixed-step RK4 (section 3: 0.2 ms)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-7" max="1e-1" start="2e-4"/>
+      <Real unit="s" min="1e-7" max="0.1" start="2e-4"/>
     </ScalarVariable>
     <ScalarVariable name="x.mass" valueReference="26" description="moving mass M (eq. 9, Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="1e-3" max="1000.0" start="2.15e0"/>
+      <Real unit="kg" min="1e-3" max="1e3" start="2.15"/>
     </ScalarVariable>
     <ScalarVariable name="x.orifice_area" valueReference="27" description="effective orifice area Ae of the flow control valve, supply and exhaust paths (eq. 8)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0.0" max="1e-4" start="5.089e-8"/>
+      <Real unit="m2" min="0" max="1e-4" start="5.089e-8"/>
     </ScalarVariable>
     <ScalarVariable name="x.carrier_frequency" valueReference="28" description="PWM carrier frequency 1/Tc (eq. 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="1e-3" max="1000.0" start="14.0"/>
+      <Real unit="Hz" min="1e-3" max="1e3" start="14"/>
     </ScalarVariable>
     <ScalarVariable name="x.kp" valueReference="29" description="proportional gain Kp (eq. 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="1000.0" start="1.54e0"/>
+      <Real min="0" max="1e3" start="1.54"/>
     </ScalarVariable>
     <ScalarVariable name="x.ki" valueReference="30" description="integral gain Ki (eq. 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="1000.0" start="0.0"/>
+      <Real min="0" max="1e3" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="x.tau_i" valueReference="31" description="integral time constant tau_i (eq. 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-6" max="1000000.0" start="2.5e-1"/>
+      <Real unit="s" min="1e-6" max="1e6" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="x.sensor_gain" valueReference="32" description="gap sensor gain Ks (eq. 1; not in the paper, 10 V/cm assumed)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" min="1e-3" max="10000000.0" start="1000.0"/>
+      <Real unit="V/m" min="1e-3" max="1e7" start="1e3"/>
     </ScalarVariable>
     <ScalarVariable name="x.piston_area" valueReference="33" description="piston area A (eqs. 7, 9; Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="1e-7" max="1e-1" start="1.1310000000000001e-4"/>
+      <Real unit="m2" min="1e-7" max="0.1" start="1.1310000000000001e-4"/>
     </ScalarVariable>
     <ScalarVariable name="x.dead_volume" valueReference="34" description="chamber volume at mid-stroke V0, line included (eq. 7; Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" min="1e-9" max="1e-1" start="1.806e-6"/>
+      <Real unit="m3" min="1e-9" max="0.1" start="1.806e-6"/>
     </ScalarVariable>
     <ScalarVariable name="x.stroke" valueReference="35" description="stroke; end stops at +-stroke/2 (ADV-12-10: 10 mm)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="1e-4" max="1.0" start="1e-2"/>
+      <Real unit="m" min="1e-4" max="1" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="x.viscous_friction" valueReference="36" description="viscous friction coefficient B (eq. 9; Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0.0" max="1000000.0" start="7.3549875e1"/>
+      <Real unit="N.s/m" min="0" max="1e6" start="73.549875"/>
     </ScalarVariable>
     <ScalarVariable name="x.coulomb_friction" valueReference="37" description="Coulomb friction Fcoul (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0.0" max="10000.0" start="3.6284604999999996e0"/>
+      <Real unit="N" min="0" max="1e4" start="3.6284604999999996"/>
     </ScalarVariable>
     <ScalarVariable name="x.stiction_friction" valueReference="38" description="stiction Fstic above Coulomb (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0.0" max="10000.0" start="2.6477955e0"/>
+      <Real unit="N" min="0" max="1e4" start="2.6477955"/>
     </ScalarVariable>
     <ScalarVariable name="x.stribeck_rate" valueReference="39" description="decay rate fs of the stiction (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s/m" min="0.0" max="1000000.0" start="350.0"/>
+      <Real unit="s/m" min="0" max="1e6" start="350"/>
     </ScalarVariable>
     <ScalarVariable name="x.stribeck_velocity" valueReference="40" description="plateau velocity fv of the breakaway force (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.0" max="10.0" start="5.4e-3"/>
+      <Real unit="m/s" min="0" max="10" start="0.0054"/>
     </ScalarVariable>
     <ScalarVariable name="x.valve_delay_on" valueReference="41" description="solenoid valve opening delay tau_on (Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="1.0" start="5e-3"/>
+      <Real unit="s" min="0" max="1" start="5e-3"/>
     </ScalarVariable>
     <ScalarVariable name="x.valve_delay_off" valueReference="42" description="solenoid valve closing delay tau_off (Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="1.0" start="1e-2"/>
+      <Real unit="s" min="0" max="1" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="x.carrier_amplitude" valueReference="43" description="carrier amplitude Em (eq. 2; Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V" min="1e-6" max="1000.0" start="10.0"/>
+      <Real unit="V" min="1e-6" max="1e3" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="x.p1_initial" valueReference="44" description="initial absolute pressure of chamber 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="1.0" max="100000000.0" start="3.4323275e5"/>
+      <Real unit="Pa" min="1" max="1e8" start="343232.75"/>
     </ScalarVariable>
     <ScalarVariable name="x.p2_initial" valueReference="45" description="initial absolute pressure of chamber 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="1.0" max="100000000.0" start="3.4323275e5"/>
+      <Real unit="Pa" min="1" max="1e8" start="343232.75"/>
     </ScalarVariable>
     <ScalarVariable name="y.mass" valueReference="46" description="moving mass M (eq. 9, Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg" min="1e-3" max="1000.0" start="1.7e0"/>
+      <Real unit="kg" min="1e-3" max="1e3" start="1.7"/>
     </ScalarVariable>
     <ScalarVariable name="y.orifice_area" valueReference="47" description="effective orifice area Ae of the flow control valve, supply and exhaust paths (eq. 8)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="0.0" max="1e-4" start="8.461e-8"/>
+      <Real unit="m2" min="0" max="1e-4" start="8.461e-8"/>
     </ScalarVariable>
     <ScalarVariable name="y.carrier_frequency" valueReference="48" description="PWM carrier frequency 1/Tc (eq. 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Hz" min="1e-3" max="1000.0" start="16.0"/>
+      <Real unit="Hz" min="1e-3" max="1e3" start="16"/>
     </ScalarVariable>
     <ScalarVariable name="y.kp" valueReference="49" description="proportional gain Kp (eq. 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="1000.0" start="1.54e0"/>
+      <Real min="0" max="1e3" start="1.54"/>
     </ScalarVariable>
     <ScalarVariable name="y.ki" valueReference="50" description="integral gain Ki (eq. 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real min="0.0" max="1000.0" start="0.0"/>
+      <Real min="0" max="1e3" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="y.tau_i" valueReference="51" description="integral time constant tau_i (eq. 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="1e-6" max="1000000.0" start="2.5e-1"/>
+      <Real unit="s" min="1e-6" max="1e6" start="0.25"/>
     </ScalarVariable>
     <ScalarVariable name="y.sensor_gain" valueReference="52" description="gap sensor gain Ks (eq. 1; not in the paper, 10 V/cm assumed)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V/m" min="1e-3" max="10000000.0" start="1000.0"/>
+      <Real unit="V/m" min="1e-3" max="1e7" start="1e3"/>
     </ScalarVariable>
     <ScalarVariable name="y.piston_area" valueReference="53" description="piston area A (eqs. 7, 9; Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m2" min="1e-7" max="1e-1" start="1.1310000000000001e-4"/>
+      <Real unit="m2" min="1e-7" max="0.1" start="1.1310000000000001e-4"/>
     </ScalarVariable>
     <ScalarVariable name="y.dead_volume" valueReference="54" description="chamber volume at mid-stroke V0, line included (eq. 7; Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m3" min="1e-9" max="1e-1" start="1.806e-6"/>
+      <Real unit="m3" min="1e-9" max="0.1" start="1.806e-6"/>
     </ScalarVariable>
     <ScalarVariable name="y.stroke" valueReference="55" description="stroke; end stops at +-stroke/2 (ADV-12-10: 10 mm)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" min="1e-4" max="1.0" start="1e-2"/>
+      <Real unit="m" min="1e-4" max="1" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="y.viscous_friction" valueReference="56" description="viscous friction coefficient B (eq. 9; Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N.s/m" min="0.0" max="1000000.0" start="8.3356525e1"/>
+      <Real unit="N.s/m" min="0" max="1e6" start="83.356525"/>
     </ScalarVariable>
     <ScalarVariable name="y.coulomb_friction" valueReference="57" description="Coulomb friction Fcoul (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0.0" max="10000.0" start="7.7472535e0"/>
+      <Real unit="N" min="0" max="1e4" start="7.7472535"/>
     </ScalarVariable>
     <ScalarVariable name="y.stiction_friction" valueReference="58" description="stiction Fstic above Coulomb (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="N" min="0.0" max="10000.0" start="4.118792999999999e0"/>
+      <Real unit="N" min="0" max="1e4" start="4.118792999999999"/>
     </ScalarVariable>
     <ScalarVariable name="y.stribeck_rate" valueReference="59" description="decay rate fs of the stiction (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s/m" min="0.0" max="1000000.0" start="350.0"/>
+      <Real unit="s/m" min="0" max="1e6" start="350"/>
     </ScalarVariable>
     <ScalarVariable name="y.stribeck_velocity" valueReference="60" description="plateau velocity fv of the breakaway force (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m/s" min="0.0" max="10.0" start="5.4e-3"/>
+      <Real unit="m/s" min="0" max="10" start="0.0054"/>
     </ScalarVariable>
     <ScalarVariable name="y.valve_delay_on" valueReference="61" description="solenoid valve opening delay tau_on (Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="1.0" start="5e-3"/>
+      <Real unit="s" min="0" max="1" start="5e-3"/>
     </ScalarVariable>
     <ScalarVariable name="y.valve_delay_off" valueReference="62" description="solenoid valve closing delay tau_off (Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="s" min="0.0" max="1.0" start="1e-2"/>
+      <Real unit="s" min="0" max="1" start="0.01"/>
     </ScalarVariable>
     <ScalarVariable name="y.carrier_amplitude" valueReference="63" description="carrier amplitude Em (eq. 2; Table 1)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="V" min="1e-6" max="1000.0" start="10.0"/>
+      <Real unit="V" min="1e-6" max="1e3" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="y.p1_initial" valueReference="64" description="initial absolute pressure of chamber 1" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="1.0" max="100000000.0" start="3.4323275e5"/>
+      <Real unit="Pa" min="1" max="1e8" start="343232.75"/>
     </ScalarVariable>
     <ScalarVariable name="y.p2_initial" valueReference="65" description="initial absolute pressure of chamber 2" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="Pa" min="1.0" max="100000000.0" start="3.4323275e5"/>
+      <Real unit="Pa" min="1" max="1e8" start="343232.75"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

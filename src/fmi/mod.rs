@@ -178,7 +178,7 @@ impl InputSignal for StepInputs {
 }
 
 /// One FMU instance, without the C ABI.
-#[derive(Clone)]
+#[derive(Debug, Clone)]
 pub struct Instance {
     /// The configuration an instance starts from: the defaults, or the rig settings baked
     /// into the FMU's resources. `reset` goes back to it.

@@ -73,10 +73,12 @@ pub fn guid() -> &'static str {
 
 /// An XML number: shortest text that reads back as the same `f64`.
 fn number(value: f64) -> String {
-    if value == value.trunc() && value.abs() < 1e15 {
-        format!("{value:.1}")
+    // Both forms are the shortest digits that round-trip; take the shorter text.
+    let (plain, scientific) = (format!("{value}"), format!("{value:e}"));
+    if plain.len() <= scientific.len() {
+        plain
     } else {
-        format!("{value:e}")
+        scientific
     }
 }
 

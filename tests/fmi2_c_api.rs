@@ -1,0 +1,1149 @@
+//! The FMI 2.0 library as a C importer sees it, loaded with `libloading`: every function of
+//! `fmi2Functions.h` in every state (legal calls succeed, illegal ones return Error with a
+//! message naming the call and the state, none crashes), wrong GUID, unknown value
+//! references, state round trips, the calling orders real importers use, reset, several
+//! instances, and the logger contract.
+//!
+//! `unsafe` is needed to call a C library; the FMU's own code keeps its `unsafe` in its C
+//! layers.
+
+mod common;
+
+use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
+
+use vibratory_wrist::fmi::model_description::guid;
+use vibratory_wrist::variables;
+
+type Component = *mut c_void;
+type Status = c_int;
+const OK: Status = 0;
+const ERROR: Status = 3;
+
+/// The FMI 2.0 logger is variadic; the FMU always calls it with the format "%s" and one
+/// string argument, which on x86_64 (System V) arrives like a sixth pointer argument.
+type Logger = unsafe extern "C" fn(
+    *mut c_void,
+    *const c_char,
+    Status,
+    *const c_char,
+    *const c_char,
+    *const c_char,
+);
+
+#[repr(C)]
+struct Callbacks {
+    logger: Option<Logger>,
+    allocate: Option<unsafe extern "C" fn(usize, usize) -> *mut c_void>,
+    free: Option<unsafe extern "C" fn(*mut c_void)>,
+    step_finished: Option<unsafe extern "C" fn(*mut c_void, Status)>,
+    environment: *mut c_void,
+}
+
+/// One logged message: environment pointer, instance name, status, category, message.
+#[derive(Debug, Clone)]
+struct Message {
+    environment: usize,
+    instance: String,
+    status: Status,
+    category: String,
+    text: String,
+}
+
+static MESSAGES: Mutex<Vec<Message>> = Mutex::new(Vec::new());
+
+unsafe extern "C" fn logger(
+    environment: *mut c_void,
+    instance: *const c_char,
+    status: Status,
+    category: *const c_char,
+    format: *const c_char,
+    argument: *const c_char,
+) {
+    let text = |p: *const c_char| CStr::from_ptr(p).to_string_lossy().into_owned();
+    assert_eq!(text(format), "%s", "the message is passed as an argument");
+    MESSAGES.lock().unwrap().push(Message {
+        environment: environment as usize,
+        instance: text(instance),
+        status,
+        category: text(category),
+        text: text(argument),
+    });
+}
+
+fn messages_of(environment: usize) -> Vec<Message> {
+    MESSAGES
+        .lock()
+        .unwrap()
+        .iter()
+        .filter(|m| m.environment == environment)
+        .cloned()
+        .collect()
+}
+
+/// A unique environment pointer per instance, to find its messages.
+fn environment() -> *mut c_void {
+    static NEXT: Mutex<usize> = Mutex::new(0x1000);
+    let mut next = NEXT.lock().unwrap();
+    *next += 16;
+    *next as *mut c_void
+}
+
+struct Fmu {
+    library: libloading::Library,
+    resources: String,
+    _dir: tempfile::TempDir,
+}
+
+fn fmu() -> &'static Fmu {
+    static FMU: OnceLock<Fmu> = OnceLock::new();
+    FMU.get_or_init(|| {
+        let (fmi2, _) = common::fmus("fmi2_c_api");
+        open(&fmi2)
+    })
+}
+
+fn open(path: &Path) -> Fmu {
+    let dir = common::unzip(path);
+    let so = dir.path().join("binaries/linux64/VibratoryWrist.so");
+    let library = unsafe { libloading::Library::new(&so) }.expect("the library loads");
+    let resources = url_of(&dir.path().join("resources"));
+    Fmu {
+        library,
+        resources,
+        _dir: dir,
+    }
+}
+
+fn url_of(path: &Path) -> String {
+    format!("file://{}", path.display())
+}
+
+impl Fmu {
+    fn symbol<T: Copy>(&self, name: &str) -> T {
+        unsafe {
+            *self
+                .library
+                .get::<T>(name.as_bytes())
+                .unwrap_or_else(|e| panic!("{name}: {e}"))
+        }
+    }
+
+    /// Instantiates with logging on and a fresh environment pointer.
+    fn instantiate(&self, name: &str, guid: &str, resources: &str) -> (Component, usize) {
+        let environment = environment();
+        let callbacks = Box::leak(Box::new(Callbacks {
+            logger: Some(logger),
+            allocate: None,
+            free: None,
+            step_finished: None,
+            environment,
+        }));
+        let f: unsafe extern "C" fn(
+            *const c_char,
+            c_int,
+            *const c_char,
+            *const c_char,
+            *const Callbacks,
+            c_int,
+            c_int,
+        ) -> Component = self.symbol("fmi2Instantiate");
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(guid).unwrap();
+        let resources = CString::new(resources).unwrap();
+        let c = unsafe {
+            f(
+                name.as_ptr(),
+                1,
+                guid.as_ptr(),
+                resources.as_ptr(),
+                callbacks,
+                0,
+                1,
+            )
+        };
+        (c, environment as usize)
+    }
+
+    fn new_instance(&self) -> (Component, usize) {
+        let (c, e) = self.instantiate("wrist", guid(), &self.resources);
+        assert!(!c.is_null());
+        (c, e)
+    }
+
+    fn free(&self, c: Component) {
+        let f: unsafe extern "C" fn(Component) = self.symbol("fmi2FreeInstance");
+        unsafe { f(c) }
+    }
+
+    fn call0(&self, name: &str, c: Component) -> Status {
+        let f: unsafe extern "C" fn(Component) -> Status = self.symbol(name);
+        unsafe { f(c) }
+    }
+
+    fn setup(&self, c: Component, stop: Option<f64>) -> Status {
+        let f: unsafe extern "C" fn(Component, c_int, f64, f64, c_int, f64) -> Status =
+            self.symbol("fmi2SetupExperiment");
+        unsafe {
+            f(
+                c,
+                0,
+                0.0,
+                0.0,
+                c_int::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+
+    fn set_real(&self, c: Component, vrs: &[u32], values: &[f64]) -> Status {
+        let f: unsafe extern "C" fn(Component, *const c_uint, usize, *const f64) -> Status =
+            self.symbol("fmi2SetReal");
+        unsafe { f(c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    fn get_real(&self, c: Component, vrs: &[u32]) -> (Status, Vec<f64>) {
+        let f: unsafe extern "C" fn(Component, *const c_uint, usize, *mut f64) -> Status =
+            self.symbol("fmi2GetReal");
+        let mut values = vec![f64::NAN; vrs.len()];
+        let status = unsafe { f(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr()) };
+        (status, values)
+    }
+
+    fn do_step(&self, c: Component, t: f64, h: f64) -> Status {
+        let f: unsafe extern "C" fn(Component, f64, f64, c_int) -> Status =
+            self.symbol("fmi2DoStep");
+        unsafe { f(c, t, h, 1) }
+    }
+
+    /// Instantiated -> Initialization Mode -> Step Mode with a stop time of 10 s.
+    fn initialized(&self) -> (Component, usize) {
+        let (c, e) = self.new_instance();
+        assert_eq!(self.setup(c, Some(10.0)), OK);
+        assert_eq!(self.call0("fmi2EnterInitializationMode", c), OK);
+        assert_eq!(self.call0("fmi2ExitInitializationMode", c), OK);
+        (c, e)
+    }
+
+    /// Steps of `h` from `t0` to `t1`, returning the outputs after each step.
+    fn run(&self, c: Component, t0: f64, t1: f64, h: f64) -> Vec<Vec<f64>> {
+        let outputs: Vec<u32> = variables::of_causality(variables::Causality::Output)
+            .map(|v| v.value_reference)
+            .collect();
+        let n = ((t1 - t0) / h).round() as usize;
+        (0..n)
+            .map(|k| {
+                let t = t0 + k as f64 * h;
+                assert_eq!(self.do_step(c, t, h), OK, "step at {t}");
+                let (status, values) = self.get_real(c, &outputs);
+                assert_eq!(status, OK);
+                values
+            })
+            .collect()
+    }
+}
+
+fn vr(name: &str) -> u32 {
+    variables::by_name(name).unwrap().value_reference
+}
+
+// ------------------------------------------------------------------ the state-machine walk
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum S {
+    Instantiated,
+    Initialization,
+    Step,
+    Terminated,
+}
+
+const ALL: &[S] = &[S::Instantiated, S::Initialization, S::Step, S::Terminated];
+
+fn reach(fmu: &Fmu, state: S) -> (Component, usize) {
+    let (c, e) = fmu.new_instance();
+    if state == S::Instantiated {
+        return (c, e);
+    }
+    assert_eq!(fmu.setup(c, Some(10.0)), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    if state == S::Initialization {
+        return (c, e);
+    }
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
+    if state == S::Step {
+        return (c, e);
+    }
+    assert_eq!(fmu.call0("fmi2Terminate", c), OK);
+    (c, e)
+}
+
+type Call = Box<dyn Fn(&Fmu, Component) -> Status>;
+
+/// Every function of fmi2Functions.h that takes an instance, with valid arguments, and the
+/// states in which FMI 2.0 (section 4.2.4) allows it for a co-simulation FMU. Functions of
+/// capabilities this FMU does not declare (model exchange, directional and output
+/// derivatives, asynchronous steps) are allowed nowhere.
+fn calls() -> Vec<(&'static str, &'static [S], Call)> {
+    use S::*;
+    let input = [vr("x.ref")];
+    let output = [vr("x.position")];
+    macro_rules! f {
+        ($fmu:expr, $name:literal, $t:ty) => {
+            $fmu.symbol::<$t>($name)
+        };
+    }
+    type V = *mut c_void;
+    let none: &'static [S] = &[];
+    vec![
+        (
+            "fmi2SetDebugLogging",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Component| {
+                let cat = CString::new("logAll").unwrap();
+                let cats = [cat.as_ptr()];
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2SetDebugLogging",
+                        unsafe extern "C" fn(V, c_int, usize, *const *const c_char) -> Status
+                    )(c, 1, 1, cats.as_ptr())
+                }
+            }) as Call,
+        ),
+        (
+            "fmi2SetupExperiment",
+            &[Instantiated],
+            Box::new(|fmu: &Fmu, c: Component| fmu.setup(c, Some(1.0))),
+        ),
+        (
+            "fmi2EnterInitializationMode",
+            &[Instantiated],
+            Box::new(|fmu: &Fmu, c: Component| fmu.call0("fmi2EnterInitializationMode", c)),
+        ),
+        (
+            "fmi2ExitInitializationMode",
+            &[Initialization],
+            Box::new(|fmu: &Fmu, c: Component| fmu.call0("fmi2ExitInitializationMode", c)),
+        ),
+        (
+            "fmi2Terminate",
+            &[Step],
+            Box::new(|fmu: &Fmu, c: Component| fmu.call0("fmi2Terminate", c)),
+        ),
+        (
+            "fmi2Reset",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Component| fmu.call0("fmi2Reset", c)),
+        ),
+        (
+            "fmi2GetReal",
+            &[Initialization, Step, Terminated],
+            Box::new(move |fmu: &Fmu, c: Component| fmu.get_real(c, &output).0),
+        ),
+        (
+            "fmi2GetInteger",
+            &[Initialization, Step, Terminated],
+            Box::new(|fmu: &Fmu, c: Component| {
+                let mut v = [0 as c_int; 1];
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetInteger",
+                        unsafe extern "C" fn(V, *const c_uint, usize, *mut c_int) -> Status
+                    )(c, std::ptr::null(), 0, v.as_mut_ptr())
+                }
+            }),
+        ),
+        (
+            "fmi2GetBoolean",
+            &[Initialization, Step, Terminated],
+            Box::new(|fmu: &Fmu, c: Component| {
+                let mut v = [0 as c_int; 1];
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetBoolean",
+                        unsafe extern "C" fn(V, *const c_uint, usize, *mut c_int) -> Status
+                    )(c, std::ptr::null(), 0, v.as_mut_ptr())
+                }
+            }),
+        ),
+        (
+            "fmi2GetString",
+            &[Initialization, Step, Terminated],
+            Box::new(|fmu: &Fmu, c: Component| {
+                let mut v = [std::ptr::null::<c_char>(); 1];
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetString",
+                        unsafe extern "C" fn(V, *const c_uint, usize, *mut *const c_char) -> Status
+                    )(c, std::ptr::null(), 0, v.as_mut_ptr())
+                }
+            }),
+        ),
+        (
+            "fmi2SetReal",
+            &[Instantiated, Initialization, Step],
+            Box::new(move |fmu: &Fmu, c: Component| fmu.set_real(c, &input, &[1e-3])),
+        ),
+        (
+            "fmi2SetInteger",
+            &[Instantiated, Initialization, Step],
+            Box::new(|fmu: &Fmu, c: Component| {
+                let v = [0 as c_int; 1];
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2SetInteger",
+                        unsafe extern "C" fn(V, *const c_uint, usize, *const c_int) -> Status
+                    )(c, std::ptr::null(), 0, v.as_ptr())
+                }
+            }),
+        ),
+        (
+            "fmi2SetBoolean",
+            &[Instantiated, Initialization, Step],
+            Box::new(|fmu: &Fmu, c: Component| {
+                let v = [0 as c_int; 1];
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2SetBoolean",
+                        unsafe extern "C" fn(V, *const c_uint, usize, *const c_int) -> Status
+                    )(c, std::ptr::null(), 0, v.as_ptr())
+                }
+            }),
+        ),
+        (
+            "fmi2SetString",
+            &[Instantiated, Initialization, Step],
+            Box::new(|fmu: &Fmu, c: Component| {
+                let v = [std::ptr::null::<c_char>(); 1];
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2SetString",
+                        unsafe extern "C" fn(
+                            V,
+                            *const c_uint,
+                            usize,
+                            *const *const c_char,
+                        ) -> Status
+                    )(c, std::ptr::null(), 0, v.as_ptr())
+                }
+            }),
+        ),
+        (
+            "fmi2GetFMUstate",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Component| with_state(fmu, c, |_, _| OK)),
+        ),
+        (
+            "fmi2SetFMUstate",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Component| {
+                with_state(fmu, c, |s, c| unsafe {
+                    f!(fmu, "fmi2SetFMUstate", unsafe extern "C" fn(V, V) -> Status)(c, s)
+                })
+            }),
+        ),
+        (
+            "fmi2FreeFMUstate",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Component| with_state(fmu, c, |_, _| OK)),
+        ),
+        (
+            "fmi2SerializedFMUstateSize",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Component| {
+                with_state(fmu, c, |s, c| {
+                    let mut size = 0usize;
+                    unsafe {
+                        f!(
+                            fmu,
+                            "fmi2SerializedFMUstateSize",
+                            unsafe extern "C" fn(V, V, *mut usize) -> Status
+                        )(c, s, &mut size)
+                    }
+                })
+            }),
+        ),
+        (
+            "fmi2SerializeFMUstate",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Component| with_state(fmu, c, |s, c| serialize(fmu, c, s).0)),
+        ),
+        (
+            "fmi2DeSerializeFMUstate",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Component| {
+                with_state(fmu, c, |s, c| {
+                    let (status, bytes) = serialize(fmu, c, s);
+                    if status != OK {
+                        return status;
+                    }
+                    let mut restored: V = std::ptr::null_mut();
+                    let status = unsafe {
+                        f!(
+                            fmu,
+                            "fmi2DeSerializeFMUstate",
+                            unsafe extern "C" fn(V, *const c_char, usize, *mut V) -> Status
+                        )(
+                            c, bytes.as_ptr().cast(), bytes.len(), &mut restored
+                        )
+                    };
+                    if !restored.is_null() {
+                        unsafe {
+                            f!(
+                                fmu,
+                                "fmi2FreeFMUstate",
+                                unsafe extern "C" fn(V, *mut V) -> Status
+                            )(c, &mut restored)
+                        };
+                    }
+                    status
+                })
+            }),
+        ),
+        (
+            "fmi2GetDirectionalDerivative",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| {
+                let (u, k) = ([vr("x.position")], [vr("x.ref")]);
+                let (dk, mut du) = ([1.0], [0.0]);
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetDirectionalDerivative",
+                        unsafe extern "C" fn(
+                            V,
+                            *const c_uint,
+                            usize,
+                            *const c_uint,
+                            usize,
+                            *const f64,
+                            *mut f64,
+                        ) -> Status
+                    )(
+                        c,
+                        u.as_ptr(),
+                        1,
+                        k.as_ptr(),
+                        1,
+                        dk.as_ptr(),
+                        du.as_mut_ptr(),
+                    )
+                }
+            }),
+        ),
+        (
+            "fmi2EnterEventMode",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| fmu.call0("fmi2EnterEventMode", c)),
+        ),
+        (
+            "fmi2NewDiscreteStates",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| {
+                let mut info = [0u8; 32];
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2NewDiscreteStates",
+                        unsafe extern "C" fn(V, *mut u8) -> Status
+                    )(c, info.as_mut_ptr())
+                }
+            }),
+        ),
+        (
+            "fmi2EnterContinuousTimeMode",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| fmu.call0("fmi2EnterContinuousTimeMode", c)),
+        ),
+        (
+            "fmi2CompletedIntegratorStep",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| {
+                let (mut a, mut b) = (0 as c_int, 0 as c_int);
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2CompletedIntegratorStep",
+                        unsafe extern "C" fn(V, c_int, *mut c_int, *mut c_int) -> Status
+                    )(c, 1, &mut a, &mut b)
+                }
+            }),
+        ),
+        (
+            "fmi2SetTime",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| unsafe {
+                f!(fmu, "fmi2SetTime", unsafe extern "C" fn(V, f64) -> Status)(c, 0.1)
+            }),
+        ),
+        (
+            "fmi2SetContinuousStates",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| array_call(fmu, c, "fmi2SetContinuousStates")),
+        ),
+        (
+            "fmi2GetDerivatives",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| array_call(fmu, c, "fmi2GetDerivatives")),
+        ),
+        (
+            "fmi2GetEventIndicators",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| array_call(fmu, c, "fmi2GetEventIndicators")),
+        ),
+        (
+            "fmi2GetContinuousStates",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| array_call(fmu, c, "fmi2GetContinuousStates")),
+        ),
+        (
+            "fmi2GetNominalsOfContinuousStates",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| {
+                array_call(fmu, c, "fmi2GetNominalsOfContinuousStates")
+            }),
+        ),
+        (
+            "fmi2SetRealInputDerivatives",
+            &[Instantiated, Initialization, Step],
+            Box::new(move |fmu: &Fmu, c: Component| {
+                let (order, value) = ([1 as c_int], [0.5]);
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2SetRealInputDerivatives",
+                        unsafe extern "C" fn(
+                            V,
+                            *const c_uint,
+                            usize,
+                            *const c_int,
+                            *const f64,
+                        ) -> Status
+                    )(c, input.as_ptr(), 1, order.as_ptr(), value.as_ptr())
+                }
+            }),
+        ),
+        (
+            "fmi2GetRealOutputDerivatives",
+            none,
+            Box::new(move |fmu: &Fmu, c: Component| {
+                let (order, mut value) = ([1 as c_int], [0.0]);
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetRealOutputDerivatives",
+                        unsafe extern "C" fn(
+                            V,
+                            *const c_uint,
+                            usize,
+                            *const c_int,
+                            *mut f64,
+                        ) -> Status
+                    )(c, output.as_ptr(), 1, order.as_ptr(), value.as_mut_ptr())
+                }
+            }),
+        ),
+        (
+            "fmi2DoStep",
+            &[Step],
+            Box::new(|fmu: &Fmu, c: Component| fmu.do_step(c, 0.0, 1e-3)),
+        ),
+        (
+            "fmi2CancelStep",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| fmu.call0("fmi2CancelStep", c)),
+        ),
+        (
+            "fmi2GetStatus",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| {
+                let mut s = 0 as c_int;
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetStatus",
+                        unsafe extern "C" fn(V, c_int, *mut c_int) -> Status
+                    )(c, 0, &mut s)
+                }
+            }),
+        ),
+        (
+            "fmi2GetRealStatus",
+            &[Step, Terminated],
+            Box::new(|fmu: &Fmu, c: Component| {
+                let mut t = f64::NAN;
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetRealStatus",
+                        unsafe extern "C" fn(V, c_int, *mut f64) -> Status
+                    )(c, 2, &mut t)
+                }
+            }),
+        ),
+        (
+            "fmi2GetIntegerStatus",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| {
+                let mut s = 0 as c_int;
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetIntegerStatus",
+                        unsafe extern "C" fn(V, c_int, *mut c_int) -> Status
+                    )(c, 2, &mut s)
+                }
+            }),
+        ),
+        (
+            "fmi2GetBooleanStatus",
+            &[Step, Terminated],
+            Box::new(|fmu: &Fmu, c: Component| {
+                let mut b = 1 as c_int;
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetBooleanStatus",
+                        unsafe extern "C" fn(V, c_int, *mut c_int) -> Status
+                    )(c, 3, &mut b)
+                }
+            }),
+        ),
+        (
+            "fmi2GetStringStatus",
+            none,
+            Box::new(|fmu: &Fmu, c: Component| {
+                let mut s = std::ptr::null::<c_char>();
+                unsafe {
+                    f!(
+                        fmu,
+                        "fmi2GetStringStatus",
+                        unsafe extern "C" fn(V, c_int, *mut *const c_char) -> Status
+                    )(c, 1, &mut s)
+                }
+            }),
+        ),
+    ]
+}
+
+/// Gets an FMU state, runs `f` with it, frees it; the status of the first failing call.
+fn with_state(fmu: &Fmu, c: Component, f: impl Fn(*mut c_void, Component) -> Status) -> Status {
+    let get: unsafe extern "C" fn(Component, *mut *mut c_void) -> Status =
+        fmu.symbol("fmi2GetFMUstate");
+    let free: unsafe extern "C" fn(Component, *mut *mut c_void) -> Status =
+        fmu.symbol("fmi2FreeFMUstate");
+    let mut state: *mut c_void = std::ptr::null_mut();
+    let status = unsafe { get(c, &mut state) };
+    if status != OK {
+        return status;
+    }
+    let status = f(state, c);
+    let freed = unsafe { free(c, &mut state) };
+    assert!(state.is_null(), "fmi2FreeFMUstate sets the pointer to NULL");
+    if status != OK {
+        status
+    } else {
+        freed
+    }
+}
+
+fn serialize(fmu: &Fmu, c: Component, state: *mut c_void) -> (Status, Vec<u8>) {
+    let size_of: unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> Status =
+        fmu.symbol("fmi2SerializedFMUstateSize");
+    let serialize: unsafe extern "C" fn(Component, *mut c_void, *mut c_char, usize) -> Status =
+        fmu.symbol("fmi2SerializeFMUstate");
+    let mut size = 0;
+    let status = unsafe { size_of(c, state, &mut size) };
+    if status != OK {
+        return (status, Vec::new());
+    }
+    let mut bytes = vec![0u8; size];
+    let status = unsafe { serialize(c, state, bytes.as_mut_ptr().cast(), size) };
+    (status, bytes)
+}
+
+fn array_call(fmu: &Fmu, c: Component, name: &str) -> Status {
+    let f: unsafe extern "C" fn(Component, *mut f64, usize) -> Status = fmu.symbol(name);
+    let mut x = [0.0; 10];
+    unsafe { f(c, x.as_mut_ptr(), x.len()) }
+}
+
+fn state_name(s: S) -> &'static str {
+    match s {
+        S::Instantiated => "Instantiated",
+        S::Initialization => "InitializationMode",
+        S::Step => "StepMode",
+        S::Terminated => "Terminated",
+    }
+}
+
+#[test]
+fn every_function_in_every_state_is_accepted_or_refused_as_the_standard_says() {
+    let fmu = fmu();
+    let calls = calls();
+    assert_eq!(
+        calls.len(),
+        40,
+        "every function of fmi2Functions.h with an instance"
+    );
+    for &state in ALL {
+        for (name, allowed, call) in &calls {
+            let (c, environment) = reach(fmu, state);
+            let status = call(fmu, c);
+            let messages = messages_of(environment);
+            if allowed.contains(&state) {
+                assert_eq!(status, OK, "{name} in {state:?}: {messages:#?}");
+            } else {
+                assert_eq!(status, ERROR, "{name} in {state:?} must be refused");
+                let named = messages.iter().any(|m| {
+                    m.status == ERROR
+                        && m.category == "logStatusError"
+                        && m.text.contains(name)
+                        && m.text.contains(state_name(state))
+                });
+                assert!(
+                    named,
+                    "{name} in {state:?}: no message naming call and state: {messages:#?}"
+                );
+            }
+            fmu.free(c);
+        }
+    }
+}
+
+#[test]
+fn null_instances_and_null_arrays_are_refused_without_a_crash() {
+    let fmu = fmu();
+    for (name, _, call) in calls() {
+        assert_eq!(call(fmu, std::ptr::null_mut()), ERROR, "{name}(NULL)");
+    }
+    fmu.free(std::ptr::null_mut());
+    let (c, _) = fmu.initialized();
+    let f: unsafe extern "C" fn(Component, *const c_uint, usize, *mut f64) -> Status =
+        fmu.symbol("fmi2GetReal");
+    assert_eq!(
+        unsafe { f(c, std::ptr::null(), 3, std::ptr::null_mut()) },
+        ERROR
+    );
+    fmu.free(c);
+}
+
+#[test]
+fn unknown_value_references_and_bad_values_are_refused_naming_the_variable() {
+    let fmu = fmu();
+    let (c, environment) = fmu.new_instance();
+    assert_eq!(fmu.set_real(c, &[999_999], &[1.0]), ERROR);
+    assert_eq!(fmu.set_real(c, &[vr("x.mass")], &[f64::NAN]), ERROR);
+    assert_eq!(fmu.set_real(c, &[vr("x.mass")], &[-1.0]), ERROR);
+    assert_eq!(fmu.set_real(c, &[vr("x.ref")], &[f64::INFINITY]), ERROR);
+    assert_eq!(fmu.set_real(c, &[vr("x.position")], &[0.0]), ERROR);
+    let texts: Vec<String> = messages_of(environment)
+        .into_iter()
+        .map(|m| m.text)
+        .collect();
+    assert!(texts.iter().any(|t| t.contains("999999")), "{texts:#?}");
+    assert!(
+        texts.iter().filter(|t| t.contains("x.mass")).count() >= 2,
+        "{texts:#?}"
+    );
+    assert!(texts.iter().any(|t| t.contains("x.ref")), "{texts:#?}");
+    assert!(texts.iter().any(|t| t.contains("x.position")), "{texts:#?}");
+    // Inconsistent parameters are refused at exitInitializationMode, naming them.
+    assert_eq!(fmu.set_real(c, &[vr("supply_pressure")], &[50_000.0]), OK);
+    assert_eq!(fmu.setup(c, None), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), ERROR);
+    assert!(messages_of(environment).iter().any(
+        |m| m.text.contains("supply_pressure") && m.text.contains("fmi2ExitInitializationMode")
+    ));
+    fmu.free(c);
+}
+
+#[test]
+fn a_wrong_guid_is_refused_with_a_message() {
+    let fmu = fmu();
+    let (c, environment) = fmu.instantiate(
+        "wrist",
+        "{00000000-0000-0000-0000-000000000000}",
+        &fmu.resources,
+    );
+    assert!(c.is_null());
+    let messages = messages_of(environment);
+    assert!(
+        messages
+            .iter()
+            .any(|m| m.status == ERROR && m.text.contains("GUID")),
+        "{messages:#?}"
+    );
+    // Model exchange is not offered.
+    let f: unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const Callbacks,
+        c_int,
+        c_int,
+    ) -> Component = fmu.symbol("fmi2Instantiate");
+    let callbacks = Callbacks {
+        logger: Some(logger),
+        allocate: None,
+        free: None,
+        step_finished: None,
+        environment: std::ptr::null_mut(),
+    };
+    let (name, token) = (CString::new("me").unwrap(), CString::new(guid()).unwrap());
+    let me = unsafe {
+        f(
+            name.as_ptr(),
+            0,
+            token.as_ptr(),
+            std::ptr::null(),
+            &callbacks,
+            0,
+            1,
+        )
+    };
+    assert!(me.is_null());
+    let none = unsafe {
+        f(
+            name.as_ptr(),
+            1,
+            token.as_ptr(),
+            std::ptr::null(),
+            std::ptr::null(),
+            0,
+            1,
+        )
+    };
+    assert!(none.is_null(), "no callbacks: refused");
+}
+
+// ---------------------------------------------------------------------- behaviour
+
+#[test]
+fn state_round_trip_gives_identical_outputs_in_place_and_in_a_fresh_instance() {
+    let fmu = fmu();
+    let (c, _) = fmu.initialized();
+    assert_eq!(fmu.set_real(c, &[vr("x.load")], &[4.0]), OK);
+    fmu.run(c, 0.0, 0.3, 1e-3);
+    let get: unsafe extern "C" fn(Component, *mut *mut c_void) -> Status =
+        fmu.symbol("fmi2GetFMUstate");
+    let set: unsafe extern "C" fn(Component, *mut c_void) -> Status = fmu.symbol("fmi2SetFMUstate");
+    let free: unsafe extern "C" fn(Component, *mut *mut c_void) -> Status =
+        fmu.symbol("fmi2FreeFMUstate");
+    let deserialize: unsafe extern "C" fn(
+        Component,
+        *const c_char,
+        usize,
+        *mut *mut c_void,
+    ) -> Status = fmu.symbol("fmi2DeSerializeFMUstate");
+    let mut saved: *mut c_void = std::ptr::null_mut();
+    assert_eq!(unsafe { get(c, &mut saved) }, OK);
+    let (status, bytes) = serialize(fmu, c, saved);
+    assert_eq!(status, OK);
+    let first = fmu.run(c, 0.3, 0.5, 1e-3);
+    assert_eq!(unsafe { set(c, saved) }, OK);
+    let again = fmu.run(c, 0.3, 0.5, 1e-3);
+    assert_eq!(first, again, "restored in place");
+    // A fresh instance from the serialized bytes.
+    let (fresh, _) = fmu.new_instance();
+    let mut restored: *mut c_void = std::ptr::null_mut();
+    assert_eq!(
+        unsafe { deserialize(fresh, bytes.as_ptr().cast(), bytes.len(), &mut restored) },
+        OK
+    );
+    assert_eq!(unsafe { set(fresh, restored) }, OK);
+    let from_bytes = fmu.run(fresh, 0.3, 0.5, 1e-3);
+    assert_eq!(first, from_bytes, "restored from bytes in a fresh instance");
+    // Corrupt bytes are refused.
+    let mut broken: *mut c_void = std::ptr::null_mut();
+    assert_eq!(
+        unsafe { deserialize(fresh, bytes.as_ptr().cast(), bytes.len() / 2, &mut broken) },
+        ERROR
+    );
+    assert!(broken.is_null());
+    unsafe {
+        free(c, &mut saved);
+        free(fresh, &mut restored);
+    }
+    fmu.free(c);
+    fmu.free(fresh);
+}
+
+#[test]
+fn values_set_before_or_after_setup_experiment_give_the_same_run() {
+    let fmu = fmu();
+    let settings = [vr("x.mass"), vr("x.ref"), vr("y.load")];
+    let values = [3.15, 0.8e-3, -6.0];
+    let (before, _) = fmu.new_instance();
+    assert_eq!(fmu.set_real(before, &settings, &values), OK);
+    assert_eq!(fmu.setup(before, Some(1.0)), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", before), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", before), OK);
+    let (after, _) = fmu.new_instance();
+    assert_eq!(fmu.setup(after, Some(1.0)), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", after), OK);
+    assert_eq!(fmu.set_real(after, &settings, &values), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", after), OK);
+    let a = fmu.run(before, 0.0, 0.3, 2e-3);
+    let b = fmu.run(after, 0.0, 0.3, 2e-3);
+    assert_eq!(a, b);
+    // The settings took effect: x moved towards its reference.
+    let (_, position) = fmu.get_real(before, &[vr("x.position")]);
+    assert!(position[0] > 0.3e-3, "x = {}", position[0]);
+    fmu.free(before);
+    fmu.free(after);
+}
+
+#[test]
+fn stop_time_undefined_allows_any_step_and_a_defined_one_refuses_steps_past_it() {
+    let fmu = fmu();
+    let (c, _) = fmu.new_instance();
+    assert_eq!(fmu.setup(c, None), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
+    // Variable step sizes, past the default experiment's stop time.
+    assert_eq!(fmu.do_step(c, 0.0, 0.0123), OK);
+    assert_eq!(fmu.do_step(c, 0.0123, 2.5), OK);
+    assert_eq!(fmu.do_step(c, 2.5123, 0.5), OK);
+    assert_eq!(fmu.do_step(c, 3.0123, 0.0), ERROR, "zero step");
+    assert_eq!(fmu.do_step(c, 3.0123, -1e-3), ERROR, "negative step");
+    assert_eq!(fmu.do_step(c, 1.0, 1e-3), ERROR, "not the FMU's time");
+    fmu.free(c);
+    let (c, environment) = fmu.new_instance();
+    assert_eq!(fmu.setup(c, Some(0.5)), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
+    assert_eq!(fmu.do_step(c, 0.0, 0.4), OK);
+    assert_eq!(fmu.do_step(c, 0.4, 0.2), ERROR);
+    assert!(messages_of(environment)
+        .iter()
+        .any(|m| m.text.contains("stopTime")));
+    assert_eq!(
+        fmu.do_step(c, 0.4, 0.1),
+        OK,
+        "a refused step changes nothing"
+    );
+    fmu.free(c);
+}
+
+#[test]
+fn reset_gives_a_fresh_instance_and_instances_share_nothing() {
+    let fmu = fmu();
+    let (solo, _) = fmu.initialized();
+    let reference = fmu.run(solo, 0.0, 0.2, 1e-3);
+    // Reset after a run with other settings.
+    let (c, _) = fmu.new_instance();
+    assert_eq!(
+        fmu.set_real(c, &[vr("x.mass"), vr("x.ref")], &[3.15, 1e-3]),
+        OK
+    );
+    assert_eq!(fmu.setup(c, Some(10.0)), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
+    fmu.run(c, 0.0, 0.1, 1e-3);
+    assert_eq!(fmu.call0("fmi2Reset", c), OK);
+    assert_eq!(fmu.setup(c, Some(10.0)), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
+    assert_eq!(fmu.run(c, 0.0, 0.2, 1e-3), reference, "reset");
+    // Two instances stepped in turns, one of them with other inputs.
+    let (a, _) = fmu.initialized();
+    let (b, _) = fmu.initialized();
+    assert_eq!(
+        fmu.set_real(b, &[vr("x.load"), vr("y.ref")], &[10.0, 1e-3]),
+        OK
+    );
+    let mut from_a = Vec::new();
+    for k in 0..200 {
+        let t = k as f64 * 1e-3;
+        from_a.extend(fmu.run(a, t, t + 1e-3, 1e-3));
+        fmu.run(b, t, t + 1e-3, 1e-3);
+    }
+    assert_eq!(from_a, reference, "interleaved with another instance");
+    for c in [solo, c, a, b] {
+        fmu.free(c);
+    }
+}
+
+#[test]
+fn the_logger_gets_the_copied_name_and_the_environment_only_when_logging_is_on() {
+    let fmu = fmu();
+    let name = String::from("arm.wrist");
+    let (c, environment) = fmu.instantiate(&name, guid(), &fmu.resources);
+    drop(name); // the FMU keeps its own copy
+    assert_eq!(fmu.set_real(c, &[999_999], &[0.0]), ERROR);
+    let messages = messages_of(environment);
+    assert!(!messages.is_empty());
+    assert!(
+        messages.iter().all(|m| m.instance == "arm.wrist"),
+        "{messages:#?}"
+    );
+    let set_logging: unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> Status =
+        fmu.symbol("fmi2SetDebugLogging");
+    assert_eq!(unsafe { set_logging(c, 0, 0, std::ptr::null()) }, OK);
+    let before = messages_of(environment).len();
+    assert_eq!(fmu.set_real(c, &[999_999], &[0.0]), ERROR);
+    assert_eq!(
+        messages_of(environment).len(),
+        before,
+        "logging off: silent"
+    );
+    // On again, errors only: events are not reported.
+    let errors = CString::new("logStatusError").unwrap();
+    assert_eq!(
+        unsafe { set_logging(c, 1, 1, [errors.as_ptr()].as_ptr()) },
+        OK
+    );
+    assert_eq!(fmu.call0("fmi2Reset", c), OK);
+    assert_eq!(messages_of(environment).len(), before, "logEvents is off");
+    assert_eq!(fmu.set_real(c, &[999_999], &[0.0]), ERROR);
+    assert_eq!(messages_of(environment).len(), before + 1);
+    let unknown = CString::new("logNothing").unwrap();
+    assert_eq!(
+        unsafe { set_logging(c, 1, 1, [unknown.as_ptr()].as_ptr()) },
+        ERROR
+    );
+    fmu.free(c);
+}
+
+/// An FMU with rig settings baked in: the binary starts from them, the XML declares them,
+/// and the resource URI is found with and without a trailing slash.
+#[test]
+fn baked_rig_settings_are_read_from_resources_with_or_without_trailing_slash() {
+    let rig = tempfile::NamedTempFile::new().unwrap();
+    std::fs::write(
+        rig.path(),
+        "[parameters]\n\"x.mass\" = 3.15\n\"y.carrier_frequency\" = 20.0\n",
+    )
+    .unwrap();
+    let (fmi2, _) = common::build("fmi2_c_api_rig", Some(rig.path()));
+    let baked = open(&fmi2);
+    let dir = common::unzip(&fmi2);
+    let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).unwrap();
+    let mass = xml.find("name=\"x.mass\"").unwrap();
+    assert!(
+        xml[mass..mass + 400].contains("start=\"3.15\""),
+        "XML start value baked"
+    );
+    let resources: PathBuf = PathBuf::from(baked.resources.trim_start_matches("file://"));
+    for uri in [url_of(&resources), format!("{}/", url_of(&resources))] {
+        let (c, _) = baked.instantiate("wrist", guid(), &uri);
+        assert!(!c.is_null(), "{uri}");
+        assert_eq!(baked.setup(c, None), OK);
+        assert_eq!(baked.call0("fmi2EnterInitializationMode", c), OK);
+        let (status, values) =
+            baked.get_real(c, &[vr("x.mass"), vr("y.carrier_frequency"), vr("y.mass")]);
+        assert_eq!(status, OK);
+        assert_eq!(values, [3.15, 20.0, 1.7], "{uri}");
+        baked.free(c);
+    }
+}

@@ -1,0 +1,701 @@
+//! The FMI 3.0 library as a C importer sees it, loaded with `libloading`: every function of
+//! `fmi3Functions.h` in every state (legal calls succeed, illegal ones return Error with a
+//! message naming the call and the state, none crashes), wrong instantiation token, other
+//! interface types, state round trips, resource paths and the logger's environment.
+//!
+//! Behaviour that lives in the shared core (values, steps, reset, several instances) is
+//! tested through FMI 2.0 in `fmi2_c_api.rs`.
+
+mod common;
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::path::Path;
+use std::sync::{Mutex, OnceLock};
+
+use vibratory_wrist::fmi::model_description::guid;
+use vibratory_wrist::variables;
+
+type Instance = *mut c_void;
+type Status = i32;
+type V = *mut c_void;
+const OK: Status = 0;
+const ERROR: Status = 3;
+
+type LogMessage = unsafe extern "C" fn(*mut c_void, Status, *const c_char, *const c_char);
+
+#[derive(Debug, Clone)]
+struct Message {
+    environment: usize,
+    status: Status,
+    category: String,
+    text: String,
+}
+
+static MESSAGES: Mutex<Vec<Message>> = Mutex::new(Vec::new());
+
+unsafe extern "C" fn log_message(
+    environment: *mut c_void,
+    status: Status,
+    category: *const c_char,
+    message: *const c_char,
+) {
+    let text = |p: *const c_char| CStr::from_ptr(p).to_string_lossy().into_owned();
+    MESSAGES.lock().unwrap().push(Message {
+        environment: environment as usize,
+        status,
+        category: text(category),
+        text: text(message),
+    });
+}
+
+fn messages_of(environment: usize) -> Vec<Message> {
+    MESSAGES
+        .lock()
+        .unwrap()
+        .iter()
+        .filter(|m| m.environment == environment)
+        .cloned()
+        .collect()
+}
+
+fn environment() -> *mut c_void {
+    static NEXT: Mutex<usize> = Mutex::new(0x1000);
+    let mut next = NEXT.lock().unwrap();
+    *next += 16;
+    *next as *mut c_void
+}
+
+struct Fmu {
+    library: libloading::Library,
+    resources: String,
+    _dir: tempfile::TempDir,
+}
+
+fn open(path: &Path) -> Fmu {
+    let dir = common::unzip(path);
+    let so = dir.path().join("binaries/x86_64-linux/VibratoryWrist.so");
+    let library = unsafe { libloading::Library::new(&so) }.expect("the library loads");
+    let resources = format!("{}/", dir.path().join("resources").display());
+    Fmu {
+        library,
+        resources,
+        _dir: dir,
+    }
+}
+
+fn fmu() -> &'static Fmu {
+    static FMU: OnceLock<Fmu> = OnceLock::new();
+    FMU.get_or_init(|| open(&common::fmus("fmi3_c_api").1))
+}
+
+fn vr(name: &str) -> u32 {
+    variables::by_name(name).unwrap().value_reference
+}
+
+type InstantiateCs = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    bool,
+    bool,
+    bool,
+    bool,
+    *const u32,
+    usize,
+    *mut c_void,
+    Option<LogMessage>,
+    *const c_void,
+) -> Instance;
+
+impl Fmu {
+    fn symbol<T: Copy>(&self, name: &str) -> T {
+        unsafe {
+            *self
+                .library
+                .get::<T>(name.as_bytes())
+                .unwrap_or_else(|e| panic!("{name}: {e}"))
+        }
+    }
+
+    fn instantiate(&self, token: &str, resources: &str, event_mode: bool) -> (Instance, usize) {
+        let environment = environment();
+        let f: InstantiateCs = self.symbol("fmi3InstantiateCoSimulation");
+        let (name, token) = (CString::new("wrist").unwrap(), CString::new(token).unwrap());
+        let resources = CString::new(resources).unwrap();
+        let c = unsafe {
+            f(
+                name.as_ptr(),
+                token.as_ptr(),
+                resources.as_ptr(),
+                false,
+                true,
+                event_mode,
+                false,
+                std::ptr::null(),
+                0,
+                environment,
+                Some(log_message),
+                std::ptr::null(),
+            )
+        };
+        (c, environment as usize)
+    }
+
+    fn call0(&self, name: &str, c: Instance) -> Status {
+        let f: unsafe extern "C" fn(Instance) -> Status = self.symbol(name);
+        unsafe { f(c) }
+    }
+
+    fn enter_initialization(&self, c: Instance, stop: Option<f64>) -> Status {
+        let f: unsafe extern "C" fn(Instance, bool, f64, f64, bool, f64) -> Status =
+            self.symbol("fmi3EnterInitializationMode");
+        unsafe { f(c, false, 0.0, 0.0, stop.is_some(), stop.unwrap_or(0.0)) }
+    }
+
+    fn get_f64(&self, c: Instance, vrs: &[u32]) -> (Status, Vec<f64>) {
+        let f: unsafe extern "C" fn(Instance, *const u32, usize, *mut f64, usize) -> Status =
+            self.symbol("fmi3GetFloat64");
+        let mut values = vec![f64::NAN; vrs.len()];
+        let status = unsafe { f(c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr(), vrs.len()) };
+        (status, values)
+    }
+
+    fn set_f64(&self, c: Instance, vrs: &[u32], values: &[f64]) -> Status {
+        let f: unsafe extern "C" fn(Instance, *const u32, usize, *const f64, usize) -> Status =
+            self.symbol("fmi3SetFloat64");
+        unsafe { f(c, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) }
+    }
+
+    fn do_step(&self, c: Instance, t: f64, h: f64) -> Status {
+        let f: unsafe extern "C" fn(
+            Instance,
+            f64,
+            f64,
+            bool,
+            *mut bool,
+            *mut bool,
+            *mut bool,
+            *mut f64,
+        ) -> Status = self.symbol("fmi3DoStep");
+        let (mut event, mut terminate, mut early, mut last) = (true, true, true, f64::NAN);
+        let status = unsafe {
+            f(
+                c,
+                t,
+                h,
+                true,
+                &mut event,
+                &mut terminate,
+                &mut early,
+                &mut last,
+            )
+        };
+        if status == OK {
+            assert!(!event && !terminate && !early);
+            assert_eq!(last, t + h);
+        }
+        status
+    }
+
+    fn free(&self, c: Instance) {
+        let f: unsafe extern "C" fn(Instance) = self.symbol("fmi3FreeInstance");
+        unsafe { f(c) }
+    }
+
+    fn run(&self, c: Instance, t0: f64, t1: f64, h: f64) -> Vec<Vec<f64>> {
+        let outputs: Vec<u32> = variables::of_causality(variables::Causality::Output)
+            .map(|v| v.value_reference)
+            .collect();
+        let n = ((t1 - t0) / h).round() as usize;
+        (0..n)
+            .map(|k| {
+                let t = t0 + k as f64 * h;
+                assert_eq!(self.do_step(c, t, h), OK, "step at {t}");
+                let (status, values) = self.get_f64(c, &outputs);
+                assert_eq!(status, OK);
+                values
+            })
+            .collect()
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum S {
+    Instantiated,
+    Initialization,
+    Step,
+    Terminated,
+}
+
+const ALL: &[S] = &[S::Instantiated, S::Initialization, S::Step, S::Terminated];
+const GET: &[S] = &[S::Initialization, S::Step, S::Terminated];
+const SET: &[S] = &[S::Instantiated, S::Initialization, S::Step];
+const NONE: &[S] = &[];
+
+fn reach(fmu: &Fmu, state: S) -> (Instance, usize) {
+    let (c, e) = fmu.instantiate(guid(), &fmu.resources, false);
+    assert!(!c.is_null());
+    if state == S::Instantiated {
+        return (c, e);
+    }
+    assert_eq!(fmu.enter_initialization(c, Some(10.0)), OK);
+    if state == S::Initialization {
+        return (c, e);
+    }
+    assert_eq!(fmu.call0("fmi3ExitInitializationMode", c), OK);
+    if state == S::Step {
+        return (c, e);
+    }
+    assert_eq!(fmu.call0("fmi3Terminate", c), OK);
+    (c, e)
+}
+
+type Call = Box<dyn Fn(&Fmu, Instance) -> Status>;
+
+/// A getter or setter called for no variable (valid in any type).
+fn empty_array_call(name: &'static str) -> Call {
+    Box::new(move |fmu: &Fmu, c: Instance| {
+        let f: unsafe extern "C" fn(Instance, *const u32, usize, V, usize) -> Status =
+            fmu.symbol(name);
+        let mut buffer = [0u64; 1];
+        unsafe { f(c, std::ptr::null(), 0, buffer.as_mut_ptr().cast(), 0) }
+    })
+}
+
+/// Any function called with zeroed pointer-sized arguments after the instance: for
+/// functions this FMU refuses everywhere, before it looks at any argument.
+fn refused(name: &'static str) -> Call {
+    Box::new(move |fmu: &Fmu, c: Instance| {
+        let f: unsafe extern "C" fn(
+            Instance,
+            usize,
+            usize,
+            usize,
+            usize,
+            usize,
+            usize,
+            usize,
+        ) -> Status = fmu.symbol(name);
+        unsafe { f(c, 0, 0, 0, 0, 0, 0, 0) }
+    })
+}
+
+fn with_state(fmu: &Fmu, c: Instance, f: impl Fn(V, Instance) -> Status) -> Status {
+    let get: unsafe extern "C" fn(Instance, *mut V) -> Status = fmu.symbol("fmi3GetFMUState");
+    let free: unsafe extern "C" fn(Instance, *mut V) -> Status = fmu.symbol("fmi3FreeFMUState");
+    let mut state: V = std::ptr::null_mut();
+    let status = unsafe { get(c, &mut state) };
+    if status != OK {
+        return status;
+    }
+    let status = f(state, c);
+    let freed = unsafe { free(c, &mut state) };
+    assert!(state.is_null());
+    if status != OK {
+        status
+    } else {
+        freed
+    }
+}
+
+fn serialize(fmu: &Fmu, c: Instance, state: V) -> (Status, Vec<u8>) {
+    let size_of: unsafe extern "C" fn(Instance, V, *mut usize) -> Status =
+        fmu.symbol("fmi3SerializedFMUStateSize");
+    let serialize: unsafe extern "C" fn(Instance, V, *mut u8, usize) -> Status =
+        fmu.symbol("fmi3SerializeFMUState");
+    let mut size = 0;
+    let status = unsafe { size_of(c, state, &mut size) };
+    if status != OK {
+        return (status, Vec::new());
+    }
+    let mut bytes = vec![0u8; size];
+    (
+        unsafe { serialize(c, state, bytes.as_mut_ptr(), size) },
+        bytes,
+    )
+}
+
+/// Every function of fmi3Functions.h that takes an instance and the states in which FMI
+/// 3.0 allows it for a co-simulation FMU without event mode, clocks, structural parameters,
+/// dependencies or derivatives (those functions are allowed nowhere).
+fn calls() -> Vec<(&'static str, &'static [S], Call)> {
+    let mut calls: Vec<(&'static str, &'static [S], Call)> = vec![
+        (
+            "fmi3SetDebugLogging",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Instance| {
+                let f: unsafe extern "C" fn(Instance, bool, usize, *const *const c_char) -> Status =
+                    fmu.symbol("fmi3SetDebugLogging");
+                let all = CString::new("logAll").unwrap();
+                unsafe { f(c, true, 1, [all.as_ptr()].as_ptr()) }
+            }),
+        ),
+        (
+            "fmi3EnterInitializationMode",
+            &[S::Instantiated],
+            Box::new(|fmu: &Fmu, c: Instance| fmu.enter_initialization(c, Some(1.0))),
+        ),
+        (
+            "fmi3ExitInitializationMode",
+            &[S::Initialization],
+            Box::new(|fmu: &Fmu, c: Instance| fmu.call0("fmi3ExitInitializationMode", c)),
+        ),
+        (
+            "fmi3Terminate",
+            &[S::Step],
+            Box::new(|fmu: &Fmu, c: Instance| fmu.call0("fmi3Terminate", c)),
+        ),
+        (
+            "fmi3Reset",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Instance| fmu.call0("fmi3Reset", c)),
+        ),
+        (
+            "fmi3GetFloat64",
+            GET,
+            Box::new(|fmu: &Fmu, c: Instance| fmu.get_f64(c, &[vr("x.position"), vr("x.mass")]).0),
+        ),
+        (
+            "fmi3SetFloat64",
+            SET,
+            Box::new(|fmu: &Fmu, c: Instance| fmu.set_f64(c, &[vr("x.ref")], &[1e-3])),
+        ),
+        (
+            "fmi3DoStep",
+            &[S::Step],
+            Box::new(|fmu: &Fmu, c: Instance| fmu.do_step(c, 0.0, 1e-3)),
+        ),
+        (
+            "fmi3GetFMUState",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Instance| with_state(fmu, c, |_, _| OK)),
+        ),
+        (
+            "fmi3FreeFMUState",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Instance| with_state(fmu, c, |_, _| OK)),
+        ),
+        (
+            "fmi3SetFMUState",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Instance| {
+                with_state(fmu, c, |s, c| {
+                    let f: unsafe extern "C" fn(Instance, V) -> Status =
+                        fmu.symbol("fmi3SetFMUState");
+                    unsafe { f(c, s) }
+                })
+            }),
+        ),
+        (
+            "fmi3SerializedFMUStateSize",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Instance| with_state(fmu, c, |s, c| serialize(fmu, c, s).0)),
+        ),
+        (
+            "fmi3SerializeFMUState",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Instance| with_state(fmu, c, |s, c| serialize(fmu, c, s).0)),
+        ),
+        (
+            "fmi3DeserializeFMUState",
+            ALL,
+            Box::new(|fmu: &Fmu, c: Instance| {
+                with_state(fmu, c, |s, c| {
+                    let (status, bytes) = serialize(fmu, c, s);
+                    if status != OK {
+                        return status;
+                    }
+                    let f: unsafe extern "C" fn(Instance, *const u8, usize, *mut V) -> Status =
+                        fmu.symbol("fmi3DeserializeFMUState");
+                    let free: unsafe extern "C" fn(Instance, *mut V) -> Status =
+                        fmu.symbol("fmi3FreeFMUState");
+                    let mut restored: V = std::ptr::null_mut();
+                    let status = unsafe { f(c, bytes.as_ptr(), bytes.len(), &mut restored) };
+                    unsafe { free(c, &mut restored) };
+                    status
+                })
+            }),
+        ),
+        (
+            "fmi3GetBinary",
+            GET,
+            Box::new(|fmu: &Fmu, c: Instance| {
+                let f: unsafe extern "C" fn(
+                    Instance,
+                    *const u32,
+                    usize,
+                    *mut usize,
+                    *mut *const u8,
+                    usize,
+                ) -> Status = fmu.symbol("fmi3GetBinary");
+                unsafe {
+                    f(
+                        c,
+                        std::ptr::null(),
+                        0,
+                        std::ptr::null_mut(),
+                        std::ptr::null_mut(),
+                        0,
+                    )
+                }
+            }),
+        ),
+        (
+            "fmi3SetBinary",
+            SET,
+            Box::new(|fmu: &Fmu, c: Instance| {
+                let f: unsafe extern "C" fn(
+                    Instance,
+                    *const u32,
+                    usize,
+                    *const usize,
+                    *const *const u8,
+                    usize,
+                ) -> Status = fmu.symbol("fmi3SetBinary");
+                unsafe {
+                    f(
+                        c,
+                        std::ptr::null(),
+                        0,
+                        std::ptr::null(),
+                        std::ptr::null(),
+                        0,
+                    )
+                }
+            }),
+        ),
+    ];
+    for name in [
+        "fmi3GetFloat32",
+        "fmi3GetInt8",
+        "fmi3GetUInt8",
+        "fmi3GetInt16",
+        "fmi3GetUInt16",
+        "fmi3GetInt32",
+        "fmi3GetUInt32",
+        "fmi3GetInt64",
+        "fmi3GetUInt64",
+        "fmi3GetBoolean",
+        "fmi3GetString",
+    ] {
+        calls.push((name, GET, empty_array_call(name)));
+    }
+    for name in [
+        "fmi3SetFloat32",
+        "fmi3SetInt8",
+        "fmi3SetUInt8",
+        "fmi3SetInt16",
+        "fmi3SetUInt16",
+        "fmi3SetInt32",
+        "fmi3SetUInt32",
+        "fmi3SetInt64",
+        "fmi3SetUInt64",
+        "fmi3SetBoolean",
+        "fmi3SetString",
+    ] {
+        calls.push((name, SET, empty_array_call(name)));
+    }
+    for name in [
+        "fmi3EnterEventMode",
+        "fmi3GetClock",
+        "fmi3SetClock",
+        "fmi3GetNumberOfVariableDependencies",
+        "fmi3GetVariableDependencies",
+        "fmi3GetDirectionalDerivative",
+        "fmi3GetAdjointDerivative",
+        "fmi3EnterConfigurationMode",
+        "fmi3ExitConfigurationMode",
+        "fmi3GetIntervalDecimal",
+        "fmi3GetIntervalFraction",
+        "fmi3GetShiftDecimal",
+        "fmi3GetShiftFraction",
+        "fmi3SetIntervalDecimal",
+        "fmi3SetIntervalFraction",
+        "fmi3SetShiftDecimal",
+        "fmi3SetShiftFraction",
+        "fmi3EvaluateDiscreteStates",
+        "fmi3UpdateDiscreteStates",
+        "fmi3EnterContinuousTimeMode",
+        "fmi3CompletedIntegratorStep",
+        "fmi3SetTime",
+        "fmi3SetContinuousStates",
+        "fmi3GetContinuousStateDerivatives",
+        "fmi3GetEventIndicators",
+        "fmi3GetContinuousStates",
+        "fmi3GetNominalsOfContinuousStates",
+        "fmi3GetNumberOfEventIndicators",
+        "fmi3GetNumberOfContinuousStates",
+        "fmi3EnterStepMode",
+        "fmi3GetOutputDerivatives",
+        "fmi3ActivateModelPartition",
+    ] {
+        calls.push((name, NONE, refused(name)));
+    }
+    calls
+}
+
+fn state_name(s: S) -> &'static str {
+    match s {
+        S::Instantiated => "Instantiated",
+        S::Initialization => "InitializationMode",
+        S::Step => "StepMode",
+        S::Terminated => "Terminated",
+    }
+}
+
+#[test]
+fn every_function_in_every_state_is_accepted_or_refused_as_the_standard_says() {
+    let fmu = fmu();
+    let calls = calls();
+    assert_eq!(
+        calls.len(),
+        70,
+        "every function of fmi3Functions.h with an instance"
+    );
+    for &state in ALL {
+        for (name, allowed, call) in &calls {
+            let (c, environment) = reach(fmu, state);
+            let status = call(fmu, c);
+            let messages = messages_of(environment);
+            if allowed.contains(&state) {
+                assert_eq!(status, OK, "{name} in {state:?}: {messages:#?}");
+            } else {
+                assert_eq!(status, ERROR, "{name} in {state:?} must be refused");
+                assert!(
+                    messages.iter().any(|m| m.status == ERROR
+                        && m.category == "logStatusError"
+                        && m.text.contains(name)
+                        && m.text.contains(state_name(state))),
+                    "{name} in {state:?}: no message naming call and state: {messages:#?}"
+                );
+            }
+            fmu.free(c);
+        }
+        for (name, _, call) in &calls {
+            assert_eq!(call(fmu, std::ptr::null_mut()), ERROR, "{name}(NULL)");
+        }
+    }
+}
+
+#[test]
+fn wrong_token_event_mode_and_other_interface_types_are_refused_with_a_message() {
+    let fmu = fmu();
+    let (c, environment) = fmu.instantiate("{not-this-fmu}", &fmu.resources, false);
+    assert!(c.is_null());
+    assert!(messages_of(environment)
+        .iter()
+        .any(|m| m.status == ERROR && m.text.contains("instantiationToken")));
+    let (c, environment) = fmu.instantiate(guid(), &fmu.resources, true);
+    assert!(
+        c.is_null(),
+        "hasEventMode = false: eventModeUsed is refused"
+    );
+    assert!(messages_of(environment)
+        .iter()
+        .any(|m| m.text.contains("eventModeUsed")));
+    let me: unsafe extern "C" fn(
+        *const c_char,
+        *const c_char,
+        *const c_char,
+        bool,
+        bool,
+        *mut c_void,
+        Option<LogMessage>,
+    ) -> Instance = fmu.symbol("fmi3InstantiateModelExchange");
+    let (name, token) = (CString::new("me").unwrap(), CString::new(guid()).unwrap());
+    let env = self::environment();
+    let c = unsafe {
+        me(
+            name.as_ptr(),
+            token.as_ptr(),
+            std::ptr::null(),
+            false,
+            true,
+            env,
+            Some(log_message),
+        )
+    };
+    assert!(c.is_null());
+    assert!(!messages_of(env as usize).is_empty());
+}
+
+#[test]
+fn state_round_trip_and_resource_paths_with_or_without_trailing_slash() {
+    let fmu = fmu();
+    let without_slash = fmu.resources.trim_end_matches('/').to_string();
+    let mut runs = Vec::new();
+    for resources in [
+        fmu.resources.clone(),
+        without_slash,
+        format!("file://{}", fmu.resources),
+    ] {
+        let (c, _) = fmu.instantiate(guid(), &resources, false);
+        assert!(!c.is_null(), "{resources}");
+        assert_eq!(fmu.set_f64(c, &[vr("y.load")], &[-3.0]), OK);
+        assert_eq!(fmu.enter_initialization(c, None), OK);
+        assert_eq!(fmu.call0("fmi3ExitInitializationMode", c), OK);
+        fmu.run(c, 0.0, 0.25, 1e-3);
+        let get: unsafe extern "C" fn(Instance, *mut V) -> Status = fmu.symbol("fmi3GetFMUState");
+        let set: unsafe extern "C" fn(Instance, V) -> Status = fmu.symbol("fmi3SetFMUState");
+        let deserialize: unsafe extern "C" fn(Instance, *const u8, usize, *mut V) -> Status =
+            fmu.symbol("fmi3DeserializeFMUState");
+        let mut saved: V = std::ptr::null_mut();
+        assert_eq!(unsafe { get(c, &mut saved) }, OK);
+        let (status, bytes) = serialize(fmu, c, saved);
+        assert_eq!(status, OK);
+        let first = fmu.run(c, 0.25, 0.4, 1e-3);
+        assert_eq!(unsafe { set(c, saved) }, OK);
+        assert_eq!(fmu.run(c, 0.25, 0.4, 1e-3), first);
+        let (fresh, _) = fmu.instantiate(guid(), &fmu.resources, false);
+        let mut restored: V = std::ptr::null_mut();
+        assert_eq!(
+            unsafe { deserialize(fresh, bytes.as_ptr(), bytes.len(), &mut restored) },
+            OK
+        );
+        assert_eq!(unsafe { set(fresh, restored) }, OK);
+        assert_eq!(fmu.run(fresh, 0.25, 0.4, 1e-3), first);
+        let free: unsafe extern "C" fn(Instance, *mut V) -> Status = fmu.symbol("fmi3FreeFMUState");
+        unsafe {
+            free(c, &mut saved);
+            free(fresh, &mut restored);
+        }
+        fmu.free(c);
+        fmu.free(fresh);
+        runs.push(first);
+    }
+    assert!(runs.windows(2).all(|w| w[0] == w[1]));
+}
+
+#[test]
+fn the_fmi3_and_fmi2_layers_step_the_same_model() {
+    // The time independent variable is readable, and the FMI 3.0 run equals the native one.
+    let fmu = fmu();
+    let (c, _) = fmu.instantiate(guid(), &fmu.resources, false);
+    assert_eq!(fmu.enter_initialization(c, Some(1.0)), OK);
+    assert_eq!(fmu.call0("fmi3ExitInitializationMode", c), OK);
+    let outputs = fmu.run(c, 0.0, 0.2, 1e-3);
+    let (status, time) = fmu.get_f64(c, &[vibratory_wrist::fmi::TIME_VALUE_REFERENCE]);
+    assert_eq!((status, time[0]), (OK, 199.0 * 1e-3 + 1e-3));
+    let c0 = vibratory_wrist::simulation::Configuration::default();
+    let mut sim = vibratory_wrist::simulation::Simulation::new(
+        c0.params,
+        c0.solver,
+        0.0,
+        &Default::default(),
+    );
+    let position = vr("x.position") as usize;
+    let index = variables::of_causality(variables::Causality::Output)
+        .position(|v| v.value_reference as usize == position)
+        .unwrap();
+    for (k, row) in outputs.iter().enumerate() {
+        let t = k as f64 * 1e-3;
+        let inputs = vibratory_wrist::model::Inputs::default();
+        sim.advance_to(t + 1e-3, &inputs);
+        assert_eq!(
+            row[index],
+            sim.outputs(&inputs).axes[0].position,
+            "step {k}"
+        );
+    }
+    fmu.free(c);
+}
