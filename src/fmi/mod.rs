@@ -322,7 +322,7 @@ impl Instance {
             ));
         }
         if let Some(stop) = experiment.stop {
-            if !(stop >= experiment.start) {
+            if stop.is_nan() || stop < experiment.start {
                 return Err(format!(
                     "stopTime {stop} is before startTime {}",
                     experiment.start
