@@ -19,6 +19,11 @@ use vibratory_wrist::model::{AxisInput, Inputs};
 use vibratory_wrist::simulation::{Configuration, Simulation};
 
 const STEP: f64 = 1e-3;
+
+/// fmi-rs 0.3.4 checks structured variable names with a bison/flex parser that keeps
+/// global state: two threads validating at once crashed this test binary (SIGSEGV in
+/// `yysyntax_error`). Validation is serialized.
+static VALIDATION: std::sync::Mutex<()> = std::sync::Mutex::new(());
 const STEPS: usize = 800;
 
 /// The input schedule of the comparison: reference steps on both axes and a load on x.
@@ -111,7 +116,10 @@ fn assert_matches_native(fmu: &[[f64; 4]]) {
 fn fmi2_fmu_in_fmi_rs_reproduces_the_native_simulator() {
     let (fmu2, _) = common::fmus("importers");
     let builder = FMU2Builder::new(&fmu2).expect("fmi-rs opens the FMU");
-    let problems = builder.model_description.validate();
+    let problems = {
+        let _one_at_a_time = VALIDATION.lock().unwrap_or_else(|e| e.into_inner());
+        builder.model_description.validate()
+    };
     assert!(
         problems.is_empty(),
         "fmi-rs finds problems: {:?}",
@@ -157,7 +165,10 @@ fn fmi3_fmu_in_fmi_rs_reproduces_the_native_simulator() {
         Some(false)
     );
     builder.eventModeUsed = false;
-    let problems = builder.model_description.validate();
+    let problems = {
+        let _one_at_a_time = VALIDATION.lock().unwrap_or_else(|e| e.into_inner());
+        builder.model_description.validate()
+    };
     assert!(
         problems.is_empty(),
         "fmi-rs finds problems: {:?}",
