@@ -487,6 +487,35 @@ mod tests {
     }
 
     #[test]
+    fn a_variable_is_read_only_as_its_own_type() {
+        let instance = Instance::new(Configuration::default());
+        let error = instance
+            .get(vr("x.position"), ValueKind::Integer)
+            .unwrap_err();
+        assert!(
+            error.contains("x.position") && error.contains("Real"),
+            "{error}"
+        );
+    }
+
+    #[test]
+    fn input_derivatives_extrapolate_the_inputs_over_a_step() {
+        let mut instance = Instance::new(Configuration::default());
+        instance.set(vr("x.load"), ValueKind::Real, 4.0).unwrap();
+        instance.set_input_derivative(vr("x.load"), 1, 2.0).unwrap();
+        assert!(instance.set_input_derivative(vr("x.load"), 2, 1.0).is_err());
+        assert!(instance.set_input_derivative(vr("x.mass"), 1, 1.0).is_err());
+        let signal = StepInputs {
+            t0: 1.0,
+            at_t0: instance.inputs,
+            derivatives: instance.input_derivatives,
+        };
+        assert_eq!(signal.at(1.0).axes[0].load, 4.0);
+        assert_eq!(signal.at(1.25).axes[0].load, 4.5);
+        assert_eq!(signal.at(1.25).axes[1].load, 0.0);
+    }
+
+    #[test]
     fn a_panic_becomes_an_error_message() {
         let result: Result<(), String> = guarded(|| panic!("boom {}", 42));
         assert_eq!(result, Err("boom 42".to_string()));
