@@ -145,6 +145,14 @@ impl Simulation {
         &self.event
     }
 
+    /// Puts the simulation back where a snapshot of it was: time, model state and the event
+    /// solver's integration in progress, so it continues bit for bit.
+    pub fn restore(&mut self, time: f64, state: WristState, event: EventIntegrator) {
+        self.time = time;
+        self.state = state;
+        self.event = event;
+    }
+
     /// Advances to `t_end` with the solver of `self.solver.kind`.
     pub fn advance_to(&mut self, t_end: f64, inputs: &impl InputSignal) {
         match self.solver.kind {

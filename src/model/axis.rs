@@ -50,7 +50,7 @@ pub const T2: usize = 11;
 pub type AxisState = [f64; AXIS_STATES];
 
 /// What the outside world applies to an axis.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct AxisInput {
     /// Reference position x_d, m.
     pub reference: f64,
@@ -59,7 +59,7 @@ pub struct AxisInput {
 }
 
 /// Discrete state of one axis: plain data, copied by value.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct AxisDiscrete {
     /// Comparator output S1 (eq. 3): true is +1 (valve 1 commanded on, valve 2 off).
     pub s1: bool,
@@ -512,7 +512,7 @@ pub const INDICATOR_SWITCHES_DYNAMICS: [bool; AXIS_INDICATORS] = [false, true, t
 /// so the right-hand side is smooth within it: the direction of the friction (sign of v)
 /// and whether the speed is on the plateau `|v| <= fv` of the breakaway force. Leaving
 /// either branch is an event (indicators `[1]` and `[3]`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct SlipHold {
     /// +1 or -1: the sign of v, or at v = 0 (breakaway) the sign of the drive.
     pub direction: f64,

@@ -24,13 +24,13 @@ pub const SUPPLY: usize = AXES * AXIS_STATES;
 pub type ContinuousState = [f64; STATES];
 
 /// Inputs of the wrist, per axis (index 0 = x, 1 = y).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Inputs {
     pub axes: [AxisInput; AXES],
 }
 
 /// Full state: continuous and discrete. Plain data, so a snapshot is a copy.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WristState {
     pub y: ContinuousState,
     pub discrete: [AxisDiscrete; AXES],

@@ -179,11 +179,37 @@ fn finish<const N: usize>(
 }
 
 /// The continuous extension of an accepted step: `y(t)` for `t` in `[t0, t0 + h]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dense<const N: usize> {
     pub t0: f64,
     pub h: f64,
+    #[serde(with = "rows")]
     r: [[f64; N]; 5],
+}
+
+/// Serde for `[[f64; N]; M]` of any `N` (serde's own arrays stop at 32 and are not const
+/// generic): a flat sequence, its length checked on the way back.
+mod rows {
+    use serde::{de::Error, Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer, const N: usize, const M: usize>(
+        rows: &[[f64; N]; M],
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(rows.iter().flatten())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>, const N: usize, const M: usize>(
+        deserializer: D,
+    ) -> Result<[[f64; N]; M], D::Error> {
+        let flat = Vec::<f64>::deserialize(deserializer)?;
+        if flat.len() != N * M {
+            return Err(D::Error::invalid_length(flat.len(), &"N * M values"));
+        }
+        Ok(std::array::from_fn(|i| {
+            std::array::from_fn(|j| flat[i * N + j])
+        }))
+    }
 }
 
 impl<const N: usize> Attempt<N> {
@@ -228,7 +254,7 @@ impl<const N: usize> Dense<N> {
 
 /// Step-size controller of Hairer's DOPRI5 (PI control, beta = 0.04): keeps its state
 /// between steps, so an event or a communication point does not reset it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Controller {
     error_old: f64,
 }

@@ -75,7 +75,7 @@ pub const ZENO_WINDOW: f64 = 1e-6;
 /// cut it short), the discrete state held at its start and, per axis, a discrete change
 /// inside it that left the right-hand side alone (a comparator crossing: the step goes on
 /// through it; a second one on the same axis ends the step like any other event).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Segment {
     dense: Dense<STATES>,
     discrete: [AxisDiscrete; AXES],
@@ -83,7 +83,7 @@ struct Segment {
 }
 
 /// What the integrator last handed to its caller, to recognise a continuation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Report {
     time: f64,
     state: WristState,
@@ -92,7 +92,7 @@ struct Report {
 
 /// State of the event-accurate integration between calls: plain data (an FMU state
 /// snapshot copies it).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EventIntegrator {
     rtol: f64,
     /// Where the integration is (may be ahead of the caller's time).
@@ -543,7 +543,7 @@ impl Search<'_> {
 }
 
 /// Counts events in short windows of simulated time (see the module documentation).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 struct ZenoGuard {
     window_start: f64,
     count: u32,

@@ -1,0 +1,398 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{d5f005ca-67f3-5d9e-9ce4-d2602e188e1c}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="V">
+      <BaseUnit kg="1" m="2" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="K">
+      <BaseUnit K="1"/>
+    </Unit>
+    <Unit name="J/(kg.K)">
+      <BaseUnit m="2" s="-2" K="-1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="Hz">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="V/m">
+      <BaseUnit kg="1" m="1" s="-3" A="-1"/>
+    </Unit>
+    <Unit name="m3">
+      <BaseUnit m="3"/>
+    </Unit>
+    <Unit name="N.s/m">
+      <BaseUnit kg="1" s="-1"/>
+    </Unit>
+    <Unit name="s/m">
+      <BaseUnit m="-1" s="1"/>
+    </Unit>
+    <Unit name="kg/(s.Pa)">
+      <BaseUnit m="1" s="1"/>
+    </Unit>
+    <Unit name="N/Pa">
+      <BaseUnit m="2"/>
+    </Unit>
+    <Unit name="W/K">
+      <BaseUnit kg="1" m="2" s="-3" K="-1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="Instantiation, initialization, steps, resets, state snapshots"/>
+    <Category name="logStatusWarning" description="Calls that return Warning"/>
+    <Category name="logStatusError" description="Calls that return Error: rejected calls and bad values"/>
+    <Category name="logStatusFatal" description="Calls that return Fatal"/>
+    <Category name="logAll" description="Every message"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="2" stepSize="1e-3"/>
+  <ModelVariables>
+    <ScalarVariable name="x.ref" valueReference="0" description="reference position x_d (eq. 1)" causality="input" variability="continuous">
+      <Real unit="m" min="-1" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.load" valueReference="1" description="external load F_l (eq. 9), positive pushes towards +" causality="input" variability="continuous">
+      <Real unit="N" min="-1e5" max="1e5" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.ref" valueReference="2" description="reference position x_d (eq. 1)" causality="input" variability="continuous">
+      <Real unit="m" min="-1" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.load" valueReference="3" description="external load F_l (eq. 9), positive pushes towards +" causality="input" variability="continuous">
+      <Real unit="N" min="-1e5" max="1e5" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.position" valueReference="4" description="piston position x from mid-stroke" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.p1" valueReference="5" description="absolute pressure of chamber 1" causality="output" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.p2" valueReference="6" description="absolute pressure of chamber 2" causality="output" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.velocity" valueReference="7" description="piston velocity" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.control" valueReference="8" description="control input u of the PI controller (eq. 1)" causality="output" variability="continuous">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.valve1" valueReference="9" description="valve 1 spool: 1 open to supply, 0 open to atmosphere" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="x.valve2" valueReference="10" description="valve 2 spool: 1 open to supply, 0 open to atmosphere" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="x.friction" valueReference="11" description="friction force Fr on the piston (Fig. 4)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.position" valueReference="12" description="piston position x from mid-stroke" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.p1" valueReference="13" description="absolute pressure of chamber 1" causality="output" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.p2" valueReference="14" description="absolute pressure of chamber 2" causality="output" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.velocity" valueReference="15" description="piston velocity" causality="output" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.control" valueReference="16" description="control input u of the PI controller (eq. 1)" causality="output" variability="continuous">
+      <Real unit="V"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.valve1" valueReference="17" description="valve 1 spool: 1 open to supply, 0 open to atmosphere" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="y.valve2" valueReference="18" description="valve 2 spool: 1 open to supply, 0 open to atmosphere" causality="output" variability="discrete">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="y.friction" valueReference="19" description="friction force Fr on the piston (Fig. 4)" causality="output" variability="continuous">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="supply_pressure" valueReference="20" description="supply pressure Ps, absolute (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="1" max="1e8" start="588399"/>
+    </ScalarVariable>
+    <ScalarVariable name="atmospheric_pressure" valueReference="21" description="atmospheric pressure Patm, absolute (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="1" max="1e8" start="98066.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="supply_temperature" valueReference="22" description="stagnation temperature Ts of the air (section 3)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="K" min="1" max="1e4" start="298.15"/>
+    </ScalarVariable>
+    <ScalarVariable name="heat_capacity_ratio" valueReference="23" description="specific heat ratio k of the air (section 3)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1.0001" max="2" start="1.4"/>
+    </ScalarVariable>
+    <ScalarVariable name="gas_constant" valueReference="24" description="gas constant R of the air" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="J/(kg.K)" min="1" max="1e5" start="287.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="step_size" valueReference="25" description="step of the paper's fixed-step RK4 (section 3: 0.2 ms)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-7" max="0.1" start="2e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="solver" valueReference="26" description="integrator: 0 = event-accurate Dormand-Prince 5(4) (default), 1 = the paper's fixed-step RK4" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="tolerance" valueReference="27" description="relative tolerance of the event-accurate solver (default 1e-4)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="1e-14" max="0.1" start="1e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.mass" valueReference="28" description="moving mass M (eq. 9, Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="1e-3" max="1e3" start="2.15"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.orifice_area" valueReference="29" description="effective orifice area Ae of the flow control valve, supply and exhaust paths (eq. 8)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-4" start="5.089e-8"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.carrier_frequency" valueReference="30" description="PWM carrier frequency 1/Tc (eq. 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="1e-3" max="1e3" start="14"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.kp" valueReference="31" description="proportional gain Kp (eq. 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1e3" start="1.54"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.ki" valueReference="32" description="integral gain Ki (eq. 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1e3" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.tau_i" valueReference="33" description="integral time constant tau_i (eq. 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" max="1e6" start="0.25"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.sensor_gain" valueReference="34" description="gap sensor gain Ks (eq. 1; not in the paper, 10 V/cm assumed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" min="1e-3" max="1e7" start="1e3"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.piston_area" valueReference="35" description="piston area A (eqs. 7, 9; Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="1e-7" max="0.1" start="1.1310000000000001e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.dead_volume" valueReference="36" description="chamber volume at mid-stroke V0, line included (eq. 7; Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" min="1e-9" max="0.1" start="1.806e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.stroke" valueReference="37" description="stroke; end stops at +-stroke/2 (ADV-12-10: 10 mm)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1e-4" max="1" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.viscous_friction" valueReference="38" description="viscous friction coefficient B (eq. 9; Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" max="1e6" start="73.549875"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.coulomb_friction" valueReference="39" description="Coulomb friction Fcoul (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0" max="1e4" start="3.6284604999999996"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.stiction_friction" valueReference="40" description="stiction Fstic above Coulomb (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0" max="1e4" start="2.6477955"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.stribeck_rate" valueReference="41" description="decay rate fs of the stiction (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s/m" min="0" max="1e6" start="350"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.stribeck_velocity" valueReference="42" description="plateau velocity fv of the breakaway force (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="10" start="0.0054"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.valve_delay_on" valueReference="43" description="solenoid valve opening delay tau_on (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="5e-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.valve_delay_off" valueReference="44" description="solenoid valve closing delay tau_off (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.carrier_amplitude" valueReference="45" description="carrier amplitude Em (eq. 2; Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V" min="1e-6" max="1e3" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.p1_initial" valueReference="46" description="initial absolute pressure of chamber 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="1" max="1e8" start="343232.75"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.p2_initial" valueReference="47" description="initial absolute pressure of chamber 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="1" max="1e8" start="343232.75"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.mass" valueReference="48" description="moving mass M (eq. 9, Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" min="1e-3" max="1e3" start="1.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.orifice_area" valueReference="49" description="effective orifice area Ae of the flow control valve, supply and exhaust paths (eq. 8)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-4" start="8.461e-8"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.carrier_frequency" valueReference="50" description="PWM carrier frequency 1/Tc (eq. 2)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Hz" min="1e-3" max="1e3" start="16"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.kp" valueReference="51" description="proportional gain Kp (eq. 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1e3" start="1.54"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.ki" valueReference="52" description="integral gain Ki (eq. 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="1e3" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.tau_i" valueReference="53" description="integral time constant tau_i (eq. 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="1e-6" max="1e6" start="0.25"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.sensor_gain" valueReference="54" description="gap sensor gain Ks (eq. 1; not in the paper, 10 V/cm assumed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V/m" min="1e-3" max="1e7" start="1e3"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.piston_area" valueReference="55" description="piston area A (eqs. 7, 9; Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="1e-7" max="0.1" start="1.1310000000000001e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.dead_volume" valueReference="56" description="chamber volume at mid-stroke V0, line included (eq. 7; Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" min="1e-9" max="0.1" start="1.806e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.stroke" valueReference="57" description="stroke; end stops at +-stroke/2 (ADV-12-10: 10 mm)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1e-4" max="1" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.viscous_friction" valueReference="58" description="viscous friction coefficient B (eq. 9; Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m" min="0" max="1e6" start="83.356525"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.coulomb_friction" valueReference="59" description="Coulomb friction Fcoul (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0" max="1e4" start="7.7472535"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.stiction_friction" valueReference="60" description="stiction Fstic above Coulomb (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="0" max="1e4" start="4.118792999999999"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.stribeck_rate" valueReference="61" description="decay rate fs of the stiction (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s/m" min="0" max="1e6" start="350"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.stribeck_velocity" valueReference="62" description="plateau velocity fv of the breakaway force (Fig. 4)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" min="0" max="10" start="0.0054"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.valve_delay_on" valueReference="63" description="solenoid valve opening delay tau_on (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="5e-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.valve_delay_off" valueReference="64" description="solenoid valve closing delay tau_off (Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0.01"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.carrier_amplitude" valueReference="65" description="carrier amplitude Em (eq. 2; Table 1)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="V" min="1e-6" max="1e3" start="10"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.p1_initial" valueReference="66" description="initial absolute pressure of chamber 1" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="1" max="1e8" start="343232.75"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.p2_initial" valueReference="67" description="initial absolute pressure of chamber 2" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" min="1" max="1e8" start="343232.75"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.sensor_position" valueReference="68" description="gap sensor reading: the position, lagging under sensor_lag (what a rig records)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.p_supply" valueReference="69" description="absolute pressure at the valves' supply ports: supply_pressure, or the supply volume's under supply_dynamics" causality="output" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.sensor_position" valueReference="70" description="gap sensor reading: the position, lagging under sensor_lag (what a rig records)" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.p_supply" valueReference="71" description="absolute pressure at the valves' supply ports: supply_pressure, or the supply volume's under supply_dynamics" causality="output" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="supply_volume" valueReference="72" description="effect supply_dynamics: volume behind the regulator shared by all valves (0: ideal supply)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="supply_orifice_area" valueReference="73" description="effect supply_dynamics: effective orifice area of the regulator refilling the supply volume" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-6" start="1e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.internal_leakage" valueReference="74" description="effect internal_leakage: laminar conductance of the piston seal, chamber 1 to 2 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.external_leakage" valueReference="75" description="effect external_leakage: laminar conductance of each chamber to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.polytropic_exponent" valueReference="76" description="effect heat_transfer: polytropic exponent n in eq. 7, 1 (isothermal) to k (0: adiabatic k, the paper)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.tube_volume" valueReference="77" description="effect tube_dynamics: volume of each valve-chamber line, taken out of V0 (0: lumped, the paper)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" min="0" max="1e-3" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.tube_time_constant" valueReference="78" description="effect tube_dynamics: time constant of each line against its resistance (used when tube_volume &gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="1e-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.valve_time_constant" valueReference="79" description="effect valve_dynamics: first-order spool travel time constant after the delay (0: instantaneous)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.sensor_time_constant" valueReference="80" description="effect sensor_lag: first-order time constant of the gap sensor (0: ideal sensor)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.constant_load" valueReference="81" description="effect constant_load: undeclared steady force added to the load, positive pushes towards +" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="-1e3" max="1e3" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.friction_pressure_coefficient" valueReference="82" description="effect pressure_dependent_friction: Coulomb friction growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/Pa" min="0" max="1e-4" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.wall_heat_conductance" valueReference="83" description="effect heat_transfer, wall form: heat conductance hA of each chamber's air to its walls (0: adiabatic)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/K" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.internal_leakage" valueReference="84" description="effect internal_leakage: laminar conductance of the piston seal, chamber 1 to 2 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.external_leakage" valueReference="85" description="effect external_leakage: laminar conductance of each chamber to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.polytropic_exponent" valueReference="86" description="effect heat_transfer: polytropic exponent n in eq. 7, 1 (isothermal) to k (0: adiabatic k, the paper)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.tube_volume" valueReference="87" description="effect tube_dynamics: volume of each valve-chamber line, taken out of V0 (0: lumped, the paper)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m3" min="0" max="1e-3" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.tube_time_constant" valueReference="88" description="effect tube_dynamics: time constant of each line against its resistance (used when tube_volume &gt; 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="1e-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.valve_time_constant" valueReference="89" description="effect valve_dynamics: first-order spool travel time constant after the delay (0: instantaneous)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.sensor_time_constant" valueReference="90" description="effect sensor_lag: first-order time constant of the gap sensor (0: ideal sensor)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.constant_load" valueReference="91" description="effect constant_load: undeclared steady force added to the load, positive pushes towards +" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N" min="-1e3" max="1e3" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.friction_pressure_coefficient" valueReference="92" description="effect pressure_dependent_friction: Coulomb friction growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/Pa" min="0" max="1e-4" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.wall_heat_conductance" valueReference="93" description="effect heat_transfer, wall form: heat conductance hA of each chamber's air to its walls (0: adiabatic)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="W/K" min="0" max="1" start="0"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
+      <Unknown index="18"/>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
