@@ -36,6 +36,10 @@ impl InputSignal for Inputs {
 pub struct InputTable {
     times: Vec<f64>,
     values: Vec<Inputs>,
+    /// The sample times where the interpolated signal has a kink (its slope changes): the
+    /// only instants the event solver has to stop at. Constant stretches and straight
+    /// ramps through several samples cost no event.
+    kinks: Vec<f64>,
 }
 
 impl InputTable {
@@ -43,7 +47,12 @@ impl InputTable {
     pub fn new(times: Vec<f64>, values: Vec<Inputs>) -> Self {
         assert_eq!(times.len(), values.len(), "one input row per time");
         assert!(!times.is_empty(), "an input table needs a row");
-        Self { times, values }
+        let kinks = kinks(&times, &values);
+        Self {
+            times,
+            values,
+            kinks,
+        }
     }
 
     pub fn times(&self) -> &[f64] {
@@ -72,9 +81,32 @@ impl InputSignal for InputTable {
     }
 
     fn next_change_after(&self, t: f64) -> Option<f64> {
-        let i = self.times.partition_point(|&ti| ti <= t);
-        self.times.get(i).copied()
+        let i = self.kinks.partition_point(|&ti| ti <= t);
+        self.kinks.get(i).copied()
     }
+}
+
+/// Sample times where the slope of the piecewise-linear signal changes (held constant
+/// before the first and after the last sample, so those two are kinks unless the signal
+/// is flat next to them).
+fn kinks(times: &[f64], values: &[Inputs]) -> Vec<f64> {
+    let slope = |i: usize| -> [f64; 4] {
+        if i == 0 || i >= times.len() {
+            return [0.0; 4];
+        }
+        let dt = times[i] - times[i - 1];
+        let (a, b) = (&values[i - 1].axes, &values[i].axes);
+        [
+            (b[0].reference - a[0].reference) / dt,
+            (b[0].load - a[0].load) / dt,
+            (b[1].reference - a[1].reference) / dt,
+            (b[1].load - a[1].load) / dt,
+        ]
+    };
+    (0..times.len())
+        .filter(|&i| slope(i) != slope(i + 1))
+        .map(|i| times[i])
+        .collect()
 }
 
 /// Outputs of one axis at one instant.

@@ -302,3 +302,18 @@ fn a_one_gigabyte_file_is_refused_quickly_with_its_name() {
     ]);
     assert!(!run.status.success() && !output.exists());
 }
+
+/// The event solver stops only where an input table's slope changes: constant stretches
+/// and straight ramps through several samples are smooth.
+#[test]
+fn input_tables_report_only_their_kinks_as_time_events() {
+    let r = parse_data("time,x.ref\n0,0\n1,0\n2,1e-3\n3,2e-3\n4,2e-3\n5,2e-3\n").unwrap();
+    let table = r.input_table();
+    let events: Vec<f64> = std::iter::successors(table.next_change_after(-1.0), |&t| {
+        table.next_change_after(t)
+    })
+    .collect();
+    assert_eq!(events, vec![1.0, 3.0]);
+    let flat = parse_data("time,x.ref,x.load\n0,1e-3,2\n0.5,1e-3,2\n1,1e-3,2\n").unwrap();
+    assert_eq!(flat.input_table().next_change_after(-1.0), None);
+}

@@ -135,8 +135,12 @@ impl Tally {
     /// Counts a cargo (`test result: ok. 7 passed; 0 failed; ...`) or pytest
     /// (`== 5 passed, 1 failed in 2.0s ==`) summary line.
     fn count(&mut self, line: &str) {
-        let is_summary =
-            line.starts_with("test result:") || (line.starts_with('=') && line.contains(" in "));
+        // cargo: `test result: ...`; pytest: `== 5 passed, 1 failed in 2.0s ==`, or without
+        // the rules under -q.
+        let pytest = line.contains(" in ")
+            && (line.contains(" passed") || line.contains(" failed") || line.contains(" error"))
+            && !line.starts_with("test ");
+        let is_summary = line.starts_with("test result:") || pytest;
         if !is_summary {
             return;
         }

@@ -98,8 +98,11 @@ def test_fmu_in_fmpy_follows_changing_inputs_like_the_native_simulator(which, re
     native = run_native(wrist, tmp_path, CHANGING)
     # The master holds each input over a step where the native simulator interpolates the
     # ramp: the references differ by at most slope * h = 2.7e-3 m/s * 1/1024 s = 2.6e-6 m,
-    # and the load step starts one RK4 stage apart. The y axis has the same inputs in both.
-    assert np.abs(fmu["y.position"] - native["y.position"]).max() <= 1e-12
+    # and the load step starts one RK4 stage apart. The y axis has the same inputs in both,
+    # but the event solver integrates both axes in one step sequence, so the x axis' input
+    # kinks (time events natively, step boundaries in the FMU) move y's steps too: y agrees
+    # to the solver's tolerance (measured 1.2e-6 m), not bit for bit.
+    assert np.abs(fmu["y.position"] - native["y.position"]).max() <= 5e-6
     dx = np.abs(fmu["x.position"] - native["x.position"])
     print(f"{which}: max |dx| = {dx.max():.3e} m")
     assert dx.max() <= 2e-5
