@@ -133,3 +133,28 @@ def test_step_end_rounding_is_the_only_difference(fmu2, wrist, tmp_path):
     dx = np.abs(fmu["x.position"] - native["x.position"]).max()
     print(f"h = 1 ms: max |dx| = {dx:.3e} m")
     assert dx <= 1e-4
+
+
+@pytest.mark.parametrize("which", ["fmu2", "fmu3"])
+def test_the_integer_solver_parameter_selects_the_papers_rk4(which, request, wrist, tmp_path):
+    # `solver` is an Integer (FMI 2) / Int32 (FMI 3) parameter: 1 selects the paper's RK4,
+    # which must then match `wrist simulate --solver rk4` bit for bit, and differ from the
+    # default event solver by RK4's O(h) error (tens of micrometres, never zero).
+    fmu = request.getfixturevalue(which)
+    rk4 = simulate_fmu(str(fmu), start_time=0.0, stop_time=STOP, output_interval=STEP,
+                       input=signal(CONSTANT), output=OUTPUTS, start_values={"solver": 1})
+    event = run_fmpy(fmu, CONSTANT)
+    inputs = tmp_path / "inputs.csv"
+    with open(inputs, "w", newline="") as f:
+        csv.writer(f).writerows([["time", "x.ref", "x.load"], *CONSTANT])
+    out = tmp_path / "native.csv"
+    subprocess.run(
+        [str(wrist), "simulate", "--solver", "rk4", "--input", str(inputs), "--duration",
+         repr(STOP), "--output-interval", repr(STEP), "--output", str(out)],
+        check=True,
+    )
+    native = np.genfromtxt(out, delimiter=",", names=True, deletechars="")
+    for name in OUTPUTS:
+        assert np.array_equal(rk4[name], native[name]), name
+    difference = np.abs(rk4["x.position"] - event["x.position"]).max()
+    assert 1e-7 < difference < 1e-4, difference
