@@ -8,12 +8,10 @@
 //! - [`plot`]: PNG plots.
 //! - [`search`]: the search for a chamferless hole: time-to-find, probability, coverage.
 //! - [`cli`]: the `wrist` command.
-//! - [`identify_wrist`]: equation-error identification on wrist data (issue 4).
 //! - [`variables`]: the one table of every parameter, input and output.
 
 pub mod cli;
 pub mod identify;
-pub mod identify_wrist;
 pub mod io;
 pub mod model;
 pub mod plot;

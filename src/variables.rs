@@ -538,7 +538,35 @@ fn build() -> Vec<Variable> {
         }
     }
     append_effects(&mut push);
+    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+        for p in later_axis_parameters() {
+            push(
+                format!("{prefix}.{}", p.name),
+                Variability::Fixed,
+                p.unit,
+                p.description,
+                (p.min, p.max),
+                Access::AxisParameter {
+                    axis,
+                    get: p.get,
+                    set: p.set,
+                },
+            );
+        }
+    }
     table
+}
+
+/// Per-axis parameters added after the effects, appended after every earlier variable so
+/// that no value reference moves.
+fn later_axis_parameters() -> Vec<AxisParameter> {
+    vec![axis_parameter!(
+        stiction_pressure_coefficient,
+        "N/Pa",
+        0.0,
+        1e-4,
+        "effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)"
+    )]
 }
 
 /// Per-axis parameters of the optional effects (issue 4, `formats.md` section 3), appended

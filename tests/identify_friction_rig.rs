@@ -109,8 +109,8 @@ fn check_seal(seal: &str) {
     // 7 bar), so the fitted running-friction level must too: Fcoul + c_c p rises from 1 to
     // 7 bar, or the breakaway level Fstic + c_s p does.
     let parameters = &report["after"]["parameters"];
-    let c_c = parameters["coulomb_pressure_coefficient"].as_f64().unwrap();
-    let c_s = parameters["stiction_pressure_coefficient"]
+    let c_c = parameters["x.friction_pressure_coefficient"].as_f64().unwrap();
+    let c_s = parameters["x.stiction_pressure_coefficient"]
         .as_f64()
         .unwrap();
     assert!(c_c + c_s > 0.0, "{seal}: {parameters}");

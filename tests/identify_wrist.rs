@@ -6,10 +6,10 @@ mod common;
 use common::rig_generator::{
     generate_csv, simulate_truth, standard_cases, true_baseline, truth, Case, TrueEffect,
 };
-use vibratory_wrist::identify_wrist::equation_error::{
+use vibratory_wrist::identify::wrist::equation_error::{
     chamber_flows, piston_forces, Analysis, AxisSignals, Settings,
 };
-use vibratory_wrist::identify_wrist::shooting::{
+use vibratory_wrist::identify::wrist::shooting::{
     prediction_error, PredictionError, Settings as ShootingSettings,
 };
 use vibratory_wrist::io::data::{self, Record};
@@ -248,7 +248,7 @@ fn multiple_shooting_scores_the_right_candidate_best_and_none_on_the_null_record
 
 #[test]
 fn local_quadratic_smoothing_is_exact_on_a_parabola_with_uneven_samples() {
-    use vibratory_wrist::identify_wrist::smoothing::local_quadratic;
+    use vibratory_wrist::identify::wrist::smoothing::local_quadratic;
     let times: Vec<f64> = (0..40)
         .map(|k| 0.003 * k as f64 + 1e-4 * ((k * 7) % 5) as f64)
         .collect();
@@ -263,7 +263,7 @@ fn local_quadratic_smoothing_is_exact_on_a_parabola_with_uneven_samples() {
 
 #[test]
 fn valve_states_reconstructed_from_the_position_match_the_simulated_valves() {
-    use vibratory_wrist::identify_wrist::valves::reconstruct;
+    use vibratory_wrist::identify::wrist::valves::reconstruct;
     use vibratory_wrist::simulation::simulate;
     // The model's own run, sampled at 3 ms: the reconstruction from position and reference
     // alone (eqs. 1-3 and the delays) must give the spool states the model had.
@@ -306,7 +306,7 @@ fn valve_states_reconstructed_from_the_position_match_the_simulated_valves() {
 
 #[test]
 fn fitted_candidates_name_every_true_effect_and_none_on_the_null_record() {
-    use vibratory_wrist::identify_wrist::candidates::fit_all;
+    use vibratory_wrist::identify::wrist::candidates::fit_all;
     let mut lines = String::new();
     for case in standard_cases().into_iter().filter(|c| c.pressures) {
         let record = record(&case);

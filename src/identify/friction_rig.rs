@@ -315,6 +315,10 @@ pub enum Effect {
     /// Tokashiki, "Measurement of friction force in pneumatic cylinders", Tribotest 10
     /// (2003): friction of pneumatic seals rises about linearly with pressure). Both levels
     /// get a coefficient because breakaway and running friction need not scale alike.
+    /// They are reported under the model's FMU names, `x.friction_pressure_coefficient`
+    /// (c_c) and `x.stiction_pressure_coefficient` (c_s): the rig pressurises one chamber
+    /// and vents the other, so its p is the model's sum of both chambers' gauge pressures
+    /// (`friction.rs`), and the fitted values carry over to the FMU parameters as they are.
     PressureDependentFriction,
     /// An undeclared steady force `F0` (a spring, gravity, a sensor offset). While sliding
     /// it is the same as friction that is stronger in one direction than the other.
@@ -371,8 +375,8 @@ impl Effect {
     fn parameters(self) -> Vec<Parameter> {
         match self {
             Effect::PressureDependentFriction => vec![
-                Parameter::free("coulomb_pressure_coefficient", 0.0, 1e-5),
-                Parameter::free("stiction_pressure_coefficient", 0.0, 1e-5),
+                Parameter::free("x.friction_pressure_coefficient", 0.0, 1e-5),
+                Parameter::free("x.stiction_pressure_coefficient", 0.0, 1e-5),
             ],
             Effect::ConstantLoad => vec![Parameter::free("constant_load", 0.0, 1.0)],
             Effect::EffectiveArea => vec![Parameter::free("area_correction", 0.0, 1e-5)],

@@ -8,9 +8,12 @@
 //! - [`report`]: the JSON report (`formats.md` section 3) and the acceptance rule.
 //! - [`friction_rig`]: the friction-rig experiment kind (`formats.md` section 4).
 //! - [`plots`]: PNG plots of a friction-rig identification.
+//! - [`wrist`]: the wrist-record kind (`formats.md` section 3): valve reconstruction,
+//!   equation error, multiple shooting, baseline calibration, candidate fits, the pipeline.
 
 pub mod fit;
 pub mod friction_rig;
 pub mod plots;
 pub mod report;
 pub mod residual;
+pub mod wrist;

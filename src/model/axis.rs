@@ -211,13 +211,14 @@ impl AxisModel {
     #[inline(always)]
     pub fn piston_at(&self, y: &AxisState) -> Piston {
         let c = self.effects.friction_pressure_coefficient;
-        if c == 0.0 {
+        let s = self.effects.stiction_pressure_coefficient;
+        if c == 0.0 && s == 0.0 {
             return self.piston;
         }
         let gauge = (y[P1] - self.atmospheric_pressure).max(0.0)
             + (y[P2] - self.atmospheric_pressure).max(0.0);
         Piston {
-            friction: self.piston.friction.pressure_loaded(c, gauge),
+            friction: self.piston.friction.pressure_loaded(c, s, gauge),
             ..self.piston
         }
     }

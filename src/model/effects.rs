@@ -27,6 +27,8 @@ pub struct AxisEffects {
     pub constant_load: f64,
     /// c_p, N/Pa (`friction.rs`).
     pub friction_pressure_coefficient: f64,
+    /// c_s, N/Pa (`friction.rs`).
+    pub stiction_pressure_coefficient: f64,
     /// h A, W/K; 0: no chamber temperature (`heat_transfer.rs`).
     pub wall_heat_conductance: f64,
     /// Whether every effect of the axis is off: the right-hand side then takes the paper's
@@ -47,6 +49,7 @@ impl AxisEffects {
             sensor_time_constant: p.sensor_time_constant,
             constant_load: p.constant_load,
             friction_pressure_coefficient: p.friction_pressure_coefficient,
+            stiction_pressure_coefficient: p.stiction_pressure_coefficient,
             wall_heat_conductance: p.wall_heat_conductance,
             none: false,
         };
@@ -56,6 +59,7 @@ impl AxisEffects {
             && effects.sensor_time_constant == 0.0
             && effects.constant_load == 0.0
             && effects.friction_pressure_coefficient == 0.0
+            && effects.stiction_pressure_coefficient == 0.0
             && effects.wall_heat_conductance == 0.0;
         effects
     }

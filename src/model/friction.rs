@@ -59,18 +59,28 @@ impl FrictionLaw {
 ///
 /// ```text
 /// Fcoul(P1, P2) = Fcoul + c_p (max(P1 - Patm, 0) + max(P2 - Patm, 0))
+/// Fstic(P1, P2) = Fstic + c_s (max(P1 - Patm, 0) + max(P2 - Patm, 0))
 /// ```
 ///
-/// with `c_p` in N/Pa (`friction_pressure_coefficient`, an effective seal area). The stiction
-/// excess Fstic stays as in Fig. 4, so the breakaway force grows by the same amount.
-/// `c_p = 0` is the paper's law.
+/// with `c_p` and `c_s` in N/Pa (`friction_pressure_coefficient`,
+/// `stiction_pressure_coefficient`: effective seal areas). The friction-rig data show both:
+/// an O-ring's pressure dependence sits mostly in the stiction level (the friction-rig kind
+/// of `wrist identify` fits c_s = 8.1e-6 against c_p = 0.9e-6 N/Pa). `c_p = c_s = 0` is the
+/// paper's law.
 impl FrictionLaw {
-    /// The law with its Coulomb level raised by `coefficient * gauge_sum`, where
-    /// `gauge_sum` is the sum of the (non-negative) gauge pressures of both chambers, Pa.
+    /// The law with its Coulomb level raised by `coulomb_coefficient * gauge_sum` and its
+    /// stiction excess by `stiction_coefficient * gauge_sum`, where `gauge_sum` is the sum of
+    /// the (non-negative) gauge pressures of both chambers, Pa.
     #[inline]
-    pub fn pressure_loaded(self, coefficient: f64, gauge_sum: f64) -> Self {
+    pub fn pressure_loaded(
+        self,
+        coulomb_coefficient: f64,
+        stiction_coefficient: f64,
+        gauge_sum: f64,
+    ) -> Self {
         Self {
-            coulomb: self.coulomb + coefficient * gauge_sum,
+            coulomb: self.coulomb + coulomb_coefficient * gauge_sum,
+            stiction: self.stiction + stiction_coefficient * gauge_sum,
             ..self
         }
     }

@@ -120,6 +120,11 @@ pub struct AxisParams {
     /// (`heat_transfer.rs`). Default 0: adiabatic, the paper. Not together with
     /// `polytropic_exponent`.
     pub wall_heat_conductance: f64,
+    /// Effect `pressure_dependent_friction`: growth c_s of the stiction excess Fstic with
+    /// the sum of the chambers' gauge pressures, N/Pa (`friction.rs`). Default 0: Fig. 4 as
+    /// is. The friction rig of `formats.md` section 4 puts most of the pressure dependence
+    /// of an O-ring here (c_s = 8.1e-6 against c_p = 0.9e-6 N/Pa).
+    pub stiction_pressure_coefficient: f64,
 }
 
 impl AxisParams {
@@ -188,6 +193,7 @@ impl AxisParams {
             constant_load: 0.0,
             friction_pressure_coefficient: 0.0,
             wall_heat_conductance: 0.0,
+            stiction_pressure_coefficient: 0.0,
         }
     }
 }
