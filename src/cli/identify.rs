@@ -58,15 +58,94 @@ pub fn run(args: Args) -> Result<(), String> {
     friction_rig(&args)
 }
 
-/// Identification on wrist records: not built yet. It fails before reading anything, so no
-/// file is written.
-fn wrist_data(_args: &Args) -> Result<(), String> {
-    Err(
-        "wrist identify --data: identification on measured wrist records is not yet \
-         implemented; only the friction-rig kind (--friction-rig FILE... --bore M) is \
-         available"
-            .to_string(),
-    )
+/// Identification on wrist records (`formats.md` section 3): every input is read and
+/// checked first, the plots and the calibrated settings are written next, the report last
+/// (atomically): on any error there is no report.
+fn wrist_data(args: &Args) -> Result<(), String> {
+    use crate::identify::wrist::output::write_plots;
+    use crate::identify::wrist::pipeline::{identify, Options};
+    let data = args.data.as_ref().expect("clap: --data");
+    let config = args.config.as_ref().expect("clap: --config requires --data");
+    let record = crate::io::data::load(data).map_err(|e| e.to_string())?;
+    let configuration = crate::io::rig::load(config).map_err(|e| e.to_string())?;
+    if record.times.is_empty() {
+        return Err(format!("{}: no data rows", data.display()));
+    }
+    for notice in &record.notices {
+        eprintln!("{}: {notice}", data.display());
+    }
+    let options = Options::default();
+    let id = identify(&record, &configuration.params, &options)
+        .map_err(|e| format!("{}: {e}", data.display()))?;
+    if let Some(dir) = &args.plots {
+        write_plots(dir, &id).map_err(|e| e.to_string())?;
+    }
+    if let Some(path) = &args.calibrated {
+        let calibrated = crate::simulation::Configuration {
+            params: id.after().params,
+            solver: configuration.solver,
+        };
+        let comment = format!(
+            "Calibrated by `wrist identify --data {}` on the fit window [{:.3}, {:.3}] s; \
+             effect: {}.",
+            data.display(),
+            id.fit_window[0],
+            id.fit_window[1],
+            id.effect().unwrap_or("none")
+        );
+        let text = crate::io::rig::to_toml(&calibrated, &comment);
+        crate::io::write_atomically(path, |w| w.write_all(text.as_bytes()))
+            .map_err(|e| e.to_string())?;
+    }
+    let report = id.report(
+        &data.display().to_string(),
+        args.calibrated.as_deref(),
+        options.criteria.whiteness_lags,
+    );
+    report.write(&args.report).map_err(|e| e.to_string())?;
+    print!("{}", wrist_table(&report));
+    Ok(())
+}
+
+/// The before/after table of a wrist identification: per measured column, fit and
+/// validation RMSE of the calibrated baseline and of the recommended model.
+pub fn wrist_table(report: &Report) -> String {
+    let mut out = format!(
+        "{} samples predicted ({} fit, {} validation)\n",
+        report.samples, report.fit_samples, report.validation_samples
+    );
+    let after_name = report.effect.as_deref().unwrap_or("none accepted");
+    out += &format!(
+        "{:<14}{:>16}{:>16}{:>16}{:>16}\n",
+        "column", "fit baseline", "fit after", "valid. baseline", "valid. after"
+    );
+    for (column, base) in &report.baseline.validation_rmse {
+        let get = |v: &crate::identify::report::Values| v.get(column).copied().unwrap_or(f64::NAN);
+        out += &format!(
+            "{:<14}{:>16.4e}{:>16.4e}{:>16.4e}{:>16.4e}\n",
+            column,
+            get(&report.baseline.rmse),
+            get(&report.after.rmse),
+            base,
+            get(&report.after.validation_rmse)
+        );
+    }
+    out += &format!("effect: {after_name}\n");
+    out += "candidates (rank by residual score):\n";
+    let mut candidates: Vec<_> = report.candidates.iter().collect();
+    candidates.sort_by_key(|c| c.rank);
+    for c in candidates {
+        out += &format!(
+            "  {}. {:<30} score {:.3}  validation {:+.1} %  {}\n",
+            c.rank,
+            c.effect,
+            c.residual_score,
+            -100.0 * c.validation_improvement,
+            if c.accepted { "ACCEPTED" } else { "" }
+        );
+    }
+    out += &format!("{}\n", report.confidence.statement);
+    out
 }
 
 fn friction_rig(args: &Args) -> Result<(), String> {

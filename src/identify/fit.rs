@@ -91,6 +91,8 @@ struct Problem<'a, R> {
     parameters: &'a [Parameter],
     n_residuals: usize,
     z: DVector<f64>,
+    /// Forward-difference step in the scaled coordinates.
+    step: f64,
 }
 
 impl<R: Fn(&[f64], &mut [f64])> Problem<'_, R> {
@@ -128,10 +130,11 @@ impl<R: Fn(&[f64], &mut [f64])> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'
         self.evaluate(&self.z)
     }
 
-    /// Forward differences in the scaled coordinates (step 1e-7 of an order-1 quantity:
-    /// about the square root of the residuals' relative rounding error).
+    /// Forward differences in the scaled coordinates (by default a step of 1e-7 of an
+    /// order-1 quantity: about the square root of the residuals' relative rounding error;
+    /// larger for simulated residuals with discrete events, see [`least_squares_with`]).
     fn jacobian(&self) -> Option<DMatrix<f64>> {
-        let h = 1e-7;
+        let h = self.step;
         let at = self.evaluate(&self.z)?;
         let mut jacobian = DMatrix::zeros(self.n_residuals, self.z.len());
         for j in 0..self.z.len() {
@@ -150,6 +153,24 @@ pub fn least_squares<R>(residual: &R, n_residuals: usize, parameters: &[Paramete
 where
     R: Fn(&[f64], &mut [f64]),
 {
+    least_squares_with(residual, n_residuals, parameters, 1e-7, 40)
+}
+
+/// [`least_squares`] with a chosen forward-difference `step` (scaled coordinates) and
+/// `patience` (the evaluation budget is `patience * (parameters + 1)`). A residual that
+/// comes from a simulation with discrete events (PWM switches, stick/slip) is piecewise
+/// smooth on a fine scale: a step of a per cent of each parameter's magnitude sees its
+/// trend instead of its steps.
+pub fn least_squares_with<R>(
+    residual: &R,
+    n_residuals: usize,
+    parameters: &[Parameter],
+    step: f64,
+    patience: usize,
+) -> Fit
+where
+    R: Fn(&[f64], &mut [f64]),
+{
     let z0 = DVector::from_iterator(
         parameters.len(),
         parameters.iter().map(|p| p.to_internal(p.start)),
@@ -159,9 +180,10 @@ where
         parameters,
         n_residuals,
         z: z0,
+        step,
     };
     let (problem, report) = LevenbergMarquardt::new()
-        .with_patience(40)
+        .with_patience(patience)
         .minimize(problem);
     let params = problem.physical(&problem.z);
     let sum_of_squares = problem

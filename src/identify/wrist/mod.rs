@@ -22,15 +22,22 @@
 //!    the score that compares the baseline with each candidate, smooth in the parameters
 //!    because the predictions stay phase-locked to the measured PWM.
 //!
+//! 5. [`pipeline`]: the whole identification of `wrist identify --data` (issue 4 steps
+//!    1-6): baseline calibration on the fit window, ranking by the residual, each candidate
+//!    fitted with the baseline's parameters, scored on the validation window, decision;
+//!    [`output`]: the report, plots and calibrated settings.
+//!
 //! Equation error gives, per candidate, a coefficient with its standard error: evidence to
 //! rank the candidates and a start for the multiple-shooting fit. It is not conclusive on
 //! its own: a line (tube) or a sagging supply also shows up there as an apparent leak to
-//! the atmosphere, which the multiple-shooting score then rejects. Position-only data can be
-//! treated by neither (both restart or regress on the pressures); it needs output error
-//! with a state estimate.
+//! the atmosphere, which the multiple-shooting score then rejects. Position-only data: equation error
+//! needs the pressures; multiple shooting restarts x and v from the position and lets the
+//! model carry the pressures over between restarts (the model as the observer).
 
 pub mod candidates;
 pub mod equation_error;
+pub mod output;
+pub mod pipeline;
 pub mod regression;
 pub mod shooting;
 pub mod smoothing;

@@ -22,7 +22,6 @@ use crate::model::axis::{
     AXIS_STATES, INTEGRAL, LINE1, LINE2, P1, P2, SENSOR, SPOOL1, SPOOL2, T1, T2, V, X,
 };
 use crate::model::piston::Mode;
-use crate::model::wrist::SUPPLY;
 use crate::model::WristParams;
 use crate::simulation::{InputSignal, Simulation};
 use crate::solver::SolverSettings;
@@ -66,25 +65,108 @@ impl PredictionError {
 struct Axis {
     index: usize,
     signals: AxisSignals,
+    /// Whether the chamber pressures were measured (restarted and scored) or not (carried
+    /// over from the previous prediction, the model acting as the observer).
+    pressures: bool,
     x: Vec<super::smoothing::Local>,
     p1: Vec<super::smoothing::Local>,
     p2: Vec<super::smoothing::Local>,
     valves: ValveTrack,
 }
 
+/// The short predictions of a multiple-shooting run, per measured column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prediction {
+    /// Measured columns scored (`x.position`, `x.p1`, ...).
+    pub columns: Vec<String>,
+    /// Sample index of every predicted sample (restart samples themselves excluded).
+    pub samples: Vec<usize>,
+    /// Per column: predicted values at `samples`.
+    pub predicted: Vec<Vec<f64>>,
+    /// Per column: predicted minus measured at `samples`.
+    pub residuals: Vec<Vec<f64>>,
+    /// Start of each prediction (segment) in `samples`.
+    pub segment_starts: Vec<usize>,
+}
+
+impl Prediction {
+    /// The residual of column `c` cut into its segments (for autocorrelations that do not
+    /// run across restarts).
+    pub fn segments(&self, c: usize) -> Vec<&[f64]> {
+        let r = &self.residuals[c];
+        let mut ends: Vec<usize> = self.segment_starts.iter().skip(1).copied().collect();
+        ends.push(r.len());
+        self.segment_starts
+            .iter()
+            .zip(ends)
+            .map(|(&a, b)| &r[a..b])
+            .collect()
+    }
+
+    /// Root-mean-square residual per column.
+    pub fn rms(&self) -> Vec<(String, f64)> {
+        self.columns
+            .iter()
+            .zip(&self.residuals)
+            .map(|(c, r)| {
+                let ms = r.iter().map(|e| e * e).sum::<f64>() / r.len().max(1) as f64;
+                (c.clone(), ms.sqrt())
+            })
+            .collect()
+    }
+}
+
 /// The multiple-shooting prediction error of `params` on `record`. `None` when no axis has
-/// position and both pressures, or the record is shorter than one horizon.
+/// its position measured, or the record is shorter than one horizon.
 pub fn prediction_error(
     record: &Record,
     params: &WristParams,
     solver: SolverSettings,
     s: &Settings,
 ) -> Option<PredictionError> {
+    let p = predict(record, params, solver, s, 0..record.times.len())?;
+    Some(PredictionError {
+        rms: p.rms(),
+        samples: p.samples.len(),
+    })
+}
+
+/// The signals of axis `i` for shooting: position and pressures, or position only.
+fn axis_signals(record: &Record, i: usize) -> Option<(AxisSignals, bool)> {
+    if let Some(signals) = AxisSignals::from_record(record, i) {
+        return Some((signals, true));
+    }
+    let prefix = crate::variables::AXIS_NAMES[i];
+    let position = record.column(&format!("{prefix}.position"))?.to_vec();
+    let signals = AxisSignals {
+        reference: record.inputs.iter().map(|u| u.axes[i].reference).collect(),
+        load: record.inputs.iter().map(|u| u.axes[i].load).collect(),
+        p1: vec![0.0; position.len()],
+        p2: vec![0.0; position.len()],
+        position,
+    };
+    Some((signals, false))
+}
+
+/// Multiple shooting over the samples `window` of `record`: restarts every `horizon`
+/// samples from the measured state and predicts until the next restart. Axes with
+/// pressures restart from them; on a position-only axis x and v restart from the smoothed
+/// position and the chamber pressures (and every other unmeasured state) run on from the
+/// previous prediction, from the rig's initial pressures at the first: the model is the
+/// observer of what the rig does not measure. `None` when no axis has its position or the
+/// window is shorter than one horizon.
+pub fn predict(
+    record: &Record,
+    params: &WristParams,
+    solver: SolverSettings,
+    s: &Settings,
+    window: std::ops::Range<usize>,
+) -> Option<Prediction> {
     let times = &record.times;
     let h = s.half_window;
     let axes: Vec<Axis> = (0..2)
         .filter_map(|i| {
-            let signals = AxisSignals::from_record(record, i)?;
+            let (signals, pressures) = axis_signals(record, i)?;
             let valves = reconstruct(
                 times,
                 &signals.reference,
@@ -94,6 +176,7 @@ pub fn prediction_error(
             );
             Some(Axis {
                 index: i,
+                pressures,
                 x: local_quadratic(times, &signals.position, h),
                 p1: local_quadratic(times, &signals.p1, h),
                 p2: local_quadratic(times, &signals.p2, h),
@@ -102,68 +185,74 @@ pub fn prediction_error(
             })
         })
         .collect();
-    if axes.is_empty() || times.len() < 2 * h + s.horizon + 2 {
+    let first = window.start.max(h);
+    let last = window.end.min(times.len().saturating_sub(h));
+    if axes.is_empty() || last < first + s.horizon + 1 {
         return None;
     }
+    let mut columns = Vec::new();
+    for axis in &axes {
+        let prefix = crate::variables::AXIS_NAMES[axis.index];
+        columns.push(format!("{prefix}.position"));
+        if axis.pressures {
+            columns.push(format!("{prefix}.p1"));
+            columns.push(format!("{prefix}.p2"));
+        }
+    }
+    let mut out = Prediction {
+        predicted: vec![Vec::new(); columns.len()],
+        residuals: vec![Vec::new(); columns.len()],
+        columns,
+        samples: Vec::new(),
+        segment_starts: Vec::new(),
+    };
     let inputs = record.input_table();
-    let mut squares = vec![[0.0; 3]; axes.len()];
-    let mut count = 0;
-    let mut start = h;
-    let mut supply = params.supply_pressure;
-    let ts = params.gas.supply_temperature;
-    let mut temperatures = vec![[ts, ts]; axes.len()];
-    while start + s.horizon < times.len() - h {
+    let mut carried: Option<Vec<f64>> = None;
+    let mut start = first;
+    while start + s.horizon < last {
         let t0 = times[start];
         let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
-        sim.state.y[SUPPLY] = supply;
-        for (axis, t) in axes.iter().zip(&temperatures) {
-            restart(&mut sim, axis, start, &inputs.at(t0));
-            let o = axis.index * AXIS_STATES;
-            (sim.state.y[o + T1], sim.state.y[o + T2]) = (t[0], t[1]);
+        if let Some(y) = &carried {
+            sim.state.y.copy_from_slice(y);
+        } else {
+            let ts = params.gas.supply_temperature;
+            for axis in &axes {
+                let o = axis.index * AXIS_STATES;
+                (sim.state.y[o + T1], sim.state.y[o + T2]) = (ts, ts);
+            }
         }
-        let span = start + 1..=start + s.horizon;
+        for axis in &axes {
+            restart(&mut sim, axis, start, &inputs.at(t0));
+        }
+        out.segment_starts.push(out.samples.len());
         for (k, &t) in times
             .iter()
             .enumerate()
-            .take(*span.end() + 1)
-            .skip(*span.start())
+            .take(start + s.horizon + 1)
+            .skip(start + 1)
         {
             sim.advance_to(t, &inputs);
-            let out = sim.outputs(&inputs.at(t));
-            for (sums, axis) in squares.iter_mut().zip(&axes) {
-                let o = out.axes[axis.index];
-                let errors = [
-                    o.sensor_position - axis.signals.position[k],
-                    o.p1 - axis.signals.p1[k],
-                    o.p2 - axis.signals.p2[k],
-                ];
-                for (sum, e) in sums.iter_mut().zip(errors) {
-                    *sum += e * e;
+            let o = sim.outputs(&inputs.at(t));
+            out.samples.push(k);
+            let mut c = 0;
+            for axis in &axes {
+                let a = o.axes[axis.index];
+                let mut push = |predicted: f64, measured: f64| {
+                    out.predicted[c].push(predicted);
+                    out.residuals[c].push(predicted - measured);
+                    c += 1;
+                };
+                push(a.sensor_position, axis.signals.position[k]);
+                if axis.pressures {
+                    push(a.p1, axis.signals.p1[k]);
+                    push(a.p2, axis.signals.p2[k]);
                 }
             }
-            count += 1;
         }
-        supply = sim.state.y[SUPPLY];
-        for (axis, t) in axes.iter().zip(temperatures.iter_mut()) {
-            let o = axis.index * AXIS_STATES;
-            *t = [sim.state.y[o + T1], sim.state.y[o + T2]];
-        }
+        carried = Some(sim.state.y.to_vec());
         start += s.horizon;
     }
-    let mut rms = Vec::new();
-    for (a, axis) in axes.iter().enumerate() {
-        let prefix = crate::variables::AXIS_NAMES[axis.index];
-        for (c, name) in ["position", "p1", "p2"].iter().enumerate() {
-            rms.push((
-                format!("{prefix}.{name}"),
-                (squares[a][c] / count as f64).sqrt(),
-            ));
-        }
-    }
-    Some(PredictionError {
-        rms,
-        samples: count,
-    })
+    Some(out)
 }
 
 /// Puts the measured state of `axis` at sample `k` into the simulation.
@@ -179,13 +268,15 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     let tau = model.effects.sensor_time_constant;
     let x = (measured.value + tau * measured.rate).clamp(-half_stroke, half_stroke);
     let v = measured.rate + tau * measured.curvature;
-    let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
     y[o + X] = x;
     y[o + V] = v;
-    (y[o + P1], y[o + P2]) = (p1, p2);
+    if axis.pressures {
+        let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
+        (y[o + P1], y[o + P2]) = (p1, p2);
+        (y[o + LINE1], y[o + LINE2]) = (p1, p2);
+    }
     y[o + INTEGRAL] = snapshot.integral;
     y[o + SENSOR] = measured.value.clamp(-half_stroke, half_stroke);
-    (y[o + LINE1], y[o + LINE2]) = (p1, p2);
     y[o + SPOOL1] = f64::from(u8::from(snapshot.valves[0].open));
     y[o + SPOOL2] = f64::from(u8::from(snapshot.valves[1].open));
     let d = &mut sim.state.discrete[axis.index];

@@ -1,0 +1,303 @@
+//! What a wrist identification hands back: the JSON report of `formats.md` section 3, the
+//! calibrated rig settings and the PNG plots.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use super::pipeline::{rmse, score_of, whiteness, Identification, Scored};
+use crate::identify::report::{
+    improvement, Candidate, Confidence, DataSource, ModelSummary, Report, Values, Window,
+};
+use crate::identify::residual;
+use crate::io::{FileError, Location};
+use crate::plot::{lines, Series, PALETTE};
+
+impl Identification {
+    /// The scored model the tool recommends: the accepted candidate's, or the baseline.
+    pub fn after(&self) -> &Scored {
+        self.accepted
+            .map_or(&self.baseline, |i| &self.candidates[i].scored)
+    }
+
+    /// The accepted effect's name.
+    pub fn effect(&self) -> Option<&'static str> {
+        self.accepted.map(|i| self.candidates[i].candidate.effect)
+    }
+
+    /// The report (`formats.md` section 3); `calibrated` is where the calibrated rig TOML
+    /// is written, if anywhere.
+    pub fn report(&self, data: &str, calibrated: Option<&Path>, lags: usize) -> Report {
+        let base_score = score_of(&self.baseline, &self.noise, lags);
+        let candidates: Vec<Candidate> = self
+            .candidates
+            .iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let summary = summary(&f.scored, lags);
+                let score = score_of(&f.scored, &self.noise, lags);
+                Candidate {
+                    effect: f.candidate.effect.to_string(),
+                    description: description(f.candidate.effect).to_string(),
+                    parameters: summary.parameters,
+                    rmse: summary.rmse,
+                    validation_rmse: summary.validation_rmse,
+                    residual_whiteness: summary.residual_whiteness,
+                    residual_autocorrelation_mean_square: summary
+                        .residual_autocorrelation_mean_square,
+                    bic: summary.bic,
+                    residual_score: f.residual_score,
+                    rank: self.ranks[i],
+                    validation_improvement: improvement(
+                        base_score.validation_rmse,
+                        score.validation_rmse,
+                    ),
+                    accepted: self.accepted == Some(i),
+                    verdict: self.verdicts[i].clone(),
+                }
+            })
+            .collect();
+        let mut others: Vec<&Candidate> = candidates
+            .iter()
+            .filter(|c| Some(c.effect.as_str()) != self.effect())
+            .collect();
+        others.sort_by(|a, b| b.validation_improvement.total_cmp(&a.validation_improvement));
+        let best = candidates
+            .iter()
+            .map(|c| c.validation_improvement)
+            .fold(f64::NEG_INFINITY, f64::max);
+        let chosen = self.accepted.map(|i| candidates[i].validation_improvement);
+        let runner_up = others.first().map(|c| (*c).clone());
+        let statement = confidence(self, chosen.unwrap_or(best), runner_up.as_ref());
+        let fit_samples = self.baseline.fit.samples.len();
+        let validation_samples = self.baseline.validation.samples.len();
+        Report {
+            kind: "wrist".to_string(),
+            data: DataSource::One(data.to_string()),
+            samples: fit_samples + validation_samples,
+            fit_samples,
+            validation_samples,
+            fit_window: Window::Time(self.fit_window),
+            validation_window: Window::Time(self.validation_window),
+            method: self.method.clone(),
+            baseline: summary(&self.baseline, lags),
+            residual_correlations: correlations(self),
+            candidates,
+            criteria: crate::identify::report::Criteria {
+                whiteness_lags: lags,
+                ..Default::default()
+            },
+            effect: self.effect().map(str::to_string),
+            after: summary(self.after(), lags),
+            confidence: Confidence {
+                statement,
+                best_improvement: chosen.unwrap_or(best),
+                runner_up_improvement: runner_up.as_ref().map(|c| c.validation_improvement),
+                runner_up: runner_up.map(|c| c.effect),
+            },
+            calibrated_parameters: calibrated.map(|p| p.display().to_string()),
+        }
+    }
+}
+
+fn summary(s: &Scored, lags: usize) -> ModelSummary {
+    let (fraction, mean_square, acf) = whiteness(&s.validation, lags);
+    let n: usize = s.fit.residuals.iter().map(Vec::len).sum();
+    ModelSummary {
+        parameters: s.values.clone(),
+        rmse: rmse(&s.fit),
+        validation_rmse: rmse(&s.validation),
+        residual_whiteness: fraction,
+        residual_autocorrelation_mean_square: mean_square,
+        residual_autocorrelation: acf,
+        bic: crate::identify::fit::bic(s.fit_sum_of_squares, n, s.fitted_count),
+    }
+}
+
+/// What each candidate adds, in words (`formats.md` section 3; `params.rs` has the
+/// equations and sources).
+pub fn description(effect: &str) -> &'static str {
+    match effect {
+        "supply_dynamics" => "supply volume Vs refilled through a regulator orifice from Ps (eq. 8): the supply sags under demand",
+        "internal_leakage" => "laminar leak across the piston seal, m = C_i (P1 - P2)",
+        "external_leakage" => "laminar leak of each chamber to the atmosphere, m = C_e (P - Patm)",
+        "heat_transfer" => "wall heat flow h A (Ts - T) into each chamber's air (a temperature state per chamber)",
+        "tube_dynamics" => "a lumped line between valve and chamber: volume V_t and time constant tau_t",
+        "valve_dynamics" => "first-order spool travel after the delay, time constant tau_v",
+        "sensor_lag" => "first-order gap sensor, time constant tau_s",
+        "constant_load" => "an undeclared steady force F_c added to the load of eq. (9)",
+        "pressure_dependent_friction" => "Coulomb friction Fcoul + c_p (gauge P1 + gauge P2) in the Fig. 4 law",
+        _ => "",
+    }
+}
+
+/// Correlation of the baseline's fit residual (per column) with model signals: measured
+/// position, its rate, and the other columns.
+fn correlations(id: &Identification) -> BTreeMap<String, Values> {
+    let p = &id.baseline.fit;
+    let mut out = BTreeMap::new();
+    for (c, name) in p.columns.iter().enumerate() {
+        let mut values = Values::new();
+        for (d, other) in p.columns.iter().enumerate() {
+            values.insert(
+                format!("predicted {other}"),
+                residual::correlation(&p.residuals[c], &p.predicted[d]),
+            );
+        }
+        let steps: Vec<f64> = (0..p.samples.len())
+            .map(|k| {
+                let s = p.segment_starts.partition_point(|&a| a <= k);
+                (k - p.segment_starts[s - 1]) as f64
+            })
+            .collect();
+        values.insert(
+            "samples since restart".to_string(),
+            residual::correlation(&p.residuals[c], &steps),
+        );
+        out.insert(name.clone(), values);
+    }
+    out
+}
+
+fn confidence(id: &Identification, chosen: f64, runner_up: Option<&Candidate>) -> String {
+    let data = if id.pressures {
+        "position and pressures measured (restarts from the full state)"
+    } else {
+        "position only (pressures estimated by the model between restarts: an effect that \
+         acts only on the pressures is seen through the position alone, less sure)"
+    };
+    let runner = runner_up.map_or(String::new(), |c| {
+        format!(
+            "; runner-up {} at {:.1} %",
+            c.effect,
+            100.0 * c.validation_improvement
+        )
+    });
+    match id.effect() {
+        Some(e) => format!(
+            "{e}: validation error {:.1} % below the calibrated baseline's{runner}; {data}",
+            100.0 * chosen
+        ),
+        None => format!(
+            "no effect earns its place: the best candidate lowers the validation error by \
+             {:.1} %{runner}; {data}",
+            100.0 * chosen
+        ),
+    }
+}
+
+/// Writes the plots into `dir`: per measured position column, measured, baseline and
+/// extended on the validation window; the residuals before and after; their
+/// autocorrelations with the 99 % band.
+pub fn write_plots(dir: &Path, id: &Identification) -> Result<Vec<PathBuf>, FileError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| FileError::new(dir, Location::File, format!("cannot create: {e}")))?;
+    let mut paths = Vec::new();
+    let after = id.after();
+    let effect = id.effect().unwrap_or("none");
+    let lags = residual::DEFAULT_LAGS;
+    for (c, column) in id.columns.iter().enumerate() {
+        let (scale, unit) = if column.ends_with("position") {
+            (1e3, "mm")
+        } else {
+            (1e-3, "kPa")
+        };
+        let v = &id.baseline.validation;
+        let a = &after.validation;
+        let series = |p: &super::shooting::Prediction, values: &[Vec<f64>]| -> Vec<(f64, f64)> {
+            (0..p.samples.len())
+                .map(|k| (id.times[p.samples[k]], values[c][k] * scale))
+                .collect()
+        };
+        let measured_values: Vec<Vec<f64>> = v
+            .predicted
+            .iter()
+            .zip(&v.residuals)
+            .map(|(p, r)| p.iter().zip(r).map(|(p, r)| p - r).collect())
+            .collect();
+        let measured = series(v, &measured_values);
+        let path = dir.join(format!("{column}_validation.png"));
+        lines(
+            &path,
+            &format!("{column}: measured, baseline and extended ({effect}), validation window"),
+            "time (s)",
+            &format!("{column} ({unit})"),
+            &[
+                Series {
+                    label: "measured",
+                    points: measured,
+                    color: PALETTE[0],
+                },
+                Series {
+                    label: "baseline (calibrated)",
+                    points: series(v, &v.predicted),
+                    color: PALETTE[1],
+                },
+                Series {
+                    label: "extended",
+                    points: series(a, &a.predicted),
+                    color: PALETTE[2],
+                },
+            ],
+        )?;
+        paths.push(path);
+        let path = dir.join(format!("{column}_residual.png"));
+        lines(
+            &path,
+            &format!("{column}: prediction residual before and after ({effect})"),
+            "time (s)",
+            &format!("residual ({unit})"),
+            &[
+                Series {
+                    label: "baseline",
+                    points: series(v, &v.residuals),
+                    color: PALETTE[1],
+                },
+                Series {
+                    label: "extended",
+                    points: series(a, &a.residuals),
+                    color: PALETTE[2],
+                },
+            ],
+        )?;
+        paths.push(path);
+        let acf = |p: &super::shooting::Prediction| -> Vec<(f64, f64)> {
+            residual::autocorrelation(&p.segments(c), lags)
+                .into_iter()
+                .enumerate()
+                .map(|(k, r)| (k as f64, r))
+                .collect()
+        };
+        let band = residual::band_99(v.samples.len());
+        let path = dir.join(format!("{column}_autocorrelation.png"));
+        lines(
+            &path,
+            &format!("{column}: residual autocorrelation, 99 % band +-{band:.3}"),
+            "lag (samples)",
+            "r_k",
+            &[
+                Series {
+                    label: "baseline",
+                    points: acf(v),
+                    color: PALETTE[1],
+                },
+                Series {
+                    label: "extended",
+                    points: acf(a),
+                    color: PALETTE[2],
+                },
+                Series {
+                    label: "99 % band",
+                    points: vec![(0.0, band), (lags as f64, band)],
+                    color: PALETTE[3],
+                },
+                Series {
+                    label: "",
+                    points: vec![(0.0, -band), (lags as f64, -band)],
+                    color: PALETTE[3],
+                },
+            ],
+        )?;
+        paths.push(path);
+    }
+    Ok(paths)
+}

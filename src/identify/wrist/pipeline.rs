@@ -1,0 +1,626 @@
+//! The wrist-record identification (issue 4, steps 1-6): calibrate the paper's model on the
+//! fit window, rank the candidate effects by what the baseline residual says, fit each with
+//! the baseline's parameters, score all on the validation window the fits never saw, accept
+//! one only when it clearly earns its place.
+//!
+//! Every model is scored by multiple shooting ([`super::shooting::predict`]): restarted from
+//! the measured state every `horizon` samples (position, and the pressures where measured;
+//! on a position-only axis the model carries the pressures over as the observer), so the
+//! error stays a smooth function of the parameters although the PWM switch times depend on
+//! the state. Residuals of each column are divided by the column's noise level (estimated
+//! from second differences), so position and pressure weigh alike.
+//!
+//! Calibrated baseline parameters, per measured axis: `coulomb_friction`,
+//! `stiction_friction`, `viscous_friction` (`params.rs` documents them as the uncertain
+//! ones: Fig. 4 gives friction for one rig and the viscous coefficient is not given).
+//! Held at their rig values: orifice area, valve delays and the Stribeck shape (the paper
+//! gives them; freeing them lets a baseline absorb leaks and line effects that the
+//! candidates must explain), the initial pressures (multiple shooting restarts from the
+//! measured pressures; on position-only data the first segment's pressures are forgotten
+//! within a few carrier periods).
+//!
+//! Starts: the rig's values, and with pressures the equation-error estimate of eq. (9)
+//! ([`super::equation_error::piston_forces`]); position only: the rig's values and all
+//! three 20 % higher. Levenberg-Marquardt from each (in parallel), best kept.
+
+use rayon::prelude::*;
+
+use super::candidates::{Candidate, Scale, LIBRARY};
+use super::equation_error::{piston_forces, AxisSignals, Settings as EquationSettings};
+use super::shooting::{predict, Prediction, Settings};
+use crate::identify::fit::{self, least_squares_with, Parameter};
+use crate::identify::report::{self, Criteria, Score, Values};
+use crate::identify::residual;
+use crate::io::data::Record;
+use crate::model::WristParams;
+use crate::simulation::Configuration;
+use crate::variables::{self, AXIS_NAMES};
+
+/// Settings of a wrist identification.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Share of the record (in time, from its start) used for fitting; the rest validates.
+    pub fit_fraction: f64,
+    pub shooting: Settings,
+    pub criteria: Criteria,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            fit_fraction: 0.7,
+            shooting: Settings::default(),
+            criteria: Criteria::default(),
+        }
+    }
+}
+
+/// The baseline parameters calibrated on each measured axis.
+pub const CALIBRATED: [&str; 3] = ["coulomb_friction", "stiction_friction", "viscous_friction"];
+
+/// Forward-difference step of the fits, in units of each parameter's magnitude.
+const STEP: f64 = 0.02;
+
+/// One scored model: its parameters and predictions on both windows.
+#[derive(Debug, Clone)]
+pub struct Scored {
+    pub params: WristParams,
+    /// Fitted parameters by FMU name.
+    pub values: Values,
+    pub fit: Prediction,
+    pub validation: Prediction,
+    /// Normalised sum of squares on the fit window and its count.
+    pub fit_sum_of_squares: f64,
+    pub fitted_count: usize,
+}
+
+/// A fitted candidate with its scores.
+#[derive(Debug, Clone)]
+pub struct FittedCandidate {
+    pub candidate: Candidate,
+    pub scored: Scored,
+    pub residual_score: f64,
+}
+
+/// The result of a wrist identification.
+#[derive(Debug, Clone)]
+pub struct Identification {
+    /// The record's sample times, s.
+    pub times: Vec<f64>,
+    pub columns: Vec<String>,
+    /// Noise level estimated per column (SI).
+    pub noise: Vec<f64>,
+    pub fit_window: [f64; 2],
+    pub validation_window: [f64; 2],
+    pub pressures: bool,
+    pub baseline: Scored,
+    pub candidates: Vec<FittedCandidate>,
+    /// Index into `candidates` of the accepted one.
+    pub accepted: Option<usize>,
+    pub verdicts: Vec<String>,
+    pub ranks: Vec<usize>,
+    pub method: Vec<String>,
+}
+
+/// The parameters `names` (FMU names) of `base` set to `values`.
+pub fn with_values(base: &WristParams, names: &[String], values: &[f64]) -> WristParams {
+    let mut c = Configuration {
+        params: *base,
+        ..Configuration::default()
+    };
+    for (name, &v) in names.iter().zip(values) {
+        variables::by_name(name)
+            .expect("a parameter of the table")
+            .set_parameter(&mut c, v);
+    }
+    c.params
+}
+
+fn value_of(params: &WristParams, name: &str) -> f64 {
+    let c = Configuration {
+        params: *params,
+        ..Configuration::default()
+    };
+    variables::by_name(name)
+        .and_then(|v| v.parameter(&c))
+        .unwrap_or(f64::NAN)
+}
+
+/// Noise level of a measured column: the median absolute second difference, scaled to a
+/// standard deviation (`d2 = e[k+1] - 2 e[k] + e[k-1]` has variance 6 sigma^2 for white
+/// noise; the median ignores the PWM's pressure jumps).
+pub fn noise_level(values: &[f64]) -> f64 {
+    let mut d2: Vec<f64> = values
+        .windows(3)
+        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
+        .collect();
+    if d2.is_empty() {
+        return 1.0;
+    }
+    let mid = d2.len() / 2;
+    d2.select_nth_unstable_by(mid, f64::total_cmp);
+    (d2[mid] / (0.6745 * 6f64.sqrt())).max(f64::MIN_POSITIVE)
+}
+
+struct Problem<'a> {
+    record: &'a Record,
+    options: &'a Options,
+    fit: std::ops::Range<usize>,
+    validation: std::ops::Range<usize>,
+    noise: Vec<f64>,
+    n_fit: usize,
+}
+
+impl Problem<'_> {
+    fn predict(&self, params: &WristParams, window: std::ops::Range<usize>) -> Option<Prediction> {
+        predict(
+            self.record,
+            params,
+            crate::solver::SolverSettings::default(),
+            &self.options.shooting,
+            window,
+        )
+    }
+
+    /// Normalised fit-window residuals of `params` into `out` (large where the simulation
+    /// fails, so the fit backs off).
+    fn residuals(&self, params: &WristParams, out: &mut [f64]) {
+        match self.predict(params, self.fit.clone()) {
+            Some(p) => {
+                let mut k = 0;
+                for (r, sigma) in p.residuals.iter().zip(&self.noise) {
+                    for e in r {
+                        if k < out.len() {
+                            let z = e / sigma;
+                            out[k] = if z.is_finite() { z } else { 1e6 };
+                        }
+                        k += 1;
+                    }
+                }
+            }
+            None => out.iter_mut().for_each(|o| *o = 1e6),
+        }
+    }
+
+    fn sum_of_squares(&self, params: &WristParams) -> f64 {
+        let mut out = vec![0.0; self.n_fit];
+        self.residuals(params, &mut out);
+        out.iter().map(|e| e * e).sum()
+    }
+
+    fn score(&self, params: WristParams, values: Values) -> Option<Scored> {
+        let finite = |p: &Prediction| p.residuals.iter().flatten().all(|e| e.is_finite());
+        let fit = self.predict(&params, self.fit.clone()).filter(finite)?;
+        let validation = self
+            .predict(&params, self.validation.clone())
+            .filter(finite)?;
+        Some(Scored {
+            params,
+            values,
+            fit_sum_of_squares: self.sum_of_squares(&params),
+            fitted_count: 0,
+            fit,
+            validation,
+        })
+    }
+
+    /// Levenberg-Marquardt on `names` from each start, best kept.
+    fn calibrate(
+        &self,
+        base: &WristParams,
+        names: &[String],
+        starts: &[Vec<f64>],
+        patience: usize,
+    ) -> (WristParams, Vec<f64>) {
+        let residual = |theta: &[f64], out: &mut [f64]| {
+            self.residuals(&with_values(base, names, theta), out);
+        };
+        let fits: Vec<fit::Fit> = starts
+            .par_iter()
+            .map(|start| {
+                let parameters: Vec<Parameter> = names
+                    .iter()
+                    .zip(start)
+                    .map(|(n, &s)| Parameter::non_negative(n, s, s.abs().max(1e-12)))
+                    .collect();
+                least_squares_with(&residual, self.n_fit, &parameters, STEP, patience)
+            })
+            .collect();
+        let best = fits
+            .into_iter()
+            .min_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares))
+            .expect("a start");
+        (with_values(base, names, &best.params), best.params)
+    }
+}
+
+/// Sample index of the first time at or after `t`.
+fn index_at(times: &[f64], t: f64) -> usize {
+    times.partition_point(|&s| s < t)
+}
+
+/// The axes of `record` with a measured position, and whether all have pressures.
+fn measured_axes(record: &Record) -> (Vec<usize>, bool) {
+    let axes: Vec<usize> = (0..2)
+        .filter(|&i| {
+            record
+                .column(&format!("{}.position", AXIS_NAMES[i]))
+                .is_some()
+        })
+        .collect();
+    let pressures = axes
+        .iter()
+        .all(|&i| AxisSignals::from_record(record, i).is_some());
+    (axes, pressures)
+}
+
+/// Equation-error start (eq. 9 regression on the fit window) for the baseline friction of
+/// each axis, kept within a factor 2 of the rig's values.
+fn equation_error_start(
+    record: &Record,
+    fit_end: usize,
+    params: &WristParams,
+    names: &[String],
+) -> Option<Vec<f64>> {
+    let mut start: Vec<f64> = names.iter().map(|n| value_of(params, n)).collect();
+    for (i, prefix) in AXIS_NAMES.iter().enumerate() {
+        let Some(signals) = AxisSignals::from_record(record, i) else {
+            continue;
+        };
+        let cut = |v: &[f64]| v[..fit_end].to_vec();
+        let part = AxisSignals {
+            reference: cut(&signals.reference),
+            load: cut(&signals.load),
+            position: cut(&signals.position),
+            p1: cut(&signals.p1),
+            p2: cut(&signals.p2),
+        };
+        let times = &record.times[..fit_end];
+        let analysis = piston_forces(&part.data(times), params, i, &EquationSettings::default())?;
+        for base in CALIBRATED {
+            let name = format!("{prefix}.{base}");
+            let Some(j) = names.iter().position(|n| *n == name) else {
+                continue;
+            };
+            if let Some(term) = analysis.term(&format!("baseline:{base}")) {
+                let nominal = start[j];
+                start[j] = (nominal + term.coefficient).clamp(0.5 * nominal, 2.0 * nominal);
+            }
+        }
+    }
+    Some(start)
+}
+
+/// The names of `candidate`'s strength parameter on the measured axes.
+fn candidate_names(candidate: &Candidate, axes: &[usize]) -> Vec<String> {
+    if candidate.per_axis {
+        axes.iter()
+            .map(|&i| format!("{}.{}", AXIS_NAMES[i], candidate.parameter))
+            .collect()
+    } else {
+        vec![candidate.parameter.to_string()]
+    }
+}
+
+/// A moderate strength of the candidate, where its sensitivity is taken for the ranking:
+/// the geometric (or arithmetic) middle of its range, a tenth of the way for rates.
+fn probe(candidate: &Candidate) -> f64 {
+    let (lo, hi) = candidate.range;
+    match candidate.scale {
+        Scale::Logarithmic => (lo * hi).sqrt(),
+        Scale::Linear => 0.1 * hi,
+    }
+}
+
+/// Runs the identification on `record` from the rig parameters `rig`.
+pub fn identify(
+    record: &Record,
+    rig: &WristParams,
+    options: &Options,
+) -> Result<Identification, String> {
+    let times = &record.times;
+    let (axes, pressures) = measured_axes(record);
+    if axes.is_empty() {
+        return Err("no measured position column (x.position or y.position): \
+             identification compares the model's sensor position with it"
+            .to_string());
+    }
+    let (t0, t1) = (times[0], times[times.len() - 1]);
+    let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
+    let fit = 0..split;
+    let validation = split..times.len();
+    let probe_prediction = predict(
+        record,
+        rig,
+        crate::solver::SolverSettings::default(),
+        &options.shooting,
+        fit.clone(),
+    )
+    .zip(predict(
+        record,
+        rig,
+        crate::solver::SolverSettings::default(),
+        &options.shooting,
+        validation.clone(),
+    ))
+    .ok_or_else(|| {
+        format!(
+            "the record is too short: {} samples, both the fit ({:.0} %) and the validation \
+             window need more than {} samples",
+            times.len(),
+            100.0 * options.fit_fraction,
+            options.shooting.horizon + 2 * options.shooting.half_window + 1
+        )
+    })?;
+    let columns = probe_prediction.0.columns.clone();
+    let noise: Vec<f64> = columns
+        .iter()
+        .map(|c| noise_level(record.column(c).expect("a measured column")))
+        .collect();
+    let problem = Problem {
+        record,
+        options,
+        n_fit: probe_prediction.0.residuals.iter().map(Vec::len).sum(),
+        fit,
+        validation,
+        noise: noise.clone(),
+    };
+    let mut method = vec![
+        format!(
+            "multiple shooting: restart from the measured state every {} samples, prediction \
+             error per measured column; residuals divided by each column's noise level \
+             (median absolute second difference / (0.6745 sqrt 6)): {}",
+            options.shooting.horizon,
+            columns
+                .iter()
+                .zip(&noise)
+                .map(|(c, s)| format!("{c} {s:.3e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+        if pressures {
+            "pressures measured: valves reconstructed from position, reference and carrier; \
+             baseline start from the equation error of eq. (9), then Levenberg-Marquardt on \
+             the multiple-shooting error"
+                .to_string()
+        } else {
+            "position only: chamber pressures carried over by the model between restarts \
+             (the model as observer); Levenberg-Marquardt from the rig values and from all \
+             +20 %"
+                .to_string()
+        },
+    ];
+
+    // Step 2: the baseline.
+    let names: Vec<String> = axes
+        .iter()
+        .flat_map(|&i| CALIBRATED.map(|p| format!("{}.{p}", AXIS_NAMES[i])))
+        .collect();
+    let nominal: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+    let second = if pressures {
+        equation_error_start(record, split, rig, &names)
+    } else {
+        None
+    }
+    .unwrap_or_else(|| nominal.iter().map(|v| 1.2 * v).collect());
+    let (calibrated, values) = problem.calibrate(rig, &names, &[nominal.clone(), second], 12);
+    method.push(format!(
+        "baseline calibrated on the fit window: {}",
+        names
+            .iter()
+            .zip(nominal.iter().zip(&values))
+            .map(|(n, (a, b))| format!("{n} {a:.4} -> {b:.4}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
+    let base_values: Values = names.iter().cloned().zip(values.clone()).collect();
+    let mut baseline = problem
+        .score(calibrated, base_values.clone())
+        .ok_or("the calibrated baseline cannot be simulated")?;
+    baseline.fitted_count = names.len();
+
+    // Step 3: rank by the share of the residual each candidate's sensitivity explains
+    // beyond the baseline parameters' own sensitivities (score test, linearised).
+    let residual_at = |p: &WristParams| {
+        let mut out = vec![0.0; problem.n_fit];
+        problem.residuals(p, &mut out);
+        out
+    };
+    let r0 = residual_at(&calibrated);
+    let base_sens: Vec<Vec<f64>> = (0..names.len())
+        .into_par_iter()
+        .map(|j| {
+            let mut v = values.clone();
+            v[j] *= 1.0 + 5.0 * STEP;
+            let r = residual_at(&with_values(&calibrated, &names, &v));
+            r.iter().zip(&r0).map(|(a, b)| a - b).collect()
+        })
+        .collect();
+    let explained_base = residual::explained_fraction(&r0, &base_sens);
+    let scores: Vec<f64> = LIBRARY
+        .par_iter()
+        .map(|c| {
+            let cnames = candidate_names(c, &axes);
+            let p = with_fixed(c, &calibrated, &cnames, probe(c));
+            let r = residual_at(&p);
+            let mut regressors = base_sens.clone();
+            regressors.push(r.iter().zip(&r0).map(|(a, b)| a - b).collect());
+            (residual::explained_fraction(&r0, &regressors) - explained_base).max(0.0)
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..LIBRARY.len()).collect();
+    order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
+    let mut ranks = vec![0; LIBRARY.len()];
+    for (r, &i) in order.iter().enumerate() {
+        ranks[i] = r + 1;
+    }
+
+    // Step 4: each candidate, with the baseline's parameters.
+    let fitted: Vec<FittedCandidate> = LIBRARY
+        .par_iter()
+        .zip(scores.par_iter())
+        .filter_map(|(c, &score)| {
+            let scored = fit_candidate(&problem, c, &axes, &calibrated, &names, &values)?;
+            Some(FittedCandidate {
+                candidate: *c,
+                scored,
+                residual_score: score,
+            })
+        })
+        .collect();
+    let fitted_ranks: Vec<usize> = fitted
+        .iter()
+        .map(|f| {
+            ranks[LIBRARY
+                .iter()
+                .position(|c| c.effect == f.candidate.effect)
+                .expect("from the library")]
+        })
+        .collect();
+
+    // Step 5: decide.
+    let base_score = score_of(&baseline, &noise, options.criteria.whiteness_lags);
+    let candidate_scores: Vec<Score> = fitted
+        .iter()
+        .map(|f| score_of(&f.scored, &noise, options.criteria.whiteness_lags))
+        .collect();
+    let (accepted, verdicts) = report::decide(&options.criteria, &base_score, &candidate_scores);
+    Ok(Identification {
+        times: times.clone(),
+        columns,
+        noise,
+        fit_window: [t0, times[split.saturating_sub(1)]],
+        validation_window: [times[split.min(times.len() - 1)], t1],
+        pressures,
+        baseline,
+        candidates: fitted,
+        accepted,
+        verdicts,
+        ranks: fitted_ranks,
+        method,
+    })
+}
+
+/// `params` with candidate `c` at `value` on `names` (and its fixed companions).
+fn with_fixed(c: &Candidate, params: &WristParams, names: &[String], value: f64) -> WristParams {
+    let on = c.apply(params, value);
+    // `apply` sets every axis; keep unmeasured axes as they were except for the companions.
+    let values = vec![value; names.len()];
+    let mut out = with_values(&on, names, &values);
+    for (i, prefix) in AXIS_NAMES.iter().enumerate() {
+        let name = format!("{prefix}.{}", c.parameter);
+        if c.per_axis && !names.contains(&name) {
+            out = with_values(&out, &[name.clone()], &[value_of(params, &name)]);
+        }
+        let _ = i;
+    }
+    out
+}
+
+/// Candidate `c`: a grid over its strength with the baseline held, then Levenberg-Marquardt
+/// on its strength and the baseline parameters together, from the best grid point.
+fn fit_candidate(
+    problem: &Problem,
+    c: &Candidate,
+    axes: &[usize],
+    calibrated: &WristParams,
+    names: &[String],
+    values: &[f64],
+) -> Option<Scored> {
+    let cnames = candidate_names(c, axes);
+    let (lo, hi) = c.range;
+    let points = 7;
+    let grid: Vec<f64> = (0..points)
+        .map(|k| {
+            let u = k as f64 / (points - 1) as f64;
+            match c.scale {
+                Scale::Logarithmic => (lo.ln() + u * (hi.ln() - lo.ln())).exp(),
+                Scale::Linear => lo + u * (hi - lo),
+            }
+        })
+        .collect();
+    let best = grid
+        .iter()
+        .map(|&v| (v, problem.sum_of_squares(&with_fixed(c, calibrated, &cnames, v))))
+        .min_by(|a, b| a.1.total_cmp(&b.1))?
+        .0;
+    let start_params = with_fixed(c, calibrated, &cnames, best);
+    let mut all_names: Vec<String> = cnames.clone();
+    all_names.extend(names.iter().cloned());
+    let mut start = vec![best; cnames.len()];
+    start.extend_from_slice(values);
+    // The candidate's strength stays in its plausible range (a line volume beyond the
+    // dead volume has no meaning, and the model would not run).
+    let clamp = |theta: &[f64]| -> Vec<f64> {
+        theta
+            .iter()
+            .enumerate()
+            .map(|(j, &v)| if j < cnames.len() { v.clamp(lo, hi) } else { v })
+            .collect()
+    };
+    let residual = |theta: &[f64], out: &mut [f64]| {
+        problem.residuals(&with_values(&start_params, &all_names, &clamp(theta)), out);
+    };
+    let typical = match c.scale {
+        Scale::Logarithmic => best,
+        Scale::Linear => 0.1 * (hi - lo),
+    };
+    let parameters: Vec<Parameter> = all_names
+        .iter()
+        .zip(&start)
+        .enumerate()
+        .map(|(j, (n, &s))| {
+            if j < cnames.len() && c.scale == Scale::Linear {
+                Parameter::free(n, s, typical)
+            } else if j < cnames.len() {
+                Parameter::non_negative(n, s, typical)
+            } else {
+                Parameter::non_negative(n, s, s.abs().max(1e-12))
+            }
+        })
+        .collect();
+    let fit = least_squares_with(&residual, problem.n_fit, &parameters, STEP, 3);
+    let theta = clamp(&fit.params);
+    let params = with_values(&start_params, &all_names, &theta);
+    let values: Values = all_names.iter().cloned().zip(theta).collect();
+    let mut scored = problem.score(params, values)?;
+    scored.fitted_count = all_names.len();
+    Some(scored)
+}
+
+/// Per-column RMSE of a prediction, SI.
+pub fn rmse(p: &Prediction) -> Values {
+    p.rms().into_iter().collect()
+}
+
+/// Per-column whiteness fraction, mean r_k^2 and autocorrelation of the residual.
+pub fn whiteness(p: &Prediction, lags: usize) -> (Values, Values, std::collections::BTreeMap<String, Vec<f64>>) {
+    let mut fraction = Values::new();
+    let mut mean_square = Values::new();
+    let mut acf = std::collections::BTreeMap::new();
+    for (c, name) in p.columns.iter().enumerate() {
+        let segments = p.segments(c);
+        let w = residual::whiteness(&segments, lags);
+        fraction.insert(name.clone(), w.fraction_inside);
+        mean_square.insert(name.clone(), w.mean_square);
+        acf.insert(name.clone(), residual::autocorrelation(&segments, lags));
+    }
+    (fraction, mean_square, acf)
+}
+
+/// The decision rule's view of a model: noise-normalised validation RMSE averaged over the
+/// columns, BIC on the fit window, mean whiteness over the columns.
+pub fn score_of(s: &Scored, noise: &[f64], lags: usize) -> Score {
+    let rms = s.validation.rms();
+    let validation_rmse =
+        rms.iter().zip(noise).map(|((_, e), n)| e / n).sum::<f64>() / rms.len().max(1) as f64;
+    let (fraction, mean_square, _) = whiteness(&s.validation, lags);
+    let mean = |v: &Values| v.values().sum::<f64>() / v.len().max(1) as f64;
+    let n: usize = s.fit.residuals.iter().map(Vec::len).sum();
+    Score {
+        validation_rmse,
+        bic: fit::bic(s.fit_sum_of_squares, n, s.fitted_count),
+        whiteness: mean(&fraction),
+        mean_square_autocorrelation: mean(&mean_square),
+    }
+}
