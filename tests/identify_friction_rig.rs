@@ -109,7 +109,9 @@ fn check_seal(seal: &str) {
     // 7 bar), so the fitted running-friction level must too: Fcoul + c_c p rises from 1 to
     // 7 bar, or the breakaway level Fstic + c_s p does.
     let parameters = &report["after"]["parameters"];
-    let c_c = parameters["x.friction_pressure_coefficient"].as_f64().unwrap();
+    let c_c = parameters["x.friction_pressure_coefficient"]
+        .as_f64()
+        .unwrap();
     let c_s = parameters["x.stiction_pressure_coefficient"]
         .as_f64()
         .unwrap();

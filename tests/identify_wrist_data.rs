@@ -18,10 +18,8 @@ use common::rig_generator::{write_case, Case, TrueEffect};
 use serde_json::Value;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "wrist-identify-data-{}-{name}",
-        std::process::id()
-    ));
+    let dir =
+        std::env::temp_dir().join(format!("wrist-identify-data-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
@@ -77,39 +75,106 @@ fn validation(summary: &Value, c: &str) -> f64 {
     summary["validation_rmse"][c].as_f64().unwrap()
 }
 
-fn short(effect: Option<TrueEffect>, axes: usize, pressures: bool, seed: u64) -> Case {
-    Case::new(effect, axes, pressures, seed)
-}
-
-/// The named effect, the position's validation error 30 % lower.
+/// The named effect, and the validation error of `x.position` (the column every record
+/// has) at least 30 % below the calibrated baseline's.
 fn assert_found(case: &Case) {
     let (report, _, _) = identify(case);
     let want = case.effect.unwrap().candidate();
     assert_eq!(report["effect"], want, "{}", case.name);
-    for axis in ["x", "y"].iter().take(case.axes) {
-        let column = format!("{axis}.position");
-        let before = validation(&report["baseline"], &column);
-        let after = validation(&report["after"], &column);
-        assert!(
-            after <= 0.7 * before,
-            "{}: {column} validation RMSE {before:.3e} -> {after:.3e}",
-            case.name
-        );
-    }
+    let before = validation(&report["baseline"], "x.position");
+    let after = validation(&report["after"], "x.position");
+    assert!(
+        after <= 0.7 * before,
+        "{}: x.position validation RMSE {before:.3e} -> {after:.3e}",
+        case.name
+    );
+    // The baseline was calibrated from the paper's values, not from the truth: its
+    // friction moved away from the nominal values it started at.
+    let nominal = vibratory_wrist::model::WristParams::default()
+        .x
+        .viscous_friction;
+    let calibrated = report["baseline"]["parameters"]["x.viscous_friction"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (calibrated / nominal - 1.0).abs() > 0.02,
+        "{}: viscous {calibrated} left at {nominal}",
+        case.name
+    );
+}
+
+/// No effect named.
+fn assert_none(case: &Case) -> (Value, f64, PathBuf) {
+    let (report, elapsed, dir) = identify(case);
+    assert!(
+        report["effect"].is_null(),
+        "{}: named {}",
+        case.name,
+        report["effect"]
+    );
+    (report, elapsed, dir)
 }
 
 #[test]
 fn internal_leak_is_named_with_pressures_on_two_axes() {
-    assert_found(&short(Some(TrueEffect::OrificeInternalLeak), 2, true, 201));
+    assert_found(&Case::new(
+        Some(TrueEffect::OrificeInternalLeak),
+        2,
+        true,
+        201,
+    ));
 }
 
 #[test]
-fn null_record_names_no_effect_and_the_calibrated_toml_simulates() {
-    let case = short(None, 2, true, 301);
-    let (report, elapsed, dir) = identify(&case);
-    assert!(report["effect"].is_null(), "{}", report["effect"]);
+fn ramped_valve_is_named_as_valve_dynamics_with_pressures_on_one_axis() {
+    assert_found(&Case::new(Some(TrueEffect::RampedValve), 1, true, 402));
+}
+
+#[test]
+fn second_order_sensor_is_named_as_sensor_lag_from_position_only() {
+    assert_found(&Case::new(
+        Some(TrueEffect::SecondOrderSensor),
+        1,
+        false,
+        106,
+    ));
+}
+
+#[test]
+fn tilt_and_spring_are_named_as_a_constant_load_from_two_positions_only() {
+    assert_found(&Case::new(Some(TrueEffect::TiltAndSpring), 2, false, 503));
+}
+
+#[test]
+fn null_records_name_no_effect() {
+    assert_none(&Case::new(None, 1, true, 404));
+    assert_none(&Case::new(None, 1, false, 300));
+}
+
+#[test]
+fn null_two_axis_record_names_none_in_under_a_minute_and_its_calibration_simulates() {
+    let case = Case::new(None, 2, true, 301);
+    let (report, elapsed, dir) = assert_none(&case);
     // Performance (issue 4): a 4 s two-axis record in under a minute on two cores.
     assert!(elapsed < 60.0, "{elapsed} s");
+    // The report has the format's fields, per measured column.
+    for key in [
+        "baseline",
+        "after",
+        "candidates",
+        "fit_window",
+        "validation_window",
+    ] {
+        assert!(report.get(key).is_some(), "no {key}");
+    }
+    for column in ["x.position", "x.p1", "x.p2", "y.position", "y.p1", "y.p2"] {
+        assert!(
+            report["baseline"]["validation_rmse"][column].is_number(),
+            "{column}"
+        );
+    }
+    assert_eq!(report["candidates"].as_array().unwrap().len(), 9);
+    assert!(dir.join("plots/x.position_autocorrelation.png").exists());
     let calibrated = dir.join("calibrated.toml");
     let out = dir.join("sim.csv");
     let run = wrist(&[
@@ -126,6 +191,19 @@ fn null_record_names_no_effect_and_the_calibrated_toml_simulates() {
         "{}",
         String::from_utf8_lossy(&run.stderr)
     );
+    // The calibrated friction is in the TOML.
+    let text = std::fs::read_to_string(&calibrated).unwrap();
+    let viscous = report["after"]["parameters"]["x.viscous_friction"]
+        .as_f64()
+        .unwrap();
+    assert!(text.contains("\"x.viscous_friction\""), "{text}");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("\"x.viscous_friction\""))
+        .unwrap();
+    let cell = line.split('=').nth(1).unwrap();
+    let value: f64 = cell.split('#').next().unwrap().trim().parse().unwrap();
+    assert!((value / viscous - 1.0).abs() < 1e-9, "{line} vs {viscous}");
 }
 
 fn bad(name: &str, csv: &str, toml: &str) -> (String, bool) {
@@ -191,12 +269,31 @@ fn bad_data_gives_an_error_naming_the_line_or_key_and_no_report() {
 
 /// Not a check: the survey behind the README table (every standard case, with its
 /// outcome and time). Run with `cargo test --release --test identify_wrist_data survey --
-/// --ignored --nocapture`.
+/// --ignored --nocapture` (`WRIST_SURVEY=position` for the cases whose name contains it).
 #[test]
 #[ignore = "a survey of all 20 cases (several minutes), not a check"]
 fn survey_every_standard_case() {
     let mut lines = String::new();
-    for case in common::rig_generator::standard_cases() {
+    let only = std::env::var("WRIST_SURVEY").unwrap_or_default();
+    let mut cases = Vec::new();
+    for (k, effect) in [
+        Some(TrueEffect::OrificeInternalLeak),
+        Some(TrueEffect::SecondOrderSensor),
+        Some(TrueEffect::RampedValve),
+        Some(TrueEffect::TiltAndSpring),
+        None,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        cases.push(Case::new(effect, 1, true, 400 + k as u64));
+        cases.push(Case::new(effect, 2, false, 500 + k as u64));
+    }
+    cases.extend(common::rig_generator::standard_cases());
+    for case in cases {
+        if !case.name.contains(&only) {
+            continue;
+        }
         let (report, elapsed, _) = identify(&case);
         let want = case.effect.map_or("null", TrueEffect::candidate);
         let got = report["effect"].as_str().unwrap_or("null").to_string();

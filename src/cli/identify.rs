@@ -65,7 +65,10 @@ fn wrist_data(args: &Args) -> Result<(), String> {
     use crate::identify::wrist::output::write_plots;
     use crate::identify::wrist::pipeline::{identify, Options};
     let data = args.data.as_ref().expect("clap: --data");
-    let config = args.config.as_ref().expect("clap: --config requires --data");
+    let config = args
+        .config
+        .as_ref()
+        .expect("clap: --config requires --data");
     let record = crate::io::data::load(data).map_err(|e| e.to_string())?;
     let configuration = crate::io::rig::load(config).map_err(|e| e.to_string())?;
     if record.times.is_empty() {

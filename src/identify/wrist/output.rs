@@ -60,7 +60,10 @@ impl Identification {
             .iter()
             .filter(|c| Some(c.effect.as_str()) != self.effect())
             .collect();
-        others.sort_by(|a, b| b.validation_improvement.total_cmp(&a.validation_improvement));
+        others.sort_by(|a, b| {
+            b.validation_improvement
+                .total_cmp(&a.validation_improvement)
+        });
         let best = candidates
             .iter()
             .map(|c| c.validation_improvement)
@@ -82,10 +85,13 @@ impl Identification {
             baseline: summary(&self.baseline, lags),
             residual_correlations: correlations(self),
             candidates,
-            criteria: crate::identify::report::Criteria {
-                whiteness_lags: lags,
-                ..Default::default()
-            },
+            criteria: super::pipeline::criteria_for(
+                &crate::identify::report::Criteria {
+                    whiteness_lags: lags,
+                    ..Default::default()
+                },
+                self.pressures,
+            ),
             effect: self.effect().map(str::to_string),
             after: summary(self.after(), lags),
             confidence: Confidence {

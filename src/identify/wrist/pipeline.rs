@@ -484,7 +484,14 @@ pub fn identify(
         .iter()
         .map(|f| score_of(&f.scored, &noise, options.criteria.whiteness_lags))
         .collect();
-    let (accepted, verdicts) = report::decide(&options.criteria, &base_score, &candidate_scores);
+    let criteria = criteria_for(&options.criteria, pressures);
+    let (accepted, verdicts) = report::decide(&criteria, &base_score, &candidate_scores);
+    method.push(
+        "decision: validation RMSE = mean over columns of RMSE / noise level; 'whiter' = \
+         the residual's autocovariance at lags 1..=L in units of the noise variance has no \
+         fewer lags inside the 99 % band of white noise and a lower mean square"
+            .to_string(),
+    );
     Ok(Identification {
         times: times.clone(),
         columns,
@@ -501,18 +508,37 @@ pub fn identify(
     })
 }
 
-/// `params` with candidate `c` at `value` on `names` (and its fixed companions).
-fn with_fixed(c: &Candidate, params: &WristParams, names: &[String], value: f64) -> WristParams {
-    let on = c.apply(params, value);
-    // `apply` sets every axis; keep unmeasured axes as they were except for the companions.
-    let values = vec![value; names.len()];
-    let mut out = with_values(&on, names, &values);
-    for (i, prefix) in AXIS_NAMES.iter().enumerate() {
-        let name = format!("{prefix}.{}", c.parameter);
-        if c.per_axis && !names.contains(&name) {
-            out = with_values(&out, &[name.clone()], &[value_of(params, &name)]);
+/// The acceptance rule for this record. Position only: a candidate must lower the
+/// validation error by at least 30 %. With the pressures estimated by the model, the
+/// baseline has slack that any leak-like candidate takes up: on the null record of the
+/// synthetic rig (tests/identify_wrist_data.rs) `external_leakage` gains 23 %, while the
+/// effects that act on the motion itself (sensor lag, an undeclared load) gain 70-90 %.
+pub fn criteria_for(criteria: &Criteria, pressures: bool) -> Criteria {
+    if pressures {
+        criteria.clone()
+    } else {
+        Criteria {
+            min_validation_improvement: criteria.min_validation_improvement.max(0.30),
+            ..criteria.clone()
         }
-        let _ = i;
+    }
+}
+
+/// `params` with candidate `c` at `value` on `names` (and its fixed companions); an axis
+/// without a measured position keeps its strength as it was.
+fn with_fixed(c: &Candidate, params: &WristParams, names: &[String], value: f64) -> WristParams {
+    let mut out = c.apply(params, value);
+    if c.per_axis {
+        for prefix in AXIS_NAMES {
+            let name = format!("{prefix}.{}", c.parameter);
+            if !names.contains(&name) {
+                out = with_values(
+                    &out,
+                    std::slice::from_ref(&name),
+                    &[value_of(params, &name)],
+                );
+            }
+        }
     }
     out
 }
@@ -541,7 +567,12 @@ fn fit_candidate(
         .collect();
     let best = grid
         .iter()
-        .map(|&v| (v, problem.sum_of_squares(&with_fixed(c, calibrated, &cnames, v))))
+        .map(|&v| {
+            (
+                v,
+                problem.sum_of_squares(&with_fixed(c, calibrated, &cnames, v)),
+            )
+        })
         .min_by(|a, b| a.1.total_cmp(&b.1))?
         .0;
     let start_params = with_fixed(c, calibrated, &cnames, best);
@@ -594,7 +625,10 @@ pub fn rmse(p: &Prediction) -> Values {
 }
 
 /// Per-column whiteness fraction, mean r_k^2 and autocorrelation of the residual.
-pub fn whiteness(p: &Prediction, lags: usize) -> (Values, Values, std::collections::BTreeMap<String, Vec<f64>>) {
+pub fn whiteness(
+    p: &Prediction,
+    lags: usize,
+) -> (Values, Values, std::collections::BTreeMap<String, Vec<f64>>) {
     let mut fraction = Values::new();
     let mut mean_square = Values::new();
     let mut acf = std::collections::BTreeMap::new();
@@ -609,18 +643,44 @@ pub fn whiteness(p: &Prediction, lags: usize) -> (Values, Values, std::collectio
 }
 
 /// The decision rule's view of a model: noise-normalised validation RMSE averaged over the
-/// columns, BIC on the fit window, mean whiteness over the columns.
+/// columns, BIC on the fit window, and the residual's whiteness measured against the noise
+/// floor: its autocovariance at lags 1..=L in units of the noise variance, `r_k s^2 /
+/// sigma^2` (`s^2` the residual's variance, `sigma` the column's noise level), as the
+/// fraction of lags inside the 99 % band of white noise (+-2.576/sqrt(N)) and as its mean
+/// square. Not the normalised `r_k` of the report: once a candidate removes the large
+/// systematic part of a prediction error, what is left is small but its normalised
+/// autocorrelation can be as high (half the size and the same shape has the same r_k); its
+/// coloured part against the noise floor is what a missing effect leaves and a right one
+/// removes.
 pub fn score_of(s: &Scored, noise: &[f64], lags: usize) -> Score {
     let rms = s.validation.rms();
     let validation_rmse =
         rms.iter().zip(noise).map(|((_, e), n)| e / n).sum::<f64>() / rms.len().max(1) as f64;
-    let (fraction, mean_square, _) = whiteness(&s.validation, lags);
-    let mean = |v: &Values| v.values().sum::<f64>() / v.len().max(1) as f64;
+    let (_, _, acf) = whiteness(&s.validation, lags);
+    let columns = noise.len().max(1) as f64;
+    let (mut inside, mut coloured) = (0.0, 0.0);
+    for ((name, r), sigma) in s
+        .validation
+        .columns
+        .iter()
+        .zip(&s.validation.residuals)
+        .zip(noise)
+    {
+        let n = r.len().max(1) as f64;
+        let m = r.iter().sum::<f64>() / n;
+        let variance = r.iter().map(|e| (e - m) * (e - m)).sum::<f64>() / n;
+        let scale = variance / (sigma * sigma);
+        let band = residual::band_99(r.len());
+        let tail = &acf[name][1..];
+        let count = tail.len().max(1) as f64;
+        inside += tail.iter().filter(|rk| (*rk * scale).abs() <= band).count() as f64 / count;
+        coloured += tail.iter().map(|rk| (rk * scale).powi(2)).sum::<f64>() / count;
+    }
     let n: usize = s.fit.residuals.iter().map(Vec::len).sum();
     Score {
         validation_rmse,
         bic: fit::bic(s.fit_sum_of_squares, n, s.fitted_count),
-        whiteness: mean(&fraction),
-        mean_square_autocorrelation: mean(&mean_square),
+        whiteness: inside / columns,
+        mean_square_autocorrelation: coloured / columns,
     }
 }

@@ -65,8 +65,8 @@ impl PredictionError {
 struct Axis {
     index: usize,
     signals: AxisSignals,
-    /// Whether the chamber pressures were measured (restarted and scored) or not (carried
-    /// over from the previous prediction, the model acting as the observer).
+    /// Whether the chamber pressures were measured (scored) or not (estimated by
+    /// [`observe_pressures`]; the restarts use them all the same).
     pressures: bool,
     x: Vec<super::smoothing::Local>,
     p1: Vec<super::smoothing::Local>,
@@ -190,6 +190,10 @@ pub fn predict(
     if axes.is_empty() || last < first + s.horizon + 1 {
         return None;
     }
+    let mut axes = axes;
+    if axes.iter().any(|a| !a.pressures) {
+        observe_pressures(record, params, solver, &mut axes, h, last);
+    }
     let mut columns = Vec::new();
     for axis in &axes {
         let prefix = crate::variables::AXIS_NAMES[axis.index];
@@ -255,6 +259,50 @@ pub fn predict(
     Some(out)
 }
 
+/// The state reconstruction of a position-only axis: the model run over the record from its
+/// start with x, v (and the sensor, the PI integral and the valves) reset to the measured
+/// ones at every sample, its chamber pressures left free: they follow the valve flows and
+/// the volume changes of the measured motion (eq. 7 driven by measurement, a stable
+/// system that forgets its start within a few chamber time constants). The estimates at
+/// every sample replace the missing pressure columns for the restarts.
+fn observe_pressures(
+    record: &Record,
+    params: &WristParams,
+    solver: SolverSettings,
+    axes: &mut [Axis],
+    from: usize,
+    to: usize,
+) {
+    let times = &record.times;
+    let inputs = record.input_table();
+    let t0 = times[from];
+    let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
+    let mut estimates = vec![(Vec::new(), Vec::new()); axes.len()];
+    for (k, &t) in times.iter().enumerate().take(to).skip(from) {
+        let at = inputs.at(t);
+        if k > from {
+            sim.advance_to(t, &inputs);
+        }
+        for (axis, e) in axes.iter().zip(estimates.iter_mut()) {
+            if !axis.pressures {
+                let o = axis.index * AXIS_STATES;
+                e.0.push(sim.state.y[o + P1]);
+                e.1.push(sim.state.y[o + P2]);
+                restart(&mut sim, axis, k, &at);
+            }
+        }
+    }
+    for (axis, (p1, p2)) in axes.iter_mut().zip(estimates) {
+        if axis.pressures {
+            continue;
+        }
+        for (j, k) in (from..to).enumerate() {
+            axis.p1[k].value = p1[j];
+            axis.p2[k].value = p2[j];
+        }
+    }
+}
+
 /// Puts the measured state of `axis` at sample `k` into the simulation.
 fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::Inputs) {
     let model = &sim.wrist.axes[axis.index];
@@ -270,8 +318,8 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     let v = measured.rate + tau * measured.curvature;
     y[o + X] = x;
     y[o + V] = v;
-    if axis.pressures {
-        let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
+    let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
+    if p1 > 0.0 && p2 > 0.0 {
         (y[o + P1], y[o + P2]) = (p1, p2);
         (y[o + LINE1], y[o + LINE2]) = (p1, p2);
     }
