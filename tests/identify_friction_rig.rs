@@ -380,7 +380,7 @@ fn an_empty_file_is_an_error() {
 }
 
 #[test]
-fn wrist_records_are_not_yet_implemented_and_write_nothing() {
+fn a_missing_wrist_record_is_named_and_nothing_is_written() {
     let dir = scratch("wrist-data");
     let report = dir.join("report.json");
     let out = Command::new(env!("CARGO_BIN_EXE_wrist"))
@@ -391,7 +391,7 @@ fn wrist_records_are_not_yet_implemented_and_write_nothing() {
         .output()
         .unwrap();
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not yet implemented"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("m.csv"));
     assert!(!report.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }

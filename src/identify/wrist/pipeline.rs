@@ -12,7 +12,8 @@
 //!
 //! Calibrated baseline parameters, per measured axis: `coulomb_friction`,
 //! `stiction_friction`, `viscous_friction` (`params.rs` documents them as the uncertain
-//! ones: Fig. 4 gives friction for one rig and the viscous coefficient is not given).
+//! ones: Fig. 4 gives friction for one rig and the viscous coefficient is not given),
+//! bounded to [0.5, 2] times the rig's values.
 //! Held at their rig values: orifice area, valve delays and the Stribeck shape (the paper
 //! gives them; freeing them lets a baseline absorb leaks and line effects that the
 //! candidates must explain), the initial pressures (multiple shooting restarts from the
@@ -57,6 +58,14 @@ impl Default for Options {
 
 /// The baseline parameters calibrated on each measured axis.
 pub const CALIBRATED: [&str; 3] = ["coulomb_friction", "stiction_friction", "viscous_friction"];
+
+/// The calibrated baseline parameters stay within these factors of the rig's values: Fig. 4
+/// measured the friction on this rig, so a factor 2 either way is generous for another
+/// unit, and unbounded the friction and viscous coefficients trade against an undeclared
+/// load or leak (a Coulomb level of 0 and a viscous one 8 times the paper's on a tilted
+/// record), which the candidate fits then cannot undo.
+const BOUND_LOW: f64 = 0.5;
+const BOUND_HIGH: f64 = 2.0;
 
 /// Forward-difference step of the fits, in units of each parameter's magnitude.
 const STEP: f64 = 0.02;
@@ -149,9 +158,26 @@ struct Problem<'a> {
     validation: std::ops::Range<usize>,
     noise: Vec<f64>,
     n_fit: usize,
+    /// Bounds of the calibrated baseline parameters, by name.
+    bounds: Vec<(String, f64, f64)>,
 }
 
 impl Problem<'_> {
+    /// `theta` (values of `names`) with every calibrated baseline parameter inside its
+    /// bounds.
+    fn bounded(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
+        names
+            .iter()
+            .zip(theta)
+            .map(|(n, &v)| {
+                self.bounds
+                    .iter()
+                    .find(|b| b.0 == *n)
+                    .map_or(v, |b| v.clamp(b.1, b.2))
+            })
+            .collect()
+    }
+
     fn predict(&self, params: &WristParams, window: std::ops::Range<usize>) -> Option<Prediction> {
         predict(
             self.record,
@@ -213,7 +239,7 @@ impl Problem<'_> {
         patience: usize,
     ) -> (WristParams, Vec<f64>) {
         let residual = |theta: &[f64], out: &mut [f64]| {
-            self.residuals(&with_values(base, names, theta), out);
+            self.residuals(&with_values(base, names, &self.bounded(names, theta)), out);
         };
         let fits: Vec<fit::Fit> = starts
             .par_iter()
@@ -230,7 +256,8 @@ impl Problem<'_> {
             .into_iter()
             .min_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares))
             .expect("a start");
-        (with_values(base, names, &best.params), best.params)
+        let theta = self.bounded(names, &best.params);
+        (with_values(base, names, &theta), theta)
     }
 }
 
@@ -364,6 +391,7 @@ pub fn identify(
         fit,
         validation,
         noise: noise.clone(),
+        bounds: Vec::new(),
     };
     let mut method = vec![
         format!(
@@ -397,6 +425,12 @@ pub fn identify(
         .flat_map(|&i| CALIBRATED.map(|p| format!("{}.{p}", AXIS_NAMES[i])))
         .collect();
     let nominal: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+    let mut problem = problem;
+    problem.bounds = names
+        .iter()
+        .zip(&nominal)
+        .map(|(n, &v)| (n.clone(), BOUND_LOW * v, BOUND_HIGH * v))
+        .collect();
     let second = if pressures {
         equation_error_start(record, split, rig, &names)
     } else {
@@ -405,7 +439,8 @@ pub fn identify(
     .unwrap_or_else(|| nominal.iter().map(|v| 1.2 * v).collect());
     let (calibrated, values) = problem.calibrate(rig, &names, &[nominal.clone(), second], 12);
     method.push(format!(
-        "baseline calibrated on the fit window: {}",
+        "baseline calibrated on the fit window (bounds {BOUND_LOW}-{BOUND_HIGH} x the rig \
+         values): {}",
         names
             .iter()
             .zip(nominal.iter().zip(&values))
@@ -583,7 +618,8 @@ fn fit_candidate(
     // The candidate's strength stays in its plausible range (a line volume beyond the
     // dead volume has no meaning, and the model would not run).
     let clamp = |theta: &[f64]| -> Vec<f64> {
-        theta
+        let bounded = problem.bounded(&all_names, theta);
+        bounded
             .iter()
             .enumerate()
             .map(|(j, &v)| if j < cnames.len() { v.clamp(lo, hi) } else { v })
