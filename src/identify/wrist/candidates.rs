@@ -54,6 +54,9 @@ pub struct Candidate {
     pub scale: Scale,
     /// Fixed companions: (name, per_axis, value).
     pub fixed: &'static [(&'static str, bool, f64)],
+    /// Per-axis companions freed in the joint fit of the pipeline (`pipeline.rs`), with
+    /// their start values (0 in [`Candidate::apply`]).
+    pub free: &'static [(&'static str, f64)],
 }
 
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
@@ -67,6 +70,7 @@ pub const LIBRARY: [Candidate; 9] = [
         range: (1e-9, 1e-6),
         scale: Scale::Logarithmic,
         fixed: &[("supply_volume", false, 3e-5)],
+        free: &[],
     },
     Candidate {
         effect: "internal_leakage",
@@ -75,6 +79,7 @@ pub const LIBRARY: [Candidate; 9] = [
         range: (1e-13, 1e-9),
         scale: Scale::Logarithmic,
         fixed: &[],
+        free: &[],
     },
     Candidate {
         effect: "external_leakage",
@@ -83,6 +88,7 @@ pub const LIBRARY: [Candidate; 9] = [
         range: (1e-13, 1e-9),
         scale: Scale::Logarithmic,
         fixed: &[],
+        free: &[],
     },
     Candidate {
         effect: "heat_transfer",
@@ -91,6 +97,7 @@ pub const LIBRARY: [Candidate; 9] = [
         range: (1e-3, 1.0),
         scale: Scale::Logarithmic,
         fixed: &[],
+        free: &[],
     },
     Candidate {
         effect: "tube_dynamics",
@@ -99,6 +106,7 @@ pub const LIBRARY: [Candidate; 9] = [
         range: (2e-8, 6e-7),
         scale: Scale::Logarithmic,
         fixed: &[("tube_time_constant", true, 2.5e-3)],
+        free: &[],
     },
     Candidate {
         effect: "valve_dynamics",
@@ -107,6 +115,7 @@ pub const LIBRARY: [Candidate; 9] = [
         range: (1e-4, 2e-2),
         scale: Scale::Logarithmic,
         fixed: &[],
+        free: &[],
     },
     Candidate {
         effect: "sensor_lag",
@@ -115,6 +124,7 @@ pub const LIBRARY: [Candidate; 9] = [
         range: (1e-4, 2e-2),
         scale: Scale::Logarithmic,
         fixed: &[],
+        free: &[],
     },
     Candidate {
         effect: "constant_load",
@@ -123,6 +133,7 @@ pub const LIBRARY: [Candidate; 9] = [
         range: (-20.0, 20.0),
         scale: Scale::Linear,
         fixed: &[],
+        free: &[],
     },
     Candidate {
         effect: "pressure_dependent_friction",
@@ -131,6 +142,9 @@ pub const LIBRARY: [Candidate; 9] = [
         range: (1e-8, 1e-4),
         scale: Scale::Logarithmic,
         fixed: &[],
+        // The friction rig puts most of an O-ring's pressure dependence in the stiction
+        // level (c_s = 8.1e-6 against c_c = 0.9e-6 N/Pa): both are freed.
+        free: &[("stiction_pressure_coefficient", 1e-6)],
     },
 ];
 

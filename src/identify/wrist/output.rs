@@ -131,7 +131,7 @@ pub fn description(effect: &str) -> &'static str {
         "valve_dynamics" => "first-order spool travel after the delay, time constant tau_v",
         "sensor_lag" => "first-order gap sensor, time constant tau_s",
         "constant_load" => "an undeclared steady force F_c added to the load of eq. (9)",
-        "pressure_dependent_friction" => "Coulomb friction Fcoul + c_p (gauge P1 + gauge P2) in the Fig. 4 law",
+        "pressure_dependent_friction" => "Fcoul + c_p (gauge P1 + gauge P2) and Fstic + c_s (gauge P1 + gauge P2) in the Fig. 4 law",
         _ => "",
     }
 }

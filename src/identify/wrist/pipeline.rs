@@ -611,9 +611,19 @@ fn fit_candidate(
         .min_by(|a, b| a.1.total_cmp(&b.1))?
         .0;
     let start_params = with_fixed(c, calibrated, &cnames, best);
+    let companions: Vec<(String, f64)> = c
+        .free
+        .iter()
+        .flat_map(|&(name, start)| {
+            axes.iter()
+                .map(move |&i| (format!("{}.{name}", AXIS_NAMES[i]), start))
+        })
+        .collect();
     let mut all_names: Vec<String> = cnames.clone();
+    all_names.extend(companions.iter().map(|c| c.0.clone()));
     all_names.extend(names.iter().cloned());
     let mut start = vec![best; cnames.len()];
+    start.extend(companions.iter().map(|c| c.1));
     start.extend_from_slice(values);
     // The candidate's strength stays in its plausible range (a line volume beyond the
     // dead volume has no meaning, and the model would not run).
