@@ -8,7 +8,6 @@
 //! - [`plot`]: PNG plots.
 //! - [`search`]: the search for a chamferless hole: time-to-find, probability, coverage.
 //! - [`cli`]: the `wrist` command.
-//! - [`identify_wrist`]: equation-error identification on wrist data (issue 4).
 //! - [`variables`]: the one table of every parameter, input and output.
 //! - [`fmi`]: one FMU instance without the C ABI, the model description, state snapshots.
 //! - [`fmi2`], [`fmi3`]: the C ABI of FMI 2.0 and FMI 3.0 (the only `unsafe` code, with
@@ -20,7 +19,6 @@ pub mod fmi;
 pub mod fmi2;
 pub mod fmi3;
 pub mod identify;
-pub mod identify_wrist;
 pub mod io;
 pub mod model;
 pub mod plot;

@@ -109,8 +109,10 @@ fn check_seal(seal: &str) {
     // 7 bar), so the fitted running-friction level must too: Fcoul + c_c p rises from 1 to
     // 7 bar, or the breakaway level Fstic + c_s p does.
     let parameters = &report["after"]["parameters"];
-    let c_c = parameters["coulomb_pressure_coefficient"].as_f64().unwrap();
-    let c_s = parameters["stiction_pressure_coefficient"]
+    let c_c = parameters["x.friction_pressure_coefficient"]
+        .as_f64()
+        .unwrap();
+    let c_s = parameters["x.stiction_pressure_coefficient"]
         .as_f64()
         .unwrap();
     assert!(c_c + c_s > 0.0, "{seal}: {parameters}");
@@ -378,7 +380,7 @@ fn an_empty_file_is_an_error() {
 }
 
 #[test]
-fn wrist_records_are_not_yet_implemented_and_write_nothing() {
+fn a_missing_wrist_record_is_named_and_nothing_is_written() {
     let dir = scratch("wrist-data");
     let report = dir.join("report.json");
     let out = Command::new(env!("CARGO_BIN_EXE_wrist"))
@@ -389,7 +391,7 @@ fn wrist_records_are_not_yet_implemented_and_write_nothing() {
         .output()
         .unwrap();
     assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not yet implemented"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("m.csv"));
     assert!(!report.exists());
     let _ = std::fs::remove_dir_all(&dir);
 }

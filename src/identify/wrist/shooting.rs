@@ -1,0 +1,345 @@
+//! Multiple shooting: the model restarted from the measured state every few carrier
+//! periods and scored on how well it predicts the samples until the next restart.
+//!
+//! Over a whole record the simulated PWM switch times drift away from the measured ones
+//! and the output error stops measuring the model (issue 4: a 5 % friction error already
+//! puts the trajectory seven noise sigmas off). Over a short horizon from a measured state
+//! the prediction stays phase-locked, so its error measures the model's physics and is a
+//! smooth function of the parameters: the score to compare the baseline with each candidate
+//! and to polish the equation-error estimates. Restarting needs the full state, so the
+//! record must have the chamber pressures of the axes it scores; the position gives x and
+//! (smoothed) v, the valve reconstruction the PI integral and the valves with the
+//! transitions under way, and the effects' own states start at their equilibrium with the
+//! measured ones (sensor reading at x, line pressures at the chamber's, spools at their
+//! valve's state). The supply pressure and the chamber temperatures, which no rig measures,
+//! are carried over from the end of the previous prediction (Ps and Ts at the first).
+
+use super::equation_error::AxisSignals;
+use super::smoothing::local_quadratic;
+use super::valves::{reconstruct, ValveTrack};
+use crate::io::data::Record;
+use crate::model::axis::{
+    AXIS_STATES, INTEGRAL, LINE1, LINE2, P1, P2, SENSOR, SPOOL1, SPOOL2, T1, T2, V, X,
+};
+use crate::model::piston::Mode;
+use crate::model::WristParams;
+use crate::simulation::{InputSignal, Simulation};
+use crate::solver::SolverSettings;
+
+/// Settings of the multiple shooting.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// Samples predicted from each restart.
+    pub horizon: usize,
+    /// Half-width of the smoothing window for the restart states, samples.
+    pub half_window: usize,
+    /// Comparator grid of the valve reconstruction, s.
+    pub comparator_grid: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        // 30 samples of 3 ms: about 1.3 carrier periods at 14 Hz.
+        Self {
+            horizon: 30,
+            half_window: 2,
+            comparator_grid: 1e-4,
+        }
+    }
+}
+
+/// Root-mean-square prediction error per measured column, SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PredictionError {
+    pub rms: Vec<(String, f64)>,
+    /// Predicted samples per column.
+    pub samples: usize,
+}
+
+impl PredictionError {
+    pub fn of(&self, column: &str) -> Option<f64> {
+        self.rms.iter().find(|(c, _)| c == column).map(|(_, v)| *v)
+    }
+}
+
+struct Axis {
+    index: usize,
+    signals: AxisSignals,
+    /// Whether the chamber pressures were measured (scored) or not (estimated by
+    /// [`observe_pressures`]; the restarts use them all the same).
+    pressures: bool,
+    x: Vec<super::smoothing::Local>,
+    p1: Vec<super::smoothing::Local>,
+    p2: Vec<super::smoothing::Local>,
+    valves: ValveTrack,
+}
+
+/// The short predictions of a multiple-shooting run, per measured column.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prediction {
+    /// Measured columns scored (`x.position`, `x.p1`, ...).
+    pub columns: Vec<String>,
+    /// Sample index of every predicted sample (restart samples themselves excluded).
+    pub samples: Vec<usize>,
+    /// Per column: predicted values at `samples`.
+    pub predicted: Vec<Vec<f64>>,
+    /// Per column: predicted minus measured at `samples`.
+    pub residuals: Vec<Vec<f64>>,
+    /// Start of each prediction (segment) in `samples`.
+    pub segment_starts: Vec<usize>,
+}
+
+impl Prediction {
+    /// The residual of column `c` cut into its segments (for autocorrelations that do not
+    /// run across restarts).
+    pub fn segments(&self, c: usize) -> Vec<&[f64]> {
+        let r = &self.residuals[c];
+        let mut ends: Vec<usize> = self.segment_starts.iter().skip(1).copied().collect();
+        ends.push(r.len());
+        self.segment_starts
+            .iter()
+            .zip(ends)
+            .map(|(&a, b)| &r[a..b])
+            .collect()
+    }
+
+    /// Root-mean-square residual per column.
+    pub fn rms(&self) -> Vec<(String, f64)> {
+        self.columns
+            .iter()
+            .zip(&self.residuals)
+            .map(|(c, r)| {
+                let ms = r.iter().map(|e| e * e).sum::<f64>() / r.len().max(1) as f64;
+                (c.clone(), ms.sqrt())
+            })
+            .collect()
+    }
+}
+
+/// The multiple-shooting prediction error of `params` on `record`. `None` when no axis has
+/// its position measured, or the record is shorter than one horizon.
+pub fn prediction_error(
+    record: &Record,
+    params: &WristParams,
+    solver: SolverSettings,
+    s: &Settings,
+) -> Option<PredictionError> {
+    let p = predict(record, params, solver, s, 0..record.times.len())?;
+    Some(PredictionError {
+        rms: p.rms(),
+        samples: p.samples.len(),
+    })
+}
+
+/// The signals of axis `i` for shooting: position and pressures, or position only.
+fn axis_signals(record: &Record, i: usize) -> Option<(AxisSignals, bool)> {
+    if let Some(signals) = AxisSignals::from_record(record, i) {
+        return Some((signals, true));
+    }
+    let prefix = crate::variables::AXIS_NAMES[i];
+    let position = record.column(&format!("{prefix}.position"))?.to_vec();
+    let signals = AxisSignals {
+        reference: record.inputs.iter().map(|u| u.axes[i].reference).collect(),
+        load: record.inputs.iter().map(|u| u.axes[i].load).collect(),
+        p1: vec![0.0; position.len()],
+        p2: vec![0.0; position.len()],
+        position,
+    };
+    Some((signals, false))
+}
+
+/// Multiple shooting over the samples `window` of `record`: restarts every `horizon`
+/// samples from the measured state and predicts until the next restart. Axes with
+/// pressures restart from them; on a position-only axis x and v restart from the smoothed
+/// position and the chamber pressures (and every other unmeasured state) run on from the
+/// previous prediction, from the rig's initial pressures at the first: the model is the
+/// observer of what the rig does not measure. `None` when no axis has its position or the
+/// window is shorter than one horizon.
+pub fn predict(
+    record: &Record,
+    params: &WristParams,
+    solver: SolverSettings,
+    s: &Settings,
+    window: std::ops::Range<usize>,
+) -> Option<Prediction> {
+    let times = &record.times;
+    let h = s.half_window;
+    let axes: Vec<Axis> = (0..2)
+        .filter_map(|i| {
+            let (signals, pressures) = axis_signals(record, i)?;
+            let valves = reconstruct(
+                times,
+                &signals.reference,
+                &signals.position,
+                params.axis(i),
+                s.comparator_grid,
+            );
+            Some(Axis {
+                index: i,
+                pressures,
+                x: local_quadratic(times, &signals.position, h),
+                p1: local_quadratic(times, &signals.p1, h),
+                p2: local_quadratic(times, &signals.p2, h),
+                signals,
+                valves,
+            })
+        })
+        .collect();
+    let first = window.start.max(h);
+    let last = window.end.min(times.len().saturating_sub(h));
+    if axes.is_empty() || last < first + s.horizon + 1 {
+        return None;
+    }
+    let mut axes = axes;
+    if axes.iter().any(|a| !a.pressures) {
+        observe_pressures(record, params, solver, &mut axes, h, last);
+    }
+    let mut columns = Vec::new();
+    for axis in &axes {
+        let prefix = crate::variables::AXIS_NAMES[axis.index];
+        columns.push(format!("{prefix}.position"));
+        if axis.pressures {
+            columns.push(format!("{prefix}.p1"));
+            columns.push(format!("{prefix}.p2"));
+        }
+    }
+    let mut out = Prediction {
+        predicted: vec![Vec::new(); columns.len()],
+        residuals: vec![Vec::new(); columns.len()],
+        columns,
+        samples: Vec::new(),
+        segment_starts: Vec::new(),
+    };
+    let inputs = record.input_table();
+    let mut carried: Option<Vec<f64>> = None;
+    let mut start = first;
+    while start + s.horizon < last {
+        let t0 = times[start];
+        let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
+        if let Some(y) = &carried {
+            sim.state.y.copy_from_slice(y);
+        } else {
+            let ts = params.gas.supply_temperature;
+            for axis in &axes {
+                let o = axis.index * AXIS_STATES;
+                (sim.state.y[o + T1], sim.state.y[o + T2]) = (ts, ts);
+            }
+        }
+        for axis in &axes {
+            restart(&mut sim, axis, start, &inputs.at(t0));
+        }
+        out.segment_starts.push(out.samples.len());
+        for (k, &t) in times
+            .iter()
+            .enumerate()
+            .take(start + s.horizon + 1)
+            .skip(start + 1)
+        {
+            sim.advance_to(t, &inputs);
+            let o = sim.outputs(&inputs.at(t));
+            out.samples.push(k);
+            let mut c = 0;
+            for axis in &axes {
+                let a = o.axes[axis.index];
+                let mut push = |predicted: f64, measured: f64| {
+                    out.predicted[c].push(predicted);
+                    out.residuals[c].push(predicted - measured);
+                    c += 1;
+                };
+                push(a.sensor_position, axis.signals.position[k]);
+                if axis.pressures {
+                    push(a.p1, axis.signals.p1[k]);
+                    push(a.p2, axis.signals.p2[k]);
+                }
+            }
+        }
+        carried = Some(sim.state.y.to_vec());
+        start += s.horizon;
+    }
+    Some(out)
+}
+
+/// The state reconstruction of a position-only axis: the model run over the record from its
+/// start with x, v (and the sensor, the PI integral and the valves) reset to the measured
+/// ones at every sample, its chamber pressures left free: they follow the valve flows and
+/// the volume changes of the measured motion (eq. 7 driven by measurement, a stable
+/// system that forgets its start within a few chamber time constants). The estimates at
+/// every sample replace the missing pressure columns for the restarts.
+fn observe_pressures(
+    record: &Record,
+    params: &WristParams,
+    solver: SolverSettings,
+    axes: &mut [Axis],
+    from: usize,
+    to: usize,
+) {
+    let times = &record.times;
+    let inputs = record.input_table();
+    let t0 = times[from];
+    let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
+    let mut estimates = vec![(Vec::new(), Vec::new()); axes.len()];
+    for (k, &t) in times.iter().enumerate().take(to).skip(from) {
+        let at = inputs.at(t);
+        if k > from {
+            sim.advance_to(t, &inputs);
+        }
+        for (axis, e) in axes.iter().zip(estimates.iter_mut()) {
+            if !axis.pressures {
+                let o = axis.index * AXIS_STATES;
+                e.0.push(sim.state.y[o + P1]);
+                e.1.push(sim.state.y[o + P2]);
+                restart(&mut sim, axis, k, &at);
+            }
+        }
+    }
+    for (axis, (p1, p2)) in axes.iter_mut().zip(estimates) {
+        if axis.pressures {
+            continue;
+        }
+        for (j, k) in (from..to).enumerate() {
+            axis.p1[k].value = p1[j];
+            axis.p2[k].value = p2[j];
+        }
+    }
+}
+
+/// Puts the measured state of `axis` at sample `k` into the simulation.
+fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::Inputs) {
+    let model = &sim.wrist.axes[axis.index];
+    let half_stroke = model.piston.half_stroke;
+    let snapshot = axis.valves.snapshots[k];
+    let o = axis.index * AXIS_STATES;
+    let y = &mut sim.state.y;
+    let measured = axis.x[k];
+    // The rig records the sensor reading; under a first-order sensor lag the piston runs
+    // ahead of it: x = x_s + tau dx_s/dt (and v likewise).
+    let tau = model.effects.sensor_time_constant;
+    let x = (measured.value + tau * measured.rate).clamp(-half_stroke, half_stroke);
+    let v = measured.rate + tau * measured.curvature;
+    y[o + X] = x;
+    y[o + V] = v;
+    let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
+    if p1 > 0.0 && p2 > 0.0 {
+        (y[o + P1], y[o + P2]) = (p1, p2);
+        (y[o + LINE1], y[o + LINE2]) = (p1, p2);
+    }
+    y[o + INTEGRAL] = snapshot.integral;
+    y[o + SENSOR] = measured.value.clamp(-half_stroke, half_stroke);
+    y[o + SPOOL1] = f64::from(u8::from(snapshot.valves[0].open));
+    y[o + SPOOL2] = f64::from(u8::from(snapshot.valves[1].open));
+    let d = &mut sim.state.discrete[axis.index];
+    d.s1 = snapshot.s1;
+    (d.valve1, d.valve2) = (snapshot.valves[0], snapshot.valves[1]);
+    let state: [f64; AXIS_STATES] = y[o..o + AXIS_STATES].try_into().expect("axis state");
+    let input = inputs.axes[axis.index];
+    // A piston that hardly moves and that static friction can hold is stuck.
+    let held = model
+        .piston_at(&state)
+        .sticks(0.0, 0.0, model.drive(&state, input));
+    d.mode = if v.abs() < 2e-3 && held {
+        y[o + V] = 0.0;
+        Mode::Stick
+    } else {
+        Mode::Slip
+    };
+}

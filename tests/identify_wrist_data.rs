@@ -1,0 +1,312 @@
+//! `wrist identify --data` on synthetic rig records (tests/common/rig_generator.rs: a wrist
+//! of higher fidelity than the model, with one undeclared effect, baseline friction and
+//! viscous coefficients off the paper's, 2 um / 500 Pa noise, 3 ms sampling), through the
+//! built binary, starting from the paper's (nominal) parameters.
+//!
+//! Facts asserted (issue 4): the right effect is named, with a validation error at least
+//! 30 % below the calibrated baseline's; the null record (only parameter drift and noise)
+//! names none; a calibrated rig TOML is written that `wrist simulate --config` accepts; bad
+//! data give an error naming the line or key, a non-zero exit and no report.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::time::Instant;
+
+use common::rig_generator::{write_case, Case, TrueEffect};
+use serde_json::Value;
+
+fn scratch(name: &str) -> PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("wrist-identify-data-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn wrist(args: &[&std::ffi::OsStr]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_wrist"))
+        .args(args)
+        .output()
+        .expect("runs")
+}
+
+/// Runs `wrist identify` on `case`; returns the report, the elapsed time and the paths of
+/// the scratch directory.
+fn identify(case: &Case) -> (Value, f64, PathBuf) {
+    let dir = scratch(&case.name);
+    let (csv, toml) = write_case(case, &dir).unwrap();
+    let report = dir.join("report.json");
+    let calibrated = dir.join("calibrated.toml");
+    let plots = dir.join("plots");
+    let start = Instant::now();
+    let out = wrist(&[
+        "identify".as_ref(),
+        "--data".as_ref(),
+        csv.as_os_str(),
+        "--config".as_ref(),
+        toml.as_os_str(),
+        "--report".as_ref(),
+        report.as_os_str(),
+        "--calibrated".as_ref(),
+        calibrated.as_os_str(),
+        "--plots".as_ref(),
+        plots.as_os_str(),
+    ]);
+    let elapsed = start.elapsed().as_secs_f64();
+    assert!(
+        out.status.success(),
+        "{}: {}",
+        case.name,
+        String::from_utf8_lossy(&out.stderr)
+    );
+    eprintln!(
+        "{} ({elapsed:.1} s):\n{}",
+        case.name,
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let text = std::fs::read_to_string(&report).unwrap();
+    (serde_json::from_str(&text).unwrap(), elapsed, dir)
+}
+
+/// Validation RMSE of column `c` in a model summary.
+fn validation(summary: &Value, c: &str) -> f64 {
+    summary["validation_rmse"][c].as_f64().unwrap()
+}
+
+/// The named effect, and the validation error of `x.position` (the column every record
+/// has) at least 30 % below the calibrated baseline's.
+fn assert_found(case: &Case) {
+    let (report, _, _) = identify(case);
+    let want = case.effect.unwrap().candidate();
+    assert_eq!(report["effect"], want, "{}", case.name);
+    let before = validation(&report["baseline"], "x.position");
+    let after = validation(&report["after"], "x.position");
+    assert!(
+        after <= 0.7 * before,
+        "{}: x.position validation RMSE {before:.3e} -> {after:.3e}",
+        case.name
+    );
+    // The baseline was calibrated from the paper's values, not from the truth: its
+    // friction moved away from the nominal values it started at.
+    let nominal = vibratory_wrist::model::WristParams::default()
+        .x
+        .viscous_friction;
+    let calibrated = report["baseline"]["parameters"]["x.viscous_friction"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (calibrated / nominal - 1.0).abs() > 0.02,
+        "{}: viscous {calibrated} left at {nominal}",
+        case.name
+    );
+}
+
+/// No effect named.
+fn assert_none(case: &Case) -> (Value, f64, PathBuf) {
+    let (report, elapsed, dir) = identify(case);
+    assert!(
+        report["effect"].is_null(),
+        "{}: named {}",
+        case.name,
+        report["effect"]
+    );
+    (report, elapsed, dir)
+}
+
+#[test]
+fn internal_leak_is_named_with_pressures_on_two_axes() {
+    assert_found(&Case::new(
+        Some(TrueEffect::OrificeInternalLeak),
+        2,
+        true,
+        201,
+    ));
+}
+
+#[test]
+fn ramped_valve_is_named_as_valve_dynamics_with_pressures_on_one_axis() {
+    assert_found(&Case::new(Some(TrueEffect::RampedValve), 1, true, 402));
+}
+
+#[test]
+fn second_order_sensor_is_named_as_sensor_lag_from_position_only() {
+    assert_found(&Case::new(
+        Some(TrueEffect::SecondOrderSensor),
+        1,
+        false,
+        106,
+    ));
+}
+
+#[test]
+fn tilt_and_spring_are_named_as_a_constant_load_from_two_positions_only() {
+    assert_found(&Case::new(Some(TrueEffect::TiltAndSpring), 2, false, 503));
+}
+
+#[test]
+fn null_records_name_no_effect() {
+    assert_none(&Case::new(None, 1, true, 404));
+    assert_none(&Case::new(None, 1, false, 300));
+}
+
+#[test]
+fn null_two_axis_record_names_none_in_under_a_minute_and_its_calibration_simulates() {
+    let case = Case::new(None, 2, true, 301);
+    let (report, elapsed, dir) = assert_none(&case);
+    // Performance (issue 4): a 4 s two-axis record in under a minute on two cores.
+    assert!(elapsed < 60.0, "{elapsed} s");
+    // The report has the format's fields, per measured column.
+    for key in [
+        "baseline",
+        "after",
+        "candidates",
+        "fit_window",
+        "validation_window",
+    ] {
+        assert!(report.get(key).is_some(), "no {key}");
+    }
+    for column in ["x.position", "x.p1", "x.p2", "y.position", "y.p1", "y.p2"] {
+        assert!(
+            report["baseline"]["validation_rmse"][column].is_number(),
+            "{column}"
+        );
+    }
+    assert_eq!(report["candidates"].as_array().unwrap().len(), 9);
+    assert!(dir.join("plots/x.position_autocorrelation.png").exists());
+    let calibrated = dir.join("calibrated.toml");
+    let out = dir.join("sim.csv");
+    let run = wrist(&[
+        "simulate".as_ref(),
+        "--config".as_ref(),
+        calibrated.as_os_str(),
+        "--duration".as_ref(),
+        "0.1".as_ref(),
+        "--output".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    // The calibrated friction is in the TOML.
+    let text = std::fs::read_to_string(&calibrated).unwrap();
+    let viscous = report["after"]["parameters"]["x.viscous_friction"]
+        .as_f64()
+        .unwrap();
+    assert!(text.contains("\"x.viscous_friction\""), "{text}");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("\"x.viscous_friction\""))
+        .unwrap();
+    let cell = line.split('=').nth(1).unwrap();
+    let value: f64 = cell.split('#').next().unwrap().trim().parse().unwrap();
+    assert!((value / viscous - 1.0).abs() < 1e-9, "{line} vs {viscous}");
+}
+
+fn bad(name: &str, csv: &str, toml: &str) -> (String, bool) {
+    let dir = scratch(name);
+    let data = dir.join("data.csv");
+    let rig = dir.join("rig.toml");
+    std::fs::write(&data, csv).unwrap();
+    std::fs::write(&rig, toml).unwrap();
+    let report = dir.join("report.json");
+    let out = wrist(&[
+        "identify".as_ref(),
+        "--data".as_ref(),
+        data.as_os_str(),
+        "--config".as_ref(),
+        rig.as_os_str(),
+        "--report".as_ref(),
+        report.as_os_str(),
+    ]);
+    assert!(!out.status.success(), "{name}: succeeded");
+    (
+        String::from_utf8_lossy(&out.stderr).to_string(),
+        Path::new(&report).exists(),
+    )
+}
+
+#[test]
+fn bad_data_gives_an_error_naming_the_line_or_key_and_no_report() {
+    let good_rig = "[parameters]\n\"x.kp\" = 1.54\n";
+    let header = "time,x.ref,x.position\n";
+    let cases = [
+        (
+            "non-numeric",
+            format!("{header}0,0,0\n0.003,0,abc\n"),
+            good_rig,
+            "line 3",
+        ),
+        (
+            "backwards",
+            format!("{header}0,0,0\n0.003,0,0\n0.001,0,0\n"),
+            good_rig,
+            "line 4",
+        ),
+        (
+            "no-position",
+            "time,x.ref\n0,0\n0.003,0\n".to_string(),
+            good_rig,
+            "x.position",
+        ),
+        (
+            "unknown-key",
+            format!("{header}0,0,0\n0.003,0,0\n"),
+            "[parameters]\n\"x.kpp\" = 1.0\n",
+            "x.kpp",
+        ),
+        ("empty", String::new(), good_rig, "data.csv"),
+    ];
+    for (name, csv, toml, needle) in cases {
+        let (stderr, report) = bad(name, &csv, toml);
+        assert!(stderr.contains(needle), "{name}: {stderr}");
+        assert!(!report, "{name}: a report was written");
+    }
+}
+
+/// Not a check: the survey behind the README table (every standard case, with its
+/// outcome and time). Run with `cargo test --release --test identify_wrist_data survey --
+/// --ignored --nocapture` (`WRIST_SURVEY=position` for the cases whose name contains it).
+#[test]
+#[ignore = "a survey of all 20 cases (several minutes), not a check"]
+fn survey_every_standard_case() {
+    let mut lines = String::new();
+    let only = std::env::var("WRIST_SURVEY").unwrap_or_default();
+    let mut cases = Vec::new();
+    for (k, effect) in [
+        Some(TrueEffect::OrificeInternalLeak),
+        Some(TrueEffect::SecondOrderSensor),
+        Some(TrueEffect::RampedValve),
+        Some(TrueEffect::TiltAndSpring),
+        None,
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        cases.push(Case::new(effect, 1, true, 400 + k as u64));
+        cases.push(Case::new(effect, 2, false, 500 + k as u64));
+    }
+    cases.extend(common::rig_generator::standard_cases());
+    for case in cases {
+        if !case.name.contains(&only) {
+            continue;
+        }
+        let (report, elapsed, _) = identify(&case);
+        let want = case.effect.map_or("null", TrueEffect::candidate);
+        let got = report["effect"].as_str().unwrap_or("null").to_string();
+        let before = validation(&report["baseline"], "x.position");
+        let after = validation(&report["after"], "x.position");
+        lines.push_str(&format!(
+            "| {} | {want} | {got} | {:.2} | {:.2} | {:.0} % | {elapsed:.0} s |\n",
+            case.name,
+            before * 1e6,
+            after * 1e6,
+            100.0 * (1.0 - after / before)
+        ));
+        eprintln!("{lines}");
+    }
+    eprintln!("| case | true | named | baseline x.position valid. RMSE (um) | extended (um) | drop | time |\n|---|---|---|---|---|---|---|\n{lines}");
+}
