@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{d5f005ca-67f3-5d9e-9ce4-d2602e188e1c}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{28f866e9-2235-5837-9932-b0056572951b}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -347,6 +347,12 @@
     </ScalarVariable>
     <ScalarVariable name="y.wall_heat_conductance" valueReference="93" description="effect heat_transfer, wall form: heat conductance hA of each chamber's air to its walls (0: adiabatic)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="W/K" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.stiction_pressure_coefficient" valueReference="94" description="effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/Pa" min="0" max="1e-4" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.stiction_pressure_coefficient" valueReference="95" description="effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/Pa" min="0" max="1e-4" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
