@@ -4,6 +4,8 @@
 
 #![allow(dead_code)]
 
+pub mod fmi2;
+pub mod fmi3;
 pub mod rig_generator;
 
 use std::path::{Path, PathBuf};

@@ -1,0 +1,727 @@
+//! Robustness of the FMUs as a co-simulation master drives them for hours (issue 6): several
+//! instances in several threads, a long run at the Fig. 7 settings, many instantiate/free
+//! cycles, and random call sequences through the C APIs of both FMI versions.
+//!
+//! Every test is bounded in time; the figures they measure are printed (`--nocapture`).
+
+mod common;
+
+use std::ffi::{c_char, c_int, c_uint, c_void};
+use std::sync::OnceLock;
+use std::time::Instant;
+
+use common::fmi2::{self, Component, Fmu, OK};
+use common::fmi3;
+use vibratory_wrist::variables;
+
+fn fmu2() -> &'static Fmu {
+    static FMU: OnceLock<Fmu> = OnceLock::new();
+    FMU.get_or_init(|| fmi2::open(&common::fmus("robustness").0))
+}
+
+fn fmu3() -> &'static fmi3::Fmu {
+    static FMU: OnceLock<fmi3::Fmu> = OnceLock::new();
+    FMU.get_or_init(|| fmi3::open(&common::fmus("robustness").1))
+}
+
+// ------------------------------------------------------------------------------- threads
+
+/// One run of 2 s (the span of Fig. 7) with 10 ms communication steps, carrier frequencies
+/// `f` (x and y), every output after every step.
+fn run_with_carriers(fmu: &Fmu, f: [f64; 2]) -> Vec<Vec<f64>> {
+    let (c, _) = fmu.new_instance();
+    let carriers = [
+        fmi2::vr("x.carrier_frequency"),
+        fmi2::vr("y.carrier_frequency"),
+    ];
+    assert_eq!(fmu.set_real(c, &carriers, &f), OK);
+    assert_eq!(fmu.setup(c, Some(2.0)), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
+    let result = fmu.run(c, 0.0, 2.0, 0.01);
+    fmu.free(c);
+    result
+}
+
+fn bits(run: &[Vec<f64>]) -> Vec<Vec<u64>> {
+    run.iter()
+        .map(|row| row.iter().map(|v| v.to_bits()).collect())
+        .collect()
+}
+
+#[test]
+fn four_instances_in_four_threads_match_four_sequential_runs_bit_for_bit() {
+    let fmu = fmu2();
+    let carriers = [[14.0, 16.0], [10.0, 12.0], [20.0, 8.0], [16.0, 14.0]];
+    let sequential: Vec<_> = carriers
+        .iter()
+        .map(|&f| run_with_carriers(fmu, f))
+        .collect();
+    let threaded: Vec<_> = std::thread::scope(|scope| {
+        let handles: Vec<_> = carriers
+            .iter()
+            .map(|&f| scope.spawn(move || run_with_carriers(fmu, f)))
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for (k, (s, t)) in sequential.iter().zip(&threaded).enumerate() {
+        assert_eq!(s.len(), 200);
+        assert_eq!(
+            bits(s),
+            bits(t),
+            "instance {k} (carriers {:?})",
+            carriers[k]
+        );
+    }
+    // The parameters reached the instances: different carriers, different runs.
+    assert_ne!(bits(&sequential[0]), bits(&sequential[1]));
+    println!(
+        "threads: {} instances in {} threads, bit-identical to sequential runs",
+        4, 4
+    );
+}
+
+// ------------------------------------------------------------------------------ long run
+
+/// Simulated time of the long run, s: one hour, as issue 6 asks.
+const LONG_RUN: f64 = 3600.0;
+/// Communication step of the long run, s.
+const LONG_STEP: f64 = 0.01;
+/// Steps between two checks of the serialized state size (every simulated second).
+const SIZE_EVERY: usize = 100;
+
+fn state_size(fmu: &Fmu, c: Component) -> usize {
+    let size_of: unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> c_int =
+        fmu.symbol("fmi2SerializedFMUstateSize");
+    let size = std::cell::Cell::new(0);
+    let status = fmi2::with_state(fmu, c, |state, c| {
+        let mut n = 0;
+        let status = unsafe { size_of(c, state, &mut n) };
+        size.set(n);
+        status
+    });
+    assert_eq!(status, OK);
+    size.get()
+}
+
+#[test]
+fn one_hour_at_the_fig7_settings_stays_physical_with_a_constant_state_size() {
+    let fmu = fmu2();
+    let (c, _) = fmu.new_instance();
+    assert_eq!(fmu.setup(c, Some(LONG_RUN)), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
+    // The limits, read from the instance (the defaults are the Fig. 7 configuration).
+    let (status, p) = fmu.get_real(
+        c,
+        &[
+            "supply_pressure",
+            "atmospheric_pressure",
+            "x.stroke",
+            "y.stroke",
+        ]
+        .map(fmi2::vr),
+    );
+    assert_eq!(status, OK);
+    let (ps, patm, half_stroke) = (p[0], p[1], [p[2] / 2.0, p[3] / 2.0]);
+    let watched = ["x.position", "y.position", "x.p1", "x.p2", "y.p1", "y.p2"].map(fmi2::vr);
+    let size0 = state_size(fmu, c);
+    let steps = (LONG_RUN / LONG_STEP).round() as usize;
+    let start = Instant::now();
+    for k in 0..steps {
+        let t = k as f64 * LONG_STEP;
+        assert_eq!(fmu.do_step(c, t, LONG_STEP), OK, "step at {t} s");
+        let (status, v) = fmu.get_real(c, &watched);
+        assert_eq!(status, OK);
+        assert!(
+            v.iter().all(|v| v.is_finite()),
+            "non-finite output at {t} s: {v:?}"
+        );
+        for axis in 0..2 {
+            assert!(
+                v[axis].abs() <= half_stroke[axis],
+                "position {v:?} at {t} s"
+            );
+        }
+        for &p in &v[2..] {
+            assert!(
+                (patm / 2.0..=1.05 * ps).contains(&p),
+                "pressure {p} Pa outside [Patm/2, 1.05 Ps] at {t} s"
+            );
+        }
+        if k % SIZE_EVERY == SIZE_EVERY - 1 {
+            assert_eq!(state_size(fmu, c), size0, "serialized state size at {t} s");
+        }
+    }
+    let wall = start.elapsed().as_secs_f64();
+    fmu.free(c);
+    println!(
+        "long run: {LONG_RUN} s simulated ({} steps of {LONG_STEP} s) in {wall:.1} s wall, \
+         state size {size0} bytes throughout",
+        steps
+    );
+}
+
+// -------------------------------------------------------------------------------- memory
+
+/// Resident set size of this process, bytes (`/proc/self/statm`, field 2, in pages).
+fn rss() -> usize {
+    let statm = std::fs::read_to_string("/proc/self/statm").unwrap();
+    let pages: usize = statm.split_whitespace().nth(1).unwrap().parse().unwrap();
+    pages * 4096
+}
+
+/// FMI 2.0 callbacks with a logger that drops everything, shared by every instance (so the
+/// harness allocates nothing per cycle).
+struct Quiet2(fmi2::Callbacks);
+// SAFETY: read-only after construction; the environment pointer is never dereferenced.
+unsafe impl Sync for Quiet2 {}
+unsafe extern "C" fn drop_message2(
+    _: *mut c_void,
+    _: *const c_char,
+    _: c_int,
+    _: *const c_char,
+    _: *const c_char,
+    _: *const c_char,
+) {
+}
+static QUIET2: Quiet2 = Quiet2(fmi2::Callbacks {
+    logger: Some(drop_message2),
+    allocate: None,
+    free: None,
+    step_finished: None,
+    environment: std::ptr::null_mut(),
+});
+
+/// Growth of the resident set over 10 000 cycles allowed, bytes: a leak of even 200 bytes
+/// per cycle would exceed it.
+const RSS_BOUND: usize = 2 << 20;
+
+fn cycle2(fmu: &Fmu, name: &std::ffi::CStr, guid: &std::ffi::CStr, resources: &std::ffi::CStr) {
+    let instantiate: unsafe extern "C" fn(
+        *const c_char,
+        c_int,
+        *const c_char,
+        *const c_char,
+        *const fmi2::Callbacks,
+        c_int,
+        c_int,
+    ) -> Component = fmu.symbol("fmi2Instantiate");
+    let c = unsafe {
+        instantiate(
+            name.as_ptr(),
+            1,
+            guid.as_ptr(),
+            resources.as_ptr(),
+            &QUIET2.0,
+            0,
+            0,
+        )
+    };
+    assert!(!c.is_null());
+    assert_eq!(fmu.setup(c, Some(1.0)), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
+    assert_eq!(fmu.do_step(c, 0.0, 0.01), OK);
+    fmu.free(c);
+}
+
+fn cycle3(
+    fmu: &fmi3::Fmu,
+    name: &std::ffi::CStr,
+    token: &std::ffi::CStr,
+    resources: &std::ffi::CStr,
+) {
+    let instantiate: fmi3::InstantiateCs = fmu.symbol("fmi3InstantiateCoSimulation");
+    let c = unsafe {
+        instantiate(
+            name.as_ptr(),
+            token.as_ptr(),
+            resources.as_ptr(),
+            false,
+            false,
+            false,
+            false,
+            std::ptr::null(),
+            0,
+            std::ptr::null_mut(),
+            None,
+            std::ptr::null(),
+        )
+    };
+    assert!(!c.is_null());
+    assert_eq!(fmu.enter_initialization(c, Some(1.0)), OK);
+    assert_eq!(fmu.call0("fmi3ExitInitializationMode", c), OK);
+    assert_eq!(fmu.do_step(c, 0.0, 0.01), OK);
+    fmu.free(c);
+}
+
+/// Runs `warm_up` then `cycles` cycles; the RSS before (after the warm-up) and after.
+fn measure(warm_up: usize, cycles: usize, mut cycle: impl FnMut()) -> (usize, usize) {
+    (0..warm_up).for_each(|_| cycle());
+    let before = rss();
+    (0..cycles).for_each(|_| cycle());
+    (before, rss())
+}
+
+#[test]
+fn ten_thousand_instantiate_step_free_cycles_do_not_grow_the_resident_set() {
+    let (guid, name) = (
+        std::ffi::CString::new(vibratory_wrist::fmi::model_description::guid()).unwrap(),
+        std::ffi::CString::new("cycle").unwrap(),
+    );
+    let fmu = fmu2();
+    let resources = std::ffi::CString::new(fmu.resources.clone()).unwrap();
+    let (before, after) = measure(100, 10_000, || cycle2(fmu, &name, &guid, &resources));
+    println!(
+        "memory FMI 2.0: 10000 cycles, RSS {before} -> {after} bytes ({:+} bytes)",
+        after as i64 - before as i64
+    );
+    assert!(
+        after < before + RSS_BOUND,
+        "FMI 2.0: RSS {before} -> {after}"
+    );
+
+    let fmu = fmu3();
+    let resources = std::ffi::CString::new(fmu.resources.clone()).unwrap();
+    let (before, after) = measure(100, 10_000, || cycle3(fmu, &name, &guid, &resources));
+    println!(
+        "memory FMI 3.0: 10000 cycles, RSS {before} -> {after} bytes ({:+} bytes)",
+        after as i64 - before as i64
+    );
+    assert!(
+        after < before + RSS_BOUND,
+        "FMI 3.0: RSS {before} -> {after}"
+    );
+}
+
+// ------------------------------------------------------------------------------- fuzzing
+
+use proptest::prelude::*;
+use proptest::test_runner::{Config, TestRunner};
+use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
+
+/// Random sequences per FMI version.
+const SEQUENCES: u32 = 300;
+/// Longest random sequence.
+const LONGEST: usize = 30;
+/// Steps longer than this are only taken when a stop time of at most `STOP_MAX` is defined
+/// (the FMU then refuses them): an undefined stop time makes a 1e300 s step a legal request
+/// for an eternity of simulation.
+const LONG_STEP_GUARD: f64 = 0.1;
+const STOP_MAX: f64 = 2.0;
+
+fn value() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        -10.0..10.0f64,
+        any::<f64>(),
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(f64::NEG_INFINITY),
+        Just(1e300),
+        Just(-1e300),
+        Just(0.0),
+        Just(f64::MIN_POSITIVE),
+    ]
+}
+
+fn value_reference() -> impl Strategy<Value = u32> {
+    let n = variables::table().len() as u32;
+    prop_oneof![4 => 0..n, 1 => n..n + 100, 1 => Just(u32::MAX)]
+}
+
+fn step_size() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        0.0..LONG_STEP_GUARD,
+        Just(0.0),
+        Just(-1.0),
+        Just(-0.01),
+        Just(1e3),
+        Just(1e300),
+        Just(f64::NAN),
+        Just(f64::INFINITY),
+        Just(f64::MIN_POSITIVE),
+    ]
+}
+
+fn stop_time() -> impl Strategy<Value = Option<f64>> {
+    prop_oneof![
+        Just(None),
+        (0.0..STOP_MAX).prop_map(Some),
+        Just(Some(-1.0)),
+        Just(Some(f64::NAN)),
+        Just(Some(f64::INFINITY)),
+    ]
+}
+
+/// One FMI call with its arguments (the same operations for both versions).
+#[derive(Debug, Clone)]
+enum Op {
+    Setup(Option<f64>),
+    EnterInit,
+    ExitInit,
+    Terminate,
+    Reset,
+    SetReal(Vec<u32>, Vec<f64>),
+    GetReal(Vec<u32>),
+    SetInteger(u32, i32),
+    GetBoolean(u32),
+    /// Step from the harness's idea of the current time (or from a random time) by h.
+    DoStep(Option<f64>, f64),
+    GetState,
+    SetState(usize),
+    FreeState(usize),
+    /// Serialize state `i`, deserialize the bytes (truncated if asked).
+    RoundTrip(usize, bool),
+    DebugLogging(bool),
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    prop_oneof![
+        1 => stop_time().prop_map(Op::Setup),
+        1 => Just(Op::EnterInit),
+        1 => Just(Op::ExitInit),
+        1 => Just(Op::Terminate),
+        1 => Just(Op::Reset),
+        1 => (1usize..4)
+            .prop_flat_map(|n| (
+                prop::collection::vec(value_reference(), n),
+                prop::collection::vec(value(), n)
+            ))
+            .prop_map(|(v, x)| Op::SetReal(v, x)),
+        1 => prop::collection::vec(value_reference(), 0..4).prop_map(Op::GetReal),
+        1 => (value_reference(), any::<i32>()).prop_map(|(v, x)| Op::SetInteger(v, x)),
+        1 => value_reference().prop_map(Op::GetBoolean),
+        4 => (prop::bool::weighted(0.2), value(), step_size())
+            .prop_map(|(random, t, h)| Op::DoStep(random.then_some(t), h)),
+        1 => Just(Op::GetState),
+        1 => (0usize..4).prop_map(Op::SetState),
+        1 => (0usize..4).prop_map(Op::FreeState),
+        1 => (0usize..4, any::<bool>()).prop_map(|(i, t)| Op::RoundTrip(i, t)),
+        1 => any::<bool>().prop_map(Op::DebugLogging),
+    ]
+}
+
+static SEQUENCES_RUN: AtomicUsize = AtomicUsize::new(0);
+static CALLS_RUN: AtomicUsize = AtomicUsize::new(0);
+
+/// What the harness tracks of an instance to keep every step bounded in time.
+struct Tracked {
+    time: f64,
+    stop_defined: bool,
+}
+
+impl Tracked {
+    fn fresh() -> Self {
+        Self {
+            time: 0.0,
+            stop_defined: false,
+        }
+    }
+    /// Whether a step of h is bounded: short, or refused against a defined stop time.
+    fn may_step(&self, h: f64) -> bool {
+        !(h.is_finite() && h > LONG_STEP_GUARD) || self.stop_defined
+    }
+}
+
+/// The FMI 2.0 side of the fuzzer: runs `ops` on a fresh instance and returns every status.
+fn fuzz2(fmu: &Fmu, ops: &[Op]) -> Vec<c_int> {
+    type V = *mut c_void;
+    let (c, _) = fmu.new_instance();
+    let mut states: Vec<V> = Vec::new();
+    let mut tracked = Tracked::fresh();
+    let mut statuses = Vec::new();
+    let get_state: unsafe extern "C" fn(Component, *mut V) -> c_int = fmu.symbol("fmi2GetFMUstate");
+    let set_state: unsafe extern "C" fn(Component, V) -> c_int = fmu.symbol("fmi2SetFMUstate");
+    let free_state: unsafe extern "C" fn(Component, *mut V) -> c_int =
+        fmu.symbol("fmi2FreeFMUstate");
+    let deserialize: unsafe extern "C" fn(Component, *const c_char, usize, *mut V) -> c_int =
+        fmu.symbol("fmi2DeSerializeFMUstate");
+    let set_integer: unsafe extern "C" fn(Component, *const c_uint, usize, *const c_int) -> c_int =
+        fmu.symbol("fmi2SetInteger");
+    let get_boolean: unsafe extern "C" fn(Component, *const c_uint, usize, *mut c_int) -> c_int =
+        fmu.symbol("fmi2GetBoolean");
+    let logging: unsafe extern "C" fn(Component, c_int, usize, *const *const c_char) -> c_int =
+        fmu.symbol("fmi2SetDebugLogging");
+    for op in ops {
+        let status = match op {
+            Op::Setup(stop) => {
+                let s = fmu.setup(c, *stop);
+                tracked.stop_defined =
+                    s == OK && stop.is_some_and(|t| t.is_finite() && t <= STOP_MAX);
+                s
+            }
+            Op::EnterInit => fmu.call0("fmi2EnterInitializationMode", c),
+            Op::ExitInit => fmu.call0("fmi2ExitInitializationMode", c),
+            Op::Terminate => fmu.call0("fmi2Terminate", c),
+            Op::Reset => {
+                tracked = Tracked::fresh();
+                fmu.call0("fmi2Reset", c)
+            }
+            Op::SetReal(vrs, values) => fmu.set_real(c, vrs, values),
+            Op::GetReal(vrs) => fmu.get_real(c, vrs).0,
+            Op::SetInteger(vr, x) => unsafe { set_integer(c, vr, 1, x) },
+            Op::GetBoolean(vr) => {
+                let mut x = 0;
+                unsafe { get_boolean(c, vr, 1, &mut x) }
+            }
+            Op::DoStep(t, h) => {
+                if !tracked.may_step(*h) {
+                    continue;
+                }
+                let s = fmu.do_step(c, t.unwrap_or(tracked.time), *h);
+                if s == OK {
+                    tracked.time = t.unwrap_or(tracked.time) + h;
+                }
+                s
+            }
+            Op::GetState => {
+                let mut s: V = std::ptr::null_mut();
+                let status = unsafe { get_state(c, &mut s) };
+                if status == OK {
+                    states.push(s);
+                }
+                status
+            }
+            Op::SetState(i) => match states.get(*i) {
+                Some(&s) => {
+                    // The restored state may carry another stop time and time.
+                    tracked.stop_defined = false;
+                    unsafe { set_state(c, s) }
+                }
+                None => continue,
+            },
+            Op::FreeState(i) => {
+                if *i >= states.len() {
+                    continue;
+                }
+                let mut s = states.remove(*i);
+                unsafe { free_state(c, &mut s) }
+            }
+            Op::RoundTrip(i, truncate) => match states.get(*i) {
+                Some(&s) => {
+                    let (status, bytes) = fmi2::serialize(fmu, c, s);
+                    statuses.push(status);
+                    let n = bytes.len().saturating_sub(usize::from(*truncate));
+                    let mut copy: V = std::ptr::null_mut();
+                    let status = unsafe { deserialize(c, bytes.as_ptr().cast(), n, &mut copy) };
+                    if status == OK {
+                        states.push(copy);
+                    }
+                    status
+                }
+                None => continue,
+            },
+            Op::DebugLogging(on) => unsafe { logging(c, c_int::from(*on), 0, std::ptr::null()) },
+        };
+        statuses.push(status);
+    }
+    for mut s in states {
+        statuses.push(unsafe { free_state(c, &mut s) });
+    }
+    fmu.free(c);
+    statuses
+}
+
+/// The FMI 3.0 side of the fuzzer.
+fn fuzz3(fmu: &fmi3::Fmu, ops: &[Op]) -> Vec<c_int> {
+    type V = *mut c_void;
+    let (c, _) = fmu.instantiate(
+        vibratory_wrist::fmi::model_description::guid(),
+        &fmu.resources,
+        false,
+    );
+    assert!(!c.is_null());
+    let mut states: Vec<V> = Vec::new();
+    let mut tracked = Tracked::fresh();
+    let mut statuses = Vec::new();
+    let get_state: unsafe extern "C" fn(V, *mut V) -> c_int = fmu.symbol("fmi3GetFMUState");
+    let set_state: unsafe extern "C" fn(V, V) -> c_int = fmu.symbol("fmi3SetFMUState");
+    let free_state: unsafe extern "C" fn(V, *mut V) -> c_int = fmu.symbol("fmi3FreeFMUState");
+    let deserialize: unsafe extern "C" fn(V, *const u8, usize, *mut V) -> c_int =
+        fmu.symbol("fmi3DeserializeFMUState");
+    let set_int32: unsafe extern "C" fn(V, *const u32, usize, *const i32, usize) -> c_int =
+        fmu.symbol("fmi3SetInt32");
+    let get_boolean: unsafe extern "C" fn(V, *const u32, usize, *mut bool, usize) -> c_int =
+        fmu.symbol("fmi3GetBoolean");
+    let logging: unsafe extern "C" fn(V, bool, usize, *const *const c_char) -> c_int =
+        fmu.symbol("fmi3SetDebugLogging");
+    let do_step: unsafe extern "C" fn(
+        V,
+        f64,
+        f64,
+        bool,
+        *mut bool,
+        *mut bool,
+        *mut bool,
+        *mut f64,
+    ) -> c_int = fmu.symbol("fmi3DoStep");
+    let enter: unsafe extern "C" fn(V, bool, f64, f64, bool, f64) -> c_int =
+        fmu.symbol("fmi3EnterInitializationMode");
+    for op in ops {
+        let status = match op {
+            Op::Setup(stop) => {
+                let s = unsafe { enter(c, false, 0.0, 0.0, stop.is_some(), stop.unwrap_or(0.0)) };
+                tracked.stop_defined =
+                    s == OK && stop.is_some_and(|t| t.is_finite() && t <= STOP_MAX);
+                s
+            }
+            // FMI 3.0 has no fmi3SetupExperiment: enter initialization without a stop time.
+            Op::EnterInit => {
+                let s = fmu.enter_initialization(c, None);
+                if s == OK {
+                    tracked.stop_defined = false;
+                }
+                s
+            }
+            Op::ExitInit => fmu.call0("fmi3ExitInitializationMode", c),
+            Op::Terminate => fmu.call0("fmi3Terminate", c),
+            Op::Reset => {
+                tracked = Tracked::fresh();
+                fmu.call0("fmi3Reset", c)
+            }
+            Op::SetReal(vrs, values) => fmu.set_f64(c, vrs, values),
+            Op::GetReal(vrs) => fmu.get_f64(c, vrs).0,
+            Op::SetInteger(vr, x) => unsafe { set_int32(c, vr, 1, x, 1) },
+            Op::GetBoolean(vr) => {
+                let mut x = [false; 2];
+                // nValues 2 for one scalar: a mismatch the FMU must refuse or handle.
+                unsafe { get_boolean(c, vr, 1, x.as_mut_ptr(), 1 + (*vr as usize & 1)) }
+            }
+            Op::DoStep(t, h) => {
+                if !tracked.may_step(*h) {
+                    continue;
+                }
+                let (mut a, mut b, mut e, mut last) = (false, false, false, 0.0);
+                let t0 = t.unwrap_or(tracked.time);
+                let s = unsafe { do_step(c, t0, *h, false, &mut a, &mut b, &mut e, &mut last) };
+                if s == OK {
+                    tracked.time = t0 + h;
+                }
+                s
+            }
+            Op::GetState => {
+                let mut s: V = std::ptr::null_mut();
+                let status = unsafe { get_state(c, &mut s) };
+                if status == OK {
+                    states.push(s);
+                }
+                status
+            }
+            Op::SetState(i) => match states.get(*i) {
+                Some(&s) => {
+                    tracked.stop_defined = false;
+                    unsafe { set_state(c, s) }
+                }
+                None => continue,
+            },
+            Op::FreeState(i) => {
+                if *i >= states.len() {
+                    continue;
+                }
+                let mut s = states.remove(*i);
+                unsafe { free_state(c, &mut s) }
+            }
+            Op::RoundTrip(i, truncate) => match states.get(*i) {
+                Some(&s) => {
+                    let (status, bytes) = fmi3::serialize(fmu, c, s);
+                    statuses.push(status);
+                    let n = bytes.len().saturating_sub(usize::from(*truncate));
+                    let mut copy: V = std::ptr::null_mut();
+                    let status = unsafe { deserialize(c, bytes.as_ptr(), n, &mut copy) };
+                    if status == OK {
+                        states.push(copy);
+                    }
+                    status
+                }
+                None => continue,
+            },
+            Op::DebugLogging(on) => unsafe { logging(c, *on, 0, std::ptr::null()) },
+        };
+        statuses.push(status);
+    }
+    for mut s in states {
+        statuses.push(unsafe { free_state(c, &mut s) });
+    }
+    fmu.free(c);
+    statuses
+}
+
+fn fuzz(
+    name: &str,
+    defined: std::ops::RangeInclusive<c_int>,
+    run: impl Fn(&[Op]) -> Vec<c_int>,
+    still_works: impl Fn(),
+) {
+    let (sequences, calls) = (SEQUENCES_RUN.load(Relaxed), CALLS_RUN.load(Relaxed));
+    let start = Instant::now();
+    let mut runner = TestRunner::new(Config {
+        cases: SEQUENCES,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    runner
+        .run(&prop::collection::vec(op(), 1..=LONGEST), |ops| {
+            let statuses = run(&ops);
+            SEQUENCES_RUN.fetch_add(1, Relaxed);
+            CALLS_RUN.fetch_add(statuses.len(), Relaxed);
+            for s in &statuses {
+                prop_assert!(
+                    defined.contains(s),
+                    "undefined status {} in {:?}",
+                    s,
+                    statuses
+                );
+            }
+            still_works();
+            Ok(())
+        })
+        .unwrap();
+    println!(
+        "fuzz {name}: {} sequences, {} calls in {:.1} s",
+        SEQUENCES_RUN.load(Relaxed) - sequences,
+        CALLS_RUN.load(Relaxed) - calls,
+        start.elapsed().as_secs_f64()
+    );
+}
+
+#[test]
+fn random_fmi2_and_fmi3_call_sequences_never_crash_and_leave_fresh_instances_working() {
+    let f2 = fmu2();
+    // fmi2OK .. fmi2Pending.
+    fuzz(
+        "FMI 2.0",
+        0..=5,
+        |ops| fuzz2(f2, ops),
+        || {
+            let (c, _) = f2.initialized();
+            let run = f2.run(c, 0.0, 0.1, 0.01);
+            assert!(run.iter().flatten().all(|v| v.is_finite()));
+            f2.free(c);
+        },
+    );
+    let f3 = fmu3();
+    // fmi3OK .. fmi3Fatal.
+    fuzz(
+        "FMI 3.0",
+        0..=4,
+        |ops| fuzz3(f3, ops),
+        || {
+            let (c, _) = f3.instantiate(
+                vibratory_wrist::fmi::model_description::guid(),
+                &f3.resources,
+                false,
+            );
+            assert_eq!(f3.enter_initialization(c, Some(1.0)), OK);
+            assert_eq!(f3.call0("fmi3ExitInitializationMode", c), OK);
+            let run = f3.run(c, 0.0, 0.1, 0.01);
+            assert!(run.iter().flatten().all(|v| v.is_finite()));
+            f3.free(c);
+        },
+    );
+    println!(
+        "fuzz total: {} sequences, {} calls",
+        SEQUENCES_RUN.load(Relaxed),
+        CALLS_RUN.load(Relaxed)
+    );
+}
