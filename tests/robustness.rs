@@ -89,6 +89,9 @@ const LONG_RUN: f64 = 3600.0;
 const LONG_STEP: f64 = 0.01;
 /// Steps between two checks of the serialized state size (every simulated second).
 const SIZE_EVERY: usize = 100;
+/// Spread of the serialized state size allowed over the run, bytes: the varint widths of a
+/// couple of postcard integers (not a byte more per hour of simulated time).
+const VARINT_SLACK: usize = 16;
 
 fn state_size(fmu: &Fmu, c: Component) -> usize {
     let size_of: unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> c_int =
@@ -127,6 +130,7 @@ fn one_hour_at_the_fig7_settings_stays_physical_with_a_constant_state_size() {
     let watched = ["x.position", "y.position", "x.p1", "x.p2", "y.p1", "y.p2"].map(fmi2::vr);
     let size0 = state_size(fmu, c);
     let steps = (LONG_RUN / LONG_STEP).round() as usize;
+    let mut sizes = std::collections::BTreeSet::new();
     let start = Instant::now();
     for k in 0..steps {
         let t = k as f64 * LONG_STEP;
@@ -150,15 +154,23 @@ fn one_hour_at_the_fig7_settings_stays_physical_with_a_constant_state_size() {
             );
         }
         if k % SIZE_EVERY == SIZE_EVERY - 1 {
-            assert_eq!(state_size(fmu, c), size0, "serialized state size at {t} s");
+            sizes.insert(state_size(fmu, c));
         }
     }
     let wall = start.elapsed().as_secs_f64();
     fmu.free(c);
     println!(
-        "long run: {LONG_RUN} s simulated ({} steps of {LONG_STEP} s) in {wall:.1} s wall, \
-         state size {size0} bytes throughout",
-        steps
+        "long run: {LONG_RUN} s simulated ({steps} steps of {LONG_STEP} s) in {wall:.1} s \
+         wall; serialized state {size0} bytes before the first step, {sizes:?} bytes at every \
+         simulated second after"
+    );
+    // Before the first step the event solver has nothing to carry. From then on the layout
+    // is fixed, but postcard writes integers (counters) as varints, so the byte count moves
+    // by a few bytes; it must not grow with the simulated time beyond that.
+    let (min, max) = (*sizes.first().unwrap(), *sizes.last().unwrap());
+    assert!(
+        max - min <= VARINT_SLACK,
+        "serialized state sizes over the run: {sizes:?}"
     );
 }
 
@@ -302,7 +314,7 @@ use proptest::test_runner::{Config, TestRunner};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
 /// Random sequences per FMI version.
-const SEQUENCES: u32 = 300;
+const SEQUENCES: u32 = 5000;
 /// Longest random sequence.
 const LONGEST: usize = 30;
 /// Steps longer than this are only taken when a stop time of at most `STOP_MAX` is defined
