@@ -108,7 +108,7 @@ fn state_size(fmu: &Fmu, c: Component) -> usize {
 }
 
 #[test]
-fn one_hour_at_the_fig7_settings_stays_physical_with_a_constant_state_size() {
+fn one_hour_at_the_fig7_settings_stays_physical_with_a_bounded_state_size() {
     let fmu = fmu2();
     let (c, _) = fmu.new_instance();
     assert_eq!(fmu.setup(c, Some(LONG_RUN)), OK);
