@@ -53,3 +53,103 @@ pub fn non_null<T>(ptr: *const T, what: &str) -> Result<(), String> {
         Ok(())
     }
 }
+
+/// The FMU states a C layer hands to the importer (`fmi2FMUstate`, `fmi3FMUState`): boxed
+/// copies of the core, tagged per layer so that a pointer from elsewhere is refused. `name`
+/// is the standard's spelling of the argument, for messages.
+pub struct SavedStates {
+    pub tag: u64,
+    pub name: &'static str,
+}
+
+struct SavedState {
+    tag: u64,
+    instance: crate::fmi::Instance,
+}
+
+impl SavedStates {
+    /// The core saved in `state`.
+    ///
+    /// # Safety
+    /// `state` must be null or a pointer this layer handed out and has not freed.
+    pub unsafe fn saved<'a>(
+        &self,
+        state: *mut std::ffi::c_void,
+    ) -> Result<&'a mut crate::fmi::Instance, String> {
+        let saved = state
+            .cast::<SavedState>()
+            .as_mut()
+            .ok_or_else(|| format!("{} is NULL", self.name))?;
+        if saved.tag != self.tag {
+            return Err(format!("{} was not made by this FMU", self.name));
+        }
+        Ok(&mut saved.instance)
+    }
+
+    /// Stores `instance` in `*target`: in the state already there, or in a new one.
+    ///
+    /// # Safety
+    /// `target` must be null or point to a null pointer or a state of this layer.
+    pub unsafe fn store(
+        &self,
+        target: *mut *mut std::ffi::c_void,
+        instance: crate::fmi::Instance,
+    ) -> Result<(), String> {
+        non_null(target, self.name)?;
+        if (*target).is_null() {
+            let state = Box::new(SavedState {
+                tag: self.tag,
+                instance,
+            });
+            *target = Box::into_raw(state).cast();
+        } else {
+            *self.saved(*target)? = instance;
+        }
+        Ok(())
+    }
+
+    /// Frees `*target` (a null state is fine) and sets it to null.
+    ///
+    /// # Safety
+    /// As [`SavedStates::store`].
+    pub unsafe fn free(&self, target: *mut *mut std::ffi::c_void) -> Result<(), String> {
+        non_null(target, self.name)?;
+        if !(*target).is_null() {
+            self.saved(*target)?;
+            drop(Box::from_raw((*target).cast::<SavedState>()));
+            *target = std::ptr::null_mut();
+        }
+        Ok(())
+    }
+
+    /// Size in bytes of the serialized `state`.
+    ///
+    /// # Safety
+    /// As [`SavedStates::saved`].
+    pub unsafe fn serialized_size(&self, state: *mut std::ffi::c_void) -> Result<usize, String> {
+        Ok(crate::fmi::snapshot::to_bytes(self.saved(state)?).len())
+    }
+
+    /// Serializes `state` into the importer's `size` bytes at `buffer`; `size_call` names the
+    /// function that tells the size, for the message when the buffer is too small.
+    ///
+    /// # Safety
+    /// As [`SavedStates::saved`], and `buffer` must hold `size` bytes.
+    pub unsafe fn serialize_into(
+        &self,
+        state: *mut std::ffi::c_void,
+        buffer: *mut u8,
+        size: usize,
+        size_call: &str,
+    ) -> Result<(), String> {
+        let bytes = crate::fmi::snapshot::to_bytes(self.saved(state)?);
+        if size < bytes.len() {
+            return Err(format!(
+                "size {size} is too small: the state needs {} bytes ({size_call})",
+                bytes.len()
+            ));
+        }
+        slice_mut(buffer, bytes.len(), "serializedState")?.copy_from_slice(&bytes);
+        Ok(())
+    }
+}

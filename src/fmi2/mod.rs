@@ -14,7 +14,7 @@
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
-use crate::ffi::{c_string, non_null, slice, slice_mut, string};
+use crate::ffi::{c_string, non_null, slice, slice_mut, string, SavedStates};
 use crate::fmi::{
     guarded, model_description, resources, snapshot, Component, Experiment, Instance, LogSink,
     Logger, State, Status,
@@ -486,39 +486,11 @@ pub unsafe extern "C" fn fmi2SetString(
     set(c, "fmi2SetString", None, vr, nvr, value, |_| f64::NAN)
 }
 
-/// A saved FMU state: a copy of the core, tagged so that a foreign pointer is refused.
-struct SavedState {
-    tag: u64,
-    instance: Instance,
-}
-
-const STATE_TAG: u64 = 0x5657_4649_3253_5441; // "VWFI2STA"
-
-unsafe fn saved<'a>(state: fmi2FMUstate) -> Result<&'a mut SavedState, String> {
-    let saved = state
-        .cast::<SavedState>()
-        .as_mut()
-        .ok_or("FMUstate is NULL")?;
-    if saved.tag != STATE_TAG {
-        return Err("FMUstate was not made by this FMU".into());
-    }
-    Ok(saved)
-}
-
-/// Stores `instance` in `*target`: in the state already there, or in a new one.
-unsafe fn store(target: *mut fmi2FMUstate, instance: Instance) -> Result<(), String> {
-    non_null(target, "FMUstate")?;
-    if (*target).is_null() {
-        let state = Box::new(SavedState {
-            tag: STATE_TAG,
-            instance,
-        });
-        *target = Box::into_raw(state).cast();
-    } else {
-        saved(*target)?.instance = instance;
-    }
-    Ok(())
-}
+/// The FMU states of this layer (see [`SavedStates`]).
+const STATES: SavedStates = SavedStates {
+    tag: 0x5657_4649_3253_5441,
+    name: "FMUstate",
+};
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetFMUstate(
@@ -526,7 +498,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     call(c, "fmi2GetFMUstate", ANY, |component| {
-        store(FMUstate, component.core.clone())?;
+        STATES.store(FMUstate, component.core.clone())?;
         component.event("fmi2GetFMUstate");
         Ok(Status::Ok)
     })
@@ -535,7 +507,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     call(c, "fmi2SetFMUstate", ANY, |component| {
-        component.core = saved(FMUstate)?.instance.clone();
+        component.core = STATES.saved(FMUstate)?.clone();
         component.event("fmi2SetFMUstate");
         Ok(Status::Ok)
     })
@@ -547,12 +519,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     call(c, "fmi2FreeFMUstate", ANY, |_| {
-        non_null(FMUstate, "FMUstate")?;
-        if !(*FMUstate).is_null() {
-            saved(*FMUstate)?;
-            drop(Box::from_raw((*FMUstate).cast::<SavedState>()));
-            *FMUstate = std::ptr::null_mut();
-        }
+        STATES.free(FMUstate)?;
         Ok(Status::Ok)
     })
 }
@@ -565,7 +532,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 ) -> fmi2Status {
     call(c, "fmi2SerializedFMUstateSize", ANY, |_| {
         non_null(size, "size")?;
-        *size = snapshot::to_bytes(&saved(FMUstate)?.instance).len();
+        *size = STATES.serialized_size(FMUstate)?;
         Ok(Status::Ok)
     })
 }
@@ -578,15 +545,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     call(c, "fmi2SerializeFMUstate", ANY, |_| {
-        let bytes = snapshot::to_bytes(&saved(FMUstate)?.instance);
-        if size < bytes.len() {
-            return Err(format!(
-                "size {size} is too small: the state needs {} bytes (fmi2SerializedFMUstateSize)",
-                bytes.len()
-            ));
-        }
-        let target = slice_mut(serializedState.cast::<u8>(), bytes.len(), "serializedState")?;
-        target.copy_from_slice(&bytes);
+        STATES.serialize_into(
+            FMUstate,
+            serializedState.cast::<u8>(),
+            size,
+            "fmi2SerializedFMUstateSize",
+        )?;
         Ok(Status::Ok)
     })
 }
@@ -600,7 +564,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ) -> fmi2Status {
     call(c, "fmi2DeSerializeFMUstate", ANY, |_| {
         let bytes = slice(serializedState.cast::<u8>(), size, "serializedState")?;
-        store(FMUstate, snapshot::from_bytes(bytes)?)?;
+        STATES.store(FMUstate, snapshot::from_bytes(bytes)?)?;
         Ok(Status::Ok)
     })
 }

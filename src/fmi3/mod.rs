@@ -17,7 +17,7 @@
 
 use std::ffi::{c_char, c_void};
 
-use crate::ffi::{c_string, non_null, slice, slice_mut, string};
+use crate::ffi::{c_string, non_null, slice, slice_mut, string, SavedStates};
 use crate::fmi::{
     guarded, model_description, resources, snapshot, Component, Experiment, Instance, LogSink,
     Logger, State, Status,
@@ -625,38 +625,11 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     )
 }
 
-/// A saved FMU state: a copy of the core, tagged so that a foreign pointer is refused.
-struct SavedState {
-    tag: u64,
-    instance: Instance,
-}
-
-const STATE_TAG: u64 = 0x5657_4649_3353_5441; // "VWFI3STA"
-
-unsafe fn saved<'a>(state: fmi3FMUState) -> Result<&'a mut SavedState, String> {
-    let saved = state
-        .cast::<SavedState>()
-        .as_mut()
-        .ok_or("FMUState is NULL")?;
-    if saved.tag != STATE_TAG {
-        return Err("FMUState was not made by this FMU".into());
-    }
-    Ok(saved)
-}
-
-unsafe fn store(target: *mut fmi3FMUState, instance: Instance) -> Result<(), String> {
-    non_null(target, "FMUState")?;
-    if (*target).is_null() {
-        let state = Box::new(SavedState {
-            tag: STATE_TAG,
-            instance,
-        });
-        *target = Box::into_raw(state).cast();
-    } else {
-        saved(*target)?.instance = instance;
-    }
-    Ok(())
-}
+/// The FMU states of this layer (see [`SavedStates`]).
+const STATES: SavedStates = SavedStates {
+    tag: 0x5657_4649_3353_5441,
+    name: "FMUState",
+};
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetFMUState(
@@ -664,7 +637,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
     call(instance, "fmi3GetFMUState", ANY, |component| {
-        store(FMUState, component.core.clone())?;
+        STATES.store(FMUState, component.core.clone())?;
         component.event("fmi3GetFMUState");
         Ok(Status::Ok)
     })
@@ -676,7 +649,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
     FMUState: fmi3FMUState,
 ) -> fmi3Status {
     call(instance, "fmi3SetFMUState", ANY, |component| {
-        component.core = saved(FMUState)?.instance.clone();
+        component.core = STATES.saved(FMUState)?.clone();
         component.event("fmi3SetFMUState");
         Ok(Status::Ok)
     })
@@ -688,12 +661,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
     call(instance, "fmi3FreeFMUState", ANY, |_| {
-        non_null(FMUState, "FMUState")?;
-        if !(*FMUState).is_null() {
-            saved(*FMUState)?;
-            drop(Box::from_raw((*FMUState).cast::<SavedState>()));
-            *FMUState = std::ptr::null_mut();
-        }
+        STATES.free(FMUState)?;
         Ok(Status::Ok)
     })
 }
@@ -706,7 +674,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
 ) -> fmi3Status {
     call(instance, "fmi3SerializedFMUStateSize", ANY, |_| {
         non_null(size, "size")?;
-        *size = snapshot::to_bytes(&saved(FMUState)?.instance).len();
+        *size = STATES.serialized_size(FMUState)?;
         Ok(Status::Ok)
     })
 }
@@ -719,14 +687,12 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> fmi3Status {
     call(instance, "fmi3SerializeFMUState", ANY, |_| {
-        let bytes = snapshot::to_bytes(&saved(FMUState)?.instance);
-        if size < bytes.len() {
-            return Err(format!(
-                "size {size} is too small: the state needs {} bytes (fmi3SerializedFMUStateSize)",
-                bytes.len()
-            ));
-        }
-        slice_mut(serializedState, bytes.len(), "serializedState")?.copy_from_slice(&bytes);
+        STATES.serialize_into(
+            FMUState,
+            serializedState,
+            size,
+            "fmi3SerializedFMUStateSize",
+        )?;
         Ok(Status::Ok)
     })
 }
@@ -740,7 +706,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 ) -> fmi3Status {
     call(instance, "fmi3DeserializeFMUState", ANY, |_| {
         let bytes = slice(serializedState, size, "serializedState")?;
-        store(FMUState, snapshot::from_bytes(bytes)?)?;
+        STATES.store(FMUState, snapshot::from_bytes(bytes)?)?;
         Ok(Status::Ok)
     })
 }
