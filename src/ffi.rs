@@ -127,7 +127,7 @@ impl SavedStates {
     /// # Safety
     /// As [`SavedStates::saved`].
     pub unsafe fn serialized_size(&self, state: *mut std::ffi::c_void) -> Result<usize, String> {
-        Ok(crate::fmi::snapshot::to_bytes(self.saved(state)?).len())
+        Ok(crate::fmi::snapshot::to_bytes(self.saved(state)?)?.len())
     }
 
     /// Serializes `state` into the importer's `size` bytes at `buffer`; `size_call` names the
@@ -142,7 +142,7 @@ impl SavedStates {
         size: usize,
         size_call: &str,
     ) -> Result<(), String> {
-        let bytes = crate::fmi::snapshot::to_bytes(self.saved(state)?);
+        let bytes = crate::fmi::snapshot::to_bytes(self.saved(state)?)?;
         if size < bytes.len() {
             return Err(format!(
                 "size {size} is too small: the state needs {} bytes ({size_call})",

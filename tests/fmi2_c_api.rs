@@ -744,7 +744,7 @@ fn values_set_before_or_after_setup_experiment_give_the_same_run() {
 }
 
 #[test]
-fn stop_time_undefined_allows_any_step_and_a_defined_one_refuses_steps_past_it() {
+fn stop_time_undefined_allows_steps_up_to_the_limit_and_a_defined_one_refuses_steps_past_it() {
     let fmu = fmu();
     let (c, _) = fmu.new_instance();
     assert_eq!(fmu.setup(c, None), OK);
@@ -757,6 +757,20 @@ fn stop_time_undefined_allows_any_step_and_a_defined_one_refuses_steps_past_it()
     assert_eq!(fmu.do_step(c, 3.0123, 0.0), ERROR, "zero step");
     assert_eq!(fmu.do_step(c, 3.0123, -1e-3), ERROR, "negative step");
     assert_eq!(fmu.do_step(c, 1.0, 1e-3), ERROR, "not the FMU's time");
+    fmu.free(c);
+    // Issue 6: a huge step without a stop time to refuse it is a defined error naming the
+    // limit (README, "Robustness"), not an eternity of simulation; the instance goes on.
+    let (c, environment) = fmu.new_instance();
+    assert_eq!(fmu.setup(c, None), OK);
+    assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
+    for huge in [1000.0, 1e300, f64::MAX] {
+        assert_eq!(fmu.do_step(c, 0.0, huge), ERROR, "step of {huge} s");
+    }
+    assert!(messages_of(environment)
+        .iter()
+        .any(|m| m.text.contains("longer than the 100 s")));
+    assert_eq!(fmu.do_step(c, 0.0, 0.01), OK, "a refused step changes nothing");
     fmu.free(c);
     let (c, environment) = fmu.new_instance();
     assert_eq!(fmu.setup(c, Some(0.5)), OK);

@@ -387,6 +387,22 @@ fn wrong_token_event_mode_and_other_interface_types_are_refused_with_a_message()
 }
 
 #[test]
+fn a_huge_step_is_an_error_naming_the_limit_and_the_instance_goes_on() {
+    let fmu = fmu();
+    let (c, environment) = fmu.instantiate(guid(), &fmu.resources, false);
+    assert_eq!(fmu.enter_initialization(c, None), OK);
+    assert_eq!(fmu.call0("fmi3ExitInitializationMode", c), OK);
+    for huge in [1000.0, 1e300, f64::MAX] {
+        assert_eq!(fmu.do_step(c, 0.0, huge), ERROR, "step of {huge} s");
+    }
+    assert!(messages_of(environment)
+        .iter()
+        .any(|m| m.status == ERROR && m.text.contains("longer than the 100 s")));
+    assert_eq!(fmu.do_step(c, 0.0, 0.01), OK, "a refused step changes nothing");
+    fmu.free(c);
+}
+
+#[test]
 fn state_round_trip_and_resource_paths_with_or_without_trailing_slash() {
     let fmu = fmu();
     let without_slash = fmu.resources.trim_end_matches('/').to_string();

@@ -89,9 +89,6 @@ const LONG_RUN: f64 = 3600.0;
 const LONG_STEP: f64 = 0.01;
 /// Steps between two checks of the serialized state size (every simulated second).
 const SIZE_EVERY: usize = 100;
-/// Spread of the serialized state size allowed over the run, bytes: the varint widths of a
-/// couple of postcard integers (not a byte more per hour of simulated time).
-const VARINT_SLACK: usize = 16;
 
 fn state_size(fmu: &Fmu, c: Component) -> usize {
     let size_of: unsafe extern "C" fn(Component, *mut c_void, *mut usize) -> c_int =
@@ -108,7 +105,7 @@ fn state_size(fmu: &Fmu, c: Component) -> usize {
 }
 
 #[test]
-fn one_hour_at_the_fig7_settings_stays_physical_with_a_bounded_state_size() {
+fn one_hour_at_the_fig7_settings_stays_physical_with_a_constant_state_size() {
     let fmu = fmu2();
     let (c, _) = fmu.new_instance();
     assert_eq!(fmu.setup(c, Some(LONG_RUN)), OK);
@@ -164,14 +161,9 @@ fn one_hour_at_the_fig7_settings_stays_physical_with_a_bounded_state_size() {
          wall; serialized state {size0} bytes before the first step, {sizes:?} bytes at every \
          simulated second after"
     );
-    // Before the first step the event solver has nothing to carry. From then on the layout
-    // is fixed, but postcard writes integers (counters) as varints, so the byte count moves
-    // by a few bytes; it must not grow with the simulated time beyond that.
-    let (min, max) = (*sizes.first().unwrap(), *sizes.last().unwrap());
-    assert!(
-        max - min <= VARINT_SLACK,
-        "serialized state sizes over the run: {sizes:?}"
-    );
+    // Issue 6: the state size stays constant, from before the first step to the hour's end.
+    sizes.insert(size0);
+    assert_eq!(sizes.len(), 1, "serialized state sizes over the run: {sizes:?}");
 }
 
 // -------------------------------------------------------------------------------- memory
@@ -313,14 +305,19 @@ use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
-/// Random sequences per FMI version.
-const SEQUENCES: u32 = 5000;
+/// Random sequences per FMI version (a few seconds each).
+const SEQUENCES: u32 = 20_000;
+/// Growth of the resident set allowed over one version's fuzzing, bytes: a leaked saved
+/// state (8 KiB serialized, more in memory) per thousand sequences would already exceed it,
+/// while the other tests of this file, running in parallel, may move it by a little.
+const FUZZ_RSS_BOUND: usize = 8 << 20;
 /// Longest random sequence.
 const LONGEST: usize = 30;
-/// Steps longer than this are only taken when a stop time of at most `STOP_MAX` is defined
-/// (the FMU then refuses them): an undefined stop time makes a 1e300 s step a legal request
-/// for an eternity of simulation.
-const LONG_STEP_GUARD: f64 = 0.1;
+/// Longest ordinary step the harness draws, s, so that 5000 sequences take seconds; the
+/// others are degenerate (zero, negative, NaN, infinite, 1000 s, 1e300 s), which the FMU
+/// refuses: the huge ones by its 100 s limit on one doStep, with or without a stop time.
+const LONGEST_STEP: f64 = 0.1;
+/// Longest stop time the harness sets, s.
 const STOP_MAX: f64 = 2.0;
 
 fn value() -> impl Strategy<Value = f64> {
@@ -344,7 +341,7 @@ fn value_reference() -> impl Strategy<Value = u32> {
 
 fn step_size() -> impl Strategy<Value = f64> {
     prop_oneof![
-        0.0..LONG_STEP_GUARD,
+        0.0..LONGEST_STEP,
         Just(0.0),
         Just(-1.0),
         Just(-0.01),
@@ -417,29 +414,21 @@ fn op() -> impl Strategy<Value = Op> {
 static SEQUENCES_RUN: AtomicUsize = AtomicUsize::new(0);
 static CALLS_RUN: AtomicUsize = AtomicUsize::new(0);
 
-/// What the harness tracks of an instance to keep every step bounded in time.
+/// What the harness tracks of an instance: its time, to step from it.
 struct Tracked {
     time: f64,
-    stop_defined: bool,
 }
 
 impl Tracked {
     fn fresh() -> Self {
-        Self {
-            time: 0.0,
-            stop_defined: false,
-        }
-    }
-    /// Whether a step of h is bounded: short, or refused against a defined stop time.
-    fn may_step(&self, h: f64) -> bool {
-        !(h.is_finite() && h > LONG_STEP_GUARD) || self.stop_defined
+        Self { time: 0.0 }
     }
 }
 
 /// The FMI 2.0 side of the fuzzer: runs `ops` on a fresh instance and returns every status.
 fn fuzz2(fmu: &Fmu, ops: &[Op]) -> Vec<c_int> {
     type V = *mut c_void;
-    let (c, _) = fmu.new_instance();
+    let (c, environment) = fmu.new_instance();
     let mut states: Vec<V> = Vec::new();
     let mut tracked = Tracked::fresh();
     let mut statuses = Vec::new();
@@ -457,12 +446,7 @@ fn fuzz2(fmu: &Fmu, ops: &[Op]) -> Vec<c_int> {
         fmu.symbol("fmi2SetDebugLogging");
     for op in ops {
         let status = match op {
-            Op::Setup(stop) => {
-                let s = fmu.setup(c, *stop);
-                tracked.stop_defined =
-                    s == OK && stop.is_some_and(|t| t.is_finite() && t <= STOP_MAX);
-                s
-            }
+            Op::Setup(stop) => fmu.setup(c, *stop),
             Op::EnterInit => fmu.call0("fmi2EnterInitializationMode", c),
             Op::ExitInit => fmu.call0("fmi2ExitInitializationMode", c),
             Op::Terminate => fmu.call0("fmi2Terminate", c),
@@ -478,9 +462,6 @@ fn fuzz2(fmu: &Fmu, ops: &[Op]) -> Vec<c_int> {
                 unsafe { get_boolean(c, vr, 1, &mut x) }
             }
             Op::DoStep(t, h) => {
-                if !tracked.may_step(*h) {
-                    continue;
-                }
                 let s = fmu.do_step(c, t.unwrap_or(tracked.time), *h);
                 if s == OK {
                     tracked.time = t.unwrap_or(tracked.time) + h;
@@ -496,11 +477,7 @@ fn fuzz2(fmu: &Fmu, ops: &[Op]) -> Vec<c_int> {
                 status
             }
             Op::SetState(i) => match states.get(*i) {
-                Some(&s) => {
-                    // The restored state may carry another stop time and time.
-                    tracked.stop_defined = false;
-                    unsafe { set_state(c, s) }
-                }
+                Some(&s) => unsafe { set_state(c, s) },
                 None => continue,
             },
             Op::FreeState(i) => {
@@ -532,13 +509,14 @@ fn fuzz2(fmu: &Fmu, ops: &[Op]) -> Vec<c_int> {
         statuses.push(unsafe { free_state(c, &mut s) });
     }
     fmu.free(c);
+    fmi2::discard_messages(environment);
     statuses
 }
 
 /// The FMI 3.0 side of the fuzzer.
 fn fuzz3(fmu: &fmi3::Fmu, ops: &[Op]) -> Vec<c_int> {
     type V = *mut c_void;
-    let (c, _) = fmu.instantiate(
+    let (c, environment) = fmu.instantiate(
         vibratory_wrist::fmi::model_description::guid(),
         &fmu.resources,
         false,
@@ -572,20 +550,11 @@ fn fuzz3(fmu: &fmi3::Fmu, ops: &[Op]) -> Vec<c_int> {
         fmu.symbol("fmi3EnterInitializationMode");
     for op in ops {
         let status = match op {
-            Op::Setup(stop) => {
-                let s = unsafe { enter(c, false, 0.0, 0.0, stop.is_some(), stop.unwrap_or(0.0)) };
-                tracked.stop_defined =
-                    s == OK && stop.is_some_and(|t| t.is_finite() && t <= STOP_MAX);
-                s
-            }
+            Op::Setup(stop) => unsafe {
+                enter(c, false, 0.0, 0.0, stop.is_some(), stop.unwrap_or(0.0))
+            },
             // FMI 3.0 has no fmi3SetupExperiment: enter initialization without a stop time.
-            Op::EnterInit => {
-                let s = fmu.enter_initialization(c, None);
-                if s == OK {
-                    tracked.stop_defined = false;
-                }
-                s
-            }
+            Op::EnterInit => fmu.enter_initialization(c, None),
             Op::ExitInit => fmu.call0("fmi3ExitInitializationMode", c),
             Op::Terminate => fmu.call0("fmi3Terminate", c),
             Op::Reset => {
@@ -601,9 +570,6 @@ fn fuzz3(fmu: &fmi3::Fmu, ops: &[Op]) -> Vec<c_int> {
                 unsafe { get_boolean(c, vr, 1, x.as_mut_ptr(), 1 + (*vr as usize & 1)) }
             }
             Op::DoStep(t, h) => {
-                if !tracked.may_step(*h) {
-                    continue;
-                }
                 let (mut a, mut b, mut e, mut last) = (false, false, false, 0.0);
                 let t0 = t.unwrap_or(tracked.time);
                 let s = unsafe { do_step(c, t0, *h, false, &mut a, &mut b, &mut e, &mut last) };
@@ -621,10 +587,7 @@ fn fuzz3(fmu: &fmi3::Fmu, ops: &[Op]) -> Vec<c_int> {
                 status
             }
             Op::SetState(i) => match states.get(*i) {
-                Some(&s) => {
-                    tracked.stop_defined = false;
-                    unsafe { set_state(c, s) }
-                }
+                Some(&s) => unsafe { set_state(c, s) },
                 None => continue,
             },
             Op::FreeState(i) => {
@@ -656,6 +619,7 @@ fn fuzz3(fmu: &fmi3::Fmu, ops: &[Op]) -> Vec<c_int> {
         statuses.push(unsafe { free_state(c, &mut s) });
     }
     fmu.free(c);
+    fmi3::discard_messages(environment);
     statuses
 }
 
@@ -667,6 +631,7 @@ fn fuzz(
 ) {
     let (sequences, calls) = (SEQUENCES_RUN.load(Relaxed), CALLS_RUN.load(Relaxed));
     let start = Instant::now();
+    let rss_before = rss();
     let mut runner = TestRunner::new(Config {
         cases: SEQUENCES,
         failure_persistence: None,
@@ -689,11 +654,16 @@ fn fuzz(
             Ok(())
         })
         .unwrap();
+    let rss_after = rss();
     println!(
-        "fuzz {name}: {} sequences, {} calls in {:.1} s",
+        "fuzz {name}: {} sequences, {} calls in {:.1} s, RSS {rss_before} -> {rss_after} bytes",
         SEQUENCES_RUN.load(Relaxed) - sequences,
         CALLS_RUN.load(Relaxed) - calls,
         start.elapsed().as_secs_f64()
+    );
+    assert!(
+        rss_after < rss_before + FUZZ_RSS_BOUND,
+        "{name}: RSS {rss_before} -> {rss_after} over the fuzzing"
     );
 }
 

@@ -355,6 +355,12 @@ impl Instance {
                 "communicationStepSize must be positive and finite, got {step}"
             ));
         }
+        if step > MAX_COMMUNICATION_STEP {
+            return Err(format!(
+                "communicationStepSize {step} s is longer than the {MAX_COMMUNICATION_STEP} s \
+                 one doStep may take; take several steps"
+            ));
+        }
         let now = self.time();
         if !current.is_finite() || (current - now).abs() > time_slack(now) {
             return Err(format!(
@@ -416,17 +422,55 @@ impl Component {
     }
 }
 
-/// Runs `f`, turning a panic into `Err` with the panic's message, so that no panic unwinds
-/// into the importer's C code.
+/// Runs `f`, turning a panic into `Err` with the panic's message and place, so that no
+/// panic unwinds into the importer's C code. The message reaches the importer through its
+/// logger; the default hook's stderr output and backtrace (symbolizing one costs the
+/// process ~100 MB of debug information) are no business of a library inside somebody
+/// else's simulator, so the first call installs a hook that, inside `guarded`, only notes
+/// where the panic happened (and elsewhere defers to the hook it replaced).
 pub fn guarded<R>(f: impl FnOnce() -> R) -> Result<R, String> {
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
-        payload
+    static QUIET: std::sync::Once = std::sync::Once::new();
+    QUIET.call_once(|| {
+        let previous = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if GUARDED.with(|g| g.get()) {
+                let place = info.location().map(|l| format!("{}:{}", l.file(), l.line()));
+                PANIC_PLACE.with(|p| p.replace(place));
+            } else {
+                previous(info);
+            }
+        }))
+    });
+    let outer = GUARDED.with(|g| g.replace(true));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    GUARDED.with(|g| g.set(outer));
+    result.map_err(|payload| {
+        let message = payload
             .downcast_ref::<&str>()
             .map(|s| s.to_string())
             .or_else(|| payload.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic".to_string())
+            .unwrap_or_else(|| "unknown panic".to_string());
+        match PANIC_PLACE.with(|p| p.take()) {
+            Some(place) => format!("internal error at {place}: {message}"),
+            None => format!("internal error: {message}"),
+        }
     })
 }
+
+thread_local! {
+    /// Whether this thread runs inside [`guarded`].
+    static GUARDED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+    /// Where the last guarded panic of this thread happened, for [`guarded`]'s message.
+    static PANIC_PLACE: std::cell::RefCell<Option<String>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// Longest communication step, s. A doStep must return in bounded time: at the Fig. 7
+/// settings one simulated second costs about 2 ms of wall time, so 100 s is a fraction of
+/// a second, while a 1000 s or 1e300 s step (no stop time to refuse it) would hold the
+/// master for seconds or forever. Neither standard has an attribute for it, so it is
+/// documented in the README and named in the error.
+pub const MAX_COMMUNICATION_STEP: f64 = 100.0;
 
 /// Rounding an importer may accumulate when it adds up step sizes: 1e-9 relative.
 fn time_slack(t: f64) -> f64 {
@@ -518,7 +562,9 @@ mod tests {
     #[test]
     fn a_panic_becomes_an_error_message() {
         let result: Result<(), String> = guarded(|| panic!("boom {}", 42));
-        assert_eq!(result, Err("boom 42".to_string()));
+        let message = result.unwrap_err();
+        assert!(message.starts_with("internal error at src/fmi/mod.rs:"), "{message}");
+        assert!(message.ends_with(": boom 42"), "{message}");
         assert_eq!(guarded(|| 7), Ok(7));
     }
 

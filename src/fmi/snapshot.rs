@@ -1,8 +1,13 @@
 //! Serialized FMU state (`canSerializeFMUstate`): everything an [`Instance`] needs to go on
 //! exactly where it was, as bytes.
 //!
-//! Layout: the magic `VWFS`, a little-endian `u16` format version, then a postcard
-//! encoding of [`Data`]. Parameters and inputs are stored by value reference through the
+//! Layout: the magic `VWFS`, a little-endian `u16` format version, the little-endian `u32`
+//! length of the body, the body (a postcard encoding of [`Data`]), then zeros up to
+//! [`SIZE`] bytes. Every serialized state has the same size, [`SIZE`], however long the
+//! instance has run: postcard writes integers as varints and options by presence, so the
+//! body alone moves by a few bytes as counters grow and the event solver's optional parts
+//! come and go; a master that allocates its buffer once (or compares sizes over a long run)
+//! sees one number. Parameters and inputs are stored by value reference through the
 //! variable table and the model state through its serde derive, so neither list is
 //! written out here: a variable or a model state added later is serialized without a
 //! change to this file. The GUID of the variable table is stored too, so a state of
@@ -17,7 +22,13 @@ use crate::solver::event::EventIntegrator;
 use crate::variables::{self, Causality};
 
 const MAGIC: &[u8; 4] = b"VWFS";
-const VERSION: u16 = 2;
+const VERSION: u16 = 3;
+/// Bytes of every serialized state. A state of the running two-axis wrist needs about
+/// 4.6 KiB (the event solver's dense output is most of it); the rest is headroom for the
+/// varint widths and optional parts, far more than they can take (checked by a test).
+pub const SIZE: usize = 8192;
+/// Magic, version and body length.
+const HEADER: usize = 4 + 2 + 4;
 
 /// Values by value reference.
 type Values = Vec<(u32, f64)>;
@@ -78,8 +89,9 @@ fn restore_inputs(values: &Values, checked: bool) -> Result<Inputs, String> {
     Ok(restored)
 }
 
-/// The instance as bytes.
-pub fn to_bytes(instance: &Instance) -> Vec<u8> {
+/// The instance as [`SIZE`] bytes; an error only if the body outgrew them (a defect of
+/// this build, reported instead of written truncated).
+pub fn to_bytes(instance: &Instance) -> Result<Vec<u8>, String> {
     let data = Data {
         guid: model_description::guid().to_string(),
         state: instance.state,
@@ -93,10 +105,20 @@ pub fn to_bytes(instance: &Instance) -> Vec<u8> {
             .as_ref()
             .map(|s| (s.time, s.state, *s.event_integrator())),
     };
-    let mut bytes = MAGIC.to_vec();
+    let body = postcard::to_stdvec(&data).map_err(|e| format!("state not serializable: {e}"))?;
+    if body.len() > SIZE - HEADER {
+        return Err(format!(
+            "the state needs {} bytes, more than the {SIZE} of this FMU's serialized states",
+            body.len() + HEADER
+        ));
+    }
+    let mut bytes = Vec::with_capacity(SIZE);
+    bytes.extend_from_slice(MAGIC);
     bytes.extend_from_slice(&VERSION.to_le_bytes());
-    bytes.extend(postcard::to_stdvec(&data).expect("plain data serializes"));
-    bytes
+    bytes.extend_from_slice(&(body.len() as u32).to_le_bytes());
+    bytes.extend(body);
+    bytes.resize(SIZE, 0);
+    Ok(bytes)
 }
 
 /// An instance from bytes written by [`to_bytes`]; an error says what does not fit.
@@ -113,6 +135,18 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
             "serialized state has format version {version}, this FMU reads {VERSION}"
         ));
     }
+    if bytes.len() != SIZE {
+        return Err(format!(
+            "serialized state is corrupt: {} bytes, this FMU's states have {SIZE}",
+            bytes.len()
+        ));
+    }
+    let (length, body) = body
+        .split_first_chunk::<4>()
+        .ok_or("serialized state truncated")?;
+    let body = body
+        .get(..u32::from_le_bytes(*length) as usize)
+        .ok_or("serialized state is corrupt: body length past the end")?;
     let data: Data =
         postcard::from_bytes(body).map_err(|e| format!("serialized state is corrupt: {e}"))?;
     if data.guid != model_description::guid() {
@@ -154,7 +188,7 @@ mod tests {
         a.exit_initialization().unwrap();
         a.state = State::StepMode;
         a.do_step(0.0, 0.0317).unwrap();
-        let mut b = from_bytes(&to_bytes(&a)).unwrap();
+        let mut b = from_bytes(&to_bytes(&a).unwrap()).unwrap();
         for _ in 0..50 {
             let t = a.time();
             a.do_step(t, 1e-3).unwrap();
@@ -167,8 +201,31 @@ mod tests {
     #[test]
     fn garbage_is_refused_with_a_reason() {
         assert!(from_bytes(b"nonsense").is_err());
-        let mut bytes = to_bytes(&Instance::new(Configuration::default()));
-        bytes.truncate(bytes.len() - 3);
-        assert!(from_bytes(&bytes).unwrap_err().contains("corrupt"));
+        let bytes = to_bytes(&Instance::new(Configuration::default())).unwrap();
+        assert!(from_bytes(&bytes[..bytes.len() - 3])
+            .unwrap_err()
+            .contains("corrupt"));
+        let mut long = bytes.clone();
+        long[6..10].copy_from_slice(&(SIZE as u32).to_le_bytes());
+        assert!(from_bytes(&long).unwrap_err().contains("past the end"));
+    }
+
+    /// The body of a running instance stays far below [`SIZE`]: what can still vary (the
+    /// counters' varints, at most 10 bytes each, and the optional parts of the event
+    /// solver, a few hundred bytes) fits the headroom many times.
+    #[test]
+    fn a_running_state_leaves_headroom_in_the_fixed_size() {
+        let mut a = Instance::new(Configuration::default());
+        a.exit_initialization().unwrap();
+        a.state = State::StepMode;
+        let mut largest = 0;
+        for k in 0..2000 {
+            a.do_step(f64::from(k) * 1e-3, 1e-3).unwrap();
+            let bytes = to_bytes(&a).unwrap();
+            assert_eq!(bytes.len(), SIZE);
+            let body = u32::from_le_bytes(bytes[6..10].try_into().unwrap()) as usize;
+            largest = largest.max(body + HEADER);
+        }
+        assert!(largest + 2048 <= SIZE, "largest state {largest} bytes");
     }
 }

@@ -40,6 +40,14 @@ pub unsafe extern "C" fn log_message(
     });
 }
 
+/// Forgets the messages of `environment` (a long fuzzing run would keep them all).
+pub fn discard_messages(environment: usize) {
+    MESSAGES
+        .lock()
+        .unwrap()
+        .retain(|m| m.environment != environment);
+}
+
 pub fn messages_of(environment: usize) -> Vec<Message> {
     MESSAGES
         .lock()
