@@ -17,7 +17,7 @@ use crate::solver::event::EventIntegrator;
 use crate::variables::{self, Causality};
 
 const MAGIC: &[u8; 4] = b"VWFS";
-const VERSION: u16 = 2;
+const VERSION: u16 = 3;
 
 /// Values by value reference.
 type Values = Vec<(u32, f64)>;

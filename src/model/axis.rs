@@ -286,7 +286,7 @@ impl AxisModel {
         dy: &mut AxisState,
     ) -> f64 {
         if self.effects.none {
-            return self.paper_derivatives(y, d, input, supply, dy);
+            return self.paper_derivatives(y, d, input, supply, None, dy);
         }
         let e = &self.effects;
         let (x, v) = (y[X], y[V]);
@@ -358,8 +358,32 @@ impl AxisModel {
         drawn1 + drawn2
     }
 
+    /// `derivatives_supplied` with the sliding acceleration of eq. (9) taken on the held
+    /// friction branch `hold` (`held_acceleration`), as an event-accurate solver integrates
+    /// it: computed once on that branch rather than on the model's and then replaced.
+    #[inline]
+    pub fn derivatives_held(
+        &self,
+        y: &AxisState,
+        d: &AxisDiscrete,
+        input: AxisInput,
+        supply: f64,
+        hold: &SlipHold,
+        dy: &mut AxisState,
+    ) -> f64 {
+        if self.effects.none {
+            return self.paper_derivatives(y, d, input, supply, Some(hold), dy);
+        }
+        let drawn = self.derivatives_supplied(y, d, input, supply, dy);
+        if let Some(a) = self.held_acceleration(y, d, input, hold) {
+            dy[V] = a;
+        }
+        drawn
+    }
+
     /// `derivatives_supplied` with every effect off: eqs. (1), (7), (8), (9) exactly as the
-    /// paper has them, the effects' states held. Returns the flow drawn from the supply.
+    /// paper has them, the effects' states held; the sliding acceleration on the held
+    /// friction branch when `hold` is given. Returns the flow drawn from the supply.
     #[inline(always)]
     fn paper_derivatives(
         &self,
@@ -367,12 +391,19 @@ impl AxisModel {
         d: &AxisDiscrete,
         input: AxisInput,
         supply: f64,
+        hold: Option<&SlipHold>,
         dy: &mut AxisState,
     ) -> f64 {
         let (x, v) = (y[X], y[V]);
-        let (acceleration, velocity) = match d.mode {
-            Mode::Stick => (0.0, 0.0),
-            Mode::Slip => {
+        let (acceleration, velocity) = match (d.mode, hold) {
+            (Mode::Stick, _) => (0.0, 0.0),
+            (Mode::Slip, Some(hold)) => {
+                let p = &self.piston;
+                let friction = Self::held_friction(&p.friction, v, hold);
+                let drive = self.drive(y, input);
+                ((drive - p.viscous * v - friction) / p.mass, v)
+            }
+            (Mode::Slip, None) => {
                 let drive = self.piston.drive(y[P1], y[P2], input.load);
                 (self.piston.acceleration(v, drive), v)
             }

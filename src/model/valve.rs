@@ -22,7 +22,7 @@ pub struct Transition {
 
 /// Spool position plus the transitions already under way. Plain data: copied by value for
 /// FMU state snapshots.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 pub struct Valve {
     /// Whether the spool connects the chamber to the supply now.
     pub open: bool,
@@ -30,6 +30,16 @@ pub struct Valve {
     pub command: bool,
     pending: [Transition; MAX_PENDING],
     len: usize,
+}
+
+/// Two valves are equal when the spool, the command and the transitions under way are:
+/// the slots past `len` hold spent transitions, which say nothing.
+impl PartialEq for Valve {
+    fn eq(&self, other: &Self) -> bool {
+        self.open == other.open
+            && self.command == other.command
+            && self.pending() == other.pending()
+    }
 }
 
 impl Valve {

@@ -216,13 +216,18 @@ impl Wrist {
         holds: &[SlipHold; AXES],
         dy: &mut ContinuousState,
     ) {
-        self.derivatives(y, discrete, inputs, dy);
+        let supply = self.supply_pressure_of(y);
+        let mut drawn = 0.0;
         for (i, axis) in self.axes.iter().enumerate() {
-            let ya = axis_slice(y, i);
-            if let Some(a) = axis.held_acceleration(ya, &discrete[i], inputs.axes[i], &holds[i]) {
-                dy[i * AXIS_STATES + super::axis::V] = a;
-            }
+            let da = axis_slice_mut(dy, i);
+            let (ya, input) = (axis_slice(y, i), inputs.axes[i]);
+            drawn += axis.derivatives_held(ya, &discrete[i], input, supply, &holds[i], da);
         }
+        dy[SUPPLY] = if self.supply.is_dynamic() {
+            self.supply.pressure_rate(y[SUPPLY], drawn)
+        } else {
+            0.0
+        };
     }
 
     /// Event indicators of both axes, axis x first; an event is where one falls below zero.

@@ -76,6 +76,20 @@ pub struct Attempt<const N: usize> {
     pub error: f64,
 }
 
+impl<const N: usize> Attempt<N> {
+    /// An empty attempt, to be filled by [`attempt_into`].
+    pub fn zeroed() -> Self {
+        Self {
+            t0: 0.0,
+            h: 0.0,
+            y0: [0.0; N],
+            y1: [0.0; N],
+            k: [[0.0; N]; 7],
+            error: 0.0,
+        }
+    }
+}
+
 /// Attempts one step. `k1 = f(t0, y0)` is given (FSAL); six evaluations of `f`. The error
 /// of component i is scaled by `rtol * (scale[i] + max(|y0_i|, |y1_i|))` (RMS norm).
 pub fn attempt<const N: usize>(
@@ -87,76 +101,109 @@ pub fn attempt<const N: usize>(
     scale: &[f64; N],
     rtol: f64,
 ) -> Attempt<N> {
-    let mut k = [[0.0; N]; 7];
-    k[0] = *k1;
+    let mut a = Attempt::zeroed();
+    attempt_into(&mut a, f, t0, y0, k1, h, scale, rtol, N);
+    a
+}
+
+/// [`attempt`] written into `a` (no copy of the stages on return), integrating only the
+/// components `[0, active)`: the others must have zero derivative (`f` writes zeros there)
+/// and are carried along unchanged, so they cost no stage arithmetic and no error norm
+/// (the RMS is over the `active` components). With `active == N` this is [`attempt`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+pub fn attempt_into<const N: usize>(
+    a: &mut Attempt<N>,
+    f: &mut impl FnMut(f64, &[f64; N], &mut [f64; N]),
+    t0: f64,
+    y0: &[f64; N],
+    k1: &[f64; N],
+    h: f64,
+    scale: &[f64; N],
+    rtol: f64,
+    active: usize,
+) {
+    let active = active.min(N);
+    a.t0 = t0;
+    a.h = h;
+    a.y0 = *y0;
+    a.k[0] = *k1;
+    // Inert components keep y0 in every stage.
+    let mut stage = *y0;
     // Each stage combines only the stages before it with their non-zero a_ij, written out
-    // so the loops unroll over the fixed state size.
+    // so the inner loops unroll.
     for s in 1..7 {
         let row = &A[s];
-        let stage: [f64; N] = match s {
-            1 => combine(y0, h, [row[0]], [&k[0]]),
-            2 => combine(y0, h, [row[0], row[1]], [&k[0], &k[1]]),
-            3 => combine(y0, h, [row[0], row[1], row[2]], [&k[0], &k[1], &k[2]]),
+        let k = &a.k;
+        match s {
+            1 => combine(&mut stage, y0, h, [row[0]], [&k[0]], active),
+            2 => combine(&mut stage, y0, h, [row[0], row[1]], [&k[0], &k[1]], active),
+            3 => combine(
+                &mut stage,
+                y0,
+                h,
+                [row[0], row[1], row[2]],
+                [&k[0], &k[1], &k[2]],
+                active,
+            ),
             4 => combine(
+                &mut stage,
                 y0,
                 h,
                 [row[0], row[1], row[2], row[3]],
                 [&k[0], &k[1], &k[2], &k[3]],
+                active,
             ),
             5 => combine(
+                &mut stage,
                 y0,
                 h,
                 [row[0], row[1], row[2], row[3], row[4]],
                 [&k[0], &k[1], &k[2], &k[3], &k[4]],
+                active,
             ),
             // Row 7 (the 5th-order solution) has a_72 = 0.
             _ => combine(
+                &mut stage,
                 y0,
                 h,
                 [row[0], row[2], row[3], row[4], row[5]],
                 [&k[0], &k[2], &k[3], &k[4], &k[5]],
+                active,
             ),
-        };
-        let mut ks = [0.0; N];
-        f(t0 + C[s] * h, &stage, &mut ks);
-        k[s] = ks;
-        if s == 6 {
-            return finish(t0, h, y0, stage, k, scale, rtol);
         }
+        f(t0 + C[s] * h, &stage, &mut a.k[s]);
     }
-    unreachable!("the loop returns at the last stage")
+    a.y1 = stage;
+    a.error = error_norm(a, scale, rtol, active);
 }
 
-/// `y0 + h * sum_j a_j k_j`, componentwise.
+/// `y0 + h * sum_j a_j k_j` for the components `[0, active)`.
 #[inline(always)]
 fn combine<const N: usize, const S: usize>(
+    out: &mut [f64; N],
     y0: &[f64; N],
     h: f64,
     a: [f64; S],
     k: [&[f64; N]; S],
-) -> [f64; N] {
-    std::array::from_fn(|i| {
+    active: usize,
+) {
+    for i in 0..active {
         let mut acc = 0.0;
         for j in 0..S {
             acc += a[j] * k[j][i];
         }
-        y0[i] + h * acc
-    })
+        out[i] = y0[i] + h * acc;
+    }
 }
 
-/// The error norm of a completed step (`y1` is the 5th-order solution).
+/// The RMS error norm of a completed step over the components `[0, active)` (`y1` is the
+/// 5th-order solution).
 #[inline(always)]
-fn finish<const N: usize>(
-    t0: f64,
-    h: f64,
-    y0: &[f64; N],
-    y1: [f64; N],
-    k: [[f64; N]; 7],
-    scale: &[f64; N],
-    rtol: f64,
-) -> Attempt<N> {
+fn error_norm<const N: usize>(a: &Attempt<N>, scale: &[f64; N], rtol: f64, active: usize) -> f64 {
+    let (k, h) = (&a.k, a.h);
     let mut sum = 0.0;
-    for i in 0..N {
+    for i in 0..active {
         // E[1] = 0.
         let err = E[0] * k[0][i]
             + E[2] * k[2][i]
@@ -164,18 +211,11 @@ fn finish<const N: usize>(
             + E[4] * k[4][i]
             + E[5] * k[5][i]
             + E[6] * k[6][i];
-        let sc = rtol * (scale[i] + y0[i].abs().max(y1[i].abs()));
+        let sc = rtol * (scale[i] + a.y0[i].abs().max(a.y1[i].abs()));
         let r = h * err / sc;
         sum += r * r;
     }
-    Attempt {
-        t0,
-        h,
-        y0: *y0,
-        y1,
-        k,
-        error: (sum / N as f64).sqrt(),
-    }
+    (sum / active as f64).sqrt()
 }
 
 /// The continuous extension of an accepted step: `y(t)` for `t` in `[t0, t0 + h]`.
@@ -212,15 +252,54 @@ mod rows {
     }
 }
 
+/// Serde for `[T; N]` of any `N` (serde's own arrays are not const generic): a sequence,
+/// its length checked on the way back.
+pub mod array {
+    use serde::{de::Error, Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer, T: Serialize, const N: usize>(
+        values: &[T; N],
+        serializer: S,
+    ) -> Result<S::Ok, S::Error> {
+        serializer.collect_seq(values.iter())
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>, T: Deserialize<'de>, const N: usize>(
+        deserializer: D,
+    ) -> Result<[T; N], D::Error> {
+        let values = Vec::<T>::deserialize(deserializer)?;
+        let len = values.len();
+        values
+            .try_into()
+            .map_err(|_| D::Error::invalid_length(len, &"N values"))
+    }
+}
+
 impl<const N: usize> Attempt<N> {
     /// Dense output of this step (Hairer's 4th-order interpolant).
     pub fn dense(&self) -> Dense<N> {
-        let mut r = [[0.0; N]; 5];
+        let mut d = Dense {
+            t0: 0.0,
+            h: 0.0,
+            r: [[0.0; N]; 5],
+        };
+        self.dense_into(&mut d, N);
+        d
+    }
+
+    /// [`Attempt::dense`] written into `d`, for the components `[0, active)` of
+    /// [`attempt_into`]; the inert ones interpolate to their constant value.
+    #[inline(always)]
+    pub fn dense_into(&self, d: &mut Dense<N>, active: usize) {
+        let active = active.min(N);
         let h = self.h;
-        for i in 0..N {
+        d.t0 = self.t0;
+        d.h = h;
+        let r = &mut d.r;
+        r[0] = self.y0;
+        for i in 0..active {
             let ydiff = self.y1[i] - self.y0[i];
             let bspl = h * self.k[0][i] - ydiff;
-            r[0][i] = self.y0[i];
             r[1][i] = ydiff;
             r[2][i] = bspl;
             r[3][i] = ydiff - h * self.k[6][i] - bspl;
@@ -230,7 +309,9 @@ impl<const N: usize> Attempt<N> {
             }
             r[4][i] = h * acc;
         }
-        Dense { t0: self.t0, h, r }
+        for row in &mut r[1..] {
+            row[active..].fill(0.0);
+        }
     }
 }
 
@@ -243,12 +324,33 @@ impl<const N: usize> Dense<N> {
     /// The interpolated state at `t` (exact at both ends of the step).
     #[inline]
     pub fn at(&self, t: f64) -> [f64; N] {
+        self.at_active(t, N)
+    }
+
+    /// The interpolated state at `t`, the polynomial evaluated only for the components
+    /// `[0, active)` (the others are constant over the step: `dense_into`).
+    #[inline(always)]
+    pub fn at_active(&self, t: f64, active: usize) -> [f64; N] {
         let s = (t - self.t0) / self.h;
         let s1 = 1.0 - s;
-        std::array::from_fn(|i| {
-            let r = &self.r;
-            r[0][i] + s * (r[1][i] + s1 * (r[2][i] + s * (r[3][i] + s1 * r[4][i])))
-        })
+        let r = &self.r;
+        let mut y = r[0];
+        for i in 0..active.min(N) {
+            y[i] = r[0][i] + s * (r[1][i] + s1 * (r[2][i] + s * (r[3][i] + s1 * r[4][i])));
+        }
+        y
+    }
+
+    /// Components `[from, to)` of the interpolated state at `t`, written into `y` (the
+    /// others left as they are): what an event indicator of one part of the state needs.
+    #[inline]
+    pub fn range_at(&self, t: f64, from: usize, to: usize, y: &mut [f64; N]) {
+        let s = (t - self.t0) / self.h;
+        let s1 = 1.0 - s;
+        let r = &self.r;
+        for i in from..to.min(N) {
+            y[i] = r[0][i] + s * (r[1][i] + s1 * (r[2][i] + s * (r[3][i] + s1 * r[4][i])));
+        }
     }
 }
 

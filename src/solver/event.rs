@@ -43,9 +43,9 @@
 //! caller's state only when that state or the inputs at that time differ from what it
 //! reported last (an input change at a communication point is an event).
 
-use super::dopri::{self, Controller, Dense};
-use crate::model::axis::{AxisDiscrete, SlipHold};
-use crate::model::wrist::{ContinuousState, AXES, INDICATORS, STATES};
+use super::dopri::{self, Attempt, Controller, Dense};
+use crate::model::axis::{self, AxisDiscrete, SlipHold, AXIS_INDICATORS, AXIS_STATES, INTEGRAL, X};
+use crate::model::wrist::{axis_slice, AXES, INDICATORS, STATES};
 use crate::model::{Inputs, Wrist, WristState};
 use crate::simulation::InputSignal;
 
@@ -70,16 +70,273 @@ const PROBE: f64 = 1e-3;
 /// Zeno guard: this many events within `ZENO_WINDOW` seconds...
 pub const ZENO_EVENTS: u32 = 100;
 pub const ZENO_WINDOW: f64 = 1e-6;
+/// The paper's five states `[x, v, P1, P2, I]` lead the axis layout (`axis.rs`): with every
+/// effect of an axis off, only they move (the effects' states have zero derivative).
+const PAPER_STATES: usize = INTEGRAL + 1;
+
+/// Continuous and discrete state of a system of `N` states and `A` axes.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+struct State<const N: usize, const A: usize> {
+    #[serde(with = "dopri::array")]
+    y: [f64; N],
+    #[serde(with = "dopri::array")]
+    discrete: [AxisDiscrete; A],
+}
+
+/// What the event loop needs from the system it integrates (`N` continuous states, `M`
+/// event indicators, `A` axes): the model's functions of the same names, on this system's
+/// part of the wrist. Two systems: the whole wrist (the axes coupled through the supply
+/// volume under `supply_dynamics`) and one axis alone (otherwise the axes are independent,
+/// and each is integrated with its own steps, so the events of one do not cut the steps
+/// of the other).
+trait EventModel<const N: usize, const M: usize, const A: usize> {
+    /// Components `[0, active)` are integrated; the others have zero derivative and are
+    /// carried along (the states of the effects that are off).
+    fn active(&self) -> usize;
+    /// The components event indicator `i` reads.
+    fn indicator_span(&self, i: usize) -> (usize, usize);
+    fn slip_holds(&self, s: &State<N, A>, at: &Inputs) -> [SlipHold; A];
+    fn derivatives_held(
+        &self,
+        y: &[f64; N],
+        d: &[AxisDiscrete; A],
+        at: &Inputs,
+        holds: &[SlipHold; A],
+        dy: &mut [f64; N],
+    );
+    fn event_indicators(
+        &self,
+        t: f64,
+        y: &[f64; N],
+        d: &[AxisDiscrete; A],
+        at: &Inputs,
+        holds: &[SlipHold; A],
+    ) -> [f64; M];
+    #[allow(clippy::too_many_arguments)]
+    fn event_indicator(
+        &self,
+        i: usize,
+        t: f64,
+        y: &[f64; N],
+        d: &[AxisDiscrete; A],
+        at: &Inputs,
+        holds: &[SlipHold; A],
+    ) -> f64;
+    fn switches_dynamics(i: usize) -> bool;
+    fn apply_events(&self, t: f64, s: &mut State<N, A>, at: &Inputs, holds: &[SlipHold; A]);
+    fn update_discrete(&self, t: f64, s: &mut State<N, A>, at: &Inputs);
+    fn same_dynamics(&self, a: &State<N, A>, b: &State<N, A>) -> bool;
+    fn next_valve_transition(&self, d: &[AxisDiscrete; A]) -> Option<f64>;
+    fn next_carrier_kink(&self, t: f64) -> f64;
+    fn confine(&self, y: &mut [f64; N]);
+    fn state_scales(&self) -> [f64; N];
+}
+
+fn wrist_state(s: &State<STATES, AXES>) -> WristState {
+    WristState {
+        y: s.y,
+        discrete: s.discrete,
+    }
+}
+
+/// The whole wrist, both axes and the supply in one state vector.
+impl EventModel<STATES, INDICATORS, AXES> for Wrist {
+    fn active(&self) -> usize {
+        STATES
+    }
+    fn indicator_span(&self, i: usize) -> (usize, usize) {
+        let a = i / AXIS_INDICATORS;
+        (a * AXIS_STATES, (a + 1) * AXIS_STATES)
+    }
+    fn slip_holds(&self, s: &State<STATES, AXES>, at: &Inputs) -> [SlipHold; AXES] {
+        Wrist::slip_holds(self, &wrist_state(s), at)
+    }
+    fn derivatives_held(
+        &self,
+        y: &[f64; STATES],
+        d: &[AxisDiscrete; AXES],
+        at: &Inputs,
+        holds: &[SlipHold; AXES],
+        dy: &mut [f64; STATES],
+    ) {
+        Wrist::derivatives_held(self, y, d, at, holds, dy);
+    }
+    fn event_indicators(
+        &self,
+        t: f64,
+        y: &[f64; STATES],
+        d: &[AxisDiscrete; AXES],
+        at: &Inputs,
+        holds: &[SlipHold; AXES],
+    ) -> [f64; INDICATORS] {
+        Wrist::event_indicators(self, t, y, d, at, holds)
+    }
+    fn event_indicator(
+        &self,
+        i: usize,
+        t: f64,
+        y: &[f64; STATES],
+        d: &[AxisDiscrete; AXES],
+        at: &Inputs,
+        holds: &[SlipHold; AXES],
+    ) -> f64 {
+        Wrist::event_indicator(self, i, t, y, d, at, holds)
+    }
+    fn switches_dynamics(i: usize) -> bool {
+        Wrist::indicator_switches_dynamics(i)
+    }
+    fn apply_events(
+        &self,
+        t: f64,
+        s: &mut State<STATES, AXES>,
+        at: &Inputs,
+        holds: &[SlipHold; AXES],
+    ) {
+        let mut w = wrist_state(s);
+        Wrist::apply_events(self, t, &mut w, at, holds);
+        (s.y, s.discrete) = (w.y, w.discrete);
+    }
+    fn update_discrete(&self, t: f64, s: &mut State<STATES, AXES>, at: &Inputs) {
+        let mut w = wrist_state(s);
+        Wrist::update_discrete(self, t, &mut w, at);
+        (s.y, s.discrete) = (w.y, w.discrete);
+    }
+    fn same_dynamics(&self, a: &State<STATES, AXES>, b: &State<STATES, AXES>) -> bool {
+        Wrist::same_dynamics(self, &wrist_state(a), &wrist_state(b))
+    }
+    fn next_valve_transition(&self, d: &[AxisDiscrete; AXES]) -> Option<f64> {
+        self.axes
+            .iter()
+            .zip(d)
+            .filter_map(|(axis, d)| axis.next_valve_transition(d))
+            .reduce(f64::min)
+    }
+    fn next_carrier_kink(&self, t: f64) -> f64 {
+        Wrist::next_carrier_kink(self, t)
+    }
+    fn confine(&self, y: &mut [f64; STATES]) {
+        Wrist::confine(self, y);
+    }
+    fn state_scales(&self) -> [f64; STATES] {
+        Wrist::state_scales(self)
+    }
+}
+
+/// Axis `i` of the wrist alone, its valves fed at the constant supply pressure.
+struct AxisOf<'a> {
+    wrist: &'a Wrist,
+    i: usize,
+}
+
+impl AxisOf<'_> {
+    fn model(&self) -> &axis::AxisModel {
+        &self.wrist.axes[self.i]
+    }
+}
+
+impl EventModel<AXIS_STATES, AXIS_INDICATORS, 1> for AxisOf<'_> {
+    fn active(&self) -> usize {
+        if self.model().effects.none {
+            PAPER_STATES
+        } else {
+            AXIS_STATES
+        }
+    }
+    fn indicator_span(&self, _i: usize) -> (usize, usize) {
+        (0, self.active())
+    }
+    fn slip_holds(&self, s: &State<AXIS_STATES, 1>, at: &Inputs) -> [SlipHold; 1] {
+        [self.model().slip_hold(&s.y, at.axes[self.i])]
+    }
+    fn derivatives_held(
+        &self,
+        y: &[f64; AXIS_STATES],
+        d: &[AxisDiscrete; 1],
+        at: &Inputs,
+        holds: &[SlipHold; 1],
+        dy: &mut [f64; AXIS_STATES],
+    ) {
+        let supply = self.wrist.params.supply_pressure;
+        self.model()
+            .derivatives_held(y, &d[0], at.axes[self.i], supply, &holds[0], dy);
+    }
+    fn event_indicators(
+        &self,
+        t: f64,
+        y: &[f64; AXIS_STATES],
+        d: &[AxisDiscrete; 1],
+        at: &Inputs,
+        holds: &[SlipHold; 1],
+    ) -> [f64; AXIS_INDICATORS] {
+        self.model()
+            .event_indicators(t, y, at.axes[self.i], &d[0], &holds[0])
+    }
+    fn event_indicator(
+        &self,
+        i: usize,
+        t: f64,
+        y: &[f64; AXIS_STATES],
+        d: &[AxisDiscrete; 1],
+        at: &Inputs,
+        holds: &[SlipHold; 1],
+    ) -> f64 {
+        self.event_indicators(t, y, d, at, holds)[i]
+    }
+    fn switches_dynamics(i: usize) -> bool {
+        axis::INDICATOR_SWITCHES_DYNAMICS[i]
+    }
+    fn apply_events(
+        &self,
+        t: f64,
+        s: &mut State<AXIS_STATES, 1>,
+        at: &Inputs,
+        holds: &[SlipHold; 1],
+    ) {
+        let input = at.axes[self.i];
+        self.model()
+            .apply_motion_event(&mut s.y, input, &mut s.discrete[0], &holds[0]);
+        self.update_discrete(t, s, at);
+    }
+    /// As `Wrist::update_discrete` for this axis: spools due, breakaway, comparator.
+    fn update_discrete(&self, t: f64, s: &mut State<AXIS_STATES, 1>, at: &Inputs) {
+        let (axis, input, d) = (self.model(), at.axes[self.i], &mut s.discrete[0]);
+        axis.advance_valves(t, d);
+        axis.release_if_driven(&s.y, input, d);
+        axis.sample_comparator(t, &s.y, input, d);
+    }
+    fn same_dynamics(&self, a: &State<AXIS_STATES, 1>, b: &State<AXIS_STATES, 1>) -> bool {
+        let (p, q) = (&a.discrete[0], &b.discrete[0]);
+        a.y == b.y
+            && p.valve1.open == q.valve1.open
+            && p.valve2.open == q.valve2.open
+            && p.mode == q.mode
+    }
+    fn next_valve_transition(&self, d: &[AxisDiscrete; 1]) -> Option<f64> {
+        self.model().next_valve_transition(&d[0])
+    }
+    fn next_carrier_kink(&self, t: f64) -> f64 {
+        self.model().next_carrier_kink(t)
+    }
+    fn confine(&self, y: &mut [f64; AXIS_STATES]) {
+        let h = self.model().piston.half_stroke;
+        y[X] = y[X].clamp(-h, h);
+    }
+    fn state_scales(&self) -> [f64; AXIS_STATES] {
+        self.model().state_scales()
+    }
+}
 
 /// The last step: its dense output (valid up to where the step ended, an event may have
 /// cut it short), the discrete state held at its start and, per axis, a discrete change
 /// inside it that left the right-hand side alone (a comparator crossing: the step goes on
 /// through it; a second one on the same axis ends the step like any other event).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-struct Segment {
-    dense: Dense<STATES>,
-    discrete: [AxisDiscrete; AXES],
-    switches: [Option<(f64, AxisDiscrete)>; AXES],
+struct Segment<const N: usize, const A: usize> {
+    dense: Dense<N>,
+    #[serde(with = "dopri::array")]
+    discrete: [AxisDiscrete; A],
+    #[serde(with = "dopri::array")]
+    switches: [Option<(f64, AxisDiscrete)>; A],
 }
 
 /// What the integrator last handed to its caller, to recognise a continuation.
@@ -90,28 +347,45 @@ struct Report {
     inputs: Inputs,
 }
 
-/// State of the event-accurate integration between calls: plain data (an FMU state
-/// snapshot copies it).
+/// One event-accurate integration of a system of `N` states and `A` axes.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct EventIntegrator {
-    rtol: f64,
+struct Core<const N: usize, const A: usize> {
     /// Where the integration is (may be ahead of the caller's time).
     t: f64,
-    state: WristState,
+    state: State<N, A>,
     /// f(t, state) with the current discrete state (first stage of the next step, FSAL).
-    k1: ContinuousState,
+    #[serde(with = "dopri::array")]
+    k1: [f64; N],
     /// Friction branches held over the steps until the next event.
-    holds: [SlipHold; AXES],
+    #[serde(with = "dopri::array")]
+    holds: [SlipHold; A],
     /// Step the controller proposes next.
     h: f64,
     controller: Controller,
-    segment: Option<Segment>,
-    reported: Option<Report>,
+    segment: Option<Segment<N, A>>,
     evaluations: u64,
     events: u64,
     steps: u64,
     rejected: u64,
     zeno: ZenoGuard,
+}
+
+/// The integrations of the wrist: one for the coupled system, or one per axis.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+enum Integration {
+    /// Under `supply_dynamics` the axes share the supply volume: one state vector.
+    Coupled(Core<STATES, AXES>),
+    /// Otherwise each axis has its own steps and events.
+    Split([Core<AXIS_STATES, 1>; AXES]),
+}
+
+/// State of the event-accurate integration between calls: plain data (an FMU state
+/// snapshot copies it).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EventIntegrator {
+    rtol: f64,
+    integration: Option<Integration>,
+    reported: Option<Report>,
 }
 
 impl Default for EventIntegrator {
@@ -125,43 +399,45 @@ impl EventIntegrator {
     pub fn new() -> Self {
         Self {
             rtol: crate::solver::DEFAULT_TOLERANCE,
-            t: 0.0,
-            state: WristState {
-                y: [0.0; STATES],
-                discrete: [AxisDiscrete::default(); AXES],
-            },
-            k1: [0.0; STATES],
-            holds: [SlipHold::default(); AXES],
-            h: FIRST_STEP,
-            controller: Controller::default(),
-            segment: None,
+            integration: None,
             reported: None,
-            evaluations: 0,
-            events: 0,
-            steps: 0,
-            rejected: 0,
-            zeno: ZenoGuard::default(),
         }
     }
 
-    /// Right-hand-side evaluations so far.
+    /// The sum of `f` over the integrations.
+    fn total(&self, f: impl Fn(u64, u64, u64, u64, u64) -> u64) -> u64 {
+        let of = |c: (u64, u64, u64, u64, u64)| f(c.0, c.1, c.2, c.3, c.4);
+        match &self.integration {
+            None => 0,
+            Some(Integration::Coupled(c)) => of(c.counts()),
+            Some(Integration::Split(cores)) => cores.iter().map(|c| of(c.counts())).sum(),
+        }
+    }
+
+    /// Right-hand-side evaluations so far, in evaluations of the whole wrist: with the
+    /// axes integrated apart, an evaluation of one axis counts `1 / AXES`.
     pub fn evaluations(&self) -> u64 {
-        self.evaluations
+        let n = self.total(|e, _, _, _, _| e);
+        match &self.integration {
+            Some(Integration::Split(_)) => n / AXES as u64,
+            _ => n,
+        }
     }
 
-    /// Events located or stepped to so far (time and state events).
+    /// Events located or stepped to so far (time and state events, summed over the
+    /// integrations).
     pub fn events(&self) -> u64 {
-        self.events
+        self.total(|_, e, _, _, _| e)
     }
 
-    /// Accepted and rejected steps so far.
+    /// Accepted and rejected steps so far (summed over the integrations).
     pub fn steps(&self) -> (u64, u64) {
-        (self.steps, self.rejected)
+        (self.total(|_, _, s, _, _| s), self.total(|_, _, _, r, _| r))
     }
 
     /// Steps taken without state-event detection by the Zeno guard.
     pub fn zeno_steps(&self) -> u64 {
-        self.zeno.triggered
+        self.total(|_, _, _, _, z| z)
     }
 
     /// Advances the caller's `(time, state)` to `t_end` with relative tolerance `rtol`:
@@ -181,48 +457,154 @@ impl EventIntegrator {
             .reported
             .as_ref()
             .is_some_and(|r| r.time == time && r.inputs == inputs.at(time) && r.state == *state);
-        if !continues {
-            self.restart(wrist, time, *state, inputs);
+        if !continues || self.integration.is_none() {
+            self.restart(wrist, time, state, inputs);
         }
-        while self.t < t_end {
-            self.step(wrist, inputs);
+        match self.integration.as_mut().expect("restarted above") {
+            Integration::Coupled(core) => {
+                core.advance_to(wrist, inputs, rtol, t_end);
+                core.write_state_at(wrist, t_end, &mut state.y, &mut state.discrete);
+            }
+            Integration::Split(cores) => {
+                for (i, core) in cores.iter_mut().enumerate() {
+                    let model = AxisOf { wrist, i };
+                    core.advance_to(&model, inputs, rtol, t_end);
+                    let y = (&mut state.y[i * AXIS_STATES..(i + 1) * AXIS_STATES])
+                        .try_into()
+                        .expect("axis slice has AXIS_STATES elements");
+                    let d = std::array::from_mut(&mut state.discrete[i]);
+                    core.write_state_at(&model, t_end, y, d);
+                }
+            }
         }
-        self.write_state_at(wrist, t_end, state);
+        let at = inputs.at(t_end);
         let report = self.reported.get_or_insert(Report {
             time: t_end,
             state: *state,
-            inputs: inputs.at(t_end),
+            inputs: at,
         });
         report.time = t_end;
         report.state = *state;
-        report.inputs = inputs.at(t_end);
+        report.inputs = at;
     }
 
     /// Starts from `(t, state)`: an event (discrete updates at `t` for the inputs at `t`),
-    /// keeping the step size and the controller.
-    fn restart(&mut self, wrist: &Wrist, t: f64, state: WristState, inputs: &impl InputSignal) {
+    /// keeping the step size and the controller. The caller's `state` is updated when the
+    /// integration writes it at the end of `advance`.
+    fn restart(&mut self, wrist: &Wrist, t: f64, state: &WristState, inputs: &impl InputSignal) {
+        let mut state = *state;
+        let at = inputs.at(t);
+        wrist.update_discrete(t, &mut state, &at);
+        if wrist.supply.is_dynamic() {
+            if !matches!(self.integration, Some(Integration::Coupled(_))) {
+                self.integration = Some(Integration::Coupled(Core::new()));
+            }
+            if let Some(Integration::Coupled(core)) = &mut self.integration {
+                let s = State {
+                    y: state.y,
+                    discrete: state.discrete,
+                };
+                core.restart(wrist, t, s, &at);
+            }
+        } else {
+            if !matches!(self.integration, Some(Integration::Split(_))) {
+                self.integration = Some(Integration::Split([Core::new(); AXES]));
+            }
+            if let Some(Integration::Split(cores)) = &mut self.integration {
+                for (i, core) in cores.iter_mut().enumerate() {
+                    core.restart(&AxisOf { wrist, i }, t, axis_part(&state, i), &at);
+                }
+            }
+        }
+    }
+}
+
+/// Axis `i` of a wrist state.
+fn axis_part(state: &WristState, i: usize) -> State<AXIS_STATES, 1> {
+    State {
+        y: *axis_slice(&state.y, i),
+        discrete: [state.discrete[i]],
+    }
+}
+
+/// Runs `f` with the number of integrated components; the paper's count as a constant, so
+/// the loops of the stage arithmetic and the dense output over it unroll.
+#[inline(always)]
+fn with_active<R>(active: usize, f: impl FnOnce(usize) -> R) -> R {
+    if active == PAPER_STATES {
+        f(PAPER_STATES)
+    } else {
+        f(active)
+    }
+}
+
+impl<const N: usize, const A: usize> Core<N, A> {
+    fn new() -> Self {
+        Self {
+            t: 0.0,
+            state: State {
+                y: [0.0; N],
+                discrete: [AxisDiscrete::default(); A],
+            },
+            k1: [0.0; N],
+            holds: [SlipHold::default(); A],
+            h: FIRST_STEP,
+            controller: Controller::default(),
+            segment: None,
+            evaluations: 0,
+            events: 0,
+            steps: 0,
+            rejected: 0,
+            zeno: ZenoGuard::default(),
+        }
+    }
+
+    /// Evaluations, events, accepted and rejected steps, Zeno-guard steps.
+    fn counts(&self) -> (u64, u64, u64, u64, u64) {
+        (
+            self.evaluations,
+            self.events,
+            self.steps,
+            self.rejected,
+            self.zeno.triggered,
+        )
+    }
+
+    /// Starts from `(t, state)`, its discrete updates at `t` already applied.
+    fn restart<const M: usize>(
+        &mut self,
+        model: &impl EventModel<N, M, A>,
+        t: f64,
+        state: State<N, A>,
+        at: &Inputs,
+    ) {
         self.t = t;
         self.state = state;
-        let at = inputs.at(t);
-        wrist.update_discrete(t, &mut self.state, &at);
         self.segment = None;
-        self.k1 = self.rhs(wrist, &at);
+        self.k1 = self.rhs(model, at);
     }
 
     /// Takes the friction branches from the current state and evaluates the right-hand
     /// side there (after a restart or an event).
-    fn rhs(&mut self, wrist: &Wrist, at: &Inputs) -> ContinuousState {
-        self.holds = wrist.slip_holds(&self.state, at);
-        let mut dy = [0.0; STATES];
-        wrist.derivatives_held(
-            &self.state.y,
-            &self.state.discrete,
-            at,
-            &self.holds,
-            &mut dy,
-        );
+    fn rhs<const M: usize>(&mut self, model: &impl EventModel<N, M, A>, at: &Inputs) -> [f64; N] {
+        self.holds = model.slip_holds(&self.state, at);
+        let mut dy = [0.0; N];
+        let s = &self.state;
+        model.derivatives_held(&s.y, &s.discrete, at, &self.holds, &mut dy);
         self.evaluations += 1;
         dy
+    }
+
+    fn advance_to<const M: usize>(
+        &mut self,
+        model: &impl EventModel<N, M, A>,
+        inputs: &impl InputSignal,
+        rtol: f64,
+        t_end: f64,
+    ) {
+        while self.t < t_end {
+            self.step(model, inputs, rtol);
+        }
     }
 
     /// Where the step should end, at most `h`: a little past the nearest crossing that
@@ -231,21 +613,24 @@ impl EventIntegrator {
     /// estimate would see the branch continued beyond the crossing and reject it. Never
     /// below `MIN_PREDICTED` of `h`, so a poor prediction cannot stall the integration.
     /// Also returns the indicators at the start of the step.
-    fn predicted_crossing(
+    fn predicted_crossing<const M: usize, S: EventModel<N, M, A>>(
         &self,
-        wrist: &Wrist,
+        model: &S,
         inputs: &impl InputSignal,
         h: f64,
-    ) -> (f64, [f64; INDICATORS]) {
+    ) -> (f64, [f64; M]) {
         let (t, y) = (self.t, &self.state.y);
         let discrete = &self.state.discrete;
-        let g0 = wrist.event_indicators(t, y, discrete, &inputs.at(t), &self.holds);
+        let g0 = model.event_indicators(t, y, discrete, &inputs.at(t), &self.holds);
         let dt = PROBE * h;
-        let probe: ContinuousState = std::array::from_fn(|i| y[i] + dt * self.k1[i]);
+        let mut probe = *y;
+        for (p, k) in probe.iter_mut().zip(&self.k1).take(model.active()) {
+            *p += dt * k;
+        }
         let at = inputs.at(t + dt);
-        let g1 = wrist.event_indicators(t + dt, &probe, discrete, &at, &self.holds);
+        let g1 = model.event_indicators(t + dt, &probe, discrete, &at, &self.holds);
         let mut limit = h;
-        for i in (0..INDICATORS).filter(|&i| Wrist::indicator_switches_dynamics(i)) {
+        for i in (0..M).filter(|&i| S::switches_dynamics(i)) {
             let rate = (g1[i] - g0[i]) / dt;
             if rate < 0.0 && g0[i] > 0.0 {
                 limit = limit.min(PREDICTION_MARGIN * g0[i] / -rate);
@@ -255,38 +640,53 @@ impl EventIntegrator {
     }
 
     /// Writes the state at `t` in the last step (or the current state at its end). An
-    /// interpolated state is confined to the model's domain (`Wrist::confine`).
-    fn write_state_at(&self, wrist: &Wrist, t: f64, state: &mut WristState) {
+    /// interpolated state is confined to the model's domain (`confine`).
+    fn write_state_at<const M: usize>(
+        &self,
+        model: &impl EventModel<N, M, A>,
+        t: f64,
+        y: &mut [f64; N],
+        discrete: &mut [AxisDiscrete; A],
+    ) {
         match &self.segment {
             Some(s) if t < self.t => {
-                state.y = s.dense.at(t);
-                wrist.confine(&mut state.y);
-                for (i, d) in state.discrete.iter_mut().enumerate() {
+                *y = with_active(model.active(), |n| s.dense.at_active(t, n));
+                model.confine(y);
+                for (i, d) in discrete.iter_mut().enumerate() {
                     *d = match s.switches[i] {
                         Some((ts, switched)) if ts <= t => switched,
                         _ => s.discrete[i],
                     };
                 }
             }
-            _ => *state = self.state,
+            _ => {
+                *y = self.state.y;
+                *discrete = self.state.discrete;
+            }
         }
     }
 
     /// One accepted step, ending at the first event in it, if any.
-    fn step(&mut self, wrist: &Wrist, inputs: &impl InputSignal) {
+    fn step<const M: usize, S: EventModel<N, M, A>>(
+        &mut self,
+        model: &S,
+        inputs: &impl InputSignal,
+        rtol: f64,
+    ) {
         let t = self.t;
-        let time_event = next_time_event(wrist, &self.state, inputs, t);
+        let active = model.active();
+        let time_event = next_time_event(model, &self.state.discrete, inputs, t);
         let holds = self.holds;
         let discrete = self.state.discrete;
-        let mut f = |ts: f64, y: &ContinuousState, dy: &mut ContinuousState| {
-            wrist.derivatives_held(y, &discrete, &inputs.at(ts), &holds, dy);
+        let mut f = |ts: f64, y: &[f64; N], dy: &mut [f64; N]| {
+            model.derivatives_held(y, &discrete, &inputs.at(ts), &holds, dy);
         };
-        let scale = wrist.state_scales();
+        let scale = model.state_scales();
         let mut h = self.h.min(MAX_STEP);
         // Shortened steps (to a predicted crossing or a time event) say nothing against
         // the controller's step, which is kept for the next one.
         let mut shortened = false;
-        let (predicted, g_start) = self.predicted_crossing(wrist, inputs, h);
+        let (predicted, g_start) = self.predicted_crossing(model, inputs, h);
         if predicted < h {
             h = predicted;
             shortened = true;
@@ -298,11 +698,16 @@ impl EventIntegrator {
             to_time_event = true;
         }
         let mut rejected = false;
-        let attempt = loop {
-            let a = dopri::attempt(&mut f, t, &self.state.y, &self.k1, h, &scale, self.rtol);
+        let mut attempt = Attempt::zeroed();
+        loop {
+            let y0 = &self.state.y;
+            let k1 = &self.k1;
+            with_active(active, |n| {
+                dopri::attempt_into(&mut attempt, &mut f, t, y0, k1, h, &scale, rtol, n);
+            });
             self.evaluations += 6;
-            if a.error <= 1.0 || (h <= MIN_STEP && a.error.is_finite()) {
-                break a;
+            if attempt.error <= 1.0 || (h <= MIN_STEP && attempt.error.is_finite()) {
+                break;
             }
             // Only a state outside the model's domain (a negative pressure or volume)
             // gives a non-finite error even on the shortest step.
@@ -311,12 +716,12 @@ impl EventIntegrator {
                 "event solver: non-finite right-hand side at t = {t} s on a {h:e} s step (state {:?})",
                 self.state.y
             );
-            h = self.controller.rejected(h, a.error).max(MIN_STEP);
+            h = self.controller.rejected(h, attempt.error).max(MIN_STEP);
             shortened = false;
             to_time_event = false;
             rejected = true;
             self.rejected += 1;
-        };
+        }
         self.steps += 1;
         let proposed = self.controller.accepted(h, attempt.error);
         self.h = if shortened && !rejected {
@@ -324,24 +729,27 @@ impl EventIntegrator {
         } else {
             proposed
         };
-        let dense = attempt.dense();
         let t1 = if to_time_event { time_event } else { t + h };
-        let segment = self.segment.insert(Segment {
-            dense,
+        let segment = self.segment.get_or_insert(Segment {
+            dense: attempt.dense(),
             discrete,
-            switches: [None; AXES],
+            switches: [None; A],
         });
+        with_active(active, |n| attempt.dense_into(&mut segment.dense, n));
+        segment.discrete = discrete;
+        segment.switches = [None; A];
         let detect = !self.zeno.suspended();
-        let mut from = (t, self.state.y, g_start);
+        let mut from = (t, g_start);
         let mut current = discrete;
         // The first event that changes the right-hand side ends the step; comparator
         // crossings before it are applied where they are and the search goes on.
         let event = loop {
             let search = Search {
-                wrist,
-                dense: &dense,
+                model,
+                dense: &segment.dense,
                 discrete: &current,
                 holds: &holds,
+                active,
             };
             let Some(te) = detect
                 .then(|| search.first_crossing(inputs, from, t1, &attempt.y1))
@@ -349,53 +757,57 @@ impl EventIntegrator {
             else {
                 break None;
             };
-            let y = if te < t1 { dense.at(te) } else { attempt.y1 };
-            let before = WristState {
+            let y = if te < t1 {
+                with_active(active, |n| segment.dense.at_active(te, n))
+            } else {
+                attempt.y1
+            };
+            let before = State {
                 y,
                 discrete: current,
             };
             let mut after = before;
             let at = inputs.at(te);
-            wrist.apply_events(te, &mut after, &at, &holds);
+            model.apply_events(te, &mut after, &at, &holds);
             self.events += 1;
             self.zeno.record(te);
-            let changed: [bool; AXES] = std::array::from_fn(|i| after.discrete[i] != current[i]);
+            let changed: [bool; A] = std::array::from_fn(|i| after.discrete[i] != current[i]);
             let goes_on = te < t1
-                && (0..AXES).all(|i| !changed[i] || segment.switches[i].is_none())
-                && wrist.same_dynamics(&before, &after)
-                && wrist.slip_holds(&after, &at) == holds
-                && next_time_event(wrist, &after, inputs, te) > t1;
+                && (0..A).all(|i| !changed[i] || segment.switches[i].is_none())
+                && model.same_dynamics(&before, &after)
+                && model.slip_holds(&after, &at) == holds
+                && next_time_event(model, &after.discrete, inputs, te) > t1;
             if !goes_on {
                 break Some((te, after));
             }
-            for i in (0..AXES).filter(|&i| changed[i]) {
+            for i in (0..A).filter(|&i| changed[i]) {
                 segment.switches[i] = Some((te, after.discrete[i]));
             }
             current = after.discrete;
-            let g = wrist.event_indicators(te, &y, &current, &at, &holds);
-            from = (te, y, g);
+            let g = model.event_indicators(te, &y, &current, &at, &holds);
+            from = (te, g);
         };
         match event {
             Some((te, after)) => {
                 self.t = te;
                 self.state = after;
-                self.k1 = self.rhs(wrist, &inputs.at(te));
+                self.k1 = self.rhs(model, &inputs.at(te));
             }
             None if to_time_event => {
                 self.t = t1;
-                self.state = WristState {
+                self.state = State {
                     y: attempt.y1,
                     discrete: current,
                 };
                 let at = inputs.at(t1);
-                wrist.apply_events(t1, &mut self.state, &at, &holds);
+                model.apply_events(t1, &mut self.state, &at, &holds);
                 self.events += 1;
                 self.zeno.record(t1);
-                self.k1 = self.rhs(wrist, &at);
+                self.k1 = self.rhs(model, &at);
             }
             None => {
                 self.t = t1;
-                self.state = WristState {
+                self.state = State {
                     y: attempt.y1,
                     discrete: current,
                 };
@@ -406,46 +818,59 @@ impl EventIntegrator {
 }
 
 /// The earliest time event after `t`: a spool movement or an input sample.
-fn next_time_event(wrist: &Wrist, state: &WristState, inputs: &impl InputSignal, t: f64) -> f64 {
-    let valve = wrist.next_valve_transition(state).unwrap_or(f64::INFINITY);
+fn next_time_event<const N: usize, const M: usize, const A: usize>(
+    model: &impl EventModel<N, M, A>,
+    discrete: &[AxisDiscrete; A],
+    inputs: &impl InputSignal,
+    t: f64,
+) -> f64 {
+    let valve = model
+        .next_valve_transition(discrete)
+        .unwrap_or(f64::INFINITY);
     let input = inputs.next_change_after(t).unwrap_or(f64::INFINITY);
     valve.min(input)
 }
 
 /// State-event search over one accepted step.
-struct Search<'a> {
-    wrist: &'a Wrist,
-    dense: &'a Dense<STATES>,
-    discrete: &'a [AxisDiscrete; AXES],
-    holds: &'a [SlipHold; AXES],
+struct Search<'a, S, const N: usize, const M: usize, const A: usize> {
+    model: &'a S,
+    dense: &'a Dense<N>,
+    discrete: &'a [AxisDiscrete; A],
+    holds: &'a [SlipHold; A],
+    active: usize,
 }
 
-impl Search<'_> {
-    fn indicators(
-        &self,
-        inputs: &impl InputSignal,
-        s: f64,
-        y: &ContinuousState,
-    ) -> [f64; INDICATORS] {
-        self.wrist
+impl<const N: usize, const M: usize, const A: usize, S: EventModel<N, M, A>>
+    Search<'_, S, N, M, A>
+{
+    fn indicators(&self, inputs: &impl InputSignal, s: f64, y: &[f64; N]) -> [f64; M] {
+        self.model
             .event_indicators(s, y, self.discrete, &inputs.at(s), self.holds)
+    }
+
+    fn state_at(&self, s: f64, t1: f64, y1: &[f64; N]) -> [f64; N] {
+        if s >= t1 {
+            *y1
+        } else {
+            with_active(self.active, |n| self.dense.at_active(s, n))
+        }
     }
 
     /// The earliest indicator crossing in `(t0, t1]`, if any: the indicators are sampled
     /// at `SAMPLES` points and at each carrier kink, the first sub-interval where one turns
     /// negative is refined.
-    /// `from` is the start `(t0, y0, indicators at t0)`.
+    /// `from` is the start `(t0, indicators at t0)`.
     fn first_crossing(
         &self,
         inputs: &impl InputSignal,
-        from: (f64, ContinuousState, [f64; INDICATORS]),
+        from: (f64, [f64; M]),
         t1: f64,
-        y1: &ContinuousState,
+        y1: &[f64; N],
     ) -> Option<f64> {
-        let (t0, _, mut g_prev) = from;
+        let (t0, mut g_prev) = from;
         let mut s_prev = t0;
         let mut sample = 1;
-        let mut kink = self.wrist.next_carrier_kink(t0);
+        let mut kink = self.model.next_carrier_kink(t0);
         loop {
             let uniform = if sample < SAMPLES {
                 t0 + (t1 - t0) * sample as f64 / SAMPLES as f64
@@ -453,23 +878,31 @@ impl Search<'_> {
                 t1
             };
             let s = uniform.min(kink).min(t1);
-            let y = if s >= t1 { *y1 } else { self.dense.at(s) };
+            let y = self.state_at(s, t1, y1);
             let g = self.indicators(inputs, s, &y);
             if g.iter().any(|&v| v < 0.0) {
-                let mut root = (0..INDICATORS)
-                    .filter(|&i| g[i] < 0.0)
-                    .map(|i| self.refine(inputs, i, s_prev, g_prev[i], s, g[i]))
-                    .fold(s, f64::min);
+                // Where each indicator was last refined to (its crossing at the right end).
+                let mut refined = [f64::NAN; M];
+                let mut root = s;
+                for i in (0..M).filter(|&i| g[i] < 0.0) {
+                    refined[i] = self.refine(inputs, i, s_prev, g_prev[i], s, g[i]);
+                    root = root.min(refined[i]);
+                }
                 // An indicator can dip below zero and come back between two samples (x
                 // grazing an end stop reverses v inside the interval): whatever is
-                // negative at the root crossed before it, so look again before it.
-                for _ in 0..INDICATORS {
-                    let y = if root >= t1 { *y1 } else { self.dense.at(root) };
+                // negative at the root crossed before it, so look again before it (not
+                // the indicator whose crossing the root is: refined there already).
+                for _ in 0..M {
+                    let y = self.state_at(root, t1, y1);
                     let g_root = self.indicators(inputs, root, &y);
-                    let earlier = (0..INDICATORS)
-                        .filter(|&i| g_root[i] < 0.0 && g_prev[i] >= 0.0)
-                        .map(|i| self.refine(inputs, i, s_prev, g_prev[i], root, g_root[i]))
-                        .fold(root, f64::min);
+                    let mut earlier = root;
+                    for i in (0..M).filter(|&i| g_root[i] < 0.0 && g_prev[i] >= 0.0) {
+                        if refined[i] == root {
+                            continue;
+                        }
+                        refined[i] = self.refine(inputs, i, s_prev, g_prev[i], root, g_root[i]);
+                        earlier = earlier.min(refined[i]);
+                    }
                     if earlier >= root - ROOT_TOLERANCE {
                         break;
                     }
@@ -481,7 +914,7 @@ impl Search<'_> {
                 return None;
             }
             if s == kink {
-                kink = self.wrist.next_carrier_kink(s);
+                kink = self.model.next_carrier_kink(s);
             }
             if s == uniform {
                 sample += 1;
@@ -493,6 +926,7 @@ impl Search<'_> {
 
     /// Illinois (modified regula falsi) on indicator `i` over `[a, b]` with `g(a) >= 0 >
     /// g(b)`; returns the right end of the final bracket (the indicator already negative).
+    /// Only the components the indicator reads are interpolated.
     fn refine(
         &self,
         inputs: &impl InputSignal,
@@ -505,23 +939,25 @@ impl Search<'_> {
         if ga < 0.0 {
             return a;
         }
+        let (from, to) = self.model.indicator_span(i);
+        let mut y = self.dense.at_active(a, 0);
         let mut kept = 0i8;
         for _ in 0..200 {
             if b - a <= ROOT_TOLERANCE {
                 break;
             }
-            let mut c = b - gb * (b - a) / (gb - ga);
+            // Secant estimates close in on the root from one side while the other end of
+            // the bracket stays put: kept half the tolerance inside the bracket, an
+            // estimate next to the root crosses it and closes the bracket at once.
+            let half = 0.5 * ROOT_TOLERANCE;
+            let mut c = (b - gb * (b - a) / (gb - ga)).clamp(a + half, b - half);
             if !(c > a && c < b) {
                 c = 0.5 * (a + b);
             }
-            let gc = self.wrist.event_indicator(
-                i,
-                c,
-                &self.dense.at(c),
-                self.discrete,
-                &inputs.at(c),
-                self.holds,
-            );
+            self.dense.range_at(c, from, to.min(self.active), &mut y);
+            let gc = self
+                .model
+                .event_indicator(i, c, &y, self.discrete, &inputs.at(c), self.holds);
             if gc < 0.0 {
                 b = c;
                 gb = gc;
