@@ -377,14 +377,15 @@ impl Controller {
     /// The next step after an accepted step of length `h` with error norm `error`.
     pub fn accepted(&mut self, h: f64, error: f64) -> f64 {
         let error = error.max(1e-10);
-        let factor = SAFETY * error.powf(-ALPHA) * self.error_old.powf(BETA);
+        // error^-ALPHA * error_old^BETA, with one exp instead of two powf.
+        let factor = SAFETY * (BETA * self.error_old.ln() - ALPHA * error.ln()).exp();
         self.error_old = error.max(1e-4);
         h * factor.clamp(SHRINK_MAX, GROW_MAX)
     }
 
     /// The retry after a rejected step of length `h` with error norm `error > 1`.
     pub fn rejected(&self, h: f64, error: f64) -> f64 {
-        let factor = SAFETY * error.powf(-0.2);
+        let factor = SAFETY * (-0.2 * error.ln()).exp();
         h * factor.clamp(SHRINK_MAX, 1.0)
     }
 }

@@ -677,9 +677,11 @@ impl<const N: usize, const A: usize> Core<N, A> {
         let active = model.active();
         let time_event = next_time_event(model, &self.state.discrete, inputs, t);
         let holds = self.holds;
-        let discrete = self.state.discrete;
+        // Borrowed, not copied: the discrete state is a few hundred bytes (the valves'
+        // pending transitions).
+        let discrete = &self.state.discrete;
         let mut f = |ts: f64, y: &[f64; N], dy: &mut [f64; N]| {
-            model.derivatives_held(y, &discrete, &inputs.at(ts), &holds, dy);
+            model.derivatives_held(y, discrete, &inputs.at(ts), &holds, dy);
         };
         let scale = model.state_scales();
         let mut h = self.h.min(MAX_STEP);
@@ -730,17 +732,18 @@ impl<const N: usize, const A: usize> Core<N, A> {
             proposed
         };
         let t1 = if to_time_event { time_event } else { t + h };
-        let segment = self.segment.get_or_insert(Segment {
+        let segment = self.segment.get_or_insert_with(|| Segment {
             dense: attempt.dense(),
-            discrete,
+            discrete: *discrete,
             switches: [None; A],
         });
         with_active(active, |n| attempt.dense_into(&mut segment.dense, n));
-        segment.discrete = discrete;
+        segment.discrete = *discrete;
         segment.switches = [None; A];
         let detect = !self.zeno.suspended();
         let mut from = (t, g_start);
-        let mut current = discrete;
+        let mut current = *discrete;
+        let mut switched = false;
         // The first event that changes the right-hand side ends the step; comparator
         // crossings before it are applied where they are and the search goes on.
         let event = loop {
@@ -784,6 +787,7 @@ impl<const N: usize, const A: usize> Core<N, A> {
                 segment.switches[i] = Some((te, after.discrete[i]));
             }
             current = after.discrete;
+            switched = true;
             let g = model.event_indicators(te, &y, &current, &at, &holds);
             from = (te, g);
         };
@@ -807,10 +811,10 @@ impl<const N: usize, const A: usize> Core<N, A> {
             }
             None => {
                 self.t = t1;
-                self.state = State {
-                    y: attempt.y1,
-                    discrete: current,
-                };
+                self.state.y = attempt.y1;
+                if switched {
+                    self.state.discrete = current;
+                }
                 self.k1 = attempt.k[6];
             }
         }
