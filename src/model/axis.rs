@@ -696,6 +696,25 @@ impl AxisModel {
         }
     }
 
+    /// How many leading states of the layout move: the states of an effect that is off
+    /// keep their values (zero derivative), and the layout puts the paper's five first,
+    /// then the effects' (sensor, lines, spools, temperatures). A solver may leave the
+    /// states past this count out of its arithmetic.
+    pub fn moving_states(&self) -> usize {
+        let e = &self.effects;
+        if e.wall_heat_conductance > 0.0 {
+            T2 + 1
+        } else if e.valve_time_constant > 0.0 {
+            SPOOL2 + 1
+        } else if e.line.is_some() {
+            LINE2 + 1
+        } else if e.sensor_time_constant > 0.0 {
+            SENSOR + 1
+        } else {
+            INTEGRAL + 1
+        }
+    }
+
     /// Nominal magnitude of each state, for the solver's absolute tolerances: the half
     /// stroke for x (and the sensor reading), the half stroke per carrier period for v, the
     /// supply pressure for the chambers and lines, `Ks` times the half stroke over one

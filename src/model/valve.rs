@@ -108,3 +108,23 @@ impl Valve {
             .map_or(self.open, |transition| transition.open)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Equality is the valve's state, not its history: a valve whose transitions are spent
+    /// equals one that never had any.
+    #[test]
+    fn spent_transitions_do_not_make_valves_differ() {
+        let (tau_on, tau_off) = (5e-3, 10e-3);
+        let mut cycled = Valve::settled(false);
+        cycled.command(0.0, true, tau_on, tau_off);
+        let mut pending = cycled;
+        assert!(cycled.advance(tau_on));
+        assert_eq!(cycled, Valve::settled(true));
+        assert_ne!(pending, Valve::settled(true));
+        assert!(pending.advance(1.0));
+        assert_eq!(pending, cycled);
+    }
+}

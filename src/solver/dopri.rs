@@ -108,8 +108,9 @@ pub fn attempt<const N: usize>(
 
 /// [`attempt`] written into `a` (no copy of the stages on return), integrating only the
 /// components `[0, active)`: the others must have zero derivative (`f` writes zeros there)
-/// and are carried along unchanged, so they cost no stage arithmetic and no error norm
-/// (the RMS is over the `active` components). With `active == N` this is [`attempt`].
+/// and are carried along unchanged, so they cost no stage arithmetic and do not dilute the
+/// error norm (the RMS is over the `active` components). With `active == N` this is
+/// [`attempt`].
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn attempt_into<const N: usize>(
@@ -409,5 +410,37 @@ mod tests {
         // Local error of a p-th order method falls as 2^(p+1) when h halves.
         assert!(e1 / e2 > 50.0, "step error ratio {}", e1 / e2);
         assert!(d1 / d2 > 25.0, "dense error ratio {}", d1 / d2);
+    }
+
+    /// Components with zero derivative left out of the arithmetic (`active`) change
+    /// nothing in the others: the same 5th-order result and dense output bit for bit, the
+    /// inert components carried unchanged, and the RMS error norm taken over the
+    /// integrated components only (here sqrt(N / active) times the norm over all N, whose
+    /// extra terms are zero).
+    #[test]
+    fn inert_components_are_carried_and_left_out_of_the_norm() {
+        const N: usize = 6;
+        let mut f = |_t: f64, y: &[f64; N], dy: &mut [f64; N]| {
+            *dy = [0.0; N];
+            dy[0] = -y[0] + y[1];
+            dy[1] = -2.0 * y[1];
+        };
+        let y0 = [1.0, 0.5, 3.0, -4.0, 7.0, 0.25];
+        let mut k1 = [0.0; N];
+        f(0.0, &y0, &mut k1);
+        let scale = [1.0; N];
+        let full = attempt(&mut f, 0.0, &y0, &k1, 0.1, &scale, 1e-6);
+        let mut part = Attempt::zeroed();
+        attempt_into(&mut part, &mut f, 0.0, &y0, &k1, 0.1, &scale, 1e-6, 2);
+        assert_eq!(part.y1, full.y1);
+        assert_eq!(&part.y1[2..], &y0[2..]);
+        let ratio = part.error / full.error;
+        assert!((ratio - (N as f64 / 2.0).sqrt()).abs() < 1e-12, "{ratio}");
+        let mut dense = full.dense();
+        part.dense_into(&mut dense, 2);
+        for s in [0.0, 0.3, 0.7, 1.0] {
+            let t = 0.1 * s;
+            assert_eq!(dense.at_active(t, 2), full.dense().at(t));
+        }
     }
 }

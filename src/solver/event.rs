@@ -37,6 +37,15 @@
 //! such steps are counted by `zeno_steps`. Nothing in the paper's configurations
 //! triggers it.
 //!
+//! Two integrations, one for each axis: without `supply_dynamics` the axes share nothing
+//! (the paper couples them through nothing but the ideal supply), so each is integrated
+//! with its own steps, and the events of one (about 200 a second per axis in the Fig. 7
+//! case) do not cut the steps of the other. Under `supply_dynamics` the axes draw from one
+//! supply volume and are integrated together, with the supply pressure, in one vector.
+//! Either way only the states that move enter the stage arithmetic, the error norm (the
+//! RMS over them: the inert states do not dilute it) and the dense output; the states of
+//! the effects that are off are carried along unchanged (`AxisModel::moving_states`).
+//!
 //! Communication points (`Simulation::advance_to(t_end)`) are output points of one
 //! continuous integration: the integrator may have stepped past `t_end`, and the state at
 //! `t_end` is read from the dense output of the step that covers it. It restarts from the
@@ -70,8 +79,8 @@ const PROBE: f64 = 1e-3;
 /// Zeno guard: this many events within `ZENO_WINDOW` seconds...
 pub const ZENO_EVENTS: u32 = 100;
 pub const ZENO_WINDOW: f64 = 1e-6;
-/// The paper's five states `[x, v, P1, P2, I]` lead the axis layout (`axis.rs`): with every
-/// effect of an axis off, only they move (the effects' states have zero derivative).
+/// The paper's five states `[x, v, P1, P2, I]` lead the axis layout (`axis.rs`): with no
+/// effect that has states of its own, only they move (`AxisModel::moving_states`).
 const PAPER_STATES: usize = INTEGRAL + 1;
 
 /// Continuous and discrete state of a system of `N` states and `A` axes.
@@ -236,11 +245,7 @@ impl AxisOf<'_> {
 
 impl EventModel<AXIS_STATES, AXIS_INDICATORS, 1> for AxisOf<'_> {
     fn active(&self) -> usize {
-        if self.model().effects.none {
-            PAPER_STATES
-        } else {
-            AXIS_STATES
-        }
+        self.model().moving_states()
     }
     fn indicator_span(&self, _i: usize) -> (usize, usize) {
         (0, self.active())

@@ -64,9 +64,9 @@ impl Default for SolverSettings {
 
 /// Default relative tolerance of the event solver: 1e-4, the loosest tolerance of the
 /// work-precision study (`wrist bench`, Fig. 7 case over 2 s) whose position error is at
-/// least 100 times below the paper's RK4 at 0.2 ms (0.45 um against 51 um, with 6 times
+/// least 100 times below the paper's RK4 at 0.2 ms (0.41 um against 51 um, with 8 times
 /// fewer right-hand-side evaluations). Tighter tolerances buy more accuracy at moderate
-/// cost (1e-8: 0.5 nm with 1.9 times fewer evaluations than RK4 at 0.2 ms); looser ones
+/// cost (1e-8: 0.3 nm with 2.4 times fewer evaluations than RK4 at 0.2 ms); looser ones
 /// save little, since the work is dominated by the ~390 events per second.
 pub const DEFAULT_TOLERANCE: f64 = 1e-4;
 
