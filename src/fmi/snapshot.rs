@@ -22,7 +22,7 @@ use crate::solver::event::EventIntegrator;
 use crate::variables::{self, Causality};
 
 const MAGIC: &[u8; 4] = b"VWFS";
-const VERSION: u16 = 3;
+const VERSION: u16 = 4;
 /// Bytes of every serialized state. A state of the running two-axis wrist needs about
 /// 4.6 KiB (the event solver's dense output is most of it); the rest is headroom for the
 /// varint widths and optional parts, far more than they can take (checked by a test).

@@ -22,7 +22,7 @@ pub struct Transition {
 
 /// Spool position plus the transitions already under way. Plain data: copied by value for
 /// FMU state snapshots.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, Default, serde::Serialize, serde::Deserialize)]
 pub struct Valve {
     /// Whether the spool connects the chamber to the supply now.
     pub open: bool,
@@ -30,6 +30,16 @@ pub struct Valve {
     pub command: bool,
     pending: [Transition; MAX_PENDING],
     len: usize,
+}
+
+/// Two valves are equal when the spool, the command and the transitions under way are:
+/// the slots past `len` hold spent transitions, which say nothing.
+impl PartialEq for Valve {
+    fn eq(&self, other: &Self) -> bool {
+        self.open == other.open
+            && self.command == other.command
+            && self.pending() == other.pending()
+    }
 }
 
 impl Valve {
@@ -96,5 +106,25 @@ impl Valve {
         self.pending()
             .last()
             .map_or(self.open, |transition| transition.open)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Equality is the valve's state, not its history: a valve whose transitions are spent
+    /// equals one that never had any.
+    #[test]
+    fn spent_transitions_do_not_make_valves_differ() {
+        let (tau_on, tau_off) = (5e-3, 10e-3);
+        let mut cycled = Valve::settled(false);
+        cycled.command(0.0, true, tau_on, tau_off);
+        let mut pending = cycled;
+        assert!(cycled.advance(tau_on));
+        assert_eq!(cycled, Valve::settled(true));
+        assert_ne!(pending, Valve::settled(true));
+        assert!(pending.advance(1.0));
+        assert_eq!(pending, cycled);
     }
 }
