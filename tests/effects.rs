@@ -648,6 +648,11 @@ fn extreme_legal_parameters_stay_physical() {
         p.x.tube_volume = 0.5 * chamber;
         p.x.tube_time_constant = 1.0;
     });
+    // Filling time V_t Ps / (k R Ts m_choked) = 0.14 ms at Table 1 (eq. 7, 8).
+    add("smallest line, fastest", &|p| {
+        p.x.tube_volume = 2e-9;
+        p.x.tube_time_constant = 2e-4;
+    });
     add("fastest spool", &|p| p.x.valve_time_constant = 1e-4);
     add("slowest spool", &|p| p.x.valve_time_constant = 1.0);
     add("fastest sensor", &|p| p.x.sensor_time_constant = 1e-4);
@@ -693,6 +698,7 @@ fn illegal_effect_settings_are_errors_naming_the_parameter() {
         ),
         ("supply_volume", "1e-7"),
         ("x.tube_volume", "1e-6"),
+        ("y.tube_volume", "1e-12"),
     ] {
         let text = format!("[parameters]\n\"{key}\" = {value}\n");
         let error = rig::parse(&text, Path::new("rig.toml"), Configuration::default())

@@ -163,7 +163,11 @@ fn one_hour_at_the_fig7_settings_stays_physical_with_a_constant_state_size() {
     );
     // Issue 6: the state size stays constant, from before the first step to the hour's end.
     sizes.insert(size0);
-    assert_eq!(sizes.len(), 1, "serialized state sizes over the run: {sizes:?}");
+    assert_eq!(
+        sizes.len(),
+        1,
+        "serialized state sizes over the run: {sizes:?}"
+    );
 }
 
 // -------------------------------------------------------------------------------- memory
@@ -676,10 +680,11 @@ fn random_fmi2_and_fmi3_call_sequences_never_crash_and_leave_fresh_instances_wor
         0..=5,
         |ops| fuzz2(f2, ops),
         || {
-            let (c, _) = f2.initialized();
+            let (c, environment) = f2.initialized();
             let run = f2.run(c, 0.0, 0.1, 0.01);
             assert!(run.iter().flatten().all(|v| v.is_finite()));
             f2.free(c);
+            fmi2::discard_messages(environment);
         },
     );
     let f3 = fmu3();
@@ -689,7 +694,7 @@ fn random_fmi2_and_fmi3_call_sequences_never_crash_and_leave_fresh_instances_wor
         0..=4,
         |ops| fuzz3(f3, ops),
         || {
-            let (c, _) = f3.instantiate(
+            let (c, environment) = f3.instantiate(
                 vibratory_wrist::fmi::model_description::guid(),
                 &f3.resources,
                 false,
@@ -699,6 +704,7 @@ fn random_fmi2_and_fmi3_call_sequences_never_crash_and_leave_fresh_instances_wor
             let run = f3.run(c, 0.0, 0.1, 0.01);
             assert!(run.iter().flatten().all(|v| v.is_finite()));
             f3.free(c);
+            fmi3::discard_messages(environment);
         },
     );
     println!(

@@ -296,6 +296,12 @@ impl WristParams {
                 ));
             }
             a.check_effects(prefix, self.gas.heat_capacity_ratio)?;
+            a.check_tube_filling(
+                prefix,
+                &self.gas,
+                self.supply_pressure,
+                self.atmospheric_pressure,
+            )?;
         }
         if self.supply_volume != 0.0 && self.supply_volume < MIN_SUPPLY_VOLUME {
             return Err(format!(
@@ -308,6 +314,35 @@ impl WristParams {
 }
 
 impl AxisParams {
+    /// Effect `tube_dynamics`: the line must not fill through its valve faster than
+    /// [`MIN_EFFECT_TIME_CONSTANT`]. Its filling time V_t Ps / (k R Ts m_max) (eq. 7 for a
+    /// rigid volume, with m_max the choked flow of eq. 8 from Ps) falls with V_t: a line of
+    /// a fraction of a mm^3 is a mode far faster than any solver step, which stalled the
+    /// event solver (1e-12 m^3) or overflowed (1e-300 m^3) in the parameter sweep of the
+    /// robustness tests, while it changes nothing measurable (the paper lumps it into V0).
+    /// At Table 1 the bound is about 1.4 mm^3.
+    fn check_tube_filling(
+        &self,
+        prefix: &str,
+        gas: &Gas,
+        ps: f64,
+        patm: f64,
+    ) -> Result<(), String> {
+        if self.tube_volume == 0.0 {
+            return Ok(());
+        }
+        let choked = super::orifice::OrificeLaw::new(gas).mass_flow(self.orifice_area, ps, patm);
+        let k_r_ts = gas.heat_capacity_ratio * gas.gas_constant * gas.supply_temperature;
+        let smallest = MIN_EFFECT_TIME_CONSTANT * k_r_ts * choked / ps;
+        if self.tube_volume < smallest {
+            return Err(format!(
+                "{prefix}.tube_volume ({} m3) must be 0 (lumped, the paper) or at least {smallest:.3e} m3: a smaller line fills through {prefix}.orifice_area in less than {MIN_EFFECT_TIME_CONSTANT} s",
+                self.tube_volume
+            ));
+        }
+        Ok(())
+    }
+
     /// The constraints of the optional effects that a range cannot state ("0 = off, else at
     /// least ..."). `Err` names the parameter.
     fn check_effects(&self, prefix: &str, k: f64) -> Result<(), String> {

@@ -45,6 +45,9 @@ pub struct Message {
 
 pub static MESSAGES: Mutex<Vec<Message>> = Mutex::new(Vec::new());
 
+/// Callbacks of the live instances (instance, callbacks), freed with the instance.
+static CALLBACKS: Mutex<Vec<(usize, usize)>> = Mutex::new(Vec::new());
+
 pub unsafe extern "C" fn logger(
     environment: *mut c_void,
     instance: *const c_char,
@@ -125,7 +128,9 @@ impl Fmu {
     /// Instantiates with logging on and a fresh environment pointer.
     pub fn instantiate(&self, name: &str, guid: &str, resources: &str) -> (Component, usize) {
         let environment = environment();
-        let callbacks = Box::leak(Box::new(Callbacks {
+        // The callbacks must outlive the instance: kept until `free`, or leaked when the
+        // instantiation fails (a few refused calls per test).
+        let callbacks = Box::into_raw(Box::new(Callbacks {
             logger: Some(logger),
             allocate: None,
             free: None,
@@ -155,6 +160,12 @@ impl Fmu {
                 1,
             )
         };
+        if !c.is_null() {
+            CALLBACKS
+                .lock()
+                .unwrap()
+                .push((c as usize, callbacks as usize));
+        }
         (c, environment as usize)
     }
 
@@ -167,6 +178,11 @@ impl Fmu {
     pub fn free(&self, c: Component) {
         let f: unsafe extern "C" fn(Component) = self.symbol("fmi2FreeInstance");
         unsafe { f(c) }
+        let mut kept = CALLBACKS.lock().unwrap();
+        if let Some(i) = kept.iter().position(|&(k, _)| k == c as usize) {
+            let (_, callbacks) = kept.swap_remove(i);
+            drop(unsafe { Box::from_raw(callbacks as *mut Callbacks) });
+        }
     }
 
     pub fn call0(&self, name: &str, c: Component) -> Status {
