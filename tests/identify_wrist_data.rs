@@ -291,7 +291,7 @@ fn survey_every_standard_case() {
     }
     cases.extend(common::rig_generator::standard_cases());
     for case in cases {
-        if !case.name.contains(&only) {
+        if !only.split(',').any(|o| case.name.contains(o)) {
             continue;
         }
         let (report, elapsed, _) = identify(&case);
@@ -299,14 +299,32 @@ fn survey_every_standard_case() {
         let got = report["effect"].as_str().unwrap_or("null").to_string();
         let before = validation(&report["baseline"], "x.position");
         let after = validation(&report["after"], "x.position");
+        // Best candidate's drop of x.position whether accepted or not, the y axis's, and
+        // the tool's own score (noise-normalised validation RMSE over all columns).
+        let best = report["candidates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|c| c["effect"] == want)
+            .map(|c| validation(c, "x.position"))
+            .next()
+            .unwrap_or(f64::NAN);
+        let y = report["baseline"]["validation_rmse"]["y.position"]
+            .as_f64()
+            .map_or("-".to_string(), |b| {
+                let a = validation(&report["after"], "y.position");
+                format!("{:.0} %", 100.0 * (1.0 - a / b))
+            });
         lines.push_str(&format!(
-            "| {} | {want} | {got} | {:.2} | {:.2} | {:.0} % | {elapsed:.0} s |\n",
+            "| {} | {want} | {got} | {:.2} | {:.2} | {:.0} % | {y} | {:.0} % | {:.0} % | {elapsed:.0} s |\n",
             case.name,
             before * 1e6,
             after * 1e6,
-            100.0 * (1.0 - after / before)
+            100.0 * (1.0 - after / before),
+            100.0 * report["confidence"]["best_improvement"].as_f64().unwrap_or(f64::NAN),
+            100.0 * (1.0 - best / before),
         ));
         eprintln!("{lines}");
     }
-    eprintln!("| case | true | named | baseline x.position valid. RMSE (um) | extended (um) | drop | time |\n|---|---|---|---|---|---|---|\n{lines}");
+    eprintln!("| case | true | named | baseline x.position valid. RMSE (um) | extended (um) | drop | y drop | tool's drop (all columns) | true candidate's x drop | time |\n|---|---|---|---|---|---|---|---|---|---|\n{lines}");
 }

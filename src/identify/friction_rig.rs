@@ -528,6 +528,26 @@ fn fit_model(
     }
 }
 
+/// The baseline (Fig. 4 law + B v) and `effect` fitted to friction samples from another
+/// source than the rig's files (the sliding samples of a wrist record,
+/// `identify/wrist/equation_error.rs`), as [`identify`] fits them: multi-start
+/// Levenberg-Marquardt, the effect's fit started from the baseline's. Returns the
+/// effect's fit: parameter names (the baseline's, then the effect's) and values.
+pub fn fit_friction(effect: Effect, samples: &[Sample]) -> Option<(Vec<String>, Vec<f64>)> {
+    let used: Vec<f64> = samples
+        .iter()
+        .filter(|s| s.used && !s.validation)
+        .map(|s| s.position)
+        .collect();
+    if used.len() < 2 * (baseline_parameters().len() + effect.parameters().len()) {
+        return None;
+    }
+    let mid = used.iter().sum::<f64>() / used.len() as f64;
+    let baseline = fit_model(None, samples, mid, None);
+    let fitted = fit_model(Some(effect), samples, mid, Some(&baseline.params));
+    Some((fitted.names, fitted.params))
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() {
         return 0.0;

@@ -202,52 +202,131 @@ pub fn chamber_flows(
     analysis(&names, &columns, &y, 2 * s.half_window + 2)
 }
 
-/// The force regression (eq. 9) of axis `axis` on sliding samples.
+/// The terms of the force regression (eq. 9), in the order of [`piston_forces`].
+pub const FORCE_TERMS: [&str; 5] = [
+    "constant_load",
+    "baseline:coulomb_friction",
+    "baseline:viscous_friction",
+    "baseline:stiction_friction",
+    "pressure_dependent_friction",
+];
+
+/// The force regression (eq. 9) of axis `axis` on sliding samples, on every term of
+/// [`FORCE_TERMS`].
 pub fn piston_forces(
     data: &AxisData,
     params: &WristParams,
     axis: usize,
     s: &Settings,
 ) -> Option<Analysis> {
+    piston_forces_with(data, params, axis, s, &FORCE_TERMS)
+}
+
+/// One sliding sample of eq. (9): the smoothed motion, the pressures' drive and the
+/// summed chamber gauge pressure.
+#[derive(Debug, Clone, Copy)]
+struct Sliding {
+    time: f64,
+    x: Local,
+    /// `A (P1 - P2) + Fl`, N.
+    drive: f64,
+    /// `max(P1 - Patm, 0) + max(P2 - Patm, 0)`, Pa (`friction.rs`).
+    gauge: f64,
+}
+
+/// The samples of axis `axis` faster than `min_speed` and clear of the end stops.
+fn sliding(data: &AxisData, params: &WristParams, axis: usize, s: &Settings) -> Vec<Sliding> {
     let a = params.axis(axis);
     let patm = params.atmospheric_pressure;
+    let h = s.half_window;
+    let x = local_quadratic(data.times, data.position, h);
+    let p = [
+        local_quadratic(data.times, data.p1, h),
+        local_quadratic(data.times, data.p2, h),
+    ];
+    (h..data.times.len() - h)
+        .filter(|&i| x[i].rate.abs() >= s.min_speed && x[i].value.abs() <= 0.5 * a.stroke - 1e-4)
+        .map(|i| {
+            let (p1, p2) = (p[0][i].value, p[1][i].value);
+            Sliding {
+                time: data.times[i],
+                x: x[i],
+                drive: a.piston_area * (p1 - p2) + data.load[i],
+                gauge: (p1 - patm).max(0.0) + (p2 - patm).max(0.0),
+            }
+        })
+        .collect()
+}
+
+/// The force regression (eq. 9) of axis `axis` on sliding samples, on the terms `terms`
+/// (a subset of [`FORCE_TERMS`], in that order): the baseline's corrections alone, or with
+/// one candidate's term, give that model's equation-error start.
+pub fn piston_forces_with(
+    data: &AxisData,
+    params: &WristParams,
+    axis: usize,
+    s: &Settings,
+    terms: &[&str],
+) -> Option<Analysis> {
+    let a = params.axis(axis);
     let law = FrictionLaw {
         coulomb: a.coulomb_friction,
         stiction: a.stiction_friction,
         decay_rate: a.stribeck_rate,
         plateau_velocity: a.stribeck_velocity,
     };
-    let prep = prepare(data, params, axis, s);
-    let names = [
-        "constant_load",
-        "baseline:coulomb_friction",
-        "baseline:viscous_friction",
-        "baseline:stiction_friction",
-        "pressure_dependent_friction",
-    ];
-    let mut columns = vec![Vec::new(); names.len()];
+    let chosen: Vec<usize> = (0..FORCE_TERMS.len())
+        .filter(|&j| terms.contains(&FORCE_TERMS[j]))
+        .collect();
+    let mut columns = vec![Vec::new(); chosen.len()];
     let mut y = Vec::new();
-    let h = s.half_window;
-    for i in h..data.times.len() - h {
-        let x = prep.x[i];
-        let v = x.rate;
-        if v.abs() < s.min_speed || x.value.abs() > 0.5 * a.stroke - 1e-4 {
-            continue;
-        }
-        let (p1, p2) = (prep.p[0][i].value, prep.p[1][i].value);
-        let drive = a.piston_area * (p1 - p2) + data.load[i];
-        let friction = law.sliding_force(v, drive);
+    for sample in sliding(data, params, axis, s) {
+        let v = sample.x.rate;
+        let friction = law.sliding_force(v, sample.drive);
         let direction = v.signum();
-        let gauge = (p1 - patm).max(0.0) + (p2 - patm).max(0.0);
         let decay = (-a.stribeck_rate * (v.abs() - a.stribeck_velocity).max(0.0)).exp();
-        columns[0].push(1.0);
-        columns[1].push(-direction);
-        columns[2].push(-v);
-        columns[3].push(-direction * decay);
-        columns[4].push(-direction * gauge);
-        y.push(a.mass * x.curvature - drive + a.viscous_friction * v + friction);
+        let all = [
+            1.0,
+            -direction,
+            -v,
+            -direction * decay,
+            -direction * sample.gauge,
+        ];
+        for (column, &j) in columns.iter_mut().zip(&chosen) {
+            column.push(all[j]);
+        }
+        y.push(a.mass * sample.x.curvature - sample.drive + a.viscous_friction * v + friction);
     }
-    analysis(&names, &columns, &y, 2 * h + 2)
+    let names: Vec<&'static str> = chosen.iter().map(|&j| FORCE_TERMS[j]).collect();
+    analysis(&names, &columns, &y, 2 * s.half_window + 2)
+}
+
+/// The sliding samples of axis `axis` as friction-rig samples
+/// ([`crate::identify::friction_rig::Sample`]): velocity, summed chamber gauge pressure and
+/// the force against the motion that eq. (9) leaves, `Fr + B v = A (P1 - P2) + Fl - M a`,
+/// so that the friction-rig fits (Fig. 4 law, pressure-dependent friction) run on wrist
+/// records as they are.
+pub fn friction_samples(
+    data: &AxisData,
+    params: &WristParams,
+    axis: usize,
+    s: &Settings,
+) -> Vec<crate::identify::friction_rig::Sample> {
+    let mass = params.axis(axis).mass;
+    sliding(data, params, axis, s)
+        .into_iter()
+        .map(|sample| crate::identify::friction_rig::Sample {
+            time: sample.time,
+            position: sample.x.value,
+            velocity: sample.x.rate,
+            pressure: sample.gauge,
+            friction: sample.drive - mass * sample.x.curvature,
+            file: 0,
+            run: 0,
+            validation: false,
+            used: true,
+        })
+        .collect()
 }
 
 /// The signals of one axis of a measured record, owned (see [`AxisSignals::data`]).

@@ -70,6 +70,12 @@ const BOUND_HIGH: f64 = 2.0;
 /// Forward-difference step of the fits, in units of each parameter's magnitude.
 const STEP: f64 = 0.02;
 
+/// Evaluation budget of a candidate's Levenberg-Marquardt fit, in units of (parameters + 1):
+/// about this many Jacobians. 3 stopped the joint fits of a leak or a line with the baseline
+/// before the baseline friction had moved back from where the calibration without the
+/// effect had put it.
+const PATIENCE: usize = 6;
+
 /// One scored model: its parameters and predictions on both windows.
 #[derive(Debug, Clone)]
 pub struct Scored {
@@ -318,6 +324,128 @@ fn equation_error_start(
     Some(start)
 }
 
+/// The fit-window part of axis `i`'s signals, if its pressures were measured.
+fn fit_part(record: &Record, i: usize, fit_end: usize) -> Option<AxisSignals> {
+    let signals = AxisSignals::from_record(record, i)?;
+    let cut = |v: &[f64]| v[..fit_end].to_vec();
+    Some(AxisSignals {
+        reference: cut(&signals.reference),
+        load: cut(&signals.load),
+        position: cut(&signals.position),
+        p1: cut(&signals.p1),
+        p2: cut(&signals.p2),
+    })
+}
+
+/// Equation-error starts of the candidates whose terms equation error sees (pressures
+/// measured), by effect: start values by FMU name, for the candidate's strength on each
+/// axis and, for the force terms, the baseline friction estimated jointly with it (the
+/// calibrated baseline has traded its friction against the missing term, which a
+/// Levenberg-Marquardt run from there cannot always undo):
+///
+/// - `constant_load`: eq. (9) regressed on 1, sign(v), v and the Stribeck term;
+/// - `pressure_dependent_friction`: eq. (9) with the summed gauge pressure times sign(v);
+///   the stiction coefficient from the friction-rig fit of the same sliding samples
+///   ([`crate::identify::friction_rig::fit_friction`], which has the breakaway term);
+/// - `internal_leakage`, `external_leakage`: eq. (7)'s flow residual regressed on the
+///   orifice-area, leak and heat terms ([`super::equation_error::chamber_flows`]).
+///
+/// Baseline values are kept within the calibration bounds, strengths within the
+/// candidate's range; a coefficient of the wrong sign gives no start.
+fn candidate_starts(
+    record: &Record,
+    fit_end: usize,
+    params: &WristParams,
+) -> std::collections::BTreeMap<&'static str, Values> {
+    use super::equation_error::{chamber_flows, friction_samples, piston_forces_with};
+    use crate::identify::friction_rig::{fit_friction, Effect};
+    let mut out: std::collections::BTreeMap<&'static str, Values> = Default::default();
+    let settings = EquationSettings::default();
+    let range = |effect: &str| {
+        LIBRARY
+            .iter()
+            .find(|c| c.effect == effect)
+            .expect("in the library")
+            .range
+    };
+    for (i, prefix) in AXIS_NAMES.iter().enumerate() {
+        let Some(part) = fit_part(record, i, fit_end) else {
+            continue;
+        };
+        let data = part.data(&record.times[..fit_end]);
+        let baseline_terms = [
+            "baseline:coulomb_friction",
+            "baseline:viscous_friction",
+            "baseline:stiction_friction",
+        ];
+        let with_baseline = |analysis: &super::equation_error::Analysis| -> Values {
+            CALIBRATED
+                .iter()
+                .filter_map(|base| {
+                    let name = format!("{prefix}.{base}");
+                    let nominal = value_of(params, &name);
+                    let term = analysis.term(&format!("baseline:{base}"))?;
+                    let v = (nominal + term.coefficient)
+                        .clamp(BOUND_LOW * nominal, BOUND_HIGH * nominal);
+                    Some((name, v))
+                })
+                .collect()
+        };
+        let mut terms = vec!["constant_load"];
+        terms.extend(baseline_terms);
+        if let Some(a) = piston_forces_with(&data, params, i, &settings, &terms) {
+            let (lo, hi) = range("constant_load");
+            let load = a.term("constant_load").expect("a term").coefficient;
+            let entry = out.entry("constant_load").or_default();
+            entry.extend(with_baseline(&a));
+            entry.insert(format!("{prefix}.constant_load"), load.clamp(lo, hi));
+        }
+        let mut terms = vec!["pressure_dependent_friction"];
+        terms.extend(baseline_terms);
+        if let Some(a) = piston_forces_with(&data, params, i, &settings, &terms) {
+            let (lo, hi) = range("pressure_dependent_friction");
+            let c = a
+                .term("pressure_dependent_friction")
+                .expect("a term")
+                .coefficient;
+            if c > 0.0 {
+                let entry = out.entry("pressure_dependent_friction").or_default();
+                entry.extend(with_baseline(&a));
+                entry.insert(
+                    format!("{prefix}.friction_pressure_coefficient"),
+                    c.clamp(lo, hi),
+                );
+                let samples = friction_samples(&data, params, i, &settings);
+                if let Some((names, values)) =
+                    fit_friction(Effect::PressureDependentFriction, &samples)
+                {
+                    let j = names
+                        .iter()
+                        .position(|n| n.ends_with("stiction_pressure_coefficient"))
+                        .expect("the effect's parameter");
+                    // Not exactly 0: a non-negative parameter of the fit cannot leave 0.
+                    entry.insert(
+                        format!("{prefix}.stiction_pressure_coefficient"),
+                        values[j].clamp(1e-8, hi),
+                    );
+                }
+            }
+        }
+        if let Some(a) = chamber_flows(&data, params, i, &settings) {
+            for effect in ["internal_leakage", "external_leakage"] {
+                let (lo, hi) = range(effect);
+                let c = a.term(effect).expect("a term").coefficient;
+                if c > 0.0 {
+                    out.entry(effect)
+                        .or_default()
+                        .insert(format!("{prefix}.{effect}"), c.clamp(lo, hi));
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The names of `candidate`'s strength parameter on the measured axes.
 fn candidate_names(candidate: &Candidate, axes: &[usize]) -> Vec<String> {
     if candidate.per_axis {
@@ -490,12 +618,31 @@ pub fn identify(
         ranks[i] = r + 1;
     }
 
-    // Step 4: each candidate, with the baseline's parameters.
+    // Step 4: each candidate, with the baseline's parameters, from the calibrated baseline
+    // and, where equation error sees its terms, from the equation-error estimate.
+    let starts = if pressures {
+        candidate_starts(record, split, rig)
+    } else {
+        Default::default()
+    };
+    if !starts.is_empty() {
+        method.push(format!(
+            "candidate fits: Levenberg-Marquardt from the calibrated baseline and from the \
+             equation-error estimate of {}; best kept",
+            starts.keys().copied().collect::<Vec<_>>().join(", ")
+        ));
+    }
     let fitted: Vec<FittedCandidate> = LIBRARY
         .par_iter()
         .zip(scores.par_iter())
         .filter_map(|(c, &score)| {
-            let scored = fit_candidate(&problem, c, &axes, &calibrated, &names, &values)?;
+            let scored = fit_candidate(
+                &problem,
+                c,
+                &axes,
+                (&calibrated, &names, &values),
+                starts.get(c.effect),
+            )?;
             Some(FittedCandidate {
                 candidate: *c,
                 scored,
@@ -579,15 +726,18 @@ fn with_fixed(c: &Candidate, params: &WristParams, names: &[String], value: f64)
 }
 
 /// Candidate `c`: a grid over its strength with the baseline held, then Levenberg-Marquardt
-/// on its strength and the baseline parameters together, from the best grid point.
+/// on its strength and the baseline parameters together, from the best grid point and, if
+/// given, from the equation-error start `from` (values by name; the others as at the grid
+/// point), in parallel; the lower fit-window error is kept. `baseline`: the calibrated
+/// parameters, the names of the calibrated ones and their values.
 fn fit_candidate(
     problem: &Problem,
     c: &Candidate,
     axes: &[usize],
-    calibrated: &WristParams,
-    names: &[String],
-    values: &[f64],
+    baseline: (&WristParams, &[String], &[f64]),
+    from: Option<&Values>,
 ) -> Option<Scored> {
+    let (calibrated, names, values) = baseline;
     let cnames = candidate_names(c, axes);
     let (lo, hi) = c.range;
     let points = 7;
@@ -656,7 +806,31 @@ fn fit_candidate(
             }
         })
         .collect();
-    let fit = least_squares_with(&residual, problem.n_fit, &parameters, STEP, 3);
+    let mut starts = vec![start.clone()];
+    if let Some(from) = from {
+        starts.push(
+            all_names
+                .iter()
+                .zip(&start)
+                .map(|(n, &s)| from.get(n).copied().unwrap_or(s))
+                .collect(),
+        );
+    }
+    let fit = starts
+        .par_iter()
+        .map(|s| {
+            let parameters: Vec<Parameter> = parameters
+                .iter()
+                .zip(s)
+                .map(|(p, &v)| Parameter {
+                    start: v,
+                    ..p.clone()
+                })
+                .collect();
+            least_squares_with(&residual, problem.n_fit, &parameters, STEP, PATIENCE)
+        })
+        .min_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares))
+        .expect("a start");
     let theta = clamp(&fit.params);
     let params = with_values(&start_params, &all_names, &theta);
     let values: Values = all_names.iter().cloned().zip(theta).collect();

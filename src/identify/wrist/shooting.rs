@@ -35,6 +35,9 @@ pub struct Settings {
     pub half_window: usize,
     /// Comparator grid of the valve reconstruction, s.
     pub comparator_grid: f64,
+    /// Samples after each restart from which the restart velocity is corrected (0: none);
+    /// see [`predict`].
+    pub velocity_correction: usize,
 }
 
 impl Default for Settings {
@@ -44,9 +47,15 @@ impl Default for Settings {
             horizon: 30,
             half_window: 2,
             comparator_grid: 1e-4,
+            velocity_correction: 10,
         }
     }
 }
+
+/// The largest correction of a restart velocity, m/s: ten times the standard error of the
+/// smoothed derivative at 2 um noise and 3 ms (about 0.2 mm/s); beyond that the short
+/// prediction is off for another reason than the restart state.
+const MAX_VELOCITY_CORRECTION: f64 = 2e-3;
 
 /// Root-mean-square prediction error per measured column, SI units.
 #[derive(Debug, Clone, PartialEq)]
@@ -215,19 +224,31 @@ pub fn predict(
     let mut start = first;
     while start + s.horizon < last {
         let t0 = times[start];
-        let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
-        if let Some(y) = &carried {
-            sim.state.y.copy_from_slice(y);
-        } else {
-            let ts = params.gas.supply_temperature;
-            for axis in &axes {
-                let o = axis.index * AXIS_STATES;
-                (sim.state.y[o + T1], sim.state.y[o + T2]) = (ts, ts);
+        let begin = |offsets: &[f64]| {
+            let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
+            if let Some(y) = &carried {
+                sim.state.y.copy_from_slice(y);
+            } else {
+                let ts = params.gas.supply_temperature;
+                for axis in &axes {
+                    let o = axis.index * AXIS_STATES;
+                    (sim.state.y[o + T1], sim.state.y[o + T2]) = (ts, ts);
+                }
             }
-        }
-        for axis in &axes {
-            restart(&mut sim, axis, start, &inputs.at(t0));
-        }
+            for (axis, &dv) in axes.iter().zip(offsets) {
+                restart(&mut sim, axis, start, &inputs.at(t0), dv);
+            }
+            sim
+        };
+        let offsets = velocity_offsets(
+            &axes,
+            &inputs,
+            times,
+            start,
+            s.velocity_correction.min(s.horizon),
+            begin(&vec![0.0; axes.len()]),
+        );
+        let mut sim = begin(&offsets);
         out.segment_starts.push(out.samples.len());
         for (k, &t) in times
             .iter()
@@ -259,6 +280,58 @@ pub fn predict(
     Some(out)
 }
 
+/// The correction of each axis's restart velocity: the smoothed derivative of 2 um noise
+/// over 5 samples of 3 ms is off by about 0.2 mm/s, which over a 90 ms prediction is a
+/// position error of 10-20 um, ten times the sensor noise and the same for every model
+/// (the floor of the baseline's and every candidate's prediction error, under which an
+/// effect that moves the position by a few um cannot show). The model's own prediction
+/// over the first `samples` samples after the restart, `sim`, is the state estimate: one
+/// Gauss-Newton step on the restart velocity with the free-flight sensitivity
+/// `dx/dv0 = t - t0` (an observer that uses those samples, as the smoothing uses its
+/// window). Zero where `samples` is 0 or the piston is stuck at the restart.
+fn velocity_offsets(
+    axes: &[Axis],
+    inputs: &crate::simulation::InputTable,
+    times: &[f64],
+    start: usize,
+    samples: usize,
+    mut sim: Simulation,
+) -> Vec<f64> {
+    let mut sums = vec![(0.0, 0.0); axes.len()];
+    if samples == 0 {
+        return vec![0.0; axes.len()];
+    }
+    let sliding: Vec<bool> = axes
+        .iter()
+        .map(|a| sim.state.discrete[a.index].mode == Mode::Slip)
+        .collect();
+    let t0 = times[start];
+    for (k, &t) in times
+        .iter()
+        .enumerate()
+        .take(start + samples + 1)
+        .skip(start + 1)
+    {
+        sim.advance_to(t, inputs);
+        let o = sim.outputs(&inputs.at(t));
+        for (axis, sum) in axes.iter().zip(sums.iter_mut()) {
+            let r = o.axes[axis.index].sensor_position - axis.signals.position[k];
+            sum.0 += r * (t - t0);
+            sum.1 += (t - t0) * (t - t0);
+        }
+    }
+    sums.iter()
+        .zip(sliding)
+        .map(|(&(rt, tt), slip)| {
+            if slip && tt > 0.0 {
+                (-rt / tt).clamp(-MAX_VELOCITY_CORRECTION, MAX_VELOCITY_CORRECTION)
+            } else {
+                0.0
+            }
+        })
+        .collect()
+}
+
 /// The state reconstruction of a position-only axis: the model run over the record from its
 /// start with x, v (and the sensor, the PI integral and the valves) reset to the measured
 /// ones at every sample, its chamber pressures left free: they follow the valve flows and
@@ -288,7 +361,7 @@ fn observe_pressures(
                 let o = axis.index * AXIS_STATES;
                 e.0.push(sim.state.y[o + P1]);
                 e.1.push(sim.state.y[o + P2]);
-                restart(&mut sim, axis, k, &at);
+                restart(&mut sim, axis, k, &at, 0.0);
             }
         }
     }
@@ -303,8 +376,9 @@ fn observe_pressures(
     }
 }
 
-/// Puts the measured state of `axis` at sample `k` into the simulation.
-fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::Inputs) {
+/// Puts the measured state of `axis` at sample `k` into the simulation, its velocity
+/// corrected by `dv` (see [`velocity_offsets`]).
+fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::Inputs, dv: f64) {
     let model = &sim.wrist.axes[axis.index];
     let half_stroke = model.piston.half_stroke;
     let snapshot = axis.valves.snapshots[k];
@@ -315,7 +389,7 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     // ahead of it: x = x_s + tau dx_s/dt (and v likewise).
     let tau = model.effects.sensor_time_constant;
     let x = (measured.value + tau * measured.rate).clamp(-half_stroke, half_stroke);
-    let v = measured.rate + tau * measured.curvature;
+    let v = measured.rate + tau * measured.curvature + dv;
     y[o + X] = x;
     y[o + V] = v;
     let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
