@@ -49,6 +49,11 @@ pub struct Args {
     /// Directory for PNG plots (created if missing).
     #[arg(long, value_name = "DIR")]
     pub plots: Option<PathBuf>,
+    /// With --data: also calibrate the orifice area (+-30 %) and the valve delays (0.5-2x),
+    /// kept if the fit window's BIC falls. Off by default: on the synthetic records they
+    /// absorb part of a line or a leak, and cost run time.
+    #[arg(long, requires = "data")]
+    pub calibrate_extras: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -77,7 +82,10 @@ fn wrist_data(args: &Args) -> Result<(), String> {
     for notice in &record.notices {
         eprintln!("{}: {notice}", data.display());
     }
-    let options = Options::default();
+    let options = Options {
+        calibrate_extras: args.calibrate_extras,
+        ..Options::default()
+    };
     let id = identify(&record, &configuration.params, &options)
         .map_err(|e| format!("{}: {e}", data.display()))?;
     if let Some(dir) = &args.plots {

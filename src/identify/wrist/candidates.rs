@@ -105,8 +105,10 @@ pub const LIBRARY: [Candidate; 9] = [
         per_axis: true,
         range: (2e-8, 6e-7),
         scale: Scale::Logarithmic,
-        fixed: &[("tube_time_constant", true, 2.5e-3)],
-        free: &[],
+        // The line's time constant starts at the model's default (params.rs) and is freed
+        // in the joint fit: how long the rig's line is, the tool does not know.
+        fixed: &[("tube_time_constant", true, 1e-3)],
+        free: &[("tube_time_constant", 1e-3)],
     },
     Candidate {
         effect: "valve_dynamics",

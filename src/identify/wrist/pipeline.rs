@@ -44,6 +44,8 @@ pub struct Options {
     pub fit_fraction: f64,
     pub shooting: Settings,
     pub criteria: Criteria,
+    /// Whether [`CALIBRATION_EXTRAS`] are tried in the calibration.
+    pub calibrate_extras: bool,
 }
 
 impl Default for Options {
@@ -52,12 +54,32 @@ impl Default for Options {
             fit_fraction: 0.7,
             shooting: Settings::default(),
             criteria: Criteria::default(),
+            calibrate_extras: false,
         }
     }
 }
 
 /// The baseline parameters calibrated on each measured axis.
 pub const CALIBRATED: [&str; 3] = ["coulomb_friction", "stiction_friction", "viscous_friction"];
+
+/// Baseline parameters the paper gives for its rig but another rig may not match, each
+/// with the factors of the rig value it may take (`params.rs` documents them as
+/// uncertain): the flow control valve's effective orifice area (a throttle set by hand;
+/// +-30 %, more would let it stand in for a leak or a line) and the valve delays (Table 1
+/// gives one value for a batch of solenoid valves). They are tried together as an extra
+/// of the calibration, from the calibrated friction, and kept only if the fit window's
+/// BIC says so. Opt-in ([`Options::calibrate_extras`], `--calibrate-extras`): on the
+/// synthetic records of tests/common/rig_generator.rs, which have the paper's orifice and
+/// delays, the BIC kept them and they took up part of the effects (a 4-segment line was
+/// then named an external leak, a null position-only record a sensor lag), at 3-4 times
+/// the run time (the initial pressures are not: multiple shooting restarts from the
+/// measured pressures, and on position-only axes the observer forgets its start within a
+/// few carrier periods).
+pub const CALIBRATION_EXTRAS: [(&str, f64, f64); 3] = [
+    ("orifice_area", 0.7, 1.3),
+    ("valve_delay_on", 0.5, 2.0),
+    ("valve_delay_off", 0.5, 2.0),
+];
 
 /// The calibrated baseline parameters stay within these factors of the rig's values: Fig. 4
 /// measured the friction on this rig, so a factor 2 either way is generous for another
@@ -344,8 +366,9 @@ fn fit_part(record: &Record, i: usize, fit_end: usize) -> Option<AxisSignals> {
 /// Levenberg-Marquardt run from there cannot always undo):
 ///
 /// - `constant_load`: eq. (9) regressed on 1, sign(v), v and the Stribeck term;
-/// - `pressure_dependent_friction`: eq. (9) with the summed gauge pressure times sign(v);
-///   the stiction coefficient from the friction-rig fit of the same sliding samples
+/// - `pressure_dependent_friction`: the baseline friction from eq. (9) with the summed
+///   gauge pressure times sign(v), the Coulomb and stiction pressure coefficients from the
+///   friction-rig fit of the same sliding samples
 ///   ([`crate::identify::friction_rig::fit_friction`], which has the breakaway term);
 /// - `internal_leakage`, `external_leakage`: eq. (7)'s flow residual regressed on the
 ///   orifice-area, leak and heat terms ([`super::equation_error::chamber_flows`]).
@@ -402,33 +425,24 @@ fn candidate_starts(
         }
         let mut terms = vec!["pressure_dependent_friction"];
         terms.extend(baseline_terms);
-        if let Some(a) = piston_forces_with(&data, params, i, &settings, &terms) {
-            let (lo, hi) = range("pressure_dependent_friction");
-            let c = a
-                .term("pressure_dependent_friction")
-                .expect("a term")
-                .coefficient;
-            if c > 0.0 {
-                let entry = out.entry("pressure_dependent_friction").or_default();
-                entry.extend(with_baseline(&a));
-                entry.insert(
-                    format!("{prefix}.friction_pressure_coefficient"),
-                    c.clamp(lo, hi),
-                );
-                let samples = friction_samples(&data, params, i, &settings);
-                if let Some((names, values)) =
-                    fit_friction(Effect::PressureDependentFriction, &samples)
-                {
-                    let j = names
-                        .iter()
-                        .position(|n| n.ends_with("stiction_pressure_coefficient"))
-                        .expect("the effect's parameter");
-                    // Not exactly 0: a non-negative parameter of the fit cannot leave 0.
-                    entry.insert(
-                        format!("{prefix}.stiction_pressure_coefficient"),
-                        values[j].clamp(1e-8, hi),
-                    );
-                }
+        let samples = friction_samples(&data, params, i, &settings);
+        if let (Some(a), Some((names, values))) = (
+            piston_forces_with(&data, params, i, &settings, &terms),
+            fit_friction(Effect::PressureDependentFriction, &samples),
+        ) {
+            let (_, hi) = range("pressure_dependent_friction");
+            let entry = out.entry("pressure_dependent_friction").or_default();
+            entry.extend(with_baseline(&a));
+            for coefficient in [
+                "friction_pressure_coefficient",
+                "stiction_pressure_coefficient",
+            ] {
+                let j = names
+                    .iter()
+                    .position(|n| n.ends_with(coefficient))
+                    .expect("the effect's parameter");
+                // Not exactly 0: a non-negative parameter of the fit cannot leave 0.
+                entry.insert(format!("{prefix}.{coefficient}"), values[j].clamp(1e-8, hi));
             }
         }
         if let Some(a) = chamber_flows(&data, params, i, &settings) {
@@ -576,6 +590,58 @@ pub fn identify(
             .collect::<Vec<_>>()
             .join(", ")
     ));
+    // The uncertain extras, kept only if the BIC of the fit window falls.
+    let (calibrated, names, values) = if !options.calibrate_extras {
+        (calibrated, names, values)
+    } else {
+        let extras: Vec<(String, f64, f64)> = axes
+            .iter()
+            .flat_map(|&i| {
+                CALIBRATION_EXTRAS.map(|(p, lo, hi)| (format!("{}.{p}", AXIS_NAMES[i]), lo, hi))
+            })
+            .collect();
+        let mut wider = problem.bounds.clone();
+        wider.extend(extras.iter().map(|(n, lo, hi)| {
+            let v = value_of(rig, n);
+            (n.clone(), lo * v, hi * v)
+        }));
+        let mut all_names = names.clone();
+        all_names.extend(extras.iter().map(|e| e.0.clone()));
+        let mut start = values.clone();
+        start.extend(extras.iter().map(|e| value_of(rig, &e.0)));
+        let mut extended = problem;
+        extended.bounds = wider;
+        let (with_extras, extra_values) = extended.calibrate(rig, &all_names, &[start], 6);
+        let bic =
+            |p: &WristParams, k: usize| fit::bic(extended.sum_of_squares(p), extended.n_fit, k);
+        let (before, after) = (
+            bic(&calibrated, names.len()),
+            bic(&with_extras, all_names.len()),
+        );
+        let keep = after < before;
+        method.push(format!(
+            "calibration extras (orifice area, valve delays): BIC {before:.1} -> {after:.1}, {}",
+            if keep {
+                format!(
+                    "kept: {}",
+                    extras
+                        .iter()
+                        .zip(&extra_values[names.len()..])
+                        .map(|(e, v)| format!("{} {:.4e} -> {v:.4e}", e.0, value_of(rig, &e.0)))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            } else {
+                "not kept (rig values)".to_string()
+            }
+        ));
+        problem = extended;
+        if keep {
+            (with_extras, all_names, extra_values)
+        } else {
+            (calibrated, names, values)
+        }
+    };
     let base_values: Values = names.iter().cloned().zip(values.clone()).collect();
     let mut baseline = problem
         .score(calibrated, base_values.clone())

@@ -247,6 +247,7 @@ pub fn predict(
             start,
             s.velocity_correction.min(s.horizon),
             begin(&vec![0.0; axes.len()]),
+            params,
         );
         let mut sim = begin(&offsets);
         out.segment_starts.push(out.samples.len());
@@ -286,9 +287,12 @@ pub fn predict(
 /// (the floor of the baseline's and every candidate's prediction error, under which an
 /// effect that moves the position by a few um cannot show). The model's own prediction
 /// over the first `samples` samples after the restart, `sim`, is the state estimate: one
-/// Gauss-Newton step on the restart velocity with the free-flight sensitivity
-/// `dx/dv0 = t - t0` (an observer that uses those samples, as the smoothing uses its
-/// window). Zero where `samples` is 0 or the piston is stuck at the restart.
+/// Gauss-Newton step on the restart velocity with the sensitivity of a mass under viscous
+/// damping, `dx/dv0 = tau (1 - exp(-(t - t0) / tau))`, `tau = M / B` (eq. 9 without the
+/// pressures' and friction's feedback; an observer that uses those samples, as the
+/// smoothing uses its window). Left uncorrected, the calibration prefers a damping at its
+/// upper bound, which shortens how long a wrong restart velocity shows (errors in the
+/// variables). Zero where `samples` is 0 or the piston is stuck at the restart.
 fn velocity_offsets(
     axes: &[Axis],
     inputs: &crate::simulation::InputTable,
@@ -296,6 +300,7 @@ fn velocity_offsets(
     start: usize,
     samples: usize,
     mut sim: Simulation,
+    params: &WristParams,
 ) -> Vec<f64> {
     let mut sums = vec![(0.0, 0.0); axes.len()];
     if samples == 0 {
@@ -315,9 +320,12 @@ fn velocity_offsets(
         sim.advance_to(t, inputs);
         let o = sim.outputs(&inputs.at(t));
         for (axis, sum) in axes.iter().zip(sums.iter_mut()) {
+            let a = params.axis(axis.index);
+            let tau = a.mass / a.viscous_friction.max(f64::MIN_POSITIVE);
+            let g = tau * (1.0 - (-(t - t0) / tau).exp());
             let r = o.axes[axis.index].sensor_position - axis.signals.position[k];
-            sum.0 += r * (t - t0);
-            sum.1 += (t - t0) * (t - t0);
+            sum.0 += r * g;
+            sum.1 += g * g;
         }
     }
     sums.iter()
