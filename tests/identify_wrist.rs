@@ -347,3 +347,40 @@ fn fitted_candidates_name_every_true_effect_and_none_on_the_null_record() {
     }
     eprintln!("{lines}");
 }
+
+/// The restart-velocity correction of the multiple shooting (`shooting.rs`): at the true
+/// parameters of the null record (two axes, pressures), whose prediction error is then only
+/// what the restart state and the noise leave, the position's prediction error is lower
+/// with it than with the smoothed derivative alone, and the pressures' are no worse.
+#[test]
+fn restart_velocity_correction_lowers_the_prediction_error_at_the_true_parameters() {
+    let record = record(&case(None));
+    let params = true_baseline();
+    let error = |samples: usize| {
+        prediction_error(
+            &record,
+            &params,
+            SolverSettings::default(),
+            &ShootingSettings {
+                velocity_correction: samples,
+                ..ShootingSettings::default()
+            },
+        )
+        .expect("scored")
+    };
+    let (without, with) = (
+        error(0),
+        error(ShootingSettings::default().velocity_correction),
+    );
+    eprintln!("without {without:?}\nwith {with:?}");
+    for axis in ["x", "y"] {
+        let c = format!("{axis}.position");
+        let (a, b) = (without.of(&c).unwrap(), with.of(&c).unwrap());
+        assert!(b < 0.8 * a, "{c}: {a:.3e} -> {b:.3e}");
+        for p in ["p1", "p2"] {
+            let c = format!("{axis}.{p}");
+            let (a, b) = (without.of(&c).unwrap(), with.of(&c).unwrap());
+            assert!(b < 1.05 * a, "{c}: {a:.3e} -> {b:.3e}");
+        }
+    }
+}

@@ -77,7 +77,7 @@ fn validation(summary: &Value, c: &str) -> f64 {
 
 /// The named effect, and the validation error of `x.position` (the column every record
 /// has) at least 30 % below the calibrated baseline's.
-fn assert_found(case: &Case) {
+fn assert_found(case: &Case) -> Value {
     let (report, _, _) = identify(case);
     let want = case.effect.unwrap().candidate();
     assert_eq!(report["effect"], want, "{}", case.name);
@@ -101,6 +101,7 @@ fn assert_found(case: &Case) {
         "{}: viscous {calibrated} left at {nominal}",
         case.name
     );
+    report
 }
 
 /// No effect named.
@@ -123,6 +124,21 @@ fn internal_leak_is_named_with_pressures_on_two_axes() {
         true,
         201,
     ));
+}
+
+/// A 15 degree tilt plus a hose spring on both axes, with pressures: the calibration alone
+/// trades friction against the load; the candidate's fit from the equation-error estimate
+/// of eq. (9) with the load (`pipeline.rs`) undoes it on both axes.
+#[test]
+fn tilt_and_spring_are_named_as_a_constant_load_with_pressures_on_two_axes() {
+    let case = Case::new(Some(TrueEffect::TiltAndSpring), 2, true, 207);
+    let report = assert_found(&case);
+    let before = validation(&report["baseline"], "y.position");
+    let after = validation(&report["after"], "y.position");
+    assert!(
+        after <= 0.7 * before,
+        "y.position validation RMSE {before:.3e} -> {after:.3e}"
+    );
 }
 
 #[test]

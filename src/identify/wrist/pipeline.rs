@@ -95,8 +95,10 @@ const STEP: f64 = 0.02;
 /// Evaluation budget of a candidate's Levenberg-Marquardt fit, in units of (parameters + 1):
 /// about this many Jacobians. 3 stopped the joint fits of a leak or a line with the baseline
 /// before the baseline friction had moved back from where the calibration without the
-/// effect had put it.
+/// effect had put it. Position only: 3, as the prediction there also runs the pressure
+/// observer over the whole record (`shooting.rs`), several times the cost.
 const PATIENCE: usize = 6;
+const PATIENCE_POSITION_ONLY: usize = 3;
 
 /// One scored model: its parameters and predictions on both windows.
 #[derive(Debug, Clone)]
@@ -188,6 +190,8 @@ struct Problem<'a> {
     n_fit: usize,
     /// Bounds of the calibrated baseline parameters, by name.
     bounds: Vec<(String, f64, f64)>,
+    /// Whether every measured axis has its pressures.
+    pressures: bool,
 }
 
 impl Problem<'_> {
@@ -534,6 +538,7 @@ pub fn identify(
         validation,
         noise: noise.clone(),
         bounds: Vec::new(),
+        pressures,
     };
     let mut method = vec![
         format!(
@@ -893,7 +898,12 @@ fn fit_candidate(
                     ..p.clone()
                 })
                 .collect();
-            least_squares_with(&residual, problem.n_fit, &parameters, STEP, PATIENCE)
+            let patience = if from.is_some() || problem.pressures {
+                PATIENCE
+            } else {
+                PATIENCE_POSITION_ONLY
+            };
+            least_squares_with(&residual, problem.n_fit, &parameters, STEP, patience)
         })
         .min_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares))
         .expect("a start");
