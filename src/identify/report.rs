@@ -87,7 +87,11 @@ pub struct Criteria {
     pub min_validation_improvement: f64,
     /// And have a lower BIC than the baseline.
     pub require_lower_bic: bool,
-    /// And a whiter validation residual: whiteness fraction not lower and mean r_k^2 lower.
+    /// And a whiter validation residual: mean r_k^2 lower, and the whiteness fraction not
+    /// lower by more than one lag in `whiteness_lags` (the fraction counts lags, so on a
+    /// strongly coloured residual, where both models have one or two lags inside the band,
+    /// a single lag decides it by chance: a sensor-lag fit with mean r^2 100 times lower
+    /// was refused over 1 lag in 20).
     pub require_whiter_residual: bool,
     pub whiteness_lags: usize,
 }
@@ -218,8 +222,9 @@ fn check(criteria: &Criteria, baseline: &Score, c: &Score) -> (bool, String) {
             c.bic, baseline.bic
         ));
     }
+    let one_lag = 1.0 / criteria.whiteness_lags.max(1) as f64;
     if criteria.require_whiter_residual
-        && (c.whiteness < baseline.whiteness
+        && (c.whiteness + one_lag < baseline.whiteness - 1e-12
             || c.mean_square_autocorrelation >= baseline.mean_square_autocorrelation)
     {
         failed.push(format!(
@@ -296,6 +301,17 @@ mod tests {
         let baseline = score(1.0, 100.0, 0.2, 0.5);
         let coloured = score(0.5, 10.0, 0.1, 0.6);
         assert_eq!(decide(&criteria, &baseline, &[coloured]).0, None);
+    }
+
+    #[test]
+    fn one_lag_fewer_inside_the_band_does_not_outweigh_a_much_whiter_residual() {
+        let criteria = Criteria::default();
+        let lag = 1.0 / criteria.whiteness_lags as f64;
+        let baseline = score(1.0, 100.0, 2.0 * lag, 800.0);
+        let one_fewer = score(0.3, 10.0, lag, 7.0);
+        assert_eq!(decide(&criteria, &baseline, &[one_fewer]).0, Some(0));
+        let two_fewer = score(0.3, 10.0, 0.0, 7.0);
+        assert_eq!(decide(&criteria, &baseline, &[two_fewer]).0, None);
     }
 
     #[test]
