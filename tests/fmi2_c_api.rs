@@ -770,7 +770,11 @@ fn stop_time_undefined_allows_steps_up_to_the_limit_and_a_defined_one_refuses_st
     assert!(messages_of(environment)
         .iter()
         .any(|m| m.text.contains("longer than the 100 s")));
-    assert_eq!(fmu.do_step(c, 0.0, 0.01), OK, "a refused step changes nothing");
+    assert_eq!(
+        fmu.do_step(c, 0.0, 0.01),
+        OK,
+        "a refused step changes nothing"
+    );
     fmu.free(c);
     let (c, environment) = fmu.new_instance();
     assert_eq!(fmu.setup(c, Some(0.5)), OK);

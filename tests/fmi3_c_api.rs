@@ -398,7 +398,11 @@ fn a_huge_step_is_an_error_naming_the_limit_and_the_instance_goes_on() {
     assert!(messages_of(environment)
         .iter()
         .any(|m| m.status == ERROR && m.text.contains("longer than the 100 s")));
-    assert_eq!(fmu.do_step(c, 0.0, 0.01), OK, "a refused step changes nothing");
+    assert_eq!(
+        fmu.do_step(c, 0.0, 0.01),
+        OK,
+        "a refused step changes nothing"
+    );
     fmu.free(c);
 }
 

@@ -163,7 +163,11 @@ fn one_hour_at_the_fig7_settings_stays_physical_with_a_constant_state_size() {
     );
     // Issue 6: the state size stays constant, from before the first step to the hour's end.
     sizes.insert(size0);
-    assert_eq!(sizes.len(), 1, "serialized state sizes over the run: {sizes:?}");
+    assert_eq!(
+        sizes.len(),
+        1,
+        "serialized state sizes over the run: {sizes:?}"
+    );
 }
 
 // -------------------------------------------------------------------------------- memory

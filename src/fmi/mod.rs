@@ -434,7 +434,9 @@ pub fn guarded<R>(f: impl FnOnce() -> R) -> Result<R, String> {
         let previous = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
             if GUARDED.with(|g| g.get()) {
-                let place = info.location().map(|l| format!("{}:{}", l.file(), l.line()));
+                let place = info
+                    .location()
+                    .map(|l| format!("{}:{}", l.file(), l.line()));
                 PANIC_PLACE.with(|p| p.replace(place));
             } else {
                 previous(info);
@@ -563,7 +565,10 @@ mod tests {
     fn a_panic_becomes_an_error_message() {
         let result: Result<(), String> = guarded(|| panic!("boom {}", 42));
         let message = result.unwrap_err();
-        assert!(message.starts_with("internal error at src/fmi/mod.rs:"), "{message}");
+        assert!(
+            message.starts_with("internal error at src/fmi/mod.rs:"),
+            "{message}"
+        );
         assert!(message.ends_with(": boom 42"), "{message}");
         assert_eq!(guarded(|| 7), Ok(7));
     }

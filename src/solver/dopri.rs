@@ -317,6 +317,49 @@ impl<const N: usize> Attempt<N> {
 }
 
 impl<const N: usize> Dense<N> {
+    /// An empty dense output, to be filled by [`Attempt::dense_into`] or
+    /// [`Dense::set_hermite`].
+    pub fn zeroed() -> Self {
+        Self {
+            t0: 0.0,
+            h: 0.0,
+            r: [[0.0; N]; 5],
+        }
+    }
+
+    /// The cubic Hermite interpolant through `(t0, y0, dy0)` and `(t0 + h, y1, dy1)` for
+    /// the components `[0, active)` (the others constant): Hairer's form of the dense
+    /// output with the 4th-order correction term zero.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn set_hermite(
+        &mut self,
+        t0: f64,
+        h: f64,
+        y0: &[f64; N],
+        y1: &[f64; N],
+        dy0: &[f64; N],
+        dy1: &[f64; N],
+        active: usize,
+    ) {
+        let active = active.min(N);
+        self.t0 = t0;
+        self.h = h;
+        let r = &mut self.r;
+        r[0] = *y0;
+        for i in 0..active {
+            let ydiff = y1[i] - y0[i];
+            let bspl = h * dy0[i] - ydiff;
+            r[1][i] = ydiff;
+            r[2][i] = bspl;
+            r[3][i] = ydiff - h * dy1[i] - bspl;
+            r[4][i] = 0.0;
+        }
+        for row in &mut r[1..] {
+            row[active..].fill(0.0);
+        }
+    }
+
     /// End of the step.
     pub fn t1(&self) -> f64 {
         self.t0 + self.h

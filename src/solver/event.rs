@@ -1,5 +1,8 @@
 //! The event-accurate integrator: Dormand-Prince 5(4) between events, stepping exactly to
-//! each of them.
+//! each of them; a step that an event cuts far short of the controller's step
+//! ([`CHEAP_FRACTION`]) is first tried with Bogacki-Shampine 3(2) (`bogacki.rs`, three
+//! evaluations instead of six, cubic Hermite dense output for the root finding), and taken
+//! by DP5 if its error test fails. Such a step does not feed the DP5 step controller.
 //!
 //! Events of the wrist (the model defines them; this loop only finds them):
 //! - time events: the spool movements already scheduled (`Wrist::next_valve_transition`,
@@ -48,10 +51,13 @@
 //!
 //! Communication points (`Simulation::advance_to(t_end)`) are output points of one
 //! continuous integration: the integrator may have stepped past `t_end`, and the state at
-//! `t_end` is read from the dense output of the step that covers it. It restarts from the
+//! `t_end` is read from the dense output of the step that covers it (only the moving
+//! states interpolated; the discrete state copied only when it is another one than the
+//! caller got last, `Written`). It restarts from the
 //! caller's state only when that state or the inputs at that time differ from what it
 //! reported last (an input change at a communication point is an event).
 
+use super::bogacki;
 use super::dopri::{self, Attempt, Controller, Dense};
 use crate::model::axis::{self, AxisDiscrete, SlipHold, AXIS_INDICATORS, AXIS_STATES, INTEGRAL, X};
 use crate::model::wrist::{axis_slice, AXES, INDICATORS, STATES};
@@ -76,6 +82,12 @@ const PREDICTION_MARGIN: f64 = 1.2;
 const MIN_PREDICTED: f64 = 0.05;
 /// ...and the indicators' rates are probed this fraction of the step ahead.
 const PROBE: f64 = 1e-3;
+/// A step shortened (by an event) to at most this fraction of the controller's step is
+/// first tried with Bogacki-Shampine 3(2) (`bogacki.rs`). Measured in the Fig. 7 case at
+/// the default tolerance (callgrind, 2 s): 0.05 saves 2 % of the instructions, 0.1 and 0.2
+/// 6 %, 0.5 5 %, 1 4 %: longer steps fail the 3rd-order error test more often (then DP5
+/// repeats them).
+const CHEAP_FRACTION: f64 = 0.2;
 /// Zeno guard: this many events within `ZENO_WINDOW` seconds...
 pub const ZENO_EVENTS: u32 = 100;
 pub const ZENO_WINDOW: f64 = 1e-6;
@@ -373,6 +385,25 @@ struct Core<const N: usize, const A: usize> {
     steps: u64,
     rejected: u64,
     zeno: ZenoGuard,
+    /// Per axis, which discrete state the caller was last given. On a continuation the
+    /// caller still holds it (`EventIntegrator::advance` checked), and it changes only at
+    /// events: an output point inside the same step copies nothing but the continuous
+    /// state. Not part of a snapshot: a restored integrator writes afresh.
+    #[serde(skip, default = "nothing_written")]
+    written: [Option<Written>; A],
+}
+
+/// Which discrete state of the integration an output point got: the one held at the
+/// start of accepted step `step`, its switch inside that step, or the state at its end.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Written {
+    Start(u64),
+    Switch(u64),
+    End(u64),
+}
+
+fn nothing_written<const A: usize>() -> [Option<Written>; A] {
+    [None; A]
 }
 
 /// The integrations of the wrist: one for the coupled system, or one per axis.
@@ -465,10 +496,12 @@ impl EventIntegrator {
         if !continues || self.integration.is_none() {
             self.restart(wrist, time, state, inputs);
         }
+        let mut copied = [false; AXES];
         match self.integration.as_mut().expect("restarted above") {
             Integration::Coupled(core) => {
                 core.advance_to(wrist, inputs, rtol, t_end);
-                core.write_state_at(wrist, t_end, &mut state.y, &mut state.discrete);
+                let (y, d) = (&mut state.y, &mut state.discrete);
+                core.write_state_at(wrist, t_end, y, d, &mut copied);
             }
             Integration::Split(cores) => {
                 for (i, core) in cores.iter_mut().enumerate() {
@@ -478,19 +511,29 @@ impl EventIntegrator {
                         .try_into()
                         .expect("axis slice has AXIS_STATES elements");
                     let d = std::array::from_mut(&mut state.discrete[i]);
-                    core.write_state_at(&model, t_end, y, d);
+                    core.write_state_at(&model, t_end, y, d, std::array::from_mut(&mut copied[i]));
                 }
             }
         }
         let at = inputs.at(t_end);
-        let report = self.reported.get_or_insert(Report {
-            time: t_end,
-            state: *state,
-            inputs: at,
-        });
-        report.time = t_end;
-        report.state = *state;
-        report.inputs = at;
+        match &mut self.reported {
+            // The report already holds the discrete states not copied this time.
+            Some(report) if continues => {
+                report.time = t_end;
+                report.inputs = at;
+                report.state.y = state.y;
+                for i in (0..AXES).filter(|&i| copied[i]) {
+                    report.state.discrete[i] = state.discrete[i];
+                }
+            }
+            _ => {
+                self.reported = Some(Report {
+                    time: t_end,
+                    state: *state,
+                    inputs: at,
+                })
+            }
+        }
     }
 
     /// Starts from `(t, state)`: an event (discrete updates at `t` for the inputs at `t`),
@@ -561,6 +604,7 @@ impl<const N: usize, const A: usize> Core<N, A> {
             steps: 0,
             rejected: 0,
             zeno: ZenoGuard::default(),
+            written: [None; A],
         }
     }
 
@@ -586,6 +630,7 @@ impl<const N: usize, const A: usize> Core<N, A> {
         self.t = t;
         self.state = state;
         self.segment = None;
+        self.written = [None; A];
         self.k1 = self.rhs(model, at);
     }
 
@@ -645,29 +690,39 @@ impl<const N: usize, const A: usize> Core<N, A> {
     }
 
     /// Writes the state at `t` in the last step (or the current state at its end). An
-    /// interpolated state is confined to the model's domain (`confine`).
+    /// interpolated state is confined to the model's domain (`confine`). `discrete` is
+    /// the caller's discrete state as written last (a continuation): only an axis whose
+    /// discrete state is another one than the one written last is copied, and it is
+    /// marked in `copied`.
     fn write_state_at<const M: usize>(
-        &self,
+        &mut self,
         model: &impl EventModel<N, M, A>,
         t: f64,
         y: &mut [f64; N],
         discrete: &mut [AxisDiscrete; A],
+        copied: &mut [bool; A],
     ) {
+        let step = self.steps;
+        for (i, d) in discrete.iter_mut().enumerate() {
+            let (which, from) = match &self.segment {
+                Some(s) if t < self.t => match &s.switches[i] {
+                    Some((ts, switched)) if *ts <= t => (Written::Switch(step), switched),
+                    _ => (Written::Start(step), &s.discrete[i]),
+                },
+                _ => (Written::End(step), &self.state.discrete[i]),
+            };
+            if self.written[i] != Some(which) {
+                *d = *from;
+                self.written[i] = Some(which);
+                copied[i] = true;
+            }
+        }
         match &self.segment {
             Some(s) if t < self.t => {
                 *y = with_active(model.active(), |n| s.dense.at_active(t, n));
                 model.confine(y);
-                for (i, d) in discrete.iter_mut().enumerate() {
-                    *d = match s.switches[i] {
-                        Some((ts, switched)) if ts <= t => switched,
-                        _ => s.discrete[i],
-                    };
-                }
             }
-            _ => {
-                *y = self.state.y;
-                *discrete = self.state.discrete;
-            }
+            _ => *y = self.state.y,
         }
     }
 
@@ -706,43 +761,65 @@ impl<const N: usize, const A: usize> Core<N, A> {
         }
         let mut rejected = false;
         let mut attempt = Attempt::zeroed();
-        loop {
-            let y0 = &self.state.y;
-            let k1 = &self.k1;
+        // An event-limited step (shortened well below the controller's step) first tries
+        // Bogacki-Shampine 3(2): half the evaluations, and at this length its error is
+        // within tolerance; if not, the step is taken by DP5 as any other.
+        let cheap = shortened && h <= CHEAP_FRACTION * self.h && {
+            let (y0, k1) = (&self.state.y, &self.k1);
             with_active(active, |n| {
-                dopri::attempt_into(&mut attempt, &mut f, t, y0, k1, h, &scale, rtol, n);
+                bogacki::attempt_into(&mut attempt, &mut f, t, y0, k1, h, &scale, rtol, n);
             });
-            self.evaluations += 6;
-            if attempt.error <= 1.0 || (h <= MIN_STEP && attempt.error.is_finite()) {
-                break;
+            self.evaluations += 3;
+            attempt.error <= 1.0
+        };
+        if !cheap {
+            loop {
+                let y0 = &self.state.y;
+                let k1 = &self.k1;
+                with_active(active, |n| {
+                    dopri::attempt_into(&mut attempt, &mut f, t, y0, k1, h, &scale, rtol, n);
+                });
+                self.evaluations += 6;
+                if attempt.error <= 1.0 || (h <= MIN_STEP && attempt.error.is_finite()) {
+                    break;
+                }
+                // Only a state outside the model's domain (a negative pressure or volume)
+                // gives a non-finite error even on the shortest step.
+                assert!(
+                    h > MIN_STEP,
+                    "event solver: non-finite right-hand side at t = {t} s on a {h:e} s step (state {:?})",
+                    self.state.y
+                );
+                h = self.controller.rejected(h, attempt.error).max(MIN_STEP);
+                shortened = false;
+                to_time_event = false;
+                rejected = true;
+                self.rejected += 1;
             }
-            // Only a state outside the model's domain (a negative pressure or volume)
-            // gives a non-finite error even on the shortest step.
-            assert!(
-                h > MIN_STEP,
-                "event solver: non-finite right-hand side at t = {t} s on a {h:e} s step (state {:?})",
-                self.state.y
-            );
-            h = self.controller.rejected(h, attempt.error).max(MIN_STEP);
-            shortened = false;
-            to_time_event = false;
-            rejected = true;
-            self.rejected += 1;
         }
         self.steps += 1;
-        let proposed = self.controller.accepted(h, attempt.error);
-        self.h = if shortened && !rejected {
-            proposed.max(self.h)
-        } else {
-            proposed
-        };
+        // A cheap step says nothing to the DP5 controller: its step stays as it was.
+        if !cheap {
+            let proposed = self.controller.accepted(h, attempt.error);
+            self.h = if shortened && !rejected {
+                proposed.max(self.h)
+            } else {
+                proposed
+            };
+        }
         let t1 = if to_time_event { time_event } else { t + h };
         let segment = self.segment.get_or_insert_with(|| Segment {
-            dense: attempt.dense(),
+            dense: Dense::zeroed(),
             discrete: *discrete,
             switches: [None; A],
         });
-        with_active(active, |n| attempt.dense_into(&mut segment.dense, n));
+        if cheap {
+            with_active(active, |n| {
+                bogacki::dense_into(&attempt, &mut segment.dense, n)
+            });
+        } else {
+            with_active(active, |n| attempt.dense_into(&mut segment.dense, n));
+        }
         segment.discrete = *discrete;
         segment.switches = [None; A];
         let detect = !self.zeno.suspended();

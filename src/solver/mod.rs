@@ -4,8 +4,9 @@
 //! - [`rk4`]: the paper's fixed-step RK4 (section 3: 0.2 ms); every switch lands on the grid.
 //! - [`dopri`] + [`event`]: Dormand-Prince 5(4) with error control and dense output, stepping
 //!   exactly to every event (PWM crossings, valve transitions, stick/slip, end stops, input
-//!   samples).
+//!   samples); [`bogacki`]: Bogacki-Shampine 3(2) for the short steps an event limits.
 
+pub mod bogacki;
 pub mod dopri;
 pub mod event;
 pub mod rk4;
