@@ -9,7 +9,7 @@
 //! f(t0 + h, y1) in `k[6]`, where the event loop takes the next step's first stage), so
 //! the loop handles both pairs alike.
 
-use super::dopri::{Attempt, Dense};
+use super::dopri::{scaled_rms, Attempt, Dense};
 
 /// Nodes c2, c3 and the coefficients a21, a32 (a31 = 0).
 const C2: f64 = 1.0 / 2.0;
@@ -22,7 +22,7 @@ const E: [f64; 4] = [-5.0 / 72.0, 1.0 / 12.0, 1.0 / 9.0, -1.0 / 8.0];
 /// Attempts one step from `(t0, y0)` over `h` with `k1 = f(t0, y0)` given: three
 /// evaluations of `f`, components `[0, active)` integrated (the others must have zero
 /// derivative and are carried along). The error norm is the RMS over the integrated
-/// components scaled as in [`super::dopri::attempt_into`].
+/// components ([`scaled_rms`]), as for Dormand-Prince.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 pub fn attempt_into<const N: usize>(
@@ -56,14 +56,9 @@ pub fn attempt_into<const N: usize>(
     f(t0 + h, &stage, &mut a.k[6]);
     a.y1 = stage;
     let k = &a.k;
-    let mut sum = 0.0;
-    for i in 0..active {
-        let err = E[0] * k[0][i] + E[1] * k[1][i] + E[2] * k[2][i] + E[3] * k[6][i];
-        let sc = rtol * (scale[i] + y0[i].abs().max(a.y1[i].abs()));
-        let r = h * err / sc;
-        sum += r * r;
-    }
-    a.error = (sum / active as f64).sqrt();
+    a.error = scaled_rms(a, scale, rtol, active, |i| {
+        E[0] * k[0][i] + E[1] * k[1][i] + E[2] * k[2][i] + E[3] * k[6][i]
+    });
 }
 
 /// The cubic Hermite interpolant of a step of [`attempt_into`] (values and derivatives

@@ -202,18 +202,33 @@ fn combine<const N: usize, const S: usize>(
 /// 5th-order solution).
 #[inline(always)]
 fn error_norm<const N: usize>(a: &Attempt<N>, scale: &[f64; N], rtol: f64, active: usize) -> f64 {
-    let (k, h) = (&a.k, a.h);
-    let mut sum = 0.0;
-    for i in 0..active {
-        // E[1] = 0.
-        let err = E[0] * k[0][i]
+    let k = &a.k;
+    // E[1] = 0.
+    scaled_rms(a, scale, rtol, active, |i| {
+        E[0] * k[0][i]
             + E[2] * k[2][i]
             + E[3] * k[3][i]
             + E[4] * k[4][i]
             + E[5] * k[5][i]
-            + E[6] * k[6][i];
+            + E[6] * k[6][i]
+    })
+}
+
+/// RMS over the components `[0, active)` of `h * err(i)`, each scaled by
+/// `rtol * (scale[i] + max(|y0_i|, |y1_i|))`: the error norm of either embedded pair
+/// (`err(i)`: the difference of its two solutions' weights applied to the stages).
+#[inline(always)]
+pub fn scaled_rms<const N: usize>(
+    a: &Attempt<N>,
+    scale: &[f64; N],
+    rtol: f64,
+    active: usize,
+    err: impl Fn(usize) -> f64,
+) -> f64 {
+    let mut sum = 0.0;
+    for i in 0..active {
         let sc = rtol * (scale[i] + a.y0[i].abs().max(a.y1[i].abs()));
-        let r = h * err / sc;
+        let r = a.h * err(i) / sc;
         sum += r * r;
     }
     (sum / active as f64).sqrt()
