@@ -226,8 +226,8 @@ pub fn scaled_rms<const N: usize>(
     err: impl Fn(usize) -> f64,
 ) -> f64 {
     let mut sum = 0.0;
-    for i in 0..active {
-        let sc = rtol * (scale[i] + a.y0[i].abs().max(a.y1[i].abs()));
+    for (i, ((s, y0), y1)) in scale.iter().zip(&a.y0).zip(&a.y1).enumerate().take(active) {
+        let sc = rtol * (s + y0.abs().max(y1.abs()));
         let r = a.h * err(i) / sc;
         sum += r * r;
     }
