@@ -1,8 +1,11 @@
 //! Helpers of the two C layers ([`crate::fmi2`], [`crate::fmi3`]): raw pointers from the
-//! importer made into slices and strings, with null pointers refused instead of followed.
+//! importer made into slices and strings, with null pointers refused instead of followed,
+//! and [`call`], the guarded entry of every function that takes an instance.
 //! This file, `fmi2/` and `fmi3/` hold all the `unsafe` code of the crate.
 
-use std::ffi::{c_char, CStr, CString};
+use std::ffi::{c_char, c_void, CStr, CString};
+
+use crate::fmi::{guarded, Component, State, Status};
 
 /// `n` elements at `ptr`; `Err` naming `what` when `ptr` is null and `n > 0`.
 ///
@@ -151,5 +154,46 @@ impl SavedStates {
         }
         slice_mut(buffer, bytes.len(), "serializedState")?.copy_from_slice(&bytes);
         Ok(())
+    }
+}
+
+/// Runs `body` on the [`Component`] behind `instance` when the call `name` is allowed in its
+/// state; otherwise, or when `body` fails, logs why and returns [`Status::Error`]. A panic
+/// puts the instance in the Error state. A null `instance` is Error without a log (there is
+/// no logger to reach). Each C layer maps the status onto its own codes.
+///
+/// # Safety
+/// `instance` must be null or a `Component` this crate instantiated and not yet freed.
+pub unsafe fn call(
+    instance: *mut c_void,
+    name: &str,
+    allowed: &[State],
+    body: impl FnOnce(&mut Component) -> Result<Status, String>,
+) -> Status {
+    if instance.is_null() {
+        return Status::Error;
+    }
+    let component = instance.cast::<Component>();
+    let result = guarded(|| {
+        let component = &mut *component;
+        component.check_state(name, allowed)?;
+        body(component)
+    });
+    let component = &mut *component;
+    match result {
+        Ok(Ok(status)) => status,
+        Ok(Err(message)) => {
+            let state = component.core.state;
+            component.log(
+                Status::Error,
+                &format!("{name} (state {state:?}): {message}"),
+            );
+            Status::Error
+        }
+        Err(panic) => {
+            component.core.state = State::Error;
+            component.log(Status::Error, &format!("{name}: internal error: {panic}"));
+            Status::Error
+        }
     }
 }

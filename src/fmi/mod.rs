@@ -389,6 +389,25 @@ impl Instance {
     }
 }
 
+/// The states in which each group of calls is allowed, common to FMI 2.0 (section 4.2.4;
+/// its stepComplete, stepFailed and stepCanceled are [`State::StepMode`] here, since steps
+/// never fail asynchronously) and FMI 3.0 (section 4.2, co-simulation without event mode).
+pub mod allowed {
+    use super::State::{self, *};
+    pub const ANY: &[State] = &[
+        Instantiated,
+        InitializationMode,
+        StepMode,
+        Terminated,
+        Error,
+    ];
+    pub const SETUP: &[State] = &[Instantiated];
+    pub const INIT: &[State] = &[InitializationMode];
+    pub const STEP: &[State] = &[StepMode];
+    pub const GET: &[State] = &[InitializationMode, StepMode, Terminated, Error];
+    pub const SET: &[State] = &[Instantiated, InitializationMode, StepMode];
+}
+
 /// One instance as the C layers hold it: its name (copied at instantiation), its logger and
 /// the core.
 pub struct Component {
@@ -408,6 +427,40 @@ impl Component {
                 self.core.state
             ))
         }
+    }
+
+    /// Reads the variables `vrs` of `kind` (`None`: a type no variable has) into `values`,
+    /// converted to the caller's type.
+    pub fn get_values<T>(
+        &self,
+        kind: Option<ValueKind>,
+        vrs: &[u32],
+        values: &mut [T],
+        convert: impl Fn(f64) -> T,
+    ) -> Result<Status, String> {
+        for (&vr, value) in vrs.iter().zip(values) {
+            *value = convert(self.core.get(vr, Self::kind_of(kind, vr)?)?);
+        }
+        Ok(Status::Ok)
+    }
+
+    /// Sets the variables `vrs` of `kind` (`None`: a type no variable has) from `values`.
+    pub fn set_values<T: Copy>(
+        &mut self,
+        kind: Option<ValueKind>,
+        vrs: &[u32],
+        values: &[T],
+        convert: impl Fn(T) -> f64,
+    ) -> Result<Status, String> {
+        for (&vr, &value) in vrs.iter().zip(values) {
+            self.core
+                .set(vr, Self::kind_of(kind, vr)?, convert(value))?;
+        }
+        Ok(Status::Ok)
+    }
+
+    fn kind_of(kind: Option<ValueKind>, vr: u32) -> Result<ValueKind, String> {
+        kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))
     }
 
     /// Logs a message of `status` in the category of that status.

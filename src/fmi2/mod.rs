@@ -81,60 +81,22 @@ fn code(status: Status) -> fmi2Status {
     }
 }
 
-// States in which each group of calls is allowed (FMI 2.0, table in section 4.2.4;
-// stepComplete, stepFailed and stepCanceled are `StepMode` here, since steps never fail
-// asynchronously).
-use State::{Error as ErrorState, InitializationMode, Instantiated, StepMode, Terminated};
-const ANY: &[State] = &[
-    Instantiated,
-    InitializationMode,
-    StepMode,
-    Terminated,
-    ErrorState,
-];
-const SETUP: &[State] = &[Instantiated];
-const INIT: &[State] = &[InitializationMode];
-const STEP: &[State] = &[StepMode];
-const GET: &[State] = &[InitializationMode, StepMode, Terminated, ErrorState];
-const SET: &[State] = &[Instantiated, InitializationMode, StepMode];
+// States in which each group of calls is allowed: the common sets, and FMI 2.0's own ones.
+use crate::fmi::allowed::{ANY, GET, INIT, SET, SETUP, STEP};
+use State::{InitializationMode, StepMode, Terminated};
+/// fmi2Get*Status (section 4.2.4).
 const STATUS: &[State] = &[StepMode, Terminated];
 /// Calls of capabilities this FMU does not offer: allowed nowhere.
 const NEVER: &[State] = &[];
 
-/// Runs `body` on the component behind `c` when `name` is allowed in its state, logs and
-/// returns Error otherwise; a panic puts the instance in the Error state.
+/// [`crate::ffi::call`] with this standard's status codes.
 unsafe fn call(
     c: fmi2Component,
     name: &str,
     allowed: &[State],
     body: impl FnOnce(&mut Component) -> Result<Status, String>,
 ) -> fmi2Status {
-    if c.is_null() {
-        return fmi2Error;
-    }
-    let component = c.cast::<Component>();
-    let result = guarded(|| {
-        let component = &mut *component;
-        component.check_state(name, allowed)?;
-        body(component)
-    });
-    let component = &mut *component;
-    match result {
-        Ok(Ok(status)) => code(status),
-        Ok(Err(message)) => {
-            let state = component.core.state;
-            component.log(
-                Status::Error,
-                &format!("{name} (state {state:?}): {message}"),
-            );
-            fmi2Error
-        }
-        Err(panic) => {
-            component.core.state = State::Error;
-            component.log(Status::Error, &format!("{name}: internal error: {panic}"));
-            fmi2Error
-        }
-    }
+    code(crate::ffi::call(c, name, allowed, body))
 }
 
 /// Calls of capabilities this FMU does not offer (model exchange, directional derivatives).
@@ -341,12 +303,7 @@ unsafe fn get<T>(
     call(c, name, GET, |component| {
         let vrs = slice(vr, nvr, "vr")?;
         let values = slice_mut(value, nvr, "value")?;
-        for (&vr, value) in vrs.iter().zip(values) {
-            let kind =
-                kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))?;
-            *value = convert(component.core.get(vr, kind)?);
-        }
-        Ok(Status::Ok)
+        component.get_values(kind, vrs, values, convert)
     })
 }
 
@@ -363,12 +320,7 @@ unsafe fn set<T: Copy>(
     call(c, name, SET, |component| {
         let vrs = slice(vr, nvr, "vr")?;
         let values = slice(value, nvr, "value")?;
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let kind =
-                kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))?;
-            component.core.set(vr, kind, convert(value))?;
-        }
-        Ok(Status::Ok)
+        component.set_values(kind, vrs, values, convert)
     })
 }
 

@@ -80,56 +80,18 @@ fn code(status: Status) -> fmi3Status {
     }
 }
 
-// States in which each group of calls is allowed (FMI 3.0 section 4.2, co-simulation
-// without event mode).
-use State::{Error as ErrorState, InitializationMode, Instantiated, StepMode, Terminated};
-const ANY: &[State] = &[
-    Instantiated,
-    InitializationMode,
-    StepMode,
-    Terminated,
-    ErrorState,
-];
-const SETUP: &[State] = &[Instantiated];
-const INIT: &[State] = &[InitializationMode];
-const STEP: &[State] = &[StepMode];
-const GET: &[State] = &[InitializationMode, StepMode, Terminated, ErrorState];
-const SET: &[State] = &[Instantiated, InitializationMode, StepMode];
+// States in which each group of calls is allowed.
+use crate::fmi::allowed::{ANY, GET, INIT, SET, SETUP, STEP};
+use State::{InitializationMode, StepMode, Terminated};
 
-/// Runs `body` on the component behind `instance` when `name` is allowed in its state, logs
-/// and returns Error otherwise; a panic puts the instance in the Error state.
+/// [`crate::ffi::call`] with this standard's status codes.
 unsafe fn call(
     instance: fmi3Instance,
     name: &str,
     allowed: &[State],
     body: impl FnOnce(&mut Component) -> Result<Status, String>,
 ) -> fmi3Status {
-    if instance.is_null() {
-        return fmi3Error;
-    }
-    let component = instance.cast::<Component>();
-    let result = guarded(|| {
-        let component = &mut *component;
-        component.check_state(name, allowed)?;
-        body(component)
-    });
-    let component = &mut *component;
-    match result {
-        Ok(Ok(status)) => code(status),
-        Ok(Err(message)) => {
-            let state = component.core.state;
-            component.log(
-                Status::Error,
-                &format!("{name} (state {state:?}): {message}"),
-            );
-            fmi3Error
-        }
-        Err(panic) => {
-            component.core.state = State::Error;
-            component.log(Status::Error, &format!("{name}: internal error: {panic}"));
-            fmi3Error
-        }
-    }
+    code(crate::ffi::call(instance, name, allowed, body))
 }
 
 /// Calls of capabilities this FMU does not offer.
@@ -384,12 +346,7 @@ unsafe fn get<T>(
         }
         let vrs = slice(vr, nvr, "valueReferences")?;
         let values = slice_mut(values, nvr, "values")?;
-        for (&vr, value) in vrs.iter().zip(values) {
-            let kind =
-                kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))?;
-            *value = convert(component.core.get(vr, kind)?);
-        }
-        Ok(Status::Ok)
+        component.get_values(kind, vrs, values, convert)
     })
 }
 
@@ -410,12 +367,7 @@ unsafe fn set<T: Copy>(
         }
         let vrs = slice(vr, nvr, "valueReferences")?;
         let values = slice(values, nvr, "values")?;
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let kind =
-                kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))?;
-            component.core.set(vr, kind, convert(value))?;
-        }
-        Ok(Status::Ok)
+        component.set_values(kind, vrs, values, convert)
     })
 }
 
