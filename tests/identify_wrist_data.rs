@@ -146,14 +146,76 @@ fn ramped_valve_is_named_as_valve_dynamics_with_pressures_on_one_axis() {
     assert_found(&Case::new(Some(TrueEffect::RampedValve), 1, true, 402));
 }
 
+/// A second-order sensor, one axis, position only: the sensor_lag candidate lowers the x
+/// validation error by at least 30 % with a calibrated baseline, but a first-order spool
+/// lowers it too, and through the position alone the two lags are not told apart (on a
+/// ramped-valve record sensor_lag wins as clearly; `estimate.rs`): no effect is named and
+/// the report says which two the record leaves open.
 #[test]
-fn second_order_sensor_is_named_as_sensor_lag_from_position_only() {
-    assert_found(&Case::new(
-        Some(TrueEffect::SecondOrderSensor),
-        1,
-        false,
-        106,
-    ));
+fn second_order_sensor_from_position_only_is_a_lag_not_told_apart_from_a_valve_lag() {
+    let case = Case::new(Some(TrueEffect::SecondOrderSensor), 1, false, 106);
+    let (report, _, _) = assert_none(&case);
+    assert_eq!(
+        report["confidence"]["not_distinguishable"],
+        serde_json::json!(["sensor_lag", "valve_dynamics"])
+    );
+    let before = validation(&report["baseline"], "x.position");
+    let lag = report["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["effect"] == "sensor_lag")
+        .unwrap();
+    let after = validation(lag, "x.position");
+    assert!(after <= 0.7 * before, "{before:.3e} -> {after:.3e}");
+}
+
+/// A ramped valve, one axis, position only: sensor_lag validates best (52 % lower against
+/// valve_dynamics' 14 %), which without the lag check named the wrong effect.
+#[test]
+fn ramped_valve_from_position_only_is_not_named_sensor_lag() {
+    let case = Case::new(Some(TrueEffect::RampedValve), 1, false, 105);
+    let (report, _, _) = assert_none(&case);
+    let open = report["confidence"]["not_distinguishable"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default();
+    assert!(
+        open.contains(&serde_json::json!("valve_dynamics")),
+        "{open:?}"
+    );
+}
+
+/// A turbulent leak through an orifice across the piston (the candidate is laminar), one
+/// axis, position only: the pressures are the model's own estimate (`shooting.rs`), so the
+/// leak shows only through the motion. Before the observer warm-up was left out of the fit
+/// window this record was named heat_transfer. Now: no wrong effect; internal_leakage is
+/// the candidate that validates best, by at least 20 % (the position-only acceptance needs
+/// 30 %: it comes out at 29 %, so the answer is null), with a conductance within the
+/// laminar equivalents of the generator's orifice: its secant conductance m / (P1 - P2)
+/// (eq. 8, area 4e-9 m^2) for chamber pressures of 0.3-0.5 MPa and drops of 0.01-0.1 MPa
+/// is 2.7e-11 to 1.4e-10 kg/(s Pa).
+#[test]
+fn orifice_leak_from_one_position_only_is_never_named_wrong_and_its_fit_is_the_leak() {
+    let case = Case::new(Some(TrueEffect::OrificeInternalLeak), 1, false, 101);
+    let (report, _, _) = identify(&case);
+    assert!(
+        report["effect"].is_null() || report["effect"] == "internal_leakage",
+        "named {}",
+        report["effect"]
+    );
+    let before = validation(&report["baseline"], "x.position");
+    let best = report["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .min_by(|a, b| validation(a, "x.position").total_cmp(&validation(b, "x.position")))
+        .unwrap();
+    assert_eq!(best["effect"], "internal_leakage");
+    let after = validation(best, "x.position");
+    assert!(after <= 0.8 * before, "{before:.3e} -> {after:.3e}");
+    let leak = best["parameters"]["x.internal_leakage"].as_f64().unwrap();
+    assert!((2.5e-11..1.5e-10).contains(&leak), "{leak}");
 }
 
 #[test]

@@ -908,6 +908,7 @@ fn confidence(
         best_improvement,
         runner_up: runner.map(|r| r.effect.clone()),
         runner_up_improvement: runner.map(|r| r.validation_improvement),
+        not_distinguishable: Vec::new(),
     }
 }
 

@@ -121,6 +121,10 @@ pub struct Confidence {
     /// not separate the two explanations well.
     pub runner_up: Option<String>,
     pub runner_up_improvement: Option<f64>,
+    /// Effects the data do not tell apart: the one that passed the decision rule first,
+    /// then its rivals; `effect` is then `null`. Absent when empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub not_distinguishable: Vec<String>,
 }
 
 /// The whole report.

@@ -99,6 +99,11 @@ impl Identification {
                 best_improvement: chosen.unwrap_or(best),
                 runner_up_improvement: runner_up.as_ref().map(|c| c.validation_improvement),
                 runner_up: runner_up.map(|c| c.effect),
+                not_distinguishable: self
+                    .not_distinguishable
+                    .iter()
+                    .map(|e| e.to_string())
+                    .collect(),
             },
             calibrated_parameters: calibrated.map(|p| p.display().to_string()),
         }
@@ -178,6 +183,14 @@ fn confidence(id: &Identification, chosen: f64, runner_up: Option<&Candidate>) -
             100.0 * c.validation_improvement
         )
     });
+    if let Some((first, rivals)) = id.not_distinguishable.split_first() {
+        return format!(
+            "no effect named: {first} passes the decision rule (validation error {:.1} % \
+             lower) but the record does not tell it apart from {}; {data}",
+            100.0 * chosen,
+            rivals.join(", ")
+        );
+    }
     match id.effect() {
         Some(e) => format!(
             "{e}: validation error {:.1} % below the calibrated baseline's{runner}; {data}",

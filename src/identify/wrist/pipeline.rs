@@ -89,6 +89,15 @@ pub const CALIBRATION_EXTRAS: [(&str, f64, f64); 3] = [
 const BOUND_LOW: f64 = 0.5;
 const BOUND_HIGH: f64 = 2.0;
 
+/// Position only: the start of the record the fit window leaves out, s. There the chamber
+/// pressures are the observer's (`shooting.rs`), which starts from the rig's initial
+/// pressures, not the rig's: until it has forgotten them its restarts are wrong for every
+/// model alike. On the synthetic null record (tests/identify_wrist_data.rs) the first two
+/// 90 ms predictions were off by 700 and 160 um at the true parameters (15 um after), and
+/// as their squares were 95 % of the fit window's they set the calibration (friction and
+/// viscous coefficients at their bounds on every position-only record).
+pub const OBSERVER_WARM_UP: f64 = 0.3;
+
 /// Forward-difference step of the fits, in units of each parameter's magnitude.
 const STEP: f64 = 0.02;
 
@@ -137,6 +146,9 @@ pub struct Identification {
     /// Index into `candidates` of the accepted one.
     pub accepted: Option<usize>,
     pub verdicts: Vec<String>,
+    /// Position only: the effect that passed the decision rule and the others the record
+    /// does not tell apart from it (`estimate.rs`), when none is named for that reason.
+    pub not_distinguishable: Vec<&'static str>,
     pub ranks: Vec<usize>,
     pub method: Vec<String>,
 }
@@ -500,7 +512,12 @@ pub fn identify(
     }
     let (t0, t1) = (times[0], times[times.len() - 1]);
     let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
-    let fit = 0..split;
+    let warm_up = if pressures {
+        0
+    } else {
+        index_at(times, t0 + OBSERVER_WARM_UP).min(split)
+    };
+    let fit = warm_up..split;
     let validation = split..times.len();
     let probe_prediction = predict(
         record,
@@ -694,9 +711,15 @@ pub fn identify(
     let starts = if pressures {
         candidate_starts(record, split, rig)
     } else {
-        Default::default()
+        super::estimate::rig_starts(rig, &names)
     };
-    if !starts.is_empty() {
+    if !pressures {
+        method.push(
+            "candidate fits: Levenberg-Marquardt from the calibrated baseline and from the \
+             rig's friction (estimate.rs); best kept"
+                .to_string(),
+        );
+    } else if !starts.is_empty() {
         method.push(format!(
             "candidate fits: Levenberg-Marquardt from the calibrated baseline and from the \
              equation-error estimate of {}; best kept",
@@ -738,7 +761,25 @@ pub fn identify(
         .map(|f| score_of(&f.scored, &noise, options.criteria.whiteness_lags))
         .collect();
     let criteria = criteria_for(&options.criteria, pressures);
-    let (accepted, verdicts) = report::decide(&criteria, &base_score, &candidate_scores);
+    let (accepted, mut verdicts) = report::decide(&criteria, &base_score, &candidate_scores);
+    // Position only: named only if no other effect explains the record nearly as well.
+    let passed = accepted;
+    let (accepted, rivals) = if pressures {
+        (accepted, Vec::new())
+    } else {
+        let effects: Vec<&str> = fitted.iter().map(|f| f.candidate.effect).collect();
+        super::estimate::separate(&base_score, &candidate_scores, &effects, accepted)
+    };
+    let mut not_distinguishable: Vec<&'static str> = Vec::new();
+    if let (Some(best), false) = (passed, rivals.is_empty()) {
+        not_distinguishable.push(fitted[best].candidate.effect);
+        not_distinguishable.extend(rivals.iter().map(|&j| fitted[j].candidate.effect));
+        verdicts[best] = format!(
+            "not distinguishable from {} on position only (estimate.rs): {}",
+            not_distinguishable[1..].join(", "),
+            verdicts[best].trim_start_matches("accepted: ")
+        );
+    }
     method.push(
         "decision: validation RMSE = mean over columns of RMSE / noise level; 'whiter' = \
          the residual's autocovariance at lags 1..=L in units of the noise variance has no \
@@ -749,13 +790,14 @@ pub fn identify(
         times: times.clone(),
         columns,
         noise,
-        fit_window: [t0, times[split.saturating_sub(1)]],
+        fit_window: [times[warm_up], times[split.saturating_sub(1)]],
         validation_window: [times[split.min(times.len() - 1)], t1],
         pressures,
         baseline,
         candidates: fitted,
         accepted,
         verdicts,
+        not_distinguishable,
         ranks: fitted_ranks,
         method,
     })
