@@ -940,7 +940,7 @@ fn fit_candidate(
                     ..p.clone()
                 })
                 .collect();
-            let patience = if from.is_some() || problem.pressures {
+            let patience = if problem.pressures {
                 PATIENCE
             } else {
                 PATIENCE_POSITION_ONLY
