@@ -146,6 +146,18 @@ fn ramped_valve_is_named_as_valve_dynamics_with_pressures_on_one_axis() {
     assert_found(&Case::new(Some(TrueEffect::RampedValve), 1, true, 402));
 }
 
+/// The orifice leak on both axes, position only: named, with the x validation error at
+/// least 30 % below the calibrated baseline's.
+#[test]
+fn orifice_leak_is_named_as_internal_leakage_from_two_positions_only() {
+    assert_found(&Case::new(
+        Some(TrueEffect::OrificeInternalLeak),
+        2,
+        false,
+        500,
+    ));
+}
+
 /// A second-order sensor, one axis, position only: the sensor_lag candidate lowers the x
 /// validation error by at least 30 % with a calibrated baseline, but a first-order spool
 /// lowers it too, and through the position alone the two lags are not told apart (on a

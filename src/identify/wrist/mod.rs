@@ -32,7 +32,10 @@
 //! its own: a line (tube) or a sagging supply also shows up there as an apparent leak to
 //! the atmosphere, which the multiple-shooting score then rejects. Position-only data: equation error
 //! needs the pressures; multiple shooting restarts x and v from the position and lets the
-//! model carry the pressures over between restarts (the model as the observer).
+//! model carry the pressures over between restarts (the model as the observer);
+//! [`estimate`] holds what that changes: the observer's warm-up left out of the fit, a
+//! second start for the candidate fits, and the check that a named effect is the only one
+//! the position supports.
 
 pub mod candidates;
 pub mod equation_error;

@@ -576,10 +576,12 @@ pub fn identify(
              the multiple-shooting error"
                 .to_string()
         } else {
-            "position only: chamber pressures carried over by the model between restarts \
-             (the model as observer); Levenberg-Marquardt from the rig values and from all \
-             +20 %"
-                .to_string()
+            format!(
+                "position only: chamber pressures carried over by the model between restarts \
+                 (the model as observer), whose first {OBSERVER_WARM_UP} s (its warm-up from \
+                 the rig's initial pressures) the fit window leaves out; Levenberg-Marquardt \
+                 from the rig values and from all +20 %"
+            )
         },
     ];
 
@@ -786,6 +788,17 @@ pub fn identify(
          fewer lags inside the 99 % band of white noise and a lower mean square"
             .to_string(),
     );
+    if !pressures {
+        method.push(format!(
+            "position only: the effect is named only if no other candidate validates within \
+             {:.0} % of the baseline's error of it, none has a fit-window BIC more than {} \
+             below it, and, for sensor_lag or valve_dynamics, the other lag does not lower \
+             the validation error too (estimate.rs); otherwise null, with the effects left \
+             open in confidence.not_distinguishable",
+            100.0 * super::estimate::MIN_VALIDATION_MARGIN,
+            super::estimate::MAX_BIC_DEFICIT
+        ));
+    }
     Ok(Identification {
         times: times.clone(),
         columns,
