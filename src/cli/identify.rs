@@ -142,6 +142,7 @@ pub fn wrist_table(report: &Report) -> String {
         );
     }
     out += &format!("effect: {after_name}\n");
+    out += &parameter_table(&report.after);
     out += "candidates (rank by residual score):\n";
     let mut candidates: Vec<_> = report.candidates.iter().collect();
     candidates.sort_by_key(|c| c.rank);
@@ -156,6 +157,21 @@ pub fn wrist_table(report: &Report) -> String {
         );
     }
     out += &format!("{}\n", report.confidence.statement);
+    out
+}
+
+/// The fitted parameters of `model` with their standard errors (`identify::fit::
+/// standard_errors`; "-" where the fit does not determine one).
+fn parameter_table(model: &crate::identify::report::ModelSummary) -> String {
+    let mut out = "fitted parameters (value +- standard error):\n".to_string();
+    for (name, value) in &model.parameters {
+        let error = model
+            .standard_errors
+            .get(name)
+            .filter(|e| e.is_finite())
+            .map_or("-".to_string(), |e| format!("{e:.3e}"));
+        out += &format!("  {name:<36}{value:>12.4e} +- {error}\n");
+    }
     out
 }
 
@@ -231,6 +247,7 @@ pub fn table(report: &Report) -> String {
         get(&report.after.residual_autocorrelation_mean_square)
     );
     out += &format!("effect: {after_name}\n");
+    out += &parameter_table(&report.after);
     out += "candidates (rank by residual score):\n";
     let mut candidates: Vec<_> = report.candidates.iter().collect();
     candidates.sort_by_key(|c| c.rank);

@@ -226,6 +226,64 @@ where
         .unwrap_or_else(|| least_squares(residual, n_residuals, parameters))
 }
 
+/// Standard errors of least-squares estimates `theta` from the Jacobian at the optimum:
+/// the covariance `sigma^2 (J^T J)^-1`, `sigma^2 = RSS / (n - k)` (the residual's own
+/// variance estimate, k fitted parameters). `J` by forward differences with the signed
+/// `steps` (a parameter at an upper bound is stepped downwards). Exact for a linear model
+/// with independent errors of equal variance; where the residuals are correlated (a
+/// simulated prediction error) it is a lower bound. NaN for a parameter that the
+/// residual does not determine (`J^T J` singular).
+pub fn standard_errors<R>(
+    residual: &R,
+    n_residuals: usize,
+    theta: &[f64],
+    steps: &[f64],
+) -> Vec<f64>
+where
+    R: Fn(&[f64], &mut [f64]) + Sync,
+{
+    let k = theta.len();
+    let evaluate = |t: &[f64]| {
+        let mut out = vec![0.0; n_residuals];
+        residual(t, &mut out);
+        DVector::from_vec(out)
+    };
+    let at = evaluate(theta);
+    let columns: Vec<DVector<f64>> = (0..k)
+        .into_par_iter()
+        .map(|j| {
+            let mut moved = theta.to_vec();
+            moved[j] += steps[j];
+            (evaluate(&moved) - &at) / steps[j]
+        })
+        .collect();
+    let nan = vec![f64::NAN; k];
+    if k == 0 || n_residuals <= k || !at.iter().all(|r| r.is_finite()) {
+        return nan;
+    }
+    // Columns scaled to unit norm before the inversion: parameters differ by orders of
+    // magnitude (N, N s/m, N/Pa).
+    let norms: Vec<f64> = columns.iter().map(|c| c.norm()).collect();
+    if norms.iter().any(|n| !(n.is_finite() && *n > 0.0)) {
+        return nan;
+    }
+    let jacobian = DMatrix::from_fn(n_residuals, k, |i, j| columns[j][i] / norms[j]);
+    let Some(inverse) = (jacobian.transpose() * &jacobian).try_inverse() else {
+        return nan;
+    };
+    let variance = at.norm_squared() / (n_residuals - k) as f64;
+    (0..k)
+        .map(|j| {
+            let v = variance * inverse[(j, j)];
+            if v >= 0.0 {
+                v.sqrt() / norms[j]
+            } else {
+                f64::NAN
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -281,5 +339,47 @@ mod tests {
     fn bic_penalises_parameters() {
         assert!(bic(1.0, 100, 3) > bic(1.0, 100, 2));
         assert!((bic(100.0, 100, 0) - 0.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn standard_errors_of_a_straight_line_are_the_textbook_ones() {
+        // y = a + b t + e: the closed form of simple linear regression (any statistics
+        // text): s^2 = RSS / (n - 2), se(b) = s / sqrt(Sxx), se(a) = s sqrt(1/n + tbar^2 /
+        // Sxx). Deterministic "noise" so that the test is repeatable.
+        let t: Vec<f64> = (0..40).map(|i| 0.5 + i as f64 * 0.25).collect();
+        let e: Vec<f64> = (0..40)
+            .map(|i| 0.3 * ((i * 7919 % 13) as f64 / 6.0 - 1.0))
+            .collect();
+        let y: Vec<f64> = t.iter().zip(&e).map(|(t, e)| 2.0 - 0.8 * t + e).collect();
+        let n = t.len() as f64;
+        let tbar = t.iter().sum::<f64>() / n;
+        let ybar = y.iter().sum::<f64>() / n;
+        let sxx: f64 = t.iter().map(|t| (t - tbar).powi(2)).sum();
+        let sxy: f64 = t.iter().zip(&y).map(|(t, y)| (t - tbar) * (y - ybar)).sum();
+        let b = sxy / sxx;
+        let a = ybar - b * tbar;
+        let rss: f64 = t.iter().zip(&y).map(|(t, y)| (y - a - b * t).powi(2)).sum();
+        let s = (rss / (n - 2.0)).sqrt();
+        let want = [s * (1.0 / n + tbar * tbar / sxx).sqrt(), s / sxx.sqrt()];
+        let residual = |p: &[f64], out: &mut [f64]| {
+            for ((o, t), y) in out.iter_mut().zip(&t).zip(&y) {
+                *o = p[0] + p[1] * t - y;
+            }
+        };
+        let got = standard_errors(&residual, t.len(), &[a, b], &[1e-3, -1e-3]);
+        for (g, w) in got.iter().zip(want) {
+            assert!((g / w - 1.0).abs() < 1e-6, "{got:?} vs {want:?}");
+        }
+    }
+
+    #[test]
+    fn a_parameter_the_residual_ignores_has_no_standard_error() {
+        let residual = |p: &[f64], out: &mut [f64]| {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = p[0] - i as f64;
+            }
+        };
+        let got = standard_errors(&residual, 5, &[2.0, 1.0], &[1e-3, 1e-3]);
+        assert!(got.iter().all(|v| v.is_nan()), "{got:?}");
     }
 }

@@ -611,6 +611,7 @@ fn summary(m: &Fitted, samples: &[Sample], lags: usize) -> (ModelSummary, Score)
             .cloned()
             .zip(m.params.iter().copied())
             .collect(),
+        standard_errors: Values::new(),
         rmse: one(rmse(samples, &m.residual, false)),
         validation_rmse: one(score.validation_rmse),
         residual_whiteness: one(w.fraction_inside),
@@ -786,6 +787,7 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
                 effect: e.name().to_string(),
                 description: e.description().to_string(),
                 parameters: s.parameters.clone(),
+                standard_errors: s.standard_errors.clone(),
                 rmse: s.rmse.clone(),
                 validation_rmse: s.validation_rmse.clone(),
                 residual_whiteness: s.residual_whiteness.clone(),

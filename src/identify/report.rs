@@ -39,6 +39,10 @@ pub enum Window {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ModelSummary {
     pub parameters: Values,
+    /// Standard error of each fitted parameter, by name, where the kind computes them
+    /// (wrist records: `sigma^2 (J^T J)^-1` at the optimum, `identify::fit::standard_errors`).
+    #[serde(default, skip_serializing_if = "Values::is_empty")]
+    pub standard_errors: Values,
     pub rmse: Values,
     pub validation_rmse: Values,
     /// Fraction of lags 1..=L of the validation residual's autocorrelation inside the 99 %
@@ -61,6 +65,9 @@ pub struct Candidate {
     pub description: String,
     /// Every fitted parameter (baseline and the effect's own).
     pub parameters: Values,
+    /// Their standard errors, as in [`ModelSummary::standard_errors`].
+    #[serde(default, skip_serializing_if = "Values::is_empty")]
+    pub standard_errors: Values,
     pub rmse: Values,
     pub validation_rmse: Values,
     pub residual_whiteness: Values,

@@ -36,6 +36,7 @@
 
 pub mod candidates;
 pub mod equation_error;
+pub mod initial_pressures;
 pub mod output;
 pub mod pipeline;
 pub mod regression;

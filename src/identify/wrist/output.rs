@@ -39,6 +39,7 @@ impl Identification {
                     effect: f.candidate.effect.to_string(),
                     description: description(f.candidate.effect).to_string(),
                     parameters: summary.parameters,
+                    standard_errors: summary.standard_errors,
                     rmse: summary.rmse,
                     validation_rmse: summary.validation_rmse,
                     residual_whiteness: summary.residual_whiteness,
@@ -110,6 +111,7 @@ fn summary(s: &Scored, lags: usize) -> ModelSummary {
     let n: usize = s.fit.residuals.iter().map(Vec::len).sum();
     ModelSummary {
         parameters: s.values.clone(),
+        standard_errors: s.standard_errors.clone(),
         rmse: rmse(&s.fit),
         validation_rmse: rmse(&s.validation),
         residual_whiteness: fraction,

@@ -16,9 +16,14 @@
 //! bounded to [0.5, 2] times the rig's values.
 //! Held at their rig values: orifice area, valve delays and the Stribeck shape (the paper
 //! gives them; freeing them lets a baseline absorb leaks and line effects that the
-//! candidates must explain), the initial pressures (multiple shooting restarts from the
-//! measured pressures; on position-only data the first segment's pressures are forgotten
-//! within a few carrier periods).
+//! candidates must explain). Initial pressures: not fitted; where measured they are set
+//! from the record's first sample ([`super::initial_pressures`]: the calibrated settings
+//! start there, while multiple shooting restarts from the measured pressures anyway); on
+//! position-only data the rig's, which the observer forgets within a few carrier periods.
+//!
+//! Every fitted parameter has a standard error from the fit's Jacobian at the optimum
+//! (`sigma^2 (J^T J)^-1`, [`fit::standard_errors`]); the residuals of a short prediction
+//! are correlated, so these are lower bounds on the uncertainty.
 //!
 //! Starts: the rig's values, and with pressures the equation-error estimate of eq. (9)
 //! ([`super::equation_error::piston_forces`]); position only: the rig's values and all
@@ -108,6 +113,9 @@ pub struct Scored {
     pub values: Values,
     pub fit: Prediction,
     pub validation: Prediction,
+    /// Standard error of each fitted parameter, by FMU name ([`fit::standard_errors`] on
+    /// the noise-normalised fit-window residual).
+    pub standard_errors: Values,
     /// Normalised sum of squares on the fit window and its count.
     pub fit_sum_of_squares: f64,
     pub fitted_count: usize,
@@ -256,10 +264,50 @@ impl Problem<'_> {
             params,
             values,
             fit_sum_of_squares: self.sum_of_squares(&params),
+            standard_errors: Values::new(),
             fitted_count: 0,
             fit,
             validation,
         })
+    }
+
+    /// Standard errors of the fitted `theta` (values of `names` on `base`, kept in bounds
+    /// by `clamp`), by name: the fit's own Jacobian (forward differences of [`STEP`] times
+    /// each value, or of `scales` where a value is near 0; downwards at an upper bound).
+    fn standard_errors(
+        &self,
+        base: &WristParams,
+        names: &[String],
+        theta: &[f64],
+        scales: &[f64],
+        clamp: &(dyn Fn(&[f64]) -> Vec<f64> + Sync),
+    ) -> Values {
+        let steps: Vec<f64> = theta
+            .iter()
+            .zip(scales)
+            .enumerate()
+            .map(|(j, (&v, &s))| {
+                let h = STEP * v.abs().max(s.abs()).max(1e-300);
+                let mut up = theta.to_vec();
+                up[j] += h;
+                if clamp(&up)[j] < v + 0.5 * h {
+                    -h
+                } else {
+                    h
+                }
+            })
+            .collect();
+        let residual = |t: &[f64], out: &mut [f64]| {
+            self.residuals(&with_values(base, names, &clamp(t)), out);
+        };
+        let errors = fit::standard_errors(&residual, self.n_fit, theta, &steps);
+        // A parameter the fit does not determine has no entry (JSON has no NaN).
+        names
+            .iter()
+            .cloned()
+            .zip(errors)
+            .filter(|(_, e)| e.is_finite())
+            .collect()
     }
 
     /// Levenberg-Marquardt on `names` from each start, best kept.
@@ -498,6 +546,9 @@ pub fn identify(
              identification compares the model's sensor position with it"
             .to_string());
     }
+    // The initial pressures from the data where measured (`initial_pressures.rs`).
+    let (rig, initial_notes) = super::initial_pressures::from_record(record, rig);
+    let rig = &rig;
     let (t0, t1) = (times[0], times[times.len() - 1]);
     let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
     let fit = 0..split;
@@ -565,6 +616,12 @@ pub fn identify(
                 .to_string()
         },
     ];
+
+    method.extend(
+        initial_notes
+            .into_iter()
+            .map(|n| format!("initial pressures: {n}")),
+    );
 
     // Step 2: the baseline.
     let names: Vec<String> = axes
@@ -652,6 +709,11 @@ pub fn identify(
         .score(calibrated, base_values.clone())
         .ok_or("the calibrated baseline cannot be simulated")?;
     baseline.fitted_count = names.len();
+    let base_scales: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+    baseline.standard_errors =
+        problem.standard_errors(rig, &names, &values, &base_scales, &|t: &[f64]| {
+            problem.bounded(&names, t)
+        });
 
     // Step 3: rank by the share of the residual each candidate's sensitivity explains
     // beyond the baseline parameters' own sensitivities (score test, linearised).
@@ -908,10 +970,19 @@ fn fit_candidate(
         .min_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares))
         .expect("a start");
     let theta = clamp(&fit.params);
+    let theta_for_errors = theta.clone();
     let params = with_values(&start_params, &all_names, &theta);
     let values: Values = all_names.iter().cloned().zip(theta).collect();
     let mut scored = problem.score(params, values)?;
     scored.fitted_count = all_names.len();
+    let scales: Vec<f64> = parameters.iter().map(|p| p.scale).collect();
+    scored.standard_errors = problem.standard_errors(
+        &start_params,
+        &all_names,
+        &theta_for_errors,
+        &scales,
+        &clamp,
+    );
     Some(scored)
 }
 
