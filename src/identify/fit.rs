@@ -65,6 +65,8 @@ pub struct Fit {
     /// Whether Levenberg-Marquardt reported a regular termination.
     pub converged: bool,
     pub evaluations: usize,
+    /// Why Levenberg-Marquardt stopped (`LostPatience`: at the evaluation budget).
+    pub termination: String,
 }
 
 impl Fit {
@@ -194,6 +196,7 @@ where
         sum_of_squares,
         residual_count: n_residuals,
         converged: report.termination.was_successful(),
+        termination: format!("{:?}", report.termination),
         evaluations: report.number_of_evaluations,
     }
 }

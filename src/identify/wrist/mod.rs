@@ -37,6 +37,7 @@
 pub mod candidates;
 pub mod equation_error;
 pub mod initial_pressures;
+pub mod noise;
 pub mod output;
 pub mod pipeline;
 pub mod regression;

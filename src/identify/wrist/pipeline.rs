@@ -126,6 +126,8 @@ pub struct Scored {
 pub struct FittedCandidate {
     pub candidate: Candidate,
     pub scored: Scored,
+    /// How its Levenberg-Marquardt fit went (start, evaluations, termination).
+    pub fit_note: String,
     pub residual_score: f64,
 }
 
@@ -173,20 +175,10 @@ fn value_of(params: &WristParams, name: &str) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// Noise level of a measured column: the median absolute second difference, scaled to a
-/// standard deviation (`d2 = e[k+1] - 2 e[k] + e[k-1]` has variance 6 sigma^2 for white
-/// noise; the median ignores the PWM's pressure jumps).
+/// Noise level of a measured column ([`super::noise::level`]: the median absolute
+/// difference of the least contaminated order, scaled to a standard deviation).
 pub fn noise_level(values: &[f64]) -> f64 {
-    let mut d2: Vec<f64> = values
-        .windows(3)
-        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
-        .collect();
-    if d2.is_empty() {
-        return 1.0;
-    }
-    let mid = d2.len() / 2;
-    d2.select_nth_unstable_by(mid, f64::total_cmp);
-    (d2[mid] / (0.6745 * 6f64.sqrt())).max(f64::MIN_POSITIVE)
+    super::noise::level(values)
 }
 
 struct Problem<'a> {
@@ -214,6 +206,27 @@ impl Problem<'_> {
                     .iter()
                     .find(|b| b.0 == *n)
                     .map_or(v, |b| v.clamp(b.1, b.2))
+            })
+            .collect()
+    }
+
+    /// A start `theta` moved inside the bounds by more than the fit's forward-difference
+    /// step: at an upper bound the step lands beyond it, where the clamped residual does
+    /// not change, so the Jacobian's column is zero and Levenberg-Marquardt could never
+    /// move the parameter back (a sensor-lag record's calibration put the Coulomb
+    /// friction at twice the rig's, and every candidate fit from there kept it).
+    fn interior(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
+        // A non-negative parameter's step of STEP in its scaled square root moves it by
+        // about 2 STEP; twice that as margin.
+        let margin = 1.0 - 4.0 * STEP;
+        names
+            .iter()
+            .zip(theta)
+            .map(|(n, &v)| {
+                self.bounds
+                    .iter()
+                    .find(|b| b.0 == *n)
+                    .map_or(v, |b| v.clamp(b.1, b.2 * margin))
             })
             .collect()
     }
@@ -324,9 +337,10 @@ impl Problem<'_> {
         let fits: Vec<fit::Fit> = starts
             .par_iter()
             .map(|start| {
+                let start = self.interior(names, start);
                 let parameters: Vec<Parameter> = names
                     .iter()
-                    .zip(start)
+                    .zip(&start)
                     .map(|(n, &s)| Parameter::non_negative(n, s, s.abs().max(1e-12)))
                     .collect();
                 least_squares_with(&residual, self.n_fit, &parameters, STEP, patience)
@@ -595,7 +609,7 @@ pub fn identify(
         format!(
             "multiple shooting: restart from the measured state every {} samples, prediction \
              error per measured column; residuals divided by each column's noise level \
-             (median absolute second difference / (0.6745 sqrt 6)): {}",
+             (median absolute m-th difference / (0.6745 sqrt C(2m, m)), smallest over m = 2..=6): {}",
             options.shooting.horizon,
             columns
                 .iter()
@@ -641,6 +655,7 @@ pub fn identify(
         None
     }
     .unwrap_or_else(|| nominal.iter().map(|v| 1.2 * v).collect());
+    let baseline_start: Values = names.iter().cloned().zip(second.clone()).collect();
     let (calibrated, values) = problem.calibrate(rig, &names, &[nominal.clone(), second], 12);
     method.push(format!(
         "baseline calibrated on the fit window (bounds {BOUND_LOW}-{BOUND_HIGH} x the rig \
@@ -753,11 +768,44 @@ pub fn identify(
 
     // Step 4: each candidate, with the baseline's parameters, from the calibrated baseline
     // and, where equation error sees its terms, from the equation-error estimate.
-    let starts = if pressures {
+    let mut starts = if pressures {
         candidate_starts(record, split, rig)
     } else {
         Default::default()
     };
+    // A calibrated baseline parameter at its bound has traded itself against something
+    // the baseline lacks (on a sensor-lag record: Coulomb friction at twice, viscous at
+    // half the rig's); Levenberg-Marquardt cannot bring a clamped parameter back (the
+    // residual is flat beyond the bound). With pressures, the candidates without an
+    // equation-error start of their own then also start from the baseline's equation-error
+    // estimate, which no prediction error has traded.
+    let at_bound: Vec<&String> = names
+        .iter()
+        .zip(&values)
+        .filter(|(n, &v)| {
+            problem
+                .bounds
+                .iter()
+                .any(|b| b.0 == **n && (v <= b.1 * (1.0 + 1e-9) || v >= b.2 * (1.0 - 1e-9)))
+        })
+        .map(|(n, _)| n)
+        .collect();
+    if pressures && !at_bound.is_empty() {
+        method.push(format!(
+            "calibrated at a bound: {}; candidates without an equation-error start also \
+             start from the baseline's equation-error estimate",
+            at_bound
+                .iter()
+                .map(|n| n.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        for c in &LIBRARY {
+            starts
+                .entry(c.effect)
+                .or_insert_with(|| baseline_start.clone());
+        }
+    }
     if !starts.is_empty() {
         method.push(format!(
             "candidate fits: Levenberg-Marquardt from the calibrated baseline and from the \
@@ -769,7 +817,7 @@ pub fn identify(
         .par_iter()
         .zip(scores.par_iter())
         .filter_map(|(c, &score)| {
-            let scored = fit_candidate(
+            let (scored, fit_note) = fit_candidate(
                 &problem,
                 c,
                 &axes,
@@ -779,10 +827,12 @@ pub fn identify(
             Some(FittedCandidate {
                 candidate: *c,
                 scored,
+                fit_note,
                 residual_score: score,
             })
         })
         .collect();
+    method.extend(fitted.iter().map(|f| f.fit_note.clone()));
     let fitted_ranks: Vec<usize> = fitted
         .iter()
         .map(|f| {
@@ -869,7 +919,7 @@ fn fit_candidate(
     axes: &[usize],
     baseline: (&WristParams, &[String], &[f64]),
     from: Option<&Values>,
-) -> Option<Scored> {
+) -> Option<(Scored, String)> {
     let (calibrated, names, values) = baseline;
     let cnames = candidate_names(c, axes);
     let (lo, hi) = c.range;
@@ -949,9 +999,14 @@ fn fit_candidate(
                 .collect(),
         );
     }
-    let fit = starts
+    let starts: Vec<Vec<f64>> = starts
+        .iter()
+        .map(|s| problem.interior(&all_names, s))
+        .collect();
+    let (which, fit) = starts
         .par_iter()
-        .map(|s| {
+        .enumerate()
+        .map(|(k, s)| {
             let parameters: Vec<Parameter> = parameters
                 .iter()
                 .zip(s)
@@ -965,10 +1020,29 @@ fn fit_candidate(
             } else {
                 PATIENCE_POSITION_ONLY
             };
-            least_squares_with(&residual, problem.n_fit, &parameters, STEP, patience)
+            (
+                k,
+                least_squares_with(&residual, problem.n_fit, &parameters, STEP, patience),
+            )
         })
-        .min_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares))
+        .min_by(|a, b| a.1.sum_of_squares.total_cmp(&b.1.sum_of_squares))
         .expect("a start");
+    let note = format!(
+        "{} fit: {} parameters, from the {} start, {} evaluations, {}",
+        c.effect,
+        all_names.len(),
+        if which == 0 {
+            "calibrated-baseline"
+        } else {
+            "equation-error"
+        },
+        fit.evaluations,
+        if fit.termination == "LostPatience" {
+            "stopped at the evaluation budget".to_string()
+        } else {
+            format!("stopped: {}", fit.termination)
+        }
+    );
     let theta = clamp(&fit.params);
     let theta_for_errors = theta.clone();
     let params = with_values(&start_params, &all_names, &theta);
@@ -983,7 +1057,7 @@ fn fit_candidate(
         &scales,
         &clamp,
     );
-    Some(scored)
+    Some((scored, note))
 }
 
 /// Per-column RMSE of a prediction, SI.
