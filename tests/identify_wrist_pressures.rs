@@ -1,10 +1,139 @@
-//! Wrist records with measured pressures (issue 4): how visible the generator's
-//! pressure-dependent friction is in a record, and what equation error sees of it.
+//! Wrist records with measured pressures (issue 4): the report's certainty figures
+//! (standard errors of every fitted parameter), the initial pressures taken from the data,
+//! a sensor lag found on both axes, and a diagnostic of how visible the generator's
+//! pressure-dependent friction is in a record.
 
 mod common;
 
-use common::rig_generator::{generate_csv, simulate_truth, true_baseline, truth, Case, TrueEffect};
+use std::path::PathBuf;
+use std::process::Command;
+
+use common::rig_generator::{
+    generate_csv, generate_csv_with, simulate_truth, true_baseline, truth, write_case, Case,
+    TrueEffect,
+};
+use serde_json::Value;
 use vibratory_wrist::identify::wrist::equation_error::{piston_forces, AxisSignals, Settings};
+use vibratory_wrist::model::WristParams;
+
+/// Runs `wrist identify` on `case`; the report and the calibrated TOML's text.
+fn identify(case: &Case) -> (Value, String) {
+    identify_with(case, true_baseline())
+}
+
+/// [`identify`] on the record of `case` simulated with the true parameters `params`.
+fn identify_with(case: &Case, params: WristParams) -> (Value, String) {
+    let dir: PathBuf = std::env::temp_dir().join(format!(
+        "wrist-identify-pressures-{}-{}",
+        std::process::id(),
+        case.name
+    ));
+    let (csv, toml) = write_case(case, &dir).unwrap();
+    std::fs::write(&csv, generate_csv_with(case, params)).unwrap();
+    let report = dir.join("report.json");
+    let calibrated = dir.join("calibrated.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_wrist"))
+        .args(["identify", "--data"])
+        .arg(&csv)
+        .arg("--config")
+        .arg(&toml)
+        .arg("--report")
+        .arg(&report)
+        .arg("--calibrated")
+        .arg(&calibrated)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    eprintln!("{}", String::from_utf8_lossy(&out.stdout));
+    let value = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
+    let text = std::fs::read_to_string(&calibrated).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    (value, text)
+}
+
+/// The value of `"name" = value  # unit` in a rig TOML.
+fn toml_value(text: &str, name: &str) -> f64 {
+    let line = text
+        .lines()
+        .find(|l| l.starts_with(&format!("\"{name}\"")))
+        .unwrap_or_else(|| panic!("no {name}"));
+    let cell = line.split('=').nth(1).unwrap();
+    cell.split('#').next().unwrap().trim().parse().unwrap()
+}
+
+/// Every fitted parameter of the baseline and of every candidate has a positive standard
+/// error, smaller than the value for the baseline friction (the record determines it),
+/// and the calibrated settings start at the chamber pressures the (noise-free) truth had
+/// at the first sample, within the 500 Pa noise: a record that starts at 2.5 and 4.5 bar,
+/// not at the rig's assumed (Ps + Patm) / 2.
+#[test]
+fn standard_errors_are_reported_and_the_start_pressures_come_from_the_data() {
+    let case = Case::new(None, 1, true, 405);
+    let mut params = true_baseline();
+    (params.x.p1_initial, params.x.p2_initial) = (2.5e5, 4.5e5);
+    let (report, calibrated) = identify_with(&case, params);
+    let baseline = &report["baseline"];
+    for (name, value) in baseline["parameters"].as_object().unwrap() {
+        let se = baseline["standard_errors"][name]
+            .as_f64()
+            .unwrap_or_else(|| panic!("no standard error of {name}"));
+        let v = value.as_f64().unwrap();
+        assert!(se > 0.0 && se < v.abs(), "{name}: {v} +- {se}");
+    }
+    for c in report["candidates"].as_array().unwrap() {
+        for name in c["parameters"].as_object().unwrap().keys() {
+            if let Some(se) = c["standard_errors"].get(name) {
+                assert!(se.as_f64().unwrap() > 0.0, "{}: {name}", c["effect"]);
+            }
+        }
+        // The baseline's friction is determined in every candidate's fit too.
+        assert!(
+            c["standard_errors"]["x.coulomb_friction"].is_number(),
+            "{}",
+            c["effect"]
+        );
+    }
+    let truth = simulate_truth(&case, params, true);
+    for (name, want) in [
+        ("x.p1_initial", truth.p1[0][0]),
+        ("x.p2_initial", truth.p2[0][0]),
+    ] {
+        let got = toml_value(&calibrated, name);
+        assert!(
+            (got - want).abs() < 1500.0,
+            "{name}: {got} vs the truth's {want}"
+        );
+    }
+    // y has no measured pressures: the rig's assumption stays.
+    let rig = vibratory_wrist::model::WristParams::default();
+    assert_eq!(toml_value(&calibrated, "y.p1_initial"), rig.y.p1_initial);
+}
+
+/// A second-order sensor on both axes, with pressures: named as sensor_lag, with the
+/// validation error of both positions at least 30 % below the calibrated baseline's
+/// (issue 4). Before the fit starts were kept inside the bounds (`pipeline.rs`), the
+/// calibration's Coulomb friction at twice the rig's stayed there in every candidate fit
+/// and the y position gained 11 %.
+#[test]
+fn second_order_sensor_is_named_as_sensor_lag_on_both_axes_with_pressures() {
+    let case = Case::new(Some(TrueEffect::SecondOrderSensor), 2, true, 206);
+    let (report, _) = identify(&case);
+    assert_eq!(report["effect"], "sensor_lag");
+    for column in ["x.position", "y.position"] {
+        let before = report["baseline"]["validation_rmse"][column]
+            .as_f64()
+            .unwrap();
+        let after = report["after"]["validation_rmse"][column].as_f64().unwrap();
+        assert!(
+            after <= 0.7 * before,
+            "{column}: {before:.3e} -> {after:.3e}"
+        );
+    }
+}
 
 fn record(case: &Case) -> vibratory_wrist::io::data::Record {
     let text = generate_csv(case);

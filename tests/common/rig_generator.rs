@@ -753,7 +753,12 @@ pub fn simulate_truth(case: &Case, params: WristParams, drift: bool) -> Truth {
 /// The measured-data CSV (`formats.md` section 1) of a case: the truth with the case's
 /// baseline offsets, its effect, and seeded noise.
 pub fn generate_csv(case: &Case) -> String {
-    let truth = simulate_truth(case, true_baseline(), true);
+    generate_csv_with(case, true_baseline())
+}
+
+/// [`generate_csv`] with other true parameters (e.g. other initial pressures).
+pub fn generate_csv_with(case: &Case, params: WristParams) -> String {
+    let truth = simulate_truth(case, params, true);
     let mut rng = rand::rngs::StdRng::seed_from_u64(case.seed);
     let position_noise = Normal::new(0.0, case.position_noise).expect("sigma");
     let pressure_noise = Normal::new(0.0, case.pressure_noise).expect("sigma");
