@@ -214,11 +214,19 @@ impl Problem<'_> {
     /// step: at an upper bound the step lands beyond it, where the clamped residual does
     /// not change, so the Jacobian's column is zero and Levenberg-Marquardt could never
     /// move the parameter back (a sensor-lag record's calibration put the Coulomb
-    /// friction at twice the rig's, and every candidate fit from there kept it).
+    /// friction at twice the rig's, and every candidate fit from there kept it). With
+    /// pressures only: on the position-only records of the survey the same fix let
+    /// `sensor_lag` take a ramped valve (49 %, the wrong effect, where main misses it);
+    /// position-only identification is separate work (its state estimate), so there the
+    /// starts stay as they were.
     fn interior(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
         // A non-negative parameter's step of STEP in its scaled square root moves it by
         // about 2 STEP; twice that as margin.
-        let margin = 1.0 - 4.0 * STEP;
+        let margin = if self.pressures {
+            1.0 - 4.0 * STEP
+        } else {
+            1.0
+        };
         names
             .iter()
             .zip(theta)
