@@ -40,6 +40,8 @@
 pub mod candidates;
 pub mod equation_error;
 pub mod estimate;
+pub mod initial_pressures;
+pub mod noise;
 pub mod output;
 pub mod pipeline;
 pub mod regression;

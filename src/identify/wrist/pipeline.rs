@@ -16,9 +16,14 @@
 //! bounded to [0.5, 2] times the rig's values.
 //! Held at their rig values: orifice area, valve delays and the Stribeck shape (the paper
 //! gives them; freeing them lets a baseline absorb leaks and line effects that the
-//! candidates must explain), the initial pressures (multiple shooting restarts from the
-//! measured pressures; on position-only data the first segment's pressures are forgotten
-//! within a few carrier periods).
+//! candidates must explain). Initial pressures: not fitted; where measured they are set
+//! from the record's first sample ([`super::initial_pressures`]: the calibrated settings
+//! start there, while multiple shooting restarts from the measured pressures anyway); on
+//! position-only data the rig's, which the observer forgets within a few carrier periods.
+//!
+//! Every fitted parameter has a standard error from the fit's Jacobian at the optimum
+//! (`sigma^2 (J^T J)^-1`, [`fit::standard_errors`]); the residuals of a short prediction
+//! are correlated, so these are lower bounds on the uncertainty.
 //!
 //! Starts: the rig's values, and with pressures the equation-error estimate of eq. (9)
 //! ([`super::equation_error::piston_forces`]); position only: the rig's values and all
@@ -117,6 +122,9 @@ pub struct Scored {
     pub values: Values,
     pub fit: Prediction,
     pub validation: Prediction,
+    /// Standard error of each fitted parameter, by FMU name ([`fit::standard_errors`] on
+    /// the noise-normalised fit-window residual).
+    pub standard_errors: Values,
     /// Normalised sum of squares on the fit window and its count.
     pub fit_sum_of_squares: f64,
     pub fitted_count: usize,
@@ -127,6 +135,8 @@ pub struct Scored {
 pub struct FittedCandidate {
     pub candidate: Candidate,
     pub scored: Scored,
+    /// How its Levenberg-Marquardt fit went (start, evaluations, termination).
+    pub fit_note: String,
     pub residual_score: f64,
 }
 
@@ -177,20 +187,10 @@ fn value_of(params: &WristParams, name: &str) -> f64 {
         .unwrap_or(f64::NAN)
 }
 
-/// Noise level of a measured column: the median absolute second difference, scaled to a
-/// standard deviation (`d2 = e[k+1] - 2 e[k] + e[k-1]` has variance 6 sigma^2 for white
-/// noise; the median ignores the PWM's pressure jumps).
+/// Noise level of a measured column ([`super::noise::level`]: the median absolute
+/// difference of the least contaminated order, scaled to a standard deviation).
 pub fn noise_level(values: &[f64]) -> f64 {
-    let mut d2: Vec<f64> = values
-        .windows(3)
-        .map(|w| (w[2] - 2.0 * w[1] + w[0]).abs())
-        .collect();
-    if d2.is_empty() {
-        return 1.0;
-    }
-    let mid = d2.len() / 2;
-    d2.select_nth_unstable_by(mid, f64::total_cmp);
-    (d2[mid] / (0.6745 * 6f64.sqrt())).max(f64::MIN_POSITIVE)
+    super::noise::level(values)
 }
 
 struct Problem<'a> {
@@ -218,6 +218,35 @@ impl Problem<'_> {
                     .iter()
                     .find(|b| b.0 == *n)
                     .map_or(v, |b| v.clamp(b.1, b.2))
+            })
+            .collect()
+    }
+
+    /// A start `theta` moved inside the bounds by more than the fit's forward-difference
+    /// step: at an upper bound the step lands beyond it, where the clamped residual does
+    /// not change, so the Jacobian's column is zero and Levenberg-Marquardt could never
+    /// move the parameter back (a sensor-lag record's calibration put the Coulomb
+    /// friction at twice the rig's, and every candidate fit from there kept it). With
+    /// pressures only: on the position-only records of the survey the same fix let
+    /// `sensor_lag` take a ramped valve (49 %, the wrong effect, where main misses it);
+    /// position-only identification is separate work (its state estimate), so there the
+    /// starts stay as they were.
+    fn interior(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
+        // A non-negative parameter's step of STEP in its scaled square root moves it by
+        // about 2 STEP; twice that as margin.
+        let margin = if self.pressures {
+            1.0 - 4.0 * STEP
+        } else {
+            1.0
+        };
+        names
+            .iter()
+            .zip(theta)
+            .map(|(n, &v)| {
+                self.bounds
+                    .iter()
+                    .find(|b| b.0 == *n)
+                    .map_or(v, |b| v.clamp(b.1, b.2 * margin))
             })
             .collect()
     }
@@ -268,10 +297,50 @@ impl Problem<'_> {
             params,
             values,
             fit_sum_of_squares: self.sum_of_squares(&params),
+            standard_errors: Values::new(),
             fitted_count: 0,
             fit,
             validation,
         })
+    }
+
+    /// Standard errors of the fitted `theta` (values of `names` on `base`, kept in bounds
+    /// by `clamp`), by name: the fit's own Jacobian (forward differences of [`STEP`] times
+    /// each value, or of `scales` where a value is near 0; downwards at an upper bound).
+    fn standard_errors(
+        &self,
+        base: &WristParams,
+        names: &[String],
+        theta: &[f64],
+        scales: &[f64],
+        clamp: &(dyn Fn(&[f64]) -> Vec<f64> + Sync),
+    ) -> Values {
+        let steps: Vec<f64> = theta
+            .iter()
+            .zip(scales)
+            .enumerate()
+            .map(|(j, (&v, &s))| {
+                let h = STEP * v.abs().max(s.abs()).max(1e-300);
+                let mut up = theta.to_vec();
+                up[j] += h;
+                if clamp(&up)[j] < v + 0.5 * h {
+                    -h
+                } else {
+                    h
+                }
+            })
+            .collect();
+        let residual = |t: &[f64], out: &mut [f64]| {
+            self.residuals(&with_values(base, names, &clamp(t)), out);
+        };
+        let errors = fit::standard_errors(&residual, self.n_fit, theta, &steps);
+        // A parameter the fit does not determine has no entry (JSON has no NaN).
+        names
+            .iter()
+            .cloned()
+            .zip(errors)
+            .filter(|(_, e)| e.is_finite())
+            .collect()
     }
 
     /// Levenberg-Marquardt on `names` from each start, best kept.
@@ -288,9 +357,10 @@ impl Problem<'_> {
         let fits: Vec<fit::Fit> = starts
             .par_iter()
             .map(|start| {
+                let start = self.interior(names, start);
                 let parameters: Vec<Parameter> = names
                     .iter()
-                    .zip(start)
+                    .zip(&start)
                     .map(|(n, &s)| Parameter::non_negative(n, s, s.abs().max(1e-12)))
                     .collect();
                 least_squares_with(&residual, self.n_fit, &parameters, STEP, patience)
@@ -510,6 +580,9 @@ pub fn identify(
              identification compares the model's sensor position with it"
             .to_string());
     }
+    // The initial pressures from the data where measured (`initial_pressures.rs`).
+    let (rig, initial_notes) = super::initial_pressures::from_record(record, rig);
+    let rig = &rig;
     let (t0, t1) = (times[0], times[times.len() - 1]);
     let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
     let warm_up = if pressures {
@@ -561,7 +634,7 @@ pub fn identify(
         format!(
             "multiple shooting: restart from the measured state every {} samples, prediction \
              error per measured column; residuals divided by each column's noise level \
-             (median absolute second difference / (0.6745 sqrt 6)): {}",
+             (median absolute m-th difference / (0.6745 sqrt C(2m, m)), smallest over m = 2..=6): {}",
             options.shooting.horizon,
             columns
                 .iter()
@@ -585,6 +658,12 @@ pub fn identify(
         },
     ];
 
+    method.extend(
+        initial_notes
+            .into_iter()
+            .map(|n| format!("initial pressures: {n}")),
+    );
+
     // Step 2: the baseline.
     let names: Vec<String> = axes
         .iter()
@@ -603,6 +682,7 @@ pub fn identify(
         None
     }
     .unwrap_or_else(|| nominal.iter().map(|v| 1.2 * v).collect());
+    let baseline_start: Values = names.iter().cloned().zip(second.clone()).collect();
     let (calibrated, values) = problem.calibrate(rig, &names, &[nominal.clone(), second], 12);
     method.push(format!(
         "baseline calibrated on the fit window (bounds {BOUND_LOW}-{BOUND_HIGH} x the rig \
@@ -671,6 +751,11 @@ pub fn identify(
         .score(calibrated, base_values.clone())
         .ok_or("the calibrated baseline cannot be simulated")?;
     baseline.fitted_count = names.len();
+    let base_scales: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+    baseline.standard_errors =
+        problem.standard_errors(rig, &names, &values, &base_scales, &|t: &[f64]| {
+            problem.bounded(&names, t)
+        });
 
     // Step 3: rank by the share of the residual each candidate's sensitivity explains
     // beyond the baseline parameters' own sensitivities (score test, linearised).
@@ -710,7 +795,7 @@ pub fn identify(
 
     // Step 4: each candidate, with the baseline's parameters, from the calibrated baseline
     // and, where equation error sees its terms, from the equation-error estimate.
-    let starts = if pressures {
+    let mut starts = if pressures {
         candidate_starts(record, split, rig)
     } else {
         super::estimate::rig_starts(rig, &names)
@@ -721,7 +806,41 @@ pub fn identify(
              rig's friction (estimate.rs); best kept"
                 .to_string(),
         );
-    } else if !starts.is_empty() {
+    }
+    // A calibrated baseline parameter at its bound has traded itself against something
+    // the baseline lacks (on a sensor-lag record: Coulomb friction at twice, viscous at
+    // half the rig's); Levenberg-Marquardt cannot bring a clamped parameter back (the
+    // residual is flat beyond the bound). With pressures, the candidates without an
+    // equation-error start of their own then also start from the baseline's equation-error
+    // estimate, which no prediction error has traded.
+    let at_bound: Vec<&String> = names
+        .iter()
+        .zip(&values)
+        .filter(|(n, &v)| {
+            problem
+                .bounds
+                .iter()
+                .any(|b| b.0 == **n && (v <= b.1 * (1.0 + 1e-9) || v >= b.2 * (1.0 - 1e-9)))
+        })
+        .map(|(n, _)| n)
+        .collect();
+    if pressures && !at_bound.is_empty() {
+        method.push(format!(
+            "calibrated at a bound: {}; candidates without an equation-error start also \
+             start from the baseline's equation-error estimate",
+            at_bound
+                .iter()
+                .map(|n| n.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        for c in &LIBRARY {
+            starts
+                .entry(c.effect)
+                .or_insert_with(|| baseline_start.clone());
+        }
+    }
+    if pressures && !starts.is_empty() {
         method.push(format!(
             "candidate fits: Levenberg-Marquardt from the calibrated baseline and from the \
              equation-error estimate of {}; best kept",
@@ -732,7 +851,7 @@ pub fn identify(
         .par_iter()
         .zip(scores.par_iter())
         .filter_map(|(c, &score)| {
-            let scored = fit_candidate(
+            let (scored, fit_note) = fit_candidate(
                 &problem,
                 c,
                 &axes,
@@ -742,10 +861,12 @@ pub fn identify(
             Some(FittedCandidate {
                 candidate: *c,
                 scored,
+                fit_note,
                 residual_score: score,
             })
         })
         .collect();
+    method.extend(fitted.iter().map(|f| f.fit_note.clone()));
     let fitted_ranks: Vec<usize> = fitted
         .iter()
         .map(|f| {
@@ -862,7 +983,7 @@ fn fit_candidate(
     axes: &[usize],
     baseline: (&WristParams, &[String], &[f64]),
     from: Option<&Values>,
-) -> Option<Scored> {
+) -> Option<(Scored, String)> {
     let (calibrated, names, values) = baseline;
     let cnames = candidate_names(c, axes);
     let (lo, hi) = c.range;
@@ -942,9 +1063,14 @@ fn fit_candidate(
                 .collect(),
         );
     }
-    let fit = starts
+    let starts: Vec<Vec<f64>> = starts
+        .iter()
+        .map(|s| problem.interior(&all_names, s))
+        .collect();
+    let (which, fit) = starts
         .par_iter()
-        .map(|s| {
+        .enumerate()
+        .map(|(k, s)| {
             let parameters: Vec<Parameter> = parameters
                 .iter()
                 .zip(s)
@@ -958,16 +1084,44 @@ fn fit_candidate(
             } else {
                 PATIENCE_POSITION_ONLY
             };
-            least_squares_with(&residual, problem.n_fit, &parameters, STEP, patience)
+            (
+                k,
+                least_squares_with(&residual, problem.n_fit, &parameters, STEP, patience),
+            )
         })
-        .min_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares))
+        .min_by(|a, b| a.1.sum_of_squares.total_cmp(&b.1.sum_of_squares))
         .expect("a start");
+    let note = format!(
+        "{} fit: {} parameters, from the {} start, {} evaluations, {}",
+        c.effect,
+        all_names.len(),
+        if which == 0 {
+            "calibrated-baseline"
+        } else {
+            "equation-error"
+        },
+        fit.evaluations,
+        if fit.termination == "LostPatience" {
+            "stopped at the evaluation budget".to_string()
+        } else {
+            format!("stopped: {}", fit.termination)
+        }
+    );
     let theta = clamp(&fit.params);
+    let theta_for_errors = theta.clone();
     let params = with_values(&start_params, &all_names, &theta);
     let values: Values = all_names.iter().cloned().zip(theta).collect();
     let mut scored = problem.score(params, values)?;
     scored.fitted_count = all_names.len();
-    Some(scored)
+    let scales: Vec<f64> = parameters.iter().map(|p| p.scale).collect();
+    scored.standard_errors = problem.standard_errors(
+        &start_params,
+        &all_names,
+        &theta_for_errors,
+        &scales,
+        &clamp,
+    );
+    Some((scored, note))
 }
 
 /// Per-column RMSE of a prediction, SI.
