@@ -69,7 +69,10 @@ pub const LIBRARY: [Candidate; 9] = [
         per_axis: false,
         range: (1e-9, 1e-6),
         scale: Scale::Logarithmic,
-        fixed: &[("supply_volume", false, 3e-5)],
+        // A typical regulator outlet plus manifold, 0.1 L: a guess of the kind a user
+        // would make, deliberately not the synthetic records' 30 cm^3 (the test must not
+        // be handed the generator's constant).
+        fixed: &[("supply_volume", false, 1e-4)],
         free: &[],
     },
     Candidate {
@@ -105,11 +108,11 @@ pub const LIBRARY: [Candidate; 9] = [
         per_axis: true,
         range: (2e-8, 6e-7),
         scale: Scale::Logarithmic,
-        // Freeing the line's time constant in the joint fit (from the model's 1 ms) gained
-        // on the synthetic line (x.position drop 14 -> 22 %) but let the fit drive it
-        // towards its floor, where the adaptive solver crawls (minutes per record): kept
-        // fixed until it has a bounded range.
-        fixed: &[("tube_time_constant", true, 2.5e-3)],
+        // The model's default line, 1 ms (some 0.3 m of tube), not the synthetic records'
+        // 2.5 ms. Freeing it in the joint fit let the fit drive it towards its floor, where
+        // the adaptive solver crawls (minutes per record): fixed until it has a bounded
+        // range.
+        fixed: &[("tube_time_constant", true, 1e-3)],
         free: &[],
     },
     Candidate {
