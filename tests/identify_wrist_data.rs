@@ -126,6 +126,25 @@ fn internal_leak_is_named_with_pressures_on_two_axes() {
     ));
 }
 
+/// A leak to the atmosphere through an orifice (turbulent, eq. 8 of a small area) on both
+/// axes, with pressures: the candidate is a laminar leak.
+#[test]
+fn orifice_leak_to_atmosphere_is_named_as_external_leakage_with_pressures_on_two_axes() {
+    assert_found(&Case::new(
+        Some(TrueEffect::OrificeExternalLeak),
+        2,
+        true,
+        202,
+    ));
+}
+
+/// Heat exchange with the cylinder wall (a conductance that grows with the flow) on both
+/// axes, with pressures: the candidate is a constant wall conductance.
+#[test]
+fn wall_heat_transfer_is_named_as_heat_transfer_with_pressures_on_two_axes() {
+    assert_found(&Case::new(Some(TrueEffect::WallHeatTransfer), 2, true, 203));
+}
+
 /// A 15 degree tilt plus a hose spring on both axes, with pressures: the calibration alone
 /// trades friction against the load; the candidate's fit from the equation-error estimate
 /// of eq. (9) with the load (`pipeline.rs`) undoes it on both axes.
