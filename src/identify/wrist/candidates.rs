@@ -55,8 +55,17 @@ pub struct Candidate {
     /// Fixed companions: (name, per_axis, value).
     pub fixed: &'static [(&'static str, bool, f64)],
     /// Per-axis companions freed in the joint fit of the pipeline (`pipeline.rs`), with
-    /// their start values (0 in [`Candidate::apply`]).
-    pub free: &'static [(&'static str, f64)],
+    /// their start values and ranges ([`Candidate::apply`] leaves them as they are).
+    pub free: &'static [Free],
+}
+
+/// A per-axis companion parameter freed in the joint fit, with its start and the range the
+/// fit keeps it in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Free {
+    pub name: &'static str,
+    pub start: f64,
+    pub range: (f64, f64),
 }
 
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
@@ -106,14 +115,21 @@ pub const LIBRARY: [Candidate; 9] = [
         effect: "tube_dynamics",
         parameter: "tube_volume",
         per_axis: true,
-        range: (2e-8, 6e-7),
+        // Down to a line of 2 mm^3, near the smallest that `params.rs` accepts (about
+        // 1.4 mm^3 at Table 1), whose effect on the chamber pressure is a hundredth of
+        // the largest's: the fit can switch the line practically off.
+        range: (2e-9, 6e-7),
         scale: Scale::Logarithmic,
-        // The model's default line, 1 ms (some 0.3 m of tube), not the synthetic records'
-        // 2.5 ms. Freeing it in the joint fit let the fit drive it towards its floor, where
-        // the adaptive solver crawls (minutes per record): fixed until it has a bounded
-        // range.
-        fixed: &[("tube_time_constant", true, 1e-3)],
-        free: &[],
+        fixed: &[],
+        // The line's time constant is freed from the model's default, 1 ms (some 0.3 m
+        // of tube; the synthetic records' 2.5 ms is not handed over), within 0.3-10 ms:
+        // from 0.3 m to some 1 m of a 4 mm tube. Unbounded, the fit drove it towards
+        // its floor (0.2 ms), where the adaptive solver crawls (minutes per record).
+        free: &[Free {
+            name: "tube_time_constant",
+            start: 1e-3,
+            range: (3e-4, 1e-2),
+        }],
     },
     Candidate {
         effect: "valve_dynamics",
@@ -151,7 +167,12 @@ pub const LIBRARY: [Candidate; 9] = [
         fixed: &[],
         // The friction rig puts most of an O-ring's pressure dependence in the stiction
         // level (c_s = 8.1e-6 against c_c = 0.9e-6 N/Pa): both are freed.
-        free: &[("stiction_pressure_coefficient", 1e-6)],
+        // Non-negative, unbounded above (the friction rig's fit gives it its own start).
+        free: &[Free {
+            name: "stiction_pressure_coefficient",
+            start: 1e-6,
+            range: (0.0, f64::INFINITY),
+        }],
     },
 ];
 

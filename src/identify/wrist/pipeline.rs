@@ -31,7 +31,7 @@
 
 use rayon::prelude::*;
 
-use super::candidates::{Candidate, Scale, LIBRARY};
+use super::candidates::{Candidate, Free, Scale, LIBRARY};
 use super::equation_error::{piston_forces, AxisSignals, Settings as EquationSettings};
 use super::shooting::{predict, Prediction, Settings};
 use crate::identify::fit::{self, least_squares_with, Parameter};
@@ -612,7 +612,7 @@ pub fn identify(
              window need more than {} samples",
             times.len(),
             100.0 * options.fit_fraction,
-            options.shooting.horizon + 2 * options.shooting.half_window + 1
+            options.shooting.horizon_for(pressures) + 2 * options.shooting.half_window + 1
         )
     })?;
     let columns = probe_prediction.0.columns.clone();
@@ -635,7 +635,7 @@ pub fn identify(
             "multiple shooting: restart from the measured state every {} samples, prediction \
              error per measured column; residuals divided by each column's noise level \
              (median absolute m-th difference / (0.6745 sqrt C(2m, m)), smallest over m = 2..=6): {}",
-            options.shooting.horizon,
+            options.shooting.horizon_for(pressures),
             columns
                 .iter()
                 .zip(&noise)
@@ -997,39 +997,62 @@ fn fit_candidate(
             }
         })
         .collect();
-    let best = grid
-        .iter()
-        .map(|&v| {
-            (
-                v,
-                problem.sum_of_squares(&with_fixed(c, calibrated, &cnames, v)),
-            )
-        })
-        .min_by(|a, b| a.1.total_cmp(&b.1))?
-        .0;
-    let start_params = with_fixed(c, calibrated, &cnames, best);
-    let companions: Vec<(String, f64)> = c
+    let companions: Vec<(String, f64, (f64, f64))> = c
         .free
         .iter()
-        .flat_map(|&(name, start)| {
+        .flat_map(|f| {
             axes.iter()
-                .map(move |&i| (format!("{}.{name}", AXIS_NAMES[i]), start))
+                .map(move |&i| (format!("{}.{}", AXIS_NAMES[i], f.name), f.start, f.range))
         })
         .collect();
+    let companion_names: Vec<String> = companions.iter().map(|c| c.0.clone()).collect();
+    // The grid runs over the strength and over every bounded companion (same value on
+    // every axis): on a position-only line record the joint fit from the companion's
+    // start alone stopped with the time constant at its floor and the line's error above
+    // the baseline's.
+    let at = |v: f64, combo: &[f64]| -> WristParams {
+        let per_axis: Vec<f64> = combo
+            .iter()
+            .flat_map(|&u| std::iter::repeat_n(u, axes.len()))
+            .collect();
+        with_values(
+            &with_fixed(c, calibrated, &cnames, v),
+            &companion_names,
+            &per_axis,
+        )
+    };
+    let (best, best_combo) = companion_grid(c.free)
+        .into_iter()
+        .flat_map(|combo| grid.iter().map(move |&v| (v, combo.clone())))
+        .map(|(v, combo)| {
+            let ss = problem.sum_of_squares(&at(v, &combo));
+            (v, combo, ss)
+        })
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+        .map(|(v, combo, _)| (v, combo))?;
+    let start_params = at(best, &best_combo);
     let mut all_names: Vec<String> = cnames.clone();
     all_names.extend(companions.iter().map(|c| c.0.clone()));
     all_names.extend(names.iter().cloned());
     let mut start = vec![best; cnames.len()];
-    start.extend(companions.iter().map(|c| c.1));
+    start.extend(
+        best_combo
+            .iter()
+            .flat_map(|&u| std::iter::repeat_n(u, axes.len())),
+    );
     start.extend_from_slice(values);
-    // The candidate's strength stays in its plausible range (a line volume beyond the
-    // dead volume has no meaning, and the model would not run).
+    // The candidate's strength and its free companions stay in their plausible ranges (a
+    // line volume beyond the dead volume has no meaning, and the model would not run; a
+    // line time constant near the solver's floor makes it crawl).
+    let ranges: Vec<(f64, f64)> = std::iter::repeat_n((lo, hi), cnames.len())
+        .chain(companions.iter().map(|c| c.2))
+        .collect();
     let clamp = |theta: &[f64]| -> Vec<f64> {
         let bounded = problem.bounded(&all_names, theta);
         bounded
             .iter()
             .enumerate()
-            .map(|(j, &v)| if j < cnames.len() { v.clamp(lo, hi) } else { v })
+            .map(|(j, &v)| ranges.get(j).map_or(v, |r| v.clamp(r.0, r.1)))
             .collect()
     };
     let residual = |theta: &[f64], out: &mut [f64]| {
@@ -1122,6 +1145,31 @@ fn fit_candidate(
         &clamp,
     );
     Some((scored, note))
+}
+
+/// The companion values the grid of a candidate tries, one entry per combination of its
+/// free companions (in order): each companion's start and, over a bounded positive range,
+/// its ends and their geometric middle.
+fn companion_grid(free: &[Free]) -> Vec<Vec<f64>> {
+    let mut combos = vec![Vec::new()];
+    for f in free {
+        let (lo, hi) = f.range;
+        let mut values = vec![f.start];
+        if lo > 0.0 && hi.is_finite() {
+            values.extend([lo, (lo * hi).sqrt(), hi]);
+        }
+        combos = combos
+            .iter()
+            .flat_map(|combo| {
+                values.iter().map(move |&v| {
+                    let mut next = combo.clone();
+                    next.push(v);
+                    next
+                })
+            })
+            .collect();
+    }
+    combos
 }
 
 /// Per-column RMSE of a prediction, SI.

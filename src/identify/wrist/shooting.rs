@@ -29,8 +29,10 @@ use crate::solver::SolverSettings;
 /// Settings of the multiple shooting.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
-    /// Samples predicted from each restart.
+    /// Samples predicted from each restart where every scored axis has its pressures.
     pub horizon: usize,
+    /// Samples predicted from each restart where an axis has its position only.
+    pub position_only_horizon: usize,
     /// Half-width of the smoothing window for the restart states, samples.
     pub half_window: usize,
     /// Comparator grid of the valve reconstruction, s.
@@ -40,11 +42,29 @@ pub struct Settings {
     pub velocity_correction: usize,
 }
 
+impl Settings {
+    /// The horizon of a record whose scored axes all have their pressures (`pressures`) or
+    /// not.
+    pub fn horizon_for(&self, pressures: bool) -> usize {
+        if pressures {
+            self.horizon
+        } else {
+            self.position_only_horizon
+        }
+    }
+}
+
 impl Default for Settings {
     fn default() -> Self {
-        // 30 samples of 3 ms: about 1.3 carrier periods at 14 Hz.
+        // 30 samples of 3 ms: about 1.3 carrier periods at 14 Hz. Position only, twice
+        // that: each restart there starts from the observer's pressures and a velocity
+        // smoothed from 2 um noise, whose errors set a floor of about 12 um under every
+        // model's 90 ms prediction; over 180 ms an effect on the chambers has grown
+        // further above that floor (on the one-axis leak records of
+        // tests/identify_wrist_data.rs the leak's validation drop went from 29 % to 50 %).
         Self {
             horizon: 30,
+            position_only_horizon: 60,
             half_window: 2,
             comparator_grid: 1e-4,
             velocity_correction: 10,
@@ -196,7 +216,8 @@ pub fn predict(
         .collect();
     let first = window.start.max(h);
     let last = window.end.min(times.len().saturating_sub(h));
-    if axes.is_empty() || last < first + s.horizon + 1 {
+    let horizon = s.horizon_for(axes.iter().all(|a| a.pressures));
+    if axes.is_empty() || last < first + horizon + 1 {
         return None;
     }
     let mut axes = axes;
@@ -222,7 +243,7 @@ pub fn predict(
     let inputs = record.input_table();
     let mut carried: Option<Vec<f64>> = None;
     let mut start = first;
-    while start + s.horizon < last {
+    while start + horizon < last {
         let t0 = times[start];
         let begin = |offsets: &[f64]| {
             let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
@@ -245,7 +266,7 @@ pub fn predict(
             &inputs,
             times,
             start,
-            s.velocity_correction.min(s.horizon),
+            s.velocity_correction.min(horizon),
             begin(&vec![0.0; axes.len()]),
             params,
         );
@@ -254,7 +275,7 @@ pub fn predict(
         for (k, &t) in times
             .iter()
             .enumerate()
-            .take(start + s.horizon + 1)
+            .take(start + horizon + 1)
             .skip(start + 1)
         {
             sim.advance_to(t, &inputs);
@@ -276,7 +297,7 @@ pub fn predict(
             }
         }
         carried = Some(sim.state.y.to_vec());
-        start += s.horizon;
+        start += horizon;
     }
     Some(out)
 }
