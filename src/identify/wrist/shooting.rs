@@ -100,6 +100,9 @@ struct Axis {
     x: Vec<super::smoothing::Local>,
     p1: Vec<super::smoothing::Local>,
     p2: Vec<super::smoothing::Local>,
+    /// Position only: the observer's line pressures (`tube_dynamics`) at every sample, NaN
+    /// where it has none; empty with measured pressures.
+    lines: Vec<[f64; 2]>,
     valves: ValveTrack,
 }
 
@@ -209,6 +212,7 @@ pub fn predict(
                 x: local_quadratic(times, &signals.position, h),
                 p1: local_quadratic(times, &signals.p1, h),
                 p2: local_quadratic(times, &signals.p2, h),
+                lines: Vec::new(),
                 signals,
                 valves,
             })
@@ -382,7 +386,7 @@ fn observe_pressures(
     let inputs = record.input_table();
     let t0 = times[from];
     let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
-    let mut estimates = vec![(Vec::new(), Vec::new()); axes.len()];
+    let mut estimates = vec![(Vec::new(), Vec::new(), Vec::new()); axes.len()];
     for (k, &t) in times.iter().enumerate().take(to).skip(from) {
         let at = inputs.at(t);
         if k > from {
@@ -393,17 +397,20 @@ fn observe_pressures(
                 let o = axis.index * AXIS_STATES;
                 e.0.push(sim.state.y[o + P1]);
                 e.1.push(sim.state.y[o + P2]);
+                e.2.push([sim.state.y[o + LINE1], sim.state.y[o + LINE2]]);
                 restart(&mut sim, axis, k, &at, 0.0);
             }
         }
     }
-    for (axis, (p1, p2)) in axes.iter_mut().zip(estimates) {
+    for (axis, (p1, p2, lines)) in axes.iter_mut().zip(estimates) {
         if axis.pressures {
             continue;
         }
+        axis.lines = vec![[f64::NAN; 2]; times.len()];
         for (j, k) in (from..to).enumerate() {
             axis.p1[k].value = p1[j];
             axis.p2[k].value = p2[j];
+            axis.lines[k] = lines[j];
         }
     }
 }
@@ -427,7 +434,18 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
     if p1 > 0.0 && p2 > 0.0 {
         (y[o + P1], y[o + P2]) = (p1, p2);
-        (y[o + LINE1], y[o + LINE2]) = (p1, p2);
+        // A line's pressures at the measured chamber pressures (no rig measures them), or
+        // on a position-only axis the observer's own: restarting its line at the chamber
+        // pressure, an equilibrium a line is out of while a valve is open, cost the
+        // tube_dynamics candidate more than the line gained on a position-only
+        // 4-segment-line record (tests/identify_wrist_data.rs survey).
+        let [l1, l2] = axis
+            .lines
+            .get(k)
+            .copied()
+            .filter(|l| l.iter().all(|v| v.is_finite()))
+            .unwrap_or([p1, p2]);
+        (y[o + LINE1], y[o + LINE2]) = (l1, l2);
     }
     y[o + INTEGRAL] = snapshot.integral;
     y[o + SENSOR] = measured.value.clamp(-half_stroke, half_stroke);
