@@ -200,34 +200,42 @@ fn ramped_valve_from_position_only_is_not_named_sensor_lag() {
 
 /// A turbulent leak through an orifice across the piston (the candidate is laminar), one
 /// axis, position only: the pressures are the model's own estimate (`shooting.rs`), so the
-/// leak shows only through the motion. Before the observer warm-up was left out of the fit
-/// window this record was named heat_transfer. Now: no wrong effect; internal_leakage is
-/// the candidate that validates best, by at least 20 % (the position-only acceptance needs
-/// 30 %: it comes out at 29 %, so the answer is null), with a conductance within the
-/// laminar equivalents of the generator's orifice: its secant conductance m / (P1 - P2)
-/// (eq. 8, area 4e-9 m^2) for chamber pressures of 0.3-0.5 MPa and drops of 0.01-0.1 MPa
-/// is 2.7e-11 to 1.4e-10 kg/(s Pa).
+/// leak shows only through the motion. Named, with the x validation error at least 30 %
+/// below the calibrated baseline's (before the position-only horizon was 60 samples it
+/// came out at 29 %, and null), and a conductance within the laminar equivalents of the
+/// generator's orifice: its secant conductance m / (P1 - P2) (eq. 8, area 4e-9 m^2) for
+/// chamber pressures of 0.3-0.5 MPa and drops of 0.01-0.1 MPa is 2.7e-11 to 1.4e-10
+/// kg/(s Pa).
 #[test]
-fn orifice_leak_from_one_position_only_is_never_named_wrong_and_its_fit_is_the_leak() {
+fn orifice_leak_is_named_as_internal_leakage_from_one_position_only_with_the_leak_conductance() {
     let case = Case::new(Some(TrueEffect::OrificeInternalLeak), 1, false, 101);
-    let (report, _, _) = identify(&case);
-    assert!(
-        report["effect"].is_null() || report["effect"] == "internal_leakage",
-        "named {}",
-        report["effect"]
-    );
-    let before = validation(&report["baseline"], "x.position");
-    let best = report["candidates"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .min_by(|a, b| validation(a, "x.position").total_cmp(&validation(b, "x.position")))
+    let report = assert_found(&case);
+    let leak = report["after"]["parameters"]["x.internal_leakage"]
+        .as_f64()
         .unwrap();
-    assert_eq!(best["effect"], "internal_leakage");
-    let after = validation(best, "x.position");
-    assert!(after <= 0.8 * before, "{before:.3e} -> {after:.3e}");
-    let leak = best["parameters"]["x.internal_leakage"].as_f64().unwrap();
     assert!((2.5e-11..1.5e-10).contains(&leak), "{leak}");
+}
+
+/// An external leak (turbulent, through an orifice to the atmosphere; the candidate is
+/// laminar), one axis, position only: named, x validation error at least 30 % lower.
+#[test]
+fn orifice_leak_to_atmosphere_is_named_as_external_leakage_from_one_position_only() {
+    assert_found(&Case::new(
+        Some(TrueEffect::OrificeExternalLeak),
+        1,
+        false,
+        102,
+    ));
+}
+
+/// A line of four volumes and four resistances (the candidate is one lumped line, its
+/// time constant fitted within 0.3-10 ms from the model's 1 ms, not handed the
+/// generator's 2.5 ms), one axis, position only: named, x validation error at least 30 %
+/// lower. Before the restarts took the line pressures from the observer (`shooting.rs`)
+/// the line's fit was worse than the baseline's and the record was named internal_leakage.
+#[test]
+fn segmented_line_is_named_as_tube_dynamics_from_one_position_only() {
+    assert_found(&Case::new(Some(TrueEffect::SegmentedLine), 1, false, 104));
 }
 
 #[test]
@@ -361,7 +369,7 @@ fn bad_data_gives_an_error_naming_the_line_or_key_and_no_report() {
 /// outcome and time). Run with `cargo test --release --test identify_wrist_data survey --
 /// --ignored --nocapture` (`WRIST_SURVEY=position` for the cases whose name contains it).
 #[test]
-#[ignore = "a survey of all 20 cases (several minutes), not a check"]
+#[ignore = "a survey of all 30 cases (about 8 minutes), not a check"]
 fn survey_every_standard_case() {
     let mut lines = String::new();
     let only = std::env::var("WRIST_SURVEY").unwrap_or_default();
