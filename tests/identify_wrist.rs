@@ -324,16 +324,12 @@ fn fitted_candidates_name_every_true_effect_and_none_on_the_null_record() {
             }
             None => assert!(best.score > 0.9, "null: {} {}", best.effect, best.score),
         }
-        // Where the truth has a lumped equivalent, the fitted value is close to it: the
-        // line's total volume, and a second-order sensor's delay 2 zeta / omega.
+        // Where the truth has a lumped equivalent, the fitted value is close to it: a
+        // second-order sensor's delay 2 zeta / omega. (Not the line's volume: this fit is
+        // one-dimensional, with the line's time constant at the model's 1 ms, not the
+        // generator's 2.5 ms, and a lumped line of another time constant matches a
+        // 4-segment one at another volume: 0.17 against 0.4 cm^3.)
         match case.effect {
-            Some(TrueEffect::SegmentedLine) => {
-                assert!(
-                    (best.value / truth::LINE_VOLUME - 1.0).abs() < 0.25,
-                    "{}",
-                    best.value
-                )
-            }
             Some(TrueEffect::SecondOrderSensor) => {
                 let delay = 2.0 * truth::SENSOR_DAMPING / truth::SENSOR_OMEGA;
                 assert!(

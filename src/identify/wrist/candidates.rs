@@ -115,10 +115,11 @@ pub const LIBRARY: [Candidate; 9] = [
         effect: "tube_dynamics",
         parameter: "tube_volume",
         per_axis: true,
-        // Down to a line of 2 mm^3, near the smallest that `params.rs` accepts (about
-        // 1.4 mm^3 at Table 1), whose effect on the chamber pressure is a hundredth of
-        // the largest's: the fit can switch the line practically off.
-        range: (2e-9, 6e-7),
+        // The line switches itself practically off through its time constant: at 0.3 ms,
+        // a tenth of the sampling interval, it follows the chamber within a sample.
+        // (Down to 2 mm^3 here, the grid of the one-dimensional fit, `fit_all`, landed on
+        // a line of 0.17 cm^3 on the 4-segment record of 0.4 cm^3.)
+        range: (2e-8, 6e-7),
         scale: Scale::Logarithmic,
         fixed: &[],
         // The line's time constant is freed from the model's default, 1 ms (some 0.3 m
