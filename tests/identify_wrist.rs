@@ -329,16 +329,13 @@ fn fitted_candidates_name_every_true_effect_and_none_on_the_null_record() {
         // one-dimensional, with the line's time constant at the model's 1 ms, not the
         // generator's 2.5 ms, and a lumped line of another time constant matches a
         // 4-segment one at another volume: 0.17 against 0.4 cm^3.)
-        match case.effect {
-            Some(TrueEffect::SecondOrderSensor) => {
-                let delay = 2.0 * truth::SENSOR_DAMPING / truth::SENSOR_OMEGA;
-                assert!(
-                    (best.value / delay - 1.0).abs() < 0.25,
-                    "{} vs {delay}",
-                    best.value
-                )
-            }
-            _ => {}
+        if case.effect == Some(TrueEffect::SecondOrderSensor) {
+            let delay = 2.0 * truth::SENSOR_DAMPING / truth::SENSOR_OMEGA;
+            assert!(
+                (best.value / delay - 1.0).abs() < 0.25,
+                "{} vs {delay}",
+                best.value
+            )
         }
     }
     eprintln!("{lines}");
