@@ -29,8 +29,10 @@ use crate::solver::SolverSettings;
 /// Settings of the multiple shooting.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Settings {
-    /// Samples predicted from each restart.
+    /// Samples predicted from each restart where every scored axis has its pressures.
     pub horizon: usize,
+    /// Samples predicted from each restart where an axis has its position only.
+    pub position_only_horizon: usize,
     /// Half-width of the smoothing window for the restart states, samples.
     pub half_window: usize,
     /// Comparator grid of the valve reconstruction, s.
@@ -40,11 +42,29 @@ pub struct Settings {
     pub velocity_correction: usize,
 }
 
+impl Settings {
+    /// The horizon of a record whose scored axes all have their pressures (`pressures`) or
+    /// not.
+    pub fn horizon_for(&self, pressures: bool) -> usize {
+        if pressures {
+            self.horizon
+        } else {
+            self.position_only_horizon
+        }
+    }
+}
+
 impl Default for Settings {
     fn default() -> Self {
-        // 30 samples of 3 ms: about 1.3 carrier periods at 14 Hz.
+        // 30 samples of 3 ms: about 1.3 carrier periods at 14 Hz. Position only, twice
+        // that: each restart there starts from the observer's pressures and a velocity
+        // smoothed from 2 um noise, whose errors set a floor of about 12 um under every
+        // model's 90 ms prediction; over 180 ms an effect on the chambers has grown
+        // further above that floor (on the one-axis leak records of
+        // tests/identify_wrist_data.rs the leak's validation drop went from 29 % to 50 %).
         Self {
             horizon: 30,
+            position_only_horizon: 60,
             half_window: 2,
             comparator_grid: 1e-4,
             velocity_correction: 10,
@@ -80,6 +100,9 @@ struct Axis {
     x: Vec<super::smoothing::Local>,
     p1: Vec<super::smoothing::Local>,
     p2: Vec<super::smoothing::Local>,
+    /// Position only: the observer's line pressures (`tube_dynamics`) at every sample, NaN
+    /// where it has none; empty with measured pressures.
+    lines: Vec<[f64; 2]>,
     valves: ValveTrack,
 }
 
@@ -189,6 +212,7 @@ pub fn predict(
                 x: local_quadratic(times, &signals.position, h),
                 p1: local_quadratic(times, &signals.p1, h),
                 p2: local_quadratic(times, &signals.p2, h),
+                lines: Vec::new(),
                 signals,
                 valves,
             })
@@ -196,7 +220,8 @@ pub fn predict(
         .collect();
     let first = window.start.max(h);
     let last = window.end.min(times.len().saturating_sub(h));
-    if axes.is_empty() || last < first + s.horizon + 1 {
+    let horizon = s.horizon_for(axes.iter().all(|a| a.pressures));
+    if axes.is_empty() || last < first + horizon + 1 {
         return None;
     }
     let mut axes = axes;
@@ -222,7 +247,7 @@ pub fn predict(
     let inputs = record.input_table();
     let mut carried: Option<Vec<f64>> = None;
     let mut start = first;
-    while start + s.horizon < last {
+    while start + horizon < last {
         let t0 = times[start];
         let begin = |offsets: &[f64]| {
             let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
@@ -245,7 +270,7 @@ pub fn predict(
             &inputs,
             times,
             start,
-            s.velocity_correction.min(s.horizon),
+            s.velocity_correction.min(horizon),
             begin(&vec![0.0; axes.len()]),
             params,
         );
@@ -254,7 +279,7 @@ pub fn predict(
         for (k, &t) in times
             .iter()
             .enumerate()
-            .take(start + s.horizon + 1)
+            .take(start + horizon + 1)
             .skip(start + 1)
         {
             sim.advance_to(t, &inputs);
@@ -276,7 +301,7 @@ pub fn predict(
             }
         }
         carried = Some(sim.state.y.to_vec());
-        start += s.horizon;
+        start += horizon;
     }
     Some(out)
 }
@@ -361,7 +386,7 @@ fn observe_pressures(
     let inputs = record.input_table();
     let t0 = times[from];
     let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
-    let mut estimates = vec![(Vec::new(), Vec::new()); axes.len()];
+    let mut estimates = vec![(Vec::new(), Vec::new(), Vec::new()); axes.len()];
     for (k, &t) in times.iter().enumerate().take(to).skip(from) {
         let at = inputs.at(t);
         if k > from {
@@ -372,17 +397,20 @@ fn observe_pressures(
                 let o = axis.index * AXIS_STATES;
                 e.0.push(sim.state.y[o + P1]);
                 e.1.push(sim.state.y[o + P2]);
+                e.2.push([sim.state.y[o + LINE1], sim.state.y[o + LINE2]]);
                 restart(&mut sim, axis, k, &at, 0.0);
             }
         }
     }
-    for (axis, (p1, p2)) in axes.iter_mut().zip(estimates) {
+    for (axis, (p1, p2, lines)) in axes.iter_mut().zip(estimates) {
         if axis.pressures {
             continue;
         }
+        axis.lines = vec![[f64::NAN; 2]; times.len()];
         for (j, k) in (from..to).enumerate() {
             axis.p1[k].value = p1[j];
             axis.p2[k].value = p2[j];
+            axis.lines[k] = lines[j];
         }
     }
 }
@@ -406,7 +434,18 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
     if p1 > 0.0 && p2 > 0.0 {
         (y[o + P1], y[o + P2]) = (p1, p2);
-        (y[o + LINE1], y[o + LINE2]) = (p1, p2);
+        // A line's pressures at the measured chamber pressures (no rig measures them), or
+        // on a position-only axis the observer's own: restarting its line at the chamber
+        // pressure, an equilibrium a line is out of while a valve is open, cost the
+        // tube_dynamics candidate more than the line gained on a position-only
+        // 4-segment-line record (tests/identify_wrist_data.rs survey).
+        let [l1, l2] = axis
+            .lines
+            .get(k)
+            .copied()
+            .filter(|l| l.iter().all(|v| v.is_finite()))
+            .unwrap_or([p1, p2]);
+        (y[o + LINE1], y[o + LINE2]) = (l1, l2);
     }
     y[o + INTEGRAL] = snapshot.integral;
     y[o + SENSOR] = measured.value.clamp(-half_stroke, half_stroke);
