@@ -54,12 +54,13 @@ pub struct Candidate {
     pub scale: Scale,
     /// Fixed companions: (name, per_axis, value).
     pub fixed: &'static [(&'static str, bool, f64)],
-    /// Per-axis companions freed in the joint fit of the pipeline (`pipeline.rs`), with
-    /// their start values and ranges ([`Candidate::apply`] leaves them as they are).
+    /// Companions freed in the joint fit of the pipeline (`pipeline.rs`), with their start
+    /// values and ranges ([`Candidate::apply`] leaves them as they are); per axis like the
+    /// candidate's own parameter, or wrist-wide when that is.
     pub free: &'static [Free],
 }
 
-/// A per-axis companion parameter freed in the joint fit, with its start and the range the
+/// A companion parameter freed in the joint fit, with its start and the range the
 /// fit keeps it in.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Free {
@@ -78,11 +79,17 @@ pub const LIBRARY: [Candidate; 9] = [
         per_axis: false,
         range: (1e-9, 1e-6),
         scale: Scale::Logarithmic,
-        // A typical regulator outlet plus manifold, 0.1 L: a guess of the kind a user
-        // would make, deliberately not the synthetic records' 30 cm^3 (the test must not
-        // be handed the generator's constant).
-        fixed: &[("supply_volume", false, 1e-4)],
-        free: &[],
+        fixed: &[],
+        // The volume behind the regulator is freed from 0.1 L (a regulator outlet plus
+        // manifold; not the synthetic records' 30 cm^3, which the test must not be
+        // handed) within 10 cm^3 (`MIN_SUPPLY_VOLUME`) to 1 L: held at a guess, the sag's
+        // time constant V / (area c) and its depth (area alone) cannot both be met, and an
+        // external leak took the record.
+        free: &[Free {
+            name: "supply_volume",
+            start: 1e-4,
+            range: (crate::model::params::MIN_SUPPLY_VOLUME, 1e-3),
+        }],
     },
     Candidate {
         effect: "internal_leakage",

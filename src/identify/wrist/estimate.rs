@@ -63,11 +63,13 @@ pub const MAX_BIC_DEFICIT: f64 = 10.0;
 /// valve_dynamics 14 %: the ranking of the two says nothing about which the rig has.
 pub const POSITION_ALIASES: [(&str, &str); 1] = [("sensor_lag", "valve_dynamics")];
 
-/// The position-only check that a named effect is the only explanation the record
-/// supports: `accepted` (index into `candidates`, as the decision rule chose it) is kept
+/// The check that a named effect is the only explanation the record supports (made on
+/// every record; with position only it is needed most): `accepted` (index into `candidates`, as the decision rule chose it) is kept
 /// only if no other candidate validates within [`MIN_VALIDATION_MARGIN`] of it and none
-/// has a fit-window BIC more than [`MAX_BIC_DEFICIT`] below it, and, if it is one of
-/// [`POSITION_ALIASES`], its partner does not lower the validation error at all. `effects`
+/// has a fit-window BIC more than `max_bic_deficit` ([`MAX_BIC_DEFICIT`] with position
+/// only) below it, and, if it is one of
+/// `aliases` ([`POSITION_ALIASES`] with position only), its partner does not lower the
+/// validation error at all. `effects`
 /// names the candidates. Returns the kept index and the indices of the candidates it could
 /// not be told apart from (empty when kept or when nothing was accepted).
 pub fn separate(
@@ -75,6 +77,8 @@ pub fn separate(
     candidates: &[Score],
     effects: &[&str],
     accepted: Option<usize>,
+    aliases: &[(&str, &str)],
+    max_bic_deficit: f64,
 ) -> (Option<usize>, Vec<usize>) {
     let Some(i) = accepted else {
         return (None, Vec::new());
@@ -85,11 +89,11 @@ pub fn separate(
         .filter(|&j| j != i)
         .filter(|&j| {
             let c = &candidates[j];
-            let alias = POSITION_ALIASES.iter().any(|&(a, b)| {
+            let alias = aliases.iter().any(|&(a, b)| {
                 (effects[i], effects[j]) == (a, b) || (effects[i], effects[j]) == (b, a)
             });
             c.validation_rmse < best.validation_rmse + margin
-                || c.bic < best.bic - MAX_BIC_DEFICIT
+                || c.bic < best.bic - max_bic_deficit
                 || (alias && c.validation_rmse < baseline.validation_rmse)
         })
         .collect();
@@ -125,7 +129,14 @@ mod tests {
         ];
         let effects = ["internal_leakage", "heat_transfer", "constant_load"];
         assert_eq!(
-            separate(&baseline, &candidates, &effects, Some(1)),
+            separate(
+                &baseline,
+                &candidates,
+                &effects,
+                Some(1),
+                &POSITION_ALIASES,
+                MAX_BIC_DEFICIT
+            ),
             (None, vec![0])
         );
     }
@@ -136,7 +147,14 @@ mod tests {
         let candidates = [score(0.50, 0.0), score(0.55, 5.0), score(0.90, 50.0)];
         let effects = ["constant_load", "internal_leakage", "heat_transfer"];
         assert_eq!(
-            separate(&baseline, &candidates, &effects, Some(0)),
+            separate(
+                &baseline,
+                &candidates,
+                &effects,
+                Some(0),
+                &POSITION_ALIASES,
+                MAX_BIC_DEFICIT
+            ),
             (None, vec![1])
         );
     }
@@ -147,11 +165,25 @@ mod tests {
         let candidates = [score(0.95, 90.0), score(0.30, 0.0), score(0.85, 5.0)];
         let effects = ["valve_dynamics", "constant_load", "internal_leakage"];
         assert_eq!(
-            separate(&baseline, &candidates, &effects, Some(1)),
+            separate(
+                &baseline,
+                &candidates,
+                &effects,
+                Some(1),
+                &POSITION_ALIASES,
+                MAX_BIC_DEFICIT
+            ),
             (Some(1), vec![])
         );
         assert_eq!(
-            separate(&baseline, &candidates, &effects, None),
+            separate(
+                &baseline,
+                &candidates,
+                &effects,
+                None,
+                &POSITION_ALIASES,
+                MAX_BIC_DEFICIT
+            ),
             (None, vec![])
         );
     }
@@ -164,13 +196,27 @@ mod tests {
         let candidates = [score(0.48, 0.0), score(0.86, 60.0), score(0.94, 90.0)];
         let effects = ["sensor_lag", "valve_dynamics", "internal_leakage"];
         assert_eq!(
-            separate(&baseline, &candidates, &effects, Some(0)),
+            separate(
+                &baseline,
+                &candidates,
+                &effects,
+                Some(0),
+                &POSITION_ALIASES,
+                MAX_BIC_DEFICIT
+            ),
             (None, vec![1])
         );
         // A partner that explains nothing leaves the lag named.
         let candidates = [score(0.48, 0.0), score(1.02, 110.0), score(0.94, 90.0)];
         assert_eq!(
-            separate(&baseline, &candidates, &effects, Some(0)),
+            separate(
+                &baseline,
+                &candidates,
+                &effects,
+                Some(0),
+                &POSITION_ALIASES,
+                MAX_BIC_DEFICIT
+            ),
             (Some(0), vec![])
         );
     }

@@ -885,20 +885,36 @@ pub fn identify(
         .collect();
     let criteria = criteria_for(&options.criteria, pressures);
     let (accepted, mut verdicts) = report::decide(&criteria, &base_score, &candidate_scores);
-    // Position only: named only if no other effect explains the record nearly as well.
+    // Named only if no other effect validates nearly as well: with pressures a supply sag
+    // and an external leak both lower the chamber pressures (on the supply record the
+    // leak validated 53 %, the supply 49.5 % lower). The fit-window BIC rule and the lag
+    // aliases hold only through the position: with pressures the supply's free volume
+    // fits the fit window of the leak record better (BIC) yet validates 4 % against the
+    // leak's 65 %, and the validation window is the judge.
     let passed = accepted;
-    let (accepted, rivals) = if pressures {
-        (accepted, Vec::new())
+    let effects: Vec<&str> = fitted.iter().map(|f| f.candidate.effect).collect();
+    let (aliases, max_bic_deficit): (&[(&str, &str)], f64) = if pressures {
+        (&[], f64::INFINITY)
     } else {
-        let effects: Vec<&str> = fitted.iter().map(|f| f.candidate.effect).collect();
-        super::estimate::separate(&base_score, &candidate_scores, &effects, accepted)
+        (
+            &super::estimate::POSITION_ALIASES,
+            super::estimate::MAX_BIC_DEFICIT,
+        )
     };
+    let (accepted, rivals) = super::estimate::separate(
+        &base_score,
+        &candidate_scores,
+        &effects,
+        accepted,
+        aliases,
+        max_bic_deficit,
+    );
     let mut not_distinguishable: Vec<&'static str> = Vec::new();
     if let (Some(best), false) = (passed, rivals.is_empty()) {
         not_distinguishable.push(fitted[best].candidate.effect);
         not_distinguishable.extend(rivals.iter().map(|&j| fitted[j].candidate.effect));
         verdicts[best] = format!(
-            "not distinguishable from {} on position only (estimate.rs): {}",
+            "not distinguishable from {} (estimate.rs): {}",
             not_distinguishable[1..].join(", "),
             verdicts[best].trim_start_matches("accepted: ")
         );
@@ -997,12 +1013,21 @@ fn fit_candidate(
             }
         })
         .collect();
+    // A companion is per axis when the candidate is, else wrist-wide (the supply's volume).
+    let prefixes: Vec<String> = if c.per_axis {
+        axes.iter()
+            .map(|&i| format!("{}.", AXIS_NAMES[i]))
+            .collect()
+    } else {
+        vec![String::new()]
+    };
     let companions: Vec<(String, f64, (f64, f64))> = c
         .free
         .iter()
         .flat_map(|f| {
-            axes.iter()
-                .map(move |&i| (format!("{}.{}", AXIS_NAMES[i], f.name), f.start, f.range))
+            prefixes
+                .iter()
+                .map(move |p| (format!("{p}{}", f.name), f.start, f.range))
         })
         .collect();
     let companion_names: Vec<String> = companions.iter().map(|c| c.0.clone()).collect();
@@ -1013,7 +1038,7 @@ fn fit_candidate(
     let at = |v: f64, combo: &[f64]| -> WristParams {
         let per_axis: Vec<f64> = combo
             .iter()
-            .flat_map(|&u| std::iter::repeat_n(u, axes.len()))
+            .flat_map(|&u| std::iter::repeat_n(u, prefixes.len()))
             .collect();
         with_values(
             &with_fixed(c, calibrated, &cnames, v),
@@ -1038,7 +1063,7 @@ fn fit_candidate(
     start.extend(
         best_combo
             .iter()
-            .flat_map(|&u| std::iter::repeat_n(u, axes.len())),
+            .flat_map(|&u| std::iter::repeat_n(u, prefixes.len())),
     );
     start.extend_from_slice(values);
     // The candidate's strength and its free companions stay in their plausible ranges (a
