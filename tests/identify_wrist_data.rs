@@ -145,6 +145,30 @@ fn wall_heat_transfer_is_named_as_heat_transfer_with_pressures_on_two_axes() {
     assert_found(&Case::new(Some(TrueEffect::WallHeatTransfer), 2, true, 203));
 }
 
+/// A pressure regulator feeding both axes through a finite supply volume, with pressures:
+/// the chamber pressures sag as with a leak to the atmosphere, and the record does not say
+/// which (the leak validated 53 %, the supply 49.5 % lower). The answer must not be the
+/// leak: either the supply, or no effect with both named as not distinguishable.
+#[test]
+fn regulator_sag_on_two_axes_is_never_named_as_another_effect() {
+    let case = Case::new(Some(TrueEffect::RegulatorSupply), 2, true, 200);
+    let (report, _, _) = identify(&case);
+    let named = report["effect"].as_str();
+    assert!(
+        named.is_none() || named == Some("supply_dynamics"),
+        "named {named:?}"
+    );
+    if named.is_none() {
+        let rivals: Vec<&str> = report["confidence"]["not_distinguishable"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter_map(|v| v.as_str())
+            .collect();
+        assert!(rivals.contains(&"supply_dynamics"), "{rivals:?}");
+    }
+}
+
 /// A 15 degree tilt plus a hose spring on both axes, with pressures: the calibration alone
 /// trades friction against the load; the candidate's fit from the equation-error estimate
 /// of eq. (9) with the load (`pipeline.rs`) undoes it on both axes.

@@ -79,7 +79,9 @@ pub const LIBRARY: [Candidate; 9] = [
         per_axis: false,
         range: (1e-9, 1e-6),
         scale: Scale::Logarithmic,
-        fixed: &[],
+        // The one-dimensional fit ([`fit_all`]) holds the volume at its start; the joint
+        // fit frees it.
+        fixed: &[("supply_volume", false, 1e-4)],
         // The volume behind the regulator is freed from 0.1 L (a regulator outlet plus
         // manifold; not the synthetic records' 30 cm^3, which the test must not be
         // handed) within 10 cm^3 (`MIN_SUPPLY_VOLUME`) to 1 L: held at a guess, the sag's

@@ -117,6 +117,54 @@ mod tests {
         }
     }
 
+    /// The rule as position-only records get it.
+    fn position_only(
+        baseline: &Score,
+        candidates: &[Score],
+        effects: &[&str],
+        accepted: Option<usize>,
+    ) -> (Option<usize>, Vec<usize>) {
+        separate(
+            baseline,
+            candidates,
+            effects,
+            accepted,
+            &POSITION_ALIASES,
+            MAX_BIC_DEFICIT,
+        )
+    }
+
+    /// With pressures only the validation margin counts: a rival's better fit-window BIC
+    /// (the supply's free volume on the external-leak record) does not veto a clear
+    /// validation winner, and the two lags are no aliases.
+    #[test]
+    fn with_pressures_only_the_validation_margin_separates() {
+        let baseline = score(1.0, 4147.0);
+        let candidates = [score(0.96, 3120.0), score(0.35, 3728.0)];
+        let effects = ["supply_dynamics", "external_leakage"];
+        assert_eq!(
+            separate(
+                &baseline,
+                &candidates,
+                &effects,
+                Some(1),
+                &[],
+                f64::INFINITY
+            ),
+            (Some(1), vec![])
+        );
+        let lags = [score(0.48, 0.0), score(0.86, 60.0)];
+        let effects = ["sensor_lag", "valve_dynamics"];
+        assert_eq!(
+            separate(&baseline, &lags, &effects, Some(0), &[], f64::INFINITY),
+            (Some(0), vec![])
+        );
+        assert_eq!(
+            position_only(&baseline, &lags, &effects, Some(0)),
+            (None, vec![1])
+        );
+    }
+
     /// The record of the defect: the best-validating candidate is beaten on the fit window
     /// by a physically different one, so the record does not say which effect it is.
     #[test]
@@ -129,14 +177,7 @@ mod tests {
         ];
         let effects = ["internal_leakage", "heat_transfer", "constant_load"];
         assert_eq!(
-            separate(
-                &baseline,
-                &candidates,
-                &effects,
-                Some(1),
-                &POSITION_ALIASES,
-                MAX_BIC_DEFICIT
-            ),
+            position_only(&baseline, &candidates, &effects, Some(1)),
             (None, vec![0])
         );
     }
@@ -147,14 +188,7 @@ mod tests {
         let candidates = [score(0.50, 0.0), score(0.55, 5.0), score(0.90, 50.0)];
         let effects = ["constant_load", "internal_leakage", "heat_transfer"];
         assert_eq!(
-            separate(
-                &baseline,
-                &candidates,
-                &effects,
-                Some(0),
-                &POSITION_ALIASES,
-                MAX_BIC_DEFICIT
-            ),
+            position_only(&baseline, &candidates, &effects, Some(0)),
             (None, vec![1])
         );
     }
@@ -165,25 +199,11 @@ mod tests {
         let candidates = [score(0.95, 90.0), score(0.30, 0.0), score(0.85, 5.0)];
         let effects = ["valve_dynamics", "constant_load", "internal_leakage"];
         assert_eq!(
-            separate(
-                &baseline,
-                &candidates,
-                &effects,
-                Some(1),
-                &POSITION_ALIASES,
-                MAX_BIC_DEFICIT
-            ),
+            position_only(&baseline, &candidates, &effects, Some(1)),
             (Some(1), vec![])
         );
         assert_eq!(
-            separate(
-                &baseline,
-                &candidates,
-                &effects,
-                None,
-                &POSITION_ALIASES,
-                MAX_BIC_DEFICIT
-            ),
+            position_only(&baseline, &candidates, &effects, None),
             (None, vec![])
         );
     }
@@ -196,27 +216,13 @@ mod tests {
         let candidates = [score(0.48, 0.0), score(0.86, 60.0), score(0.94, 90.0)];
         let effects = ["sensor_lag", "valve_dynamics", "internal_leakage"];
         assert_eq!(
-            separate(
-                &baseline,
-                &candidates,
-                &effects,
-                Some(0),
-                &POSITION_ALIASES,
-                MAX_BIC_DEFICIT
-            ),
+            position_only(&baseline, &candidates, &effects, Some(0)),
             (None, vec![1])
         );
         // A partner that explains nothing leaves the lag named.
         let candidates = [score(0.48, 0.0), score(1.02, 110.0), score(0.94, 90.0)];
         assert_eq!(
-            separate(
-                &baseline,
-                &candidates,
-                &effects,
-                Some(0),
-                &POSITION_ALIASES,
-                MAX_BIC_DEFICIT
-            ),
+            position_only(&baseline, &candidates, &effects, Some(0)),
             (Some(0), vec![])
         );
     }
