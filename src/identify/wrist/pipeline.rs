@@ -210,6 +210,11 @@ impl Problem<'_> {
     /// `theta` (values of `names`) with every calibrated baseline parameter inside its
     /// bounds.
     fn bounded(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
+        self.clamped(names, theta, 1.0)
+    }
+
+    /// `theta` clamped to the bounds, the upper ones scaled by `upper`.
+    fn clamped(&self, names: &[String], theta: &[f64], upper: f64) -> Vec<f64> {
         names
             .iter()
             .zip(theta)
@@ -217,7 +222,7 @@ impl Problem<'_> {
                 self.bounds
                     .iter()
                     .find(|b| b.0 == *n)
-                    .map_or(v, |b| v.clamp(b.1, b.2))
+                    .map_or(v, |b| v.clamp(b.1, b.2 * upper))
             })
             .collect()
     }
@@ -239,16 +244,7 @@ impl Problem<'_> {
         } else {
             1.0
         };
-        names
-            .iter()
-            .zip(theta)
-            .map(|(n, &v)| {
-                self.bounds
-                    .iter()
-                    .find(|b| b.0 == *n)
-                    .map_or(v, |b| v.clamp(b.1, b.2 * margin))
-            })
-            .collect()
+        self.clamped(names, theta, margin)
     }
 
     fn predict(&self, params: &WristParams, window: std::ops::Range<usize>) -> Option<Prediction> {
