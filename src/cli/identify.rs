@@ -4,6 +4,8 @@
 //! ```text
 //! wrist identify --data MEASURED.csv --config RIG.toml --report REPORT.json \
 //!                [--plots DIR] [--calibrated CALIBRATED.toml]
+//! wrist identify --data A.csv --config A.toml --data B.csv --config B.toml ... \
+//!                --report REPORT.json          (several records of one rig, fitted together)
 //! wrist identify --friction-rig FILE... --bore 0.025 --report REPORT.json [--plots DIR]
 //! ```
 //!
@@ -23,12 +25,16 @@ use crate::identify::report::{Criteria, Report};
 #[derive(Debug, clap::Args)]
 #[command(group(clap::ArgGroup::new("kind").required(true).args(["data", "friction_rig"])))]
 pub struct Args {
-    /// Measured wrist record (CSV, formats.md section 1).
+    /// Measured wrist record (CSV, formats.md section 1). Repeat it for several records of
+    /// one rig (e.g. runs at several supply pressures): fitted together, each validated on
+    /// its own last share (identify/wrist/records.rs).
     #[arg(long, value_name = "MEASURED.csv", requires = "config")]
-    pub data: Option<PathBuf>,
-    /// Rig settings of the measured record (TOML, formats.md section 2).
+    pub data: Vec<PathBuf>,
+    /// Rig settings of the measured record (TOML, formats.md section 2): one for every
+    /// record, or one per --data in the same order. Records may differ only in settings
+    /// the identification does not fit (supply pressure, initial pressures, gains, ...).
     #[arg(long, value_name = "RIG.toml", requires = "data")]
-    pub config: Option<PathBuf>,
+    pub config: Vec<PathBuf>,
     /// Where to write the calibrated rig settings (with --data).
     #[arg(long, value_name = "CALIBRATED.toml", requires = "data")]
     pub calibrated: Option<PathBuf>,
@@ -57,7 +63,7 @@ pub struct Args {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    if args.data.is_some() {
+    if !args.data.is_empty() {
         return wrist_data(&args);
     }
     friction_rig(&args)
@@ -68,26 +74,44 @@ pub fn run(args: Args) -> Result<(), String> {
 /// (atomically): on any error there is no report.
 fn wrist_data(args: &Args) -> Result<(), String> {
     use crate::identify::wrist::output::write_plots;
-    use crate::identify::wrist::pipeline::{identify, Options};
-    let data = args.data.as_ref().expect("clap: --data");
-    let config = args
-        .config
-        .as_ref()
-        .expect("clap: --config requires --data");
-    let record = crate::io::data::load(data).map_err(|e| e.to_string())?;
-    let configuration = crate::io::rig::load(config).map_err(|e| e.to_string())?;
-    if record.times.is_empty() {
-        return Err(format!("{}: no data rows", data.display()));
+    use crate::identify::wrist::pipeline::{identify_records, Options};
+    let data = &args.data;
+    if args.config.len() != 1 && args.config.len() != data.len() {
+        return Err(format!(
+            "--config: give one rig TOML for all records or one per --data ({} records, {} \
+             configs)",
+            data.len(),
+            args.config.len()
+        ));
     }
-    for notice in &record.notices {
-        eprintln!("{}: {notice}", data.display());
+    let mut records = Vec::new();
+    let mut configurations = Vec::new();
+    for (k, path) in data.iter().enumerate() {
+        let config = &args.config[k.min(args.config.len() - 1)];
+        let record = crate::io::data::load(path).map_err(|e| e.to_string())?;
+        let configuration = crate::io::rig::load(config).map_err(|e| e.to_string())?;
+        if record.times.is_empty() {
+            return Err(format!("{}: no data rows", path.display()));
+        }
+        for notice in &record.notices {
+            eprintln!("{}: {notice}", path.display());
+        }
+        records.push(record);
+        configurations.push(configuration);
     }
     let options = Options {
         calibrate_extras: args.calibrate_extras,
         ..Options::default()
     };
-    let id = identify(&record, &configuration.params, &options)
-        .map_err(|e| format!("{}: {e}", data.display()))?;
+    let pairs: Vec<_> = records
+        .iter()
+        .zip(&configurations)
+        .map(|(r, c)| (r, c.params))
+        .collect();
+    // An error about one record names its file ("record k: ..." from the pipeline).
+    let names: Vec<String> = data.iter().map(|p| p.display().to_string()).collect();
+    let id = identify_records(&pairs, &options).map_err(|e| name_record(&e, &names))?;
+    let configuration = &configurations[0];
     if let Some(dir) = &args.plots {
         write_plots(dir, &id).map_err(|e| e.to_string())?;
     }
@@ -97,11 +121,16 @@ fn wrist_data(args: &Args) -> Result<(), String> {
             solver: configuration.solver,
         };
         let comment = format!(
-            "Calibrated by `wrist identify --data {}` on the fit window [{:.3}, {:.3}] s; \
+            "Calibrated by `wrist identify --data {}` on the fit window [{:.3}, {:.3}] s{}; \
              effect: {}.",
-            data.display(),
+            names.join(" --data "),
             id.fit_window[0],
             id.fit_window[1],
+            if names.len() > 1 {
+                " of the first record, with the first record's settings"
+            } else {
+                ""
+            },
             id.effect().unwrap_or("none")
         );
         let text = crate::io::rig::to_toml(&calibrated, &comment);
@@ -109,13 +138,28 @@ fn wrist_data(args: &Args) -> Result<(), String> {
             .map_err(|e| e.to_string())?;
     }
     let report = id.report(
-        &data.display().to_string(),
+        &names,
         args.calibrated.as_deref(),
         options.criteria.whiteness_lags,
     );
     report.write(&args.report).map_err(|e| e.to_string())?;
     print!("{}", wrist_table(&report));
     Ok(())
+}
+
+/// A pipeline error with the file it is about: "record k: ..." names record k's file, any
+/// other error the only file or all of them.
+fn name_record(error: &str, files: &[String]) -> String {
+    if let Some((k, rest)) = error
+        .strip_prefix("record ")
+        .and_then(|r| r.split_once(": "))
+        .and_then(|(k, rest)| Some((k.parse::<usize>().ok()?, rest)))
+    {
+        if let Some(file) = files.get(k.wrapping_sub(1)) {
+            return format!("{file}: {rest}");
+        }
+    }
+    format!("{}: {error}", files.join(", "))
 }
 
 /// The before/after table of a wrist identification: per measured column, fit and

@@ -32,7 +32,12 @@ pub enum DataSource {
 #[serde(untagged)]
 pub enum Window {
     Time([f64; 2]),
-    Runs { runs: Vec<usize> },
+    Runs {
+        runs: Vec<usize>,
+    },
+    /// Several wrist records identified together: one window per record, in the order of
+    /// `data`, each in its record's own time.
+    Times(Vec<[f64; 2]>),
 }
 
 /// Errors and whiteness of one model.
@@ -95,10 +100,10 @@ pub struct Criteria {
     /// And have a lower BIC than the baseline.
     pub require_lower_bic: bool,
     /// And a whiter validation residual: mean r_k^2 lower, and the whiteness fraction not
-    /// lower by more than one lag in `whiteness_lags` (the fraction counts lags, so on a
-    /// strongly coloured residual, where both models have one or two lags inside the band,
-    /// a single lag decides it by chance: a sensor-lag fit with mean r^2 100 times lower
-    /// was refused over 1 lag in 20).
+    /// lower by more than one lag in `whiteness_lags` unless the mean r_k^2 fell tenfold
+    /// (the fraction counts lags, so on a strongly coloured residual, where both models
+    /// have a few lags inside the band, chance decides it: a sensor-lag fit with mean r^2
+    /// 100 times lower was refused over 1 lag in 20).
     pub require_whiter_residual: bool,
     pub whiteness_lags: usize,
 }
@@ -217,6 +222,13 @@ pub fn decide(
     (accepted, texts)
 }
 
+/// A candidate whose residual's mean r_k^2 (against the noise floor) is this many times
+/// below the baseline's is whiter whatever the count of lags inside the band says: on a
+/// residual far from white both counts are where an oscillating autocovariance happens to
+/// cross zero (three runs at several supply pressures with a pressure-dependent friction:
+/// the right candidate's mean r^2 31 times lower, the count 0.00 against 0.17).
+const COLOURED_POWER_DROP: f64 = 10.0;
+
 fn check(criteria: &Criteria, baseline: &Score, c: &Score) -> (bool, String) {
     let improvement = improvement(baseline.validation_rmse, c.validation_rmse);
     let mut failed = Vec::new();
@@ -234,9 +246,11 @@ fn check(criteria: &Criteria, baseline: &Score, c: &Score) -> (bool, String) {
         ));
     }
     let one_lag = 1.0 / criteria.whiteness_lags.max(1) as f64;
+    let fewer_inside = c.whiteness + one_lag < baseline.whiteness - 1e-12
+        && c.mean_square_autocorrelation * COLOURED_POWER_DROP
+            > baseline.mean_square_autocorrelation;
     if criteria.require_whiter_residual
-        && (c.whiteness + one_lag < baseline.whiteness - 1e-12
-            || c.mean_square_autocorrelation >= baseline.mean_square_autocorrelation)
+        && (fewer_inside || c.mean_square_autocorrelation >= baseline.mean_square_autocorrelation)
     {
         failed.push(format!(
             "residual not whiter (whiteness {:.2} vs {:.2}, mean r^2 {:.3} vs {:.3})",
@@ -321,8 +335,18 @@ mod tests {
         let baseline = score(1.0, 100.0, 2.0 * lag, 800.0);
         let one_fewer = score(0.3, 10.0, lag, 7.0);
         assert_eq!(decide(&criteria, &baseline, &[one_fewer]).0, Some(0));
-        let two_fewer = score(0.3, 10.0, 0.0, 7.0);
+        let two_fewer = score(0.3, 10.0, 0.0, 200.0);
         assert_eq!(decide(&criteria, &baseline, &[two_fewer]).0, None);
+    }
+
+    #[test]
+    fn a_tenfold_drop_of_the_coloured_power_is_whiter_whatever_the_lag_count() {
+        let criteria = Criteria::default();
+        let baseline = score(1.0, 100.0, 0.17, 1832.0);
+        let none_inside = score(0.45, 10.0, 0.0, 58.0);
+        assert_eq!(decide(&criteria, &baseline, &[none_inside]).0, Some(0));
+        let ninefold = score(0.45, 10.0, 0.0, 1832.0 / 9.0);
+        assert_eq!(decide(&criteria, &baseline, &[ninefold]).0, None);
     }
 
     #[test]

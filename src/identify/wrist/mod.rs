@@ -44,6 +44,7 @@ pub mod initial_pressures;
 pub mod noise;
 pub mod output;
 pub mod pipeline;
+pub mod records;
 pub mod regression;
 pub mod shooting;
 pub mod smoothing;

@@ -19,6 +19,15 @@ impl Identification {
             .map_or(&self.baseline, |i| &self.candidates[i].scored)
     }
 
+    /// The fit (`which` 0) or validation (1) window of the report: the record's, or one
+    /// per record.
+    fn window(&self, which: usize) -> Window {
+        match self.windows.as_slice() {
+            [one] => Window::Time(one[which]),
+            all => Window::Times(all.iter().map(|w| w[which]).collect()),
+        }
+    }
+
     /// The accepted effect's name.
     pub fn effect(&self) -> Option<&'static str> {
         self.accepted.map(|i| self.candidates[i].candidate.effect)
@@ -26,7 +35,7 @@ impl Identification {
 
     /// The report (`formats.md` section 3); `calibrated` is where the calibrated rig TOML
     /// is written, if anywhere.
-    pub fn report(&self, data: &str, calibrated: Option<&Path>, lags: usize) -> Report {
+    pub fn report(&self, data: &[String], calibrated: Option<&Path>, lags: usize) -> Report {
         let base_score = score_of(&self.baseline, &self.noise, lags);
         let candidates: Vec<Candidate> = self
             .candidates
@@ -57,31 +66,36 @@ impl Identification {
                 }
             })
             .collect();
-        let mut others: Vec<&Candidate> = candidates
-            .iter()
-            .filter(|c| Some(c.effect.as_str()) != self.effect())
-            .collect();
-        others.sort_by(|a, b| {
+        // The runner-up: the best candidate other than the accepted one, or, when none is
+        // accepted, other than the best.
+        let mut ranked: Vec<&Candidate> = candidates.iter().collect();
+        ranked.sort_by(|a, b| {
             b.validation_improvement
                 .total_cmp(&a.validation_improvement)
         });
-        let best = candidates
-            .iter()
-            .map(|c| c.validation_improvement)
-            .fold(f64::NEG_INFINITY, f64::max);
+        let best = ranked
+            .first()
+            .map_or(f64::NEG_INFINITY, |c| c.validation_improvement);
         let chosen = self.accepted.map(|i| candidates[i].validation_improvement);
-        let runner_up = others.first().map(|c| (*c).clone());
+        let runner_up = match self.effect() {
+            Some(e) => ranked.iter().find(|c| c.effect != e),
+            None => ranked.get(1),
+        }
+        .map(|c| (*c).clone());
         let statement = confidence(self, chosen.unwrap_or(best), runner_up.as_ref());
         let fit_samples = self.baseline.fit.samples.len();
         let validation_samples = self.baseline.validation.samples.len();
         Report {
             kind: "wrist".to_string(),
-            data: DataSource::One(data.to_string()),
+            data: match data {
+                [one] => DataSource::One(one.clone()),
+                _ => DataSource::Many(data.to_vec()),
+            },
             samples: fit_samples + validation_samples,
             fit_samples,
             validation_samples,
-            fit_window: Window::Time(self.fit_window),
-            validation_window: Window::Time(self.validation_window),
+            fit_window: self.window(0),
+            validation_window: self.window(1),
             method: self.method.clone(),
             baseline: summary(&self.baseline, lags),
             residual_correlations: correlations(self),

@@ -33,6 +33,7 @@ use rayon::prelude::*;
 
 use super::candidates::{Candidate, Free, Scale, LIBRARY};
 use super::equation_error::{piston_forces, AxisSignals, Settings as EquationSettings};
+use super::records::Part;
 use super::shooting::{predict, Prediction, Settings};
 use crate::identify::fit::{self, least_squares_with, Parameter};
 use crate::identify::report::{self, Criteria, Score, Values};
@@ -143,13 +144,16 @@ pub struct FittedCandidate {
 /// The result of a wrist identification.
 #[derive(Debug, Clone)]
 pub struct Identification {
-    /// The record's sample times, s.
+    /// The sample times of the records joined (`records::joined_times`), s.
     pub times: Vec<f64>,
     pub columns: Vec<String>,
     /// Noise level estimated per column (SI).
     pub noise: Vec<f64>,
+    /// The first record's fit and validation windows, s.
     pub fit_window: [f64; 2],
     pub validation_window: [f64; 2],
+    /// Every record's fit and validation windows, in its own time, s.
+    pub windows: Vec<[[f64; 2]; 2]>,
     pub pressures: bool,
     pub baseline: Scored,
     pub candidates: Vec<FittedCandidate>,
@@ -194,10 +198,9 @@ pub fn noise_level(values: &[f64]) -> f64 {
 }
 
 struct Problem<'a> {
-    record: &'a Record,
+    /// The records fitted together, each with its windows (`records.rs`).
+    parts: Vec<Part<'a>>,
     options: &'a Options,
-    fit: std::ops::Range<usize>,
-    validation: std::ops::Range<usize>,
     noise: Vec<f64>,
     n_fit: usize,
     /// Bounds of the calibrated baseline parameters, by name.
@@ -247,20 +250,35 @@ impl Problem<'_> {
         self.clamped(names, theta, margin)
     }
 
-    fn predict(&self, params: &WristParams, window: std::ops::Range<usize>) -> Option<Prediction> {
-        predict(
-            self.record,
-            params,
-            crate::solver::SolverSettings::default(),
-            &self.options.shooting,
-            window,
-        )
+    /// The joined prediction of every record on its fit window (`validation` false) or its
+    /// validation window, each record with its own settings.
+    fn predict(&self, params: &WristParams, validation: bool) -> Option<Prediction> {
+        let parts: Option<Vec<(Prediction, usize)>> = self
+            .parts
+            .iter()
+            .map(|part| {
+                let window = if validation {
+                    part.validation.clone()
+                } else {
+                    part.fit.clone()
+                };
+                let p = predict(
+                    part.record,
+                    &part.params(params),
+                    crate::solver::SolverSettings::default(),
+                    &self.options.shooting,
+                    window,
+                )?;
+                Some((p, part.offset))
+            })
+            .collect();
+        super::records::join(parts?)
     }
 
     /// Normalised fit-window residuals of `params` into `out` (large where the simulation
     /// fails, so the fit backs off).
     fn residuals(&self, params: &WristParams, out: &mut [f64]) {
-        match self.predict(params, self.fit.clone()) {
+        match self.predict(params, false) {
             Some(p) => {
                 let mut k = 0;
                 for (r, sigma) in p.residuals.iter().zip(&self.noise) {
@@ -285,10 +303,8 @@ impl Problem<'_> {
 
     fn score(&self, params: WristParams, values: Values) -> Option<Scored> {
         let finite = |p: &Prediction| p.residuals.iter().flatten().all(|e| e.is_finite());
-        let fit = self.predict(&params, self.fit.clone()).filter(finite)?;
-        let validation = self
-            .predict(&params, self.validation.clone())
-            .filter(finite)?;
+        let fit = self.predict(&params, false).filter(finite)?;
+        let validation = self.predict(&params, true).filter(finite)?;
         Some(Scored {
             params,
             values,
@@ -428,6 +444,28 @@ fn equation_error_start(
     Some(start)
 }
 
+/// The element-wise mean of the starts.
+fn mean_start(starts: impl Iterator<Item = Vec<f64>>) -> Option<Vec<f64>> {
+    let starts: Vec<Vec<f64>> = starts.collect();
+    let first = starts.first()?;
+    Some(
+        (0..first.len())
+            .map(|j| starts.iter().map(|s| s[j]).sum::<f64>() / starts.len() as f64)
+            .collect(),
+    )
+}
+
+/// Whether the identification may fit the parameter `name` (a baseline parameter, a
+/// calibration extra, or a candidate's strength or companion).
+fn is_fitted(name: &str) -> bool {
+    let base = name.split_once('.').map_or(name, |(_, b)| b);
+    CALIBRATED.contains(&base)
+        || CALIBRATION_EXTRAS.iter().any(|e| e.0 == base)
+        || LIBRARY
+            .iter()
+            .any(|c| c.parameter == base || c.free.iter().any(|f| f.name == base))
+}
+
 /// The fit-window part of axis `i`'s signals, if its pressures were measured.
 fn fit_part(record: &Record, i: usize, fit_end: usize) -> Option<AxisSignals> {
     let signals = AxisSignals::from_record(record, i)?;
@@ -457,10 +495,13 @@ fn fit_part(record: &Record, i: usize, fit_end: usize) -> Option<AxisSignals> {
 ///
 /// Baseline values are kept within the calibration bounds, strengths within the
 /// candidate's range; a coefficient of the wrong sign gives no start.
+///
+/// Several records (`records.rs`): the regressions on the first record, the pressure
+/// coefficients from the sliding samples of all records together (across supply pressures
+/// is where they are seen).
 fn candidate_starts(
-    record: &Record,
-    fit_end: usize,
-    params: &WristParams,
+    parts: &[Part],
+    shared: &WristParams,
 ) -> std::collections::BTreeMap<&'static str, Values> {
     use super::equation_error::{chamber_flows, friction_samples, piston_forces_with};
     use crate::identify::friction_rig::{fit_friction, Effect};
@@ -473,11 +514,13 @@ fn candidate_starts(
             .expect("in the library")
             .range
     };
+    let first = &parts[0];
     for (i, prefix) in AXIS_NAMES.iter().enumerate() {
-        let Some(part) = fit_part(record, i, fit_end) else {
+        let (record, fit_end, params) = (first.record, first.fit.end, &first.params(shared));
+        let Some(signals) = fit_part(record, i, fit_end) else {
             continue;
         };
-        let data = part.data(&record.times[..fit_end]);
+        let data = signals.data(&record.times[..fit_end]);
         let baseline_terms = [
             "baseline:coulomb_friction",
             "baseline:viscous_friction",
@@ -507,7 +550,15 @@ fn candidate_starts(
         }
         let mut terms = vec!["pressure_dependent_friction"];
         terms.extend(baseline_terms);
-        let samples = friction_samples(&data, params, i, &settings);
+        let samples: Vec<_> = parts
+            .iter()
+            .filter_map(|part| {
+                let signals = fit_part(part.record, i, part.fit.end)?;
+                let data = signals.data(&part.record.times[..part.fit.end]);
+                Some(friction_samples(&data, &part.params(shared), i, &settings))
+            })
+            .flatten()
+            .collect();
         if let (Some(a), Some((names, values))) = (
             piston_forces_with(&data, params, i, &settings, &terms),
             fit_friction(Effect::PressureDependentFriction, &samples),
@@ -569,63 +620,124 @@ pub fn identify(
     rig: &WristParams,
     options: &Options,
 ) -> Result<Identification, String> {
-    let times = &record.times;
-    let (axes, pressures) = measured_axes(record);
+    identify_records(&[(record, *rig)], options)
+}
+
+/// Runs the identification on several records of one rig together (`records.rs`), each
+/// with its rig settings; the model's shared parameters are the first record's settings.
+/// Errors about one record name it by its place (1-based).
+pub fn identify_records(
+    records: &[(&Record, WristParams)],
+    options: &Options,
+) -> Result<Identification, String> {
+    let first = records.first().ok_or("no record to identify")?.0;
+    let (axes, pressures) = measured_axes(first);
     if axes.is_empty() {
         return Err("no measured position column (x.position or y.position): \
              identification compares the model's sensor position with it"
             .to_string());
     }
+    let measured_names = |r: &Record| r.measured.iter().map(|c| c.0.clone()).collect::<Vec<_>>();
+    for (k, (r, _)) in records.iter().enumerate().skip(1) {
+        if measured_names(r) != measured_names(first) {
+            return Err(format!(
+                "record {}: measures {:?}, record 1 {:?}; records identified together \
+                 must measure the same columns",
+                k + 1,
+                measured_names(r),
+                measured_names(first)
+            ));
+        }
+    }
     // The initial pressures from the data where measured (`initial_pressures.rs`).
-    let (rig, initial_notes) = super::initial_pressures::from_record(record, rig);
-    let rig = &rig;
-    let (t0, t1) = (times[0], times[times.len() - 1]);
-    let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
-    let warm_up = if pressures {
-        0
-    } else {
-        index_at(times, t0 + OBSERVER_WARM_UP).min(split)
-    };
-    let fit = warm_up..split;
-    let validation = split..times.len();
-    let probe_prediction = predict(
-        record,
-        rig,
-        crate::solver::SolverSettings::default(),
-        &options.shooting,
-        fit.clone(),
-    )
-    .zip(predict(
-        record,
-        rig,
-        crate::solver::SolverSettings::default(),
-        &options.shooting,
-        validation.clone(),
-    ))
-    .ok_or_else(|| {
-        format!(
-            "the record is too short: {} samples, both the fit ({:.0} %) and the validation \
-             window need more than {} samples",
-            times.len(),
-            100.0 * options.fit_fraction,
-            options.shooting.horizon_for(pressures) + 2 * options.shooting.half_window + 1
-        )
-    })?;
-    let columns = probe_prediction.0.columns.clone();
-    let noise: Vec<f64> = columns
+    let rigs: Vec<(WristParams, Vec<String>)> = records
         .iter()
-        .map(|c| noise_level(record.column(c).expect("a measured column")))
+        .map(|(r, rig)| super::initial_pressures::from_record(r, rig))
         .collect();
-    let problem = Problem {
-        record,
+    let rig = &rigs[0].0;
+    let mut parts = Vec::new();
+    let mut offset = 0;
+    for (k, ((record, _), (own, _))) in records.iter().zip(&rigs).enumerate() {
+        let overrides = super::records::overrides(rig, own);
+        if let Some((name, _)) = overrides.iter().find(|o| is_fitted(&o.0)) {
+            return Err(format!(
+                "record {}: its rig settings give {name} another value than record 1's; \
+                 identify fits {name}, so every record must start from the same value",
+                k + 1
+            ));
+        }
+        let times = &record.times;
+        let (t0, t1) = (times[0], times[times.len() - 1]);
+        let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
+        let warm_up = if pressures {
+            0
+        } else {
+            index_at(times, t0 + OBSERVER_WARM_UP).min(split)
+        };
+        let part = Part {
+            record,
+            overrides,
+            fit: warm_up..split,
+            validation: split..times.len(),
+            offset,
+        };
+        let long_enough = [part.fit.clone(), part.validation.clone()].iter().all(|w| {
+            predict(
+                record,
+                &part.params(rig),
+                crate::solver::SolverSettings::default(),
+                &options.shooting,
+                w.clone(),
+            )
+            .is_some()
+        });
+        if !long_enough {
+            return Err(format!(
+                "{}the record is too short: {} samples, both the fit ({:.0} %) and the \
+                 validation window need more than {} samples",
+                if records.len() > 1 {
+                    format!("record {}: ", k + 1)
+                } else {
+                    String::new()
+                },
+                times.len(),
+                100.0 * options.fit_fraction,
+                options.shooting.horizon_for(pressures) + 2 * options.shooting.half_window + 1
+            ));
+        }
+        offset += times.len();
+        parts.push(part);
+    }
+    let all: Vec<&Record> = records.iter().map(|r| r.0).collect();
+    let times = super::records::joined_times(&all);
+    let mut problem = Problem {
+        parts,
         options,
-        n_fit: probe_prediction.0.residuals.iter().map(Vec::len).sum(),
-        fit,
-        validation,
-        noise: noise.clone(),
+        n_fit: 0,
+        noise: Vec::new(),
         bounds: Vec::new(),
         pressures,
     };
+    let columns = problem
+        .predict(rig, false)
+        .ok_or("the records' predictions do not join")?
+        .columns;
+    // Each column's noise level from all records joined (one jump per record boundary
+    // among thousands of samples: the median of the differences does not see it).
+    let noise: Vec<f64> = columns
+        .iter()
+        .map(|c| {
+            let joined: Vec<f64> = all
+                .iter()
+                .flat_map(|r| r.column(c).expect("a measured column").iter().copied())
+                .collect();
+            noise_level(&joined)
+        })
+        .collect();
+    problem.noise = noise.clone();
+    problem.n_fit = problem
+        .predict(rig, false)
+        .map_or(0, |p| p.residuals.iter().map(Vec::len).sum());
     let mut method = vec![
         format!(
             "multiple shooting: restart from the measured state every {} samples, prediction \
@@ -654,11 +766,41 @@ pub fn identify(
         },
     ];
 
-    method.extend(
-        initial_notes
-            .into_iter()
-            .map(|n| format!("initial pressures: {n}")),
-    );
+    for (k, (_, notes)) in rigs.iter().enumerate() {
+        let of = if records.len() > 1 {
+            format!(" (record {})", k + 1)
+        } else {
+            String::new()
+        };
+        method.extend(notes.iter().map(|n| format!("initial pressures{of}: {n}")));
+    }
+    if records.len() > 1 {
+        method.push(format!(
+            "{} records identified together (records.rs): shared model parameters, each \
+             record with its own settings ({}), fit on its first {:.0} %, validated on the rest",
+            records.len(),
+            problem
+                .parts
+                .iter()
+                .enumerate()
+                .map(|(k, p)| format!(
+                    "record {}: {}",
+                    k + 1,
+                    if p.overrides.is_empty() {
+                        "as record 1".to_string()
+                    } else {
+                        p.overrides
+                            .iter()
+                            .map(|(n, v)| format!("{n} = {v:.6e}"))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    }
+                ))
+                .collect::<Vec<_>>()
+                .join("; "),
+            100.0 * options.fit_fraction
+        ));
+    }
 
     // Step 2: the baseline.
     let names: Vec<String> = axes
@@ -666,14 +808,15 @@ pub fn identify(
         .flat_map(|&i| CALIBRATED.map(|p| format!("{}.{p}", AXIS_NAMES[i])))
         .collect();
     let nominal: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
-    let mut problem = problem;
     problem.bounds = names
         .iter()
         .zip(&nominal)
         .map(|(n, &v)| (n.clone(), BOUND_LOW * v, BOUND_HIGH * v))
         .collect();
     let second = if pressures {
-        equation_error_start(record, split, rig, &names)
+        mean_start(problem.parts.iter().filter_map(|part| {
+            equation_error_start(part.record, part.fit.end, &part.params(rig), &names)
+        }))
     } else {
         None
     }
@@ -792,7 +935,7 @@ pub fn identify(
     // Step 4: each candidate, with the baseline's parameters, from the calibrated baseline
     // and, where equation error sees its terms, from the equation-error estimate.
     let mut starts = if pressures {
-        candidate_starts(record, split, rig)
+        candidate_starts(&problem.parts, rig)
     } else {
         super::estimate::rig_starts(rig, &names)
     };
@@ -932,12 +1075,25 @@ pub fn identify(
             super::estimate::MAX_BIC_DEFICIT
         ));
     }
+    // Each record's windows in its own time.
+    let windows: Vec<[[f64; 2]; 2]> = problem
+        .parts
+        .iter()
+        .map(|p| {
+            let t = &p.record.times;
+            [
+                [t[p.fit.start], t[p.fit.end.saturating_sub(1)]],
+                [t[p.validation.start.min(t.len() - 1)], t[t.len() - 1]],
+            ]
+        })
+        .collect();
     Ok(Identification {
-        times: times.clone(),
+        times,
         columns,
         noise,
-        fit_window: [times[warm_up], times[split.saturating_sub(1)]],
-        validation_window: [times[split.min(times.len() - 1)], t1],
+        fit_window: windows[0][0],
+        validation_window: windows[0][1],
+        windows,
         pressures,
         baseline,
         candidates: fitted,
