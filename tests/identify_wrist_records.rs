@@ -5,9 +5,9 @@
 //! Facts asserted (issue 4): a seal friction that grows with the chamber pressures (the
 //! generator's per-chamber gauge^0.8 law, not the candidate's linear one) cannot be told
 //! from a Coulomb level within one run at a fixed supply (tests/identify_wrist_pressures.rs
-//! measures why), but across runs at 3, 4.5 and 6 kgf/cm^2 it is named, with a validation
-//! error at least 30 % below the calibrated baseline's; runs with only friction drift and
-//! noise name none; records that cannot be fitted together give an error naming the file.
+//! measures why), but across runs at 3, 4.5 and 6 kgf/cm^2 it is named, with pressures and
+//! from the position only, with a validation error at least 30 % below the calibrated
+//! baseline's; runs with only friction drift and noise name none, either way; records that cannot be fitted together give an error naming the file.
 
 mod common;
 
@@ -39,10 +39,16 @@ fn wrist(args: &[&std::ffi::OsStr]) -> Output {
 
 /// Writes one run of `effect` per supply pressure (kgf/cm^2, absolute) with its rig TOML
 /// declaring that pressure; returns the `--data`/`--config` arguments.
-fn runs(dir: &Path, effect: Option<TrueEffect>, axes: usize, supplies: &[f64]) -> Vec<PathBuf> {
+fn runs(
+    dir: &Path,
+    effect: Option<TrueEffect>,
+    axes: usize,
+    pressures: bool,
+    supplies: &[f64],
+) -> Vec<PathBuf> {
     let mut args = Vec::new();
     for (k, &ps) in supplies.iter().enumerate() {
-        let case = Case::new(effect, axes, true, 500 + k as u64);
+        let case = Case::new(effect, axes, pressures, 500 + k as u64);
         let mut truth = true_baseline();
         truth.supply_pressure = ps * KGF_PER_CM2;
         let csv = dir.join(format!("{}-{ps}.csv", case.name));
@@ -89,6 +95,7 @@ fn pressure_dependent_friction_is_named_across_three_supply_pressures() {
         &dir,
         Some(TrueEffect::NonlinearPressureFriction),
         1,
+        true,
         &[3.0, 4.5, 6.0],
     );
     let report = identify(&dir, &data);
@@ -149,17 +156,39 @@ fn mean_chamber_gauge(data: &[PathBuf]) -> f64 {
 }
 
 #[test]
-fn runs_at_three_supply_pressures_with_only_drift_and_noise_name_no_effect() {
-    let dir = scratch("null");
-    let data = runs(&dir, None, 1, &[3.0, 4.5, 6.0]);
+fn pressure_dependent_friction_is_named_across_three_supply_pressures_from_position_only() {
+    let dir = scratch("friction-position");
+    let data = runs(
+        &dir,
+        Some(TrueEffect::NonlinearPressureFriction),
+        1,
+        false,
+        &[3.0, 4.5, 6.0],
+    );
     let report = identify(&dir, &data);
-    assert!(report["effect"].is_null(), "named {}", report["effect"]);
+    assert_eq!(report["effect"], "pressure_dependent_friction");
+    let before = validation(&report["baseline"], "x.position");
+    let after = validation(&report["after"], "x.position");
+    assert!(
+        after <= 0.7 * before,
+        "x.position validation RMSE {before:.3e} -> {after:.3e}"
+    );
+}
+
+#[test]
+fn runs_at_three_supply_pressures_with_only_drift_and_noise_name_no_effect() {
+    for pressures in [true, false] {
+        let dir = scratch(&format!("null-{pressures}"));
+        let data = runs(&dir, None, 1, pressures, &[3.0, 4.5, 6.0]);
+        let report = identify(&dir, &data);
+        assert!(report["effect"].is_null(), "named {}", report["effect"]);
+    }
 }
 
 #[test]
 fn records_that_cannot_be_fitted_together_are_an_error_naming_the_file() {
     let dir = scratch("bad");
-    let data = runs(&dir, None, 1, &[4.5, 6.0]);
+    let data = runs(&dir, None, 1, true, &[4.5, 6.0]);
     let report = dir.join("report.json");
     let run = |extra: &[&std::ffi::OsStr]| {
         let mut args: Vec<&std::ffi::OsStr> = vec!["identify".as_ref()];
@@ -217,4 +246,33 @@ fn records_that_cannot_be_fitted_together_are_an_error_naming_the_file() {
         err.contains(&short.display().to_string()) && err.contains("same columns"),
         "{err}"
     );
+}
+
+/// Survey of other record sets (not a check): `cargo test --release --test
+/// identify_wrist_records survey -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn survey_record_sets() {
+    for (effect, axes, pressures) in [
+        (Some(TrueEffect::NonlinearPressureFriction), 1, false),
+        (Some(TrueEffect::NonlinearPressureFriction), 2, true),
+        (Some(TrueEffect::RegulatorSupply), 1, true),
+        (Some(TrueEffect::RegulatorSupply), 2, true),
+        (Some(TrueEffect::RegulatorSupply), 1, false),
+    ] {
+        let name = effect.map_or("null", TrueEffect::candidate);
+        let dir = scratch(&format!("survey-{name}-{axes}-{pressures}"));
+        let report = identify(&dir, &runs(&dir, effect, axes, pressures, &[3.0, 4.5, 6.0]));
+        let before = validation(&report["baseline"], "x.position");
+        let after = validation(&report["after"], "x.position");
+        eprintln!(
+            "SURVEY | {} | {axes} | {pressures} | {} | {:.2} | {:.2} | {:.0} % | {:?}",
+            effect.map_or("null", TrueEffect::candidate),
+            report["effect"],
+            before * 1e6,
+            after * 1e6,
+            100.0 * (1.0 - after / before),
+            report["confidence"]["statement"].as_str()
+        );
+    }
 }

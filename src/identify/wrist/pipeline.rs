@@ -1060,8 +1060,9 @@ pub fn identify_records(
     }
     method.push(
         "decision: validation RMSE = mean over columns of RMSE / noise level; 'whiter' = \
-         the residual's autocovariance at lags 1..=L in units of the noise variance has no \
-         fewer lags inside the 99 % band of white noise and a lower mean square"
+         the residual's autocovariance at lags 1..=L in units of the noise variance has a \
+         lower mean square and no more than one lag fewer inside the 99 % band of white \
+         noise, or a mean square ten times lower"
             .to_string(),
     );
     if !pressures {
