@@ -156,6 +156,26 @@ fn mean_chamber_gauge(data: &[PathBuf]) -> f64 {
 }
 
 #[test]
+fn pressure_dependent_friction_is_named_across_three_supply_pressures_on_two_axes() {
+    let dir = scratch("friction-xy");
+    let data = runs(
+        &dir,
+        Some(TrueEffect::NonlinearPressureFriction),
+        2,
+        true,
+        &[3.0, 4.5, 6.0],
+    );
+    let report = identify(&dir, &data);
+    assert_eq!(report["effect"], "pressure_dependent_friction");
+    let before = validation(&report["baseline"], "x.position");
+    let after = validation(&report["after"], "x.position");
+    assert!(
+        after <= 0.7 * before,
+        "x.position validation RMSE {before:.3e} -> {after:.3e}"
+    );
+}
+
+#[test]
 fn pressure_dependent_friction_is_named_across_three_supply_pressures_from_position_only() {
     let dir = scratch("friction-position");
     let data = runs(
@@ -253,6 +273,8 @@ fn records_that_cannot_be_fitted_together_are_an_error_naming_the_file() {
 #[test]
 #[ignore]
 fn survey_record_sets() {
+    // `WRIST_SURVEY=name,name`: only the sets whose `effect-axes-pressures` contains one.
+    let only = std::env::var("WRIST_SURVEY").unwrap_or_default();
     for (effect, axes, pressures) in [
         (Some(TrueEffect::NonlinearPressureFriction), 1, false),
         (Some(TrueEffect::NonlinearPressureFriction), 2, true),
@@ -260,8 +282,14 @@ fn survey_record_sets() {
         (Some(TrueEffect::RegulatorSupply), 2, true),
         (Some(TrueEffect::RegulatorSupply), 1, false),
     ] {
-        let name = effect.map_or("null", TrueEffect::candidate);
-        let dir = scratch(&format!("survey-{name}-{axes}-{pressures}"));
+        let name = format!(
+            "{}-{axes}-{pressures}",
+            effect.map_or("null", TrueEffect::candidate)
+        );
+        if !only.split(',').any(|o| name.contains(o)) {
+            continue;
+        }
+        let dir = scratch(&format!("survey-{name}"));
         let report = identify(&dir, &runs(&dir, effect, axes, pressures, &[3.0, 4.5, 6.0]));
         let before = validation(&report["baseline"], "x.position");
         let after = validation(&report["after"], "x.position");

@@ -603,6 +603,7 @@ fn summary(m: &Fitted, samples: &[Sample], lags: usize) -> (ModelSummary, Score)
         bic: m.fit.bic(),
         whiteness: w.fraction_inside,
         mean_square_autocorrelation: w.mean_square,
+        white_mean_square: 1.0 / validation.iter().map(|s| s.len()).sum::<usize>().max(1) as f64,
     };
     let summary = ModelSummary {
         parameters: m

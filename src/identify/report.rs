@@ -99,11 +99,11 @@ pub struct Criteria {
     pub min_validation_improvement: f64,
     /// And have a lower BIC than the baseline.
     pub require_lower_bic: bool,
-    /// And a whiter validation residual: mean r_k^2 lower, and the whiteness fraction not
-    /// lower by more than one lag in `whiteness_lags` unless the mean r_k^2 fell tenfold
-    /// (the fraction counts lags, so on a strongly coloured residual, where both models
-    /// have a few lags inside the band, chance decides it: a sensor-lag fit with mean r^2
-    /// 100 times lower was refused over 1 lag in 20).
+    /// And a whiter validation residual: mean r_k^2 lower, and, where the candidate's
+    /// residual is nearly white ([`NEAR_WHITE`]), the whiteness fraction not lower by more
+    /// than one lag in `whiteness_lags` (the fraction counts lags, so on a strongly coloured
+    /// residual chance decides it: a sensor-lag fit with mean r^2 100 times lower was
+    /// refused over 1 lag in 20).
     pub require_whiter_residual: bool,
     pub whiteness_lags: usize,
 }
@@ -188,6 +188,9 @@ pub struct Score {
     pub bic: f64,
     pub whiteness: f64,
     pub mean_square_autocorrelation: f64,
+    /// What a white residual of the same length gives as `mean_square_autocorrelation`
+    /// (1/N: each r_k of white noise has variance 1/N).
+    pub white_mean_square: f64,
 }
 
 /// The verdict on each candidate and the index of the accepted one: the candidate with the
@@ -222,12 +225,13 @@ pub fn decide(
     (accepted, texts)
 }
 
-/// A candidate whose residual's mean r_k^2 (against the noise floor) is this many times
-/// below the baseline's is whiter whatever the count of lags inside the band says: on a
-/// residual far from white both counts are where an oscillating autocovariance happens to
-/// cross zero (three runs at several supply pressures with a pressure-dependent friction:
-/// the right candidate's mean r^2 31 times lower, the count 0.00 against 0.17).
-const COLOURED_POWER_DROP: f64 = 10.0;
+/// The count of lags inside the band says whether a residual is white only where it nearly
+/// is: a mean r_k^2 within this factor of white noise's 1/N. Beyond it both models' lags
+/// are far outside the band and the count is where an oscillating autocovariance happens
+/// to cross zero (three runs at several supply pressures with a pressure-dependent
+/// friction: the right candidate's mean r^2 31 times lower, yet 0.00 of its lags inside
+/// against the baseline's 0.17, with mean r^2 some 10^5 times white noise's).
+const NEAR_WHITE: f64 = 10.0;
 
 fn check(criteria: &Criteria, baseline: &Score, c: &Score) -> (bool, String) {
     let improvement = improvement(baseline.validation_rmse, c.validation_rmse);
@@ -246,9 +250,8 @@ fn check(criteria: &Criteria, baseline: &Score, c: &Score) -> (bool, String) {
         ));
     }
     let one_lag = 1.0 / criteria.whiteness_lags.max(1) as f64;
-    let fewer_inside = c.whiteness + one_lag < baseline.whiteness - 1e-12
-        && c.mean_square_autocorrelation * COLOURED_POWER_DROP
-            > baseline.mean_square_autocorrelation;
+    let near_white = c.mean_square_autocorrelation <= NEAR_WHITE * c.white_mean_square;
+    let fewer_inside = near_white && c.whiteness + one_lag < baseline.whiteness - 1e-12;
     if criteria.require_whiter_residual
         && (fewer_inside || c.mean_square_autocorrelation >= baseline.mean_square_autocorrelation)
     {
@@ -287,12 +290,14 @@ pub fn improvement(before: f64, after: f64) -> f64 {
 mod tests {
     use super::*;
 
+    /// A score of a validation window of 1000 samples.
     fn score(rmse: f64, bic: f64, white: f64, ms: f64) -> Score {
         Score {
             validation_rmse: rmse,
             bic,
             whiteness: white,
             mean_square_autocorrelation: ms,
+            white_mean_square: 1e-3,
         }
     }
 
@@ -329,24 +334,25 @@ mod tests {
     }
 
     #[test]
-    fn one_lag_fewer_inside_the_band_does_not_outweigh_a_much_whiter_residual() {
+    fn a_nearly_white_residual_may_have_one_lag_fewer_inside_the_band_not_two() {
         let criteria = Criteria::default();
         let lag = 1.0 / criteria.whiteness_lags as f64;
-        let baseline = score(1.0, 100.0, 2.0 * lag, 800.0);
-        let one_fewer = score(0.3, 10.0, lag, 7.0);
+        // Mean r_k^2 of 5e-3: five times white noise's 1/N.
+        let baseline = score(1.0, 100.0, 0.9, 8e-3);
+        let one_fewer = score(0.3, 10.0, 0.9 - lag, 5e-3);
         assert_eq!(decide(&criteria, &baseline, &[one_fewer]).0, Some(0));
-        let two_fewer = score(0.3, 10.0, 0.0, 200.0);
+        let two_fewer = score(0.3, 10.0, 0.9 - 2.0 * lag, 5e-3);
         assert_eq!(decide(&criteria, &baseline, &[two_fewer]).0, None);
     }
 
     #[test]
-    fn a_tenfold_drop_of_the_coloured_power_is_whiter_whatever_the_lag_count() {
+    fn far_from_white_the_lag_count_does_not_decide_only_the_coloured_power() {
         let criteria = Criteria::default();
         let baseline = score(1.0, 100.0, 0.17, 1832.0);
         let none_inside = score(0.45, 10.0, 0.0, 58.0);
         assert_eq!(decide(&criteria, &baseline, &[none_inside]).0, Some(0));
-        let ninefold = score(0.45, 10.0, 0.0, 1832.0 / 9.0);
-        assert_eq!(decide(&criteria, &baseline, &[ninefold]).0, None);
+        let more_coloured = score(0.45, 10.0, 0.5, 1900.0);
+        assert_eq!(decide(&criteria, &baseline, &[more_coloured]).0, None);
     }
 
     #[test]

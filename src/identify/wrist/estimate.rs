@@ -114,6 +114,7 @@ mod tests {
             bic,
             whiteness: 0.5,
             mean_square_autocorrelation: 0.1,
+            white_mean_square: 1e-3,
         }
     }
 

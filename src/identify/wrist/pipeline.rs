@@ -1061,8 +1061,8 @@ pub fn identify_records(
     method.push(
         "decision: validation RMSE = mean over columns of RMSE / noise level; 'whiter' = \
          the residual's autocovariance at lags 1..=L in units of the noise variance has a \
-         lower mean square and no more than one lag fewer inside the 99 % band of white \
-         noise, or a mean square ten times lower"
+         lower mean square and, where it is nearly white (mean square within 10 x white \
+         noise's 1/N), no more than one lag fewer inside the 99 % band of white noise"
             .to_string(),
     );
     if !pressures {
@@ -1389,7 +1389,7 @@ pub fn score_of(s: &Scored, noise: &[f64], lags: usize) -> Score {
         rms.iter().zip(noise).map(|((_, e), n)| e / n).sum::<f64>() / rms.len().max(1) as f64;
     let (_, _, acf) = whiteness(&s.validation, lags);
     let columns = noise.len().max(1) as f64;
-    let (mut inside, mut coloured) = (0.0, 0.0);
+    let (mut inside, mut coloured, mut white) = (0.0, 0.0, 0.0);
     for ((name, r), sigma) in s
         .validation
         .columns
@@ -1406,6 +1406,7 @@ pub fn score_of(s: &Scored, noise: &[f64], lags: usize) -> Score {
         let count = tail.len().max(1) as f64;
         inside += tail.iter().filter(|rk| (*rk * scale).abs() <= band).count() as f64 / count;
         coloured += tail.iter().map(|rk| (rk * scale).powi(2)).sum::<f64>() / count;
+        white += 1.0 / n;
     }
     let n: usize = s.fit.residuals.iter().map(Vec::len).sum();
     Score {
@@ -1413,5 +1414,6 @@ pub fn score_of(s: &Scored, noise: &[f64], lags: usize) -> Score {
         bic: fit::bic(s.fit_sum_of_squares, n, s.fitted_count),
         whiteness: inside / columns,
         mean_square_autocorrelation: coloured / columns,
+        white_mean_square: white / columns,
     }
 }
