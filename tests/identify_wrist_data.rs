@@ -145,28 +145,13 @@ fn wall_heat_transfer_is_named_as_heat_transfer_with_pressures_on_two_axes() {
     assert_found(&Case::new(Some(TrueEffect::WallHeatTransfer), 2, true, 203));
 }
 
-/// A pressure regulator feeding both axes through a finite supply volume, with pressures:
-/// the chamber pressures sag as with a leak to the atmosphere, and the record does not say
-/// which (the leak validated 53 %, the supply 49.5 % lower). The answer must not be the
-/// leak: either the supply, or no effect with both named as not distinguishable.
+/// A regulator that cannot meet the demand of two axes (fully open through the record, its
+/// outlet floating with the demand), with pressures: the supply pressure is no rig's
+/// measurement, so each validation prediction takes it over from the data before it
+/// (`shooting.rs`); it is named, not the external leak that also lowers the chambers.
 #[test]
-fn regulator_sag_on_two_axes_is_never_named_as_another_effect() {
-    let case = Case::new(Some(TrueEffect::RegulatorSupply), 2, true, 200);
-    let (report, _, _) = identify(&case);
-    let named = report["effect"].as_str();
-    assert!(
-        named.is_none() || named == Some("supply_dynamics"),
-        "named {named:?}"
-    );
-    if named.is_none() {
-        let rivals: Vec<&str> = report["confidence"]["not_distinguishable"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .filter_map(|v| v.as_str())
-            .collect();
-        assert!(rivals.contains(&"supply_dynamics"), "{rivals:?}");
-    }
+fn regulator_sag_is_named_as_supply_dynamics_with_pressures_on_two_axes() {
+    assert_found(&Case::new(Some(TrueEffect::RegulatorSupply), 2, true, 200));
 }
 
 /// A 15 degree tilt plus a hose spring on both axes, with pressures: the calibration alone

@@ -12,7 +12,8 @@
 //! transitions under way, and the effects' own states start at their equilibrium with the
 //! measured ones (sensor reading at x, line pressures at the chamber's, spools at their
 //! valve's state). The supply pressure and the chamber temperatures, which no rig measures,
-//! are carried over from the end of the previous prediction (Ps and Ts at the first).
+//! are carried over from the end of the previous prediction (Ps and Ts at the record's
+//! first), also into a window that starts later in the record.
 
 use super::equation_error::AxisSignals;
 use super::smoothing::local_quadratic;
@@ -185,8 +186,9 @@ fn axis_signals(record: &Record, i: usize) -> Option<(AxisSignals, bool)> {
 /// pressures restart from them; on a position-only axis x and v restart from the smoothed
 /// position and the chamber pressures (and every other unmeasured state) run on from the
 /// previous prediction, from the rig's initial pressures at the first: the model is the
-/// observer of what the rig does not measure. `None` when no axis has its position or the
-/// window is shorter than one horizon.
+/// observer of what the rig does not measure. The predictions run from the record's start
+/// (on the window's restart grid), only the window's samples are scored. `None` when no
+/// axis has its position or the window is shorter than one horizon.
 pub fn predict(
     record: &Record,
     params: &WristParams,
@@ -246,7 +248,14 @@ pub fn predict(
     };
     let inputs = record.input_table();
     let mut carried: Option<Vec<f64>> = None;
-    let mut start = first;
+    // The predictions run from the record's start, so that the states no rig measures
+    // (the supply pressure, the chamber temperatures) reach the window carried over from
+    // the data before it, as they would on the rig; only the window's samples are scored.
+    // Started at the window instead, the validation window's first predictions ran from
+    // Ps: a supply that sags by 0.9 bar on the synthetic regulator record took ~0.1 s of
+    // the 1.2 s window to sag again, for the supply candidate alone. The restarts fall
+    // where they would with the window alone (one at its first sample).
+    let mut start = first - horizon * ((first - h) / horizon);
     while start + horizon < last {
         let t0 = times[start];
         let begin = |offsets: &[f64]| {
@@ -275,7 +284,7 @@ pub fn predict(
             params,
         );
         let mut sim = begin(&offsets);
-        out.segment_starts.push(out.samples.len());
+        let mut scored = false;
         for (k, &t) in times
             .iter()
             .enumerate()
@@ -283,6 +292,13 @@ pub fn predict(
             .skip(start + 1)
         {
             sim.advance_to(t, &inputs);
+            if k < first {
+                continue;
+            }
+            if !scored {
+                out.segment_starts.push(out.samples.len());
+                scored = true;
+            }
             let o = sim.outputs(&inputs.at(t));
             out.samples.push(k);
             let mut c = 0;
