@@ -8,6 +8,8 @@
 //! not the candidate's linear one give `pressure_dependent_friction`; bad files give an error
 //! naming the line, a non-zero exit and no report.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -22,13 +24,7 @@ fn data(name: &str) -> PathBuf {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "wrist-identify-friction-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch("wrist-identify-friction", name)
 }
 
 fn identify(files: &[PathBuf], report: &Path, plots: Option<&Path>) -> Output {

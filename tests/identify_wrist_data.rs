@@ -11,25 +11,14 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 use std::time::Instant;
 
 use common::rig_generator::{write_case, Case, TrueEffect};
+use common::wrist;
 use serde_json::Value;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("wrist-identify-data-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn wrist(args: &[&std::ffi::OsStr]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wrist"))
-        .args(args)
-        .output()
-        .expect("runs")
+    common::scratch("wrist-identify-data", name)
 }
 
 /// Runs `wrist identify` on `case`; returns the report, the elapsed time and the paths of

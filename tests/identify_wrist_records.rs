@@ -12,29 +12,16 @@
 mod common;
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use common::rig_generator::{generate_csv_with, true_baseline, truth, Case, TrueEffect};
+use common::wrist;
 use serde_json::Value;
 
 /// kgf/cm^2 in Pa (Table 1's unit).
 const KGF_PER_CM2: f64 = 98_066.5;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!(
-        "wrist-identify-records-{}-{name}",
-        std::process::id()
-    ));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn wrist(args: &[&std::ffi::OsStr]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_wrist"))
-        .args(args)
-        .output()
-        .expect("runs")
+    common::scratch("wrist-identify-records", name)
 }
 
 /// Writes one run of `effect` per supply pressure (kgf/cm^2, absolute) with its rig TOML
@@ -88,16 +75,14 @@ fn validation(summary: &Value, c: &str) -> f64 {
     summary["validation_rmse"][c].as_f64().unwrap()
 }
 
-#[test]
-fn pressure_dependent_friction_is_named_across_three_supply_pressures() {
-    let dir = scratch("friction");
-    let data = runs(
-        &dir,
-        Some(TrueEffect::NonlinearPressureFriction),
-        1,
-        true,
-        &[3.0, 4.5, 6.0],
-    );
+/// Runs of the generator's pressure-dependent friction at 3, 4.5 and 6 kgf/cm^2, identified
+/// together: the effect is named with a validation error of `x.position` at least 30 %
+/// below the calibrated baseline's. Returns the report and the `--data`/`--config`
+/// arguments.
+fn assert_friction_named(axes: usize, pressures: bool) -> (Value, Vec<PathBuf>) {
+    let dir = scratch(&format!("friction-{axes}-{pressures}"));
+    let effect = Some(TrueEffect::NonlinearPressureFriction);
+    let data = runs(&dir, effect, axes, pressures, &[3.0, 4.5, 6.0]);
     let report = identify(&dir, &data);
     assert_eq!(report["effect"], "pressure_dependent_friction");
     let before = validation(&report["baseline"], "x.position");
@@ -106,6 +91,12 @@ fn pressure_dependent_friction_is_named_across_three_supply_pressures() {
         after <= 0.7 * before,
         "x.position validation RMSE {before:.3e} -> {after:.3e}"
     );
+    (report, data)
+}
+
+#[test]
+fn pressure_dependent_friction_is_named_across_three_supply_pressures() {
+    let (report, data) = assert_friction_named(1, true);
     // One window per record, in the records' order.
     assert_eq!(report["data"].as_array().unwrap().len(), 3);
     assert_eq!(report["validation_window"].as_array().unwrap().len(), 3);
@@ -157,42 +148,12 @@ fn mean_chamber_gauge(data: &[PathBuf]) -> f64 {
 
 #[test]
 fn pressure_dependent_friction_is_named_across_three_supply_pressures_on_two_axes() {
-    let dir = scratch("friction-xy");
-    let data = runs(
-        &dir,
-        Some(TrueEffect::NonlinearPressureFriction),
-        2,
-        true,
-        &[3.0, 4.5, 6.0],
-    );
-    let report = identify(&dir, &data);
-    assert_eq!(report["effect"], "pressure_dependent_friction");
-    let before = validation(&report["baseline"], "x.position");
-    let after = validation(&report["after"], "x.position");
-    assert!(
-        after <= 0.7 * before,
-        "x.position validation RMSE {before:.3e} -> {after:.3e}"
-    );
+    assert_friction_named(2, true);
 }
 
 #[test]
 fn pressure_dependent_friction_is_named_across_three_supply_pressures_from_position_only() {
-    let dir = scratch("friction-position");
-    let data = runs(
-        &dir,
-        Some(TrueEffect::NonlinearPressureFriction),
-        1,
-        false,
-        &[3.0, 4.5, 6.0],
-    );
-    let report = identify(&dir, &data);
-    assert_eq!(report["effect"], "pressure_dependent_friction");
-    let before = validation(&report["baseline"], "x.position");
-    let after = validation(&report["after"], "x.position");
-    assert!(
-        after <= 0.7 * before,
-        "x.position validation RMSE {before:.3e} -> {after:.3e}"
-    );
+    assert_friction_named(1, false);
 }
 
 #[test]
