@@ -158,9 +158,28 @@ fn tilt_and_spring_are_named_as_a_constant_load_with_pressures_on_two_axes() {
     );
 }
 
+/// A valve whose spool ramps and closes later at high pressure, one axis, with pressures:
+/// named; and the baseline's residual says where to look, as the report gives it: the
+/// chamber pressure residual's strongest spectral line is the carrier frequency (Table 1's
+/// 14 Hz on x: the valves switch once per carrier period), and it follows the valve
+/// states.
 #[test]
 fn ramped_valve_is_named_as_valve_dynamics_with_pressures_on_one_axis() {
-    assert_found(&Case::new(Some(TrueEffect::RampedValve), 1, true, 402));
+    let report = assert_found(&Case::new(Some(TrueEffect::RampedValve), 1, true, 402));
+    let carrier = vibratory_wrist::model::WristParams::default()
+        .x
+        .carrier_frequency;
+    let line = report["residual_spectrum"]["x.p1"][0]["frequency"]
+        .as_f64()
+        .unwrap();
+    assert!(
+        (line - carrier).abs() < 0.3,
+        "strongest x.p1 line {line} Hz"
+    );
+    let valve = report["residual_correlations"]["x.p1"]["x.valve1"]
+        .as_f64()
+        .unwrap();
+    assert!(valve.abs() > 0.3, "x.p1 residual vs x.valve1: {valve}");
 }
 
 /// The orifice leak on both axes, position only: named, with the x validation error at
@@ -289,7 +308,9 @@ fn null_two_axis_record_names_none_in_under_a_minute_and_its_calibration_simulat
         );
     }
     assert_eq!(report["candidates"].as_array().unwrap().len(), 9);
-    assert!(dir.join("plots/x.position_autocorrelation.png").exists());
+    for plot in ["autocorrelation", "residual_spectrum"] {
+        assert!(dir.join(format!("plots/x.position_{plot}.png")).exists());
+    }
     let calibrated = dir.join("calibrated.toml");
     let out = dir.join("sim.csv");
     let run = wrist(&[

@@ -842,6 +842,7 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
             correlations(&samples, &baseline.residual),
         )]
         .into(),
+        residual_spectrum: Default::default(),
         candidates,
         criteria: options.criteria.clone(),
         effect: accepted.map(|i| Effect::ALL[i].name().to_string()),

@@ -139,6 +139,14 @@ pub struct Confidence {
     pub not_distinguishable: Vec<String>,
 }
 
+/// One line of a residual's spectrum: its frequency (Hz) and its share of the residual's
+/// power.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SpectralLine {
+    pub frequency: f64,
+    pub share: f64,
+}
+
 /// The whole report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Report {
@@ -157,6 +165,10 @@ pub struct Report {
     /// Correlation of the baseline's validation-and-fit residual with candidate signals
     /// (pressure, velocity, position, direction, ...), per column.
     pub residual_correlations: BTreeMap<String, Values>,
+    /// The strongest lines of the baseline's fit-window residual spectrum, per column
+    /// (wrist records; absent for the friction rig).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub residual_spectrum: BTreeMap<String, Vec<SpectralLine>>,
     pub candidates: Vec<Candidate>,
     pub criteria: Criteria,
     /// The accepted effect, or `null` when none earns its place.

@@ -47,5 +47,6 @@ pub mod pipeline;
 pub mod records;
 pub mod regression;
 pub mod shooting;
+pub mod signals;
 pub mod smoothing;
 pub mod valves;

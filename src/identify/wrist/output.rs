@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use super::pipeline::{rmse, score_of, whiteness, Identification, Scored};
 use crate::identify::report::{
-    improvement, Candidate, Confidence, DataSource, ModelSummary, Report, Values, Window,
+    improvement, Candidate, Confidence, DataSource, ModelSummary, Report, SpectralLine, Values,
+    Window,
 };
 use crate::identify::residual;
 use crate::io::{FileError, Location};
@@ -99,6 +100,7 @@ impl Identification {
             method: self.method.clone(),
             baseline: summary(&self.baseline, lags),
             residual_correlations: correlations(self),
+            residual_spectrum: spectrum(self),
             candidates,
             criteria: super::pipeline::criteria_for(
                 &crate::identify::report::Criteria {
@@ -180,9 +182,40 @@ fn correlations(id: &Identification) -> BTreeMap<String, Values> {
             "samples since restart".to_string(),
             residual::correlation(&p.residuals[c], &steps),
         );
+        for (signal, series) in &id.signals {
+            let at: Vec<f64> = p.samples.iter().map(|&k| series[k]).collect();
+            values.insert(signal.clone(), residual::correlation(&p.residuals[c], &at));
+        }
         out.insert(name.clone(), values);
     }
     out
+}
+
+/// The median sampling interval of the records, s.
+fn sampling_interval(times: &[f64]) -> f64 {
+    let mut d: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
+    d.sort_by(f64::total_cmp);
+    d.get(d.len() / 2).copied().unwrap_or(f64::NAN)
+}
+
+/// The three strongest lines of the baseline's fit-window residual, per column.
+fn spectrum(id: &Identification) -> BTreeMap<String, Vec<SpectralLine>> {
+    let dt = sampling_interval(&id.times);
+    let p = &id.baseline.fit;
+    p.columns
+        .iter()
+        .zip(&p.residuals)
+        .map(|(name, r)| {
+            let lines = super::signals::strongest_lines(r, dt, 3)
+                .into_iter()
+                .map(|l| SpectralLine {
+                    frequency: l.frequency,
+                    share: l.share,
+                })
+                .collect();
+            (name.clone(), lines)
+        })
+        .collect()
 }
 
 fn confidence(id: &Identification, chosen: f64, runner_up: Option<&Candidate>) -> String {
@@ -333,6 +366,39 @@ pub fn write_plots(dir: &Path, id: &Identification) -> Result<Vec<PathBuf>, File
             ],
         )?;
         paths.push(path);
+        let dt = sampling_interval(&id.times);
+        let power = |p: &super::shooting::Prediction| -> Vec<(f64, f64)> {
+            residual::periodogram(&p.residuals[c], dt, super::signals::SPECTRUM_BINS)
+        };
+        let path = dir.join(format!("{column}_residual_spectrum.png"));
+        lines(
+            &path,
+            &format!("{column}: fit-window residual spectrum before and after ({effect})"),
+            "frequency (Hz)",
+            &format!("power density ({}^2/Hz)", column_unit(column)),
+            &[
+                Series {
+                    label: "baseline",
+                    points: power(&id.baseline.fit),
+                    color: PALETTE[1],
+                },
+                Series {
+                    label: "extended",
+                    points: power(&after.fit),
+                    color: PALETTE[2],
+                },
+            ],
+        )?;
+        paths.push(path);
     }
     Ok(paths)
+}
+
+/// The SI unit of a measured column.
+fn column_unit(column: &str) -> &'static str {
+    if column.ends_with("position") {
+        "m"
+    } else {
+        "Pa"
+    }
 }

@@ -165,6 +165,9 @@ pub struct Identification {
     pub not_distinguishable: Vec<&'static str>,
     pub ranks: Vec<usize>,
     pub method: Vec<String>,
+    /// The signals the residual is compared with, on the joined sample numbering
+    /// (`signals.rs`).
+    pub signals: Vec<(String, Vec<f64>)>,
 }
 
 /// The parameters `names` (FMU names) of `base` set to `values`.
@@ -1103,6 +1106,11 @@ pub fn identify_records(
         not_distinguishable,
         ranks: fitted_ranks,
         method,
+        signals: super::signals::of_records(
+            records,
+            options.shooting.half_window,
+            options.shooting.comparator_grid,
+        ),
     })
 }
 
