@@ -100,7 +100,27 @@ fn all(root: &Path) -> Result<(), String> {
     let wrist = wrist.to_str().expect("utf-8 path");
     run(root, wrist, &["sweep", "--output-dir", "out"])?;
     run(root, wrist, &["phase", "--output-dir", "out"])?;
+    identify_friction_rig(root, wrist)?;
     eprintln!("build-tools: results in {}", out.display());
+    Ok(())
+}
+
+/// `wrist identify` on the real friction-rig data of both seal types (tests/data/
+/// zillen-friction, CC0) into out/identify/<seal>/: report and plots.
+fn identify_friction_rig(root: &Path, wrist: &str) -> Result<(), String> {
+    for seal in ["NAPN", "O-ring"] {
+        let dir = format!("out/identify/{seal}");
+        std::fs::create_dir_all(root.join(&dir)).map_err(|e| format!("{dir}: {e}"))?;
+        let files: Vec<String> = [1, 3, 5, 7]
+            .iter()
+            .map(|bar| format!("tests/data/zillen-friction/{seal}_{bar}bar.csv"))
+            .collect();
+        let report = format!("{dir}/report.json");
+        let mut args = vec!["identify", "--friction-rig"];
+        args.extend(files.iter().map(String::as_str));
+        args.extend(["--bore", "0.025", "--report", &report, "--plots", &dir]);
+        run(root, wrist, &args)?;
+    }
     Ok(())
 }
 
