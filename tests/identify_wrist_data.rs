@@ -64,17 +64,32 @@ fn validation(summary: &Value, c: &str) -> f64 {
     summary["validation_rmse"][c].as_f64().unwrap()
 }
 
-/// The named effect, and the validation error of `x.position` (the column every record
-/// has) at least 30 % below the calibrated baseline's.
+/// The named effect, and its validation error at least 30 % below the calibrated
+/// baseline's: the mean over the measured columns of each column's validation RMSE with the
+/// effect over the baseline's (with pressures an effect on the air shows mostly in them: an
+/// external leak lowers the chamber pressures' error by 90 %, the position's by 18 %), and no
+/// column more than 10 % worse.
 fn assert_found(case: &Case) -> Value {
     let (report, _, _) = identify(case);
     let want = case.effect.unwrap().candidate();
     assert_eq!(report["effect"], want, "{}", case.name);
-    let before = validation(&report["baseline"], "x.position");
-    let after = validation(&report["after"], "x.position");
+    let columns = report["baseline"]["validation_rmse"].as_object().unwrap();
+    let ratios: Vec<(String, f64)> = columns
+        .keys()
+        .map(|c| {
+            let r = validation(&report["after"], c) / validation(&report["baseline"], c);
+            (c.clone(), r)
+        })
+        .collect();
+    let mean = ratios.iter().map(|r| r.1).sum::<f64>() / ratios.len() as f64;
     assert!(
-        after <= 0.7 * before,
-        "{}: x.position validation RMSE {before:.3e} -> {after:.3e}",
+        mean <= 0.7,
+        "{}: validation RMSE after / before {ratios:?}",
+        case.name
+    );
+    assert!(
+        ratios.iter().all(|r| r.1 <= 1.1),
+        "{}: a column got worse: {ratios:?}",
         case.name
     );
     // The baseline was calibrated from the paper's values, not from the truth: its
@@ -156,6 +171,13 @@ fn tilt_and_spring_are_named_as_a_constant_load_with_pressures_on_two_axes() {
         after <= 0.7 * before,
         "y.position validation RMSE {before:.3e} -> {after:.3e}"
     );
+}
+
+/// A line of four segments between each valve and its chamber on both axes, with
+/// pressures: the candidate is one lumped lag and volume per line.
+#[test]
+fn segmented_line_is_named_as_tube_dynamics_with_pressures_on_two_axes() {
+    assert_found(&Case::new(Some(TrueEffect::SegmentedLine), 2, true, 204));
 }
 
 /// A valve whose spool ramps and closes later at high pressure, one axis, with pressures:

@@ -672,11 +672,7 @@ pub fn identify_records(
         let times = &record.times;
         let (t0, t1) = (times[0], times[times.len() - 1]);
         let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
-        let warm_up = if pressures {
-            0
-        } else {
-            index_at(times, t0 + OBSERVER_WARM_UP).min(split)
-        };
+        let warm_up = index_at(times, t0 + OBSERVER_WARM_UP).min(split);
         let part = Part {
             record,
             overrides,
