@@ -95,13 +95,19 @@ pub const CALIBRATION_EXTRAS: [(&str, f64, f64); 3] = [
 const BOUND_LOW: f64 = 0.5;
 const BOUND_HIGH: f64 = 2.0;
 
-/// Position only: the start of the record the fit window leaves out, s. There the chamber
-/// pressures are the observer's (`shooting.rs`), which starts from the rig's initial
-/// pressures, not the rig's: until it has forgotten them its restarts are wrong for every
-/// model alike. On the synthetic null record (tests/identify_wrist_data.rs) the first two
-/// 90 ms predictions were off by 700 and 160 um at the true parameters (15 um after), and
-/// as their squares were 95 % of the fit window's they set the calibration (friction and
-/// viscous coefficients at their bounds on every position-only record).
+/// The start of the record the fit window leaves out, s: its restarts are wrong for every
+/// model alike, and their squares would set the calibration.
+/// - Position only, the chamber pressures there are the observer's (`shooting.rs`), which
+///   starts from the rig's initial pressures, not the rig's: on the synthetic null record
+///   (tests/identify_wrist_data.rs) the first two 90 ms predictions were off by 700 and
+///   160 um at the true parameters (15 um after), 95 % of the fit window's squares
+///   (friction and viscous coefficients at their bounds on every position-only record).
+/// - With pressures, the start transient (the first step of the reference from rest) is
+///   where the restart velocity, smoothed over five samples, is furthest off: on the null
+///   record the predictions at the true parameters were 57 um rms over the first 0.3 s and
+///   8.6 um after it, and the calibration had put the x Coulomb friction at half the rig's,
+///   stiction and viscous at twice (truth: 1.12, 0.9 and 1.25 times); without the start it
+///   gives 4.20, 2.29 and 88.9 for the truth's 4.06, 2.38 and 91.9 (3 % friction drift).
 pub const OBSERVER_WARM_UP: f64 = 0.3;
 
 /// Forward-difference step of the fits, in units of each parameter's magnitude.
@@ -751,10 +757,12 @@ pub fn identify_records(
                 .join(", ")
         ),
         if pressures {
-            "pressures measured: valves reconstructed from position, reference and carrier; \
-             baseline start from the equation error of eq. (9), then Levenberg-Marquardt on \
-             the multiple-shooting error"
-                .to_string()
+            format!(
+                "pressures measured: valves reconstructed from position, reference and \
+                 carrier; baseline start from the equation error of eq. (9), then \
+                 Levenberg-Marquardt on the multiple-shooting error; the first \
+                 {OBSERVER_WARM_UP} s (the start transient) is left out of the fit window"
+            )
         } else {
             format!(
                 "position only: chamber pressures carried over by the model between restarts \
