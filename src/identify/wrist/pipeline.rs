@@ -453,6 +453,88 @@ fn equation_error_start(
     Some(start)
 }
 
+/// Each record's part of the identification (`records.rs`): its settings beyond the first
+/// record's (none of them a parameter the identification fits), its fit window (its first
+/// `fit_fraction`, less the first [`OBSERVER_WARM_UP`]) and validation window (the rest),
+/// each long enough for one prediction. `rigs`: the records' settings with their initial
+/// pressures.
+fn parts<'a>(
+    records: &[(&'a Record, WristParams)],
+    rigs: &[(WristParams, Vec<String>)],
+    options: &Options,
+    pressures: bool,
+) -> Result<Vec<Part<'a>>, String> {
+    let rig = &rigs[0].0;
+    let mut parts = Vec::new();
+    let mut offset = 0;
+    for (k, ((record, _), (own, _))) in records.iter().zip(rigs).enumerate() {
+        let overrides = super::records::overrides(rig, own);
+        if let Some((name, _)) = overrides.iter().find(|o| is_fitted(&o.0)) {
+            return Err(format!(
+                "record {}: its rig settings give {name} another value than record 1's; \
+                 identify fits {name}, so every record must start from the same value",
+                k + 1
+            ));
+        }
+        let times = &record.times;
+        let (t0, t1) = (times[0], times[times.len() - 1]);
+        let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
+        let warm_up = index_at(times, t0 + OBSERVER_WARM_UP).min(split);
+        let part = Part {
+            record,
+            overrides,
+            fit: warm_up..split,
+            validation: split..times.len(),
+            offset,
+        };
+        let long_enough = [part.fit.clone(), part.validation.clone()].iter().all(|w| {
+            predict(
+                record,
+                &part.params(rig),
+                crate::solver::SolverSettings::default(),
+                &options.shooting,
+                w.clone(),
+            )
+            .is_some()
+        });
+        if !long_enough {
+            return Err(format!(
+                "{}the record is too short: {} samples, both the fit ({:.0} %) and the \
+                 validation window need more than {} samples",
+                if records.len() > 1 {
+                    format!("record {}: ", k + 1)
+                } else {
+                    String::new()
+                },
+                times.len(),
+                100.0 * options.fit_fraction,
+                options.shooting.horizon_for(pressures) + 2 * options.shooting.half_window + 1
+            ));
+        }
+        offset += times.len();
+        parts.push(part);
+    }
+    Ok(parts)
+}
+
+/// An error unless every record measures the columns of the first.
+fn same_columns(records: &[(&Record, WristParams)]) -> Result<(), String> {
+    let first = records[0].0;
+    let measured_names = |r: &Record| r.measured.iter().map(|c| c.0.clone()).collect::<Vec<_>>();
+    for (k, (r, _)) in records.iter().enumerate().skip(1) {
+        if measured_names(r) != measured_names(first) {
+            return Err(format!(
+                "record {}: measures {:?}, record 1 {:?}; records identified together \
+                 must measure the same columns",
+                k + 1,
+                measured_names(r),
+                measured_names(first)
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// The element-wise mean of the starts.
 fn mean_start(starts: impl Iterator<Item = Vec<f64>>) -> Option<Vec<f64>> {
     let starts: Vec<Vec<f64>> = starts.collect();
@@ -646,73 +728,14 @@ pub fn identify_records(
              identification compares the model's sensor position with it"
             .to_string());
     }
-    let measured_names = |r: &Record| r.measured.iter().map(|c| c.0.clone()).collect::<Vec<_>>();
-    for (k, (r, _)) in records.iter().enumerate().skip(1) {
-        if measured_names(r) != measured_names(first) {
-            return Err(format!(
-                "record {}: measures {:?}, record 1 {:?}; records identified together \
-                 must measure the same columns",
-                k + 1,
-                measured_names(r),
-                measured_names(first)
-            ));
-        }
-    }
+    same_columns(records)?;
     // The initial pressures from the data where measured (`initial_pressures.rs`).
     let rigs: Vec<(WristParams, Vec<String>)> = records
         .iter()
         .map(|(r, rig)| super::initial_pressures::from_record(r, rig))
         .collect();
     let rig = &rigs[0].0;
-    let mut parts = Vec::new();
-    let mut offset = 0;
-    for (k, ((record, _), (own, _))) in records.iter().zip(&rigs).enumerate() {
-        let overrides = super::records::overrides(rig, own);
-        if let Some((name, _)) = overrides.iter().find(|o| is_fitted(&o.0)) {
-            return Err(format!(
-                "record {}: its rig settings give {name} another value than record 1's; \
-                 identify fits {name}, so every record must start from the same value",
-                k + 1
-            ));
-        }
-        let times = &record.times;
-        let (t0, t1) = (times[0], times[times.len() - 1]);
-        let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
-        let warm_up = index_at(times, t0 + OBSERVER_WARM_UP).min(split);
-        let part = Part {
-            record,
-            overrides,
-            fit: warm_up..split,
-            validation: split..times.len(),
-            offset,
-        };
-        let long_enough = [part.fit.clone(), part.validation.clone()].iter().all(|w| {
-            predict(
-                record,
-                &part.params(rig),
-                crate::solver::SolverSettings::default(),
-                &options.shooting,
-                w.clone(),
-            )
-            .is_some()
-        });
-        if !long_enough {
-            return Err(format!(
-                "{}the record is too short: {} samples, both the fit ({:.0} %) and the \
-                 validation window need more than {} samples",
-                if records.len() > 1 {
-                    format!("record {}: ", k + 1)
-                } else {
-                    String::new()
-                },
-                times.len(),
-                100.0 * options.fit_fraction,
-                options.shooting.horizon_for(pressures) + 2 * options.shooting.half_window + 1
-            ));
-        }
-        offset += times.len();
-        parts.push(part);
-    }
+    let parts = parts(records, &rigs, options, pressures)?;
     let all: Vec<&Record> = records.iter().map(|r| r.0).collect();
     let times = super::records::joined_times(&all);
     let mut problem = Problem {
