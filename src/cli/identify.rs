@@ -124,8 +124,8 @@ fn wrist_data(args: &Args) -> Result<(), String> {
             "Calibrated by `wrist identify --data {}` on the fit window [{:.3}, {:.3}] s{}; \
              effect: {}.",
             names.join(" --data "),
-            id.fit_window[0],
-            id.fit_window[1],
+            id.windows[0][0][0],
+            id.windows[0][0][1],
             if names.len() > 1 {
                 " of the first record, with the first record's settings"
             } else {

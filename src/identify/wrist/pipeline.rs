@@ -155,9 +155,6 @@ pub struct Identification {
     pub columns: Vec<String>,
     /// Noise level estimated per column (SI).
     pub noise: Vec<f64>,
-    /// The first record's fit and validation windows, s.
-    pub fit_window: [f64; 2],
-    pub validation_window: [f64; 2],
     /// Every record's fit and validation windows, in its own time, s.
     pub windows: Vec<[[f64; 2]; 2]>,
     pub pressures: bool,
@@ -606,8 +603,8 @@ fn candidate_starts(
             .range
     };
     let first = &parts[0];
+    let (record, fit_end, params) = (first.record, first.fit.end, &first.params(shared));
     for (i, prefix) in AXIS_NAMES.iter().enumerate() {
-        let (record, fit_end, params) = (first.record, first.fit.end, &first.params(shared));
         let Some(signals) = fit_part(record, i, fit_end) else {
             continue;
         };
@@ -746,10 +743,10 @@ pub fn identify_records(
         bounds: Vec::new(),
         pressures,
     };
-    let columns = problem
+    let at_rig = problem
         .predict(rig, false)
-        .ok_or("the records' predictions do not join")?
-        .columns;
+        .ok_or("the records' predictions do not join")?;
+    let columns = at_rig.columns;
     // Each column's noise level from all records joined (one jump per record boundary
     // among thousands of samples: the median of the differences does not see it).
     let noise: Vec<f64> = columns
@@ -763,9 +760,7 @@ pub fn identify_records(
         })
         .collect();
     problem.noise = noise.clone();
-    problem.n_fit = problem
-        .predict(rig, false)
-        .map_or(0, |p| p.residuals.iter().map(Vec::len).sum());
+    problem.n_fit = at_rig.residuals.iter().map(Vec::len).sum();
     let mut method = vec![
         format!(
             "multiple shooting: restart from the measured state every {} samples, prediction \
@@ -1122,8 +1117,6 @@ pub fn identify_records(
         times,
         columns,
         noise,
-        fit_window: windows[0][0],
-        validation_window: windows[0][1],
         windows,
         pressures,
         baseline,
