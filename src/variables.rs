@@ -596,6 +596,20 @@ fn later_axis_parameters() -> Vec<AxisParameter> {
         0.0,
         1e-4,
         "effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)"
+    ),
+    axis_parameter!(
+        external_leakage_1,
+        "kg/(s.Pa)",
+        0.0,
+        1e-8,
+        "effect external_leakage, one-chamber form: laminar conductance of chamber 1 alone to the atmosphere (0: sealed)"
+    ),
+    axis_parameter!(
+        external_leakage_2,
+        "kg/(s.Pa)",
+        0.0,
+        1e-8,
+        "effect external_leakage, one-chamber form: laminar conductance of chamber 2 alone to the atmosphere (0: sealed)"
     )]
 }
 

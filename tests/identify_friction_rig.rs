@@ -121,6 +121,7 @@ fn check_seal(seal: &str) {
         report["validation_window"]["runs"],
         serde_json::json!([8, 9, 10])
     );
+    check_two_effects(seal, &report);
     let accepted: Vec<&Value> = report["candidates"]
         .as_array()
         .unwrap()
@@ -139,6 +140,55 @@ fn check_seal(seal: &str) {
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("validation RMSE"), "{stdout}");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The real seals carry two corrections to the bore-area model at once (issue: an ordinary
+/// least-squares check with a Coulomb + viscous law cut the validation error by 37 % / 10 %
+/// (NAPN) and 20 % / 24 % (O-ring) with either alone and by 63 % / 50 % with both): the
+/// forward selection must hold both, each step significant against the one before, and
+/// together clearly lower than the better one alone.
+fn check_two_effects(seal: &str, report: &Value) {
+    let effects = report["effects"].as_array().expect("an effects list");
+    let names: Vec<&str> = effects
+        .iter()
+        .map(|e| e["effect"].as_str().unwrap())
+        .collect();
+    assert!(
+        names.contains(&"pressure_dependent_friction") && names.contains(&"effective_area"),
+        "{seal}: effects {names:?}"
+    );
+    assert_eq!(report["effect"], effects[0]["effect"], "{seal}");
+    let before = friction_rmse(&report["baseline"], "validation_rmse");
+    let alone = |name: &str| -> f64 {
+        let c = report["candidates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["effect"] == name)
+            .unwrap();
+        friction_rmse(c, "validation_rmse")
+    };
+    let together = friction_rmse(&report["after"], "validation_rmse");
+    let last = effects.last().unwrap()["validation_rmse"]["friction"]
+        .as_f64()
+        .unwrap();
+    assert!((last - together).abs() < 1e-9 * before, "{seal}");
+    let best_alone = alone("pressure_dependent_friction").min(alone("effective_area"));
+    eprintln!(
+        "{seal}: validation RMSE {before:.3} N; pressure_dependent_friction alone {:.3}, \
+         effective_area alone {:.3}, together {together:.3}",
+        alone("pressure_dependent_friction"),
+        alone("effective_area")
+    );
+    assert!(
+        together <= 0.8 * best_alone && together <= 0.6 * before,
+        "{seal}: {before} -> alone {best_alone} -> together {together}"
+    );
+    for e in effects {
+        let evidence = &e["evidence"];
+        assert!(evidence["p_lower"].as_f64().unwrap() < 0.01, "{seal}: {e}");
+        assert!(evidence["blocks"].as_u64().unwrap() >= 8, "{seal}: {e}");
+    }
 }
 
 #[test]
@@ -310,6 +360,40 @@ fn friction_growing_with_pressure_by_a_power_law_is_traced() {
     let before = friction_rmse(&report["baseline"], "validation_rmse");
     let after = friction_rmse(&report["after"], "validation_rmse");
     assert!(after <= 0.8 * before, "{before} -> {after}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn friction_growing_with_pressure_and_an_area_offset_are_both_traced() {
+    // Friction growing as p^0.6 and a force offset of 1e-5 m^2 times p in either direction
+    // of motion (the seal's effective area is not the bore's): the forward selection must
+    // name both, and no third.
+    let (dir, files) = synthetic_set("two", |v, p, _t| {
+        let bar = p.max(0.0) * 1e-5;
+        fig4(v, 2.0 + 2.5 * bar.powf(0.6), 1.0 + 0.8 * bar.powf(0.6)) + 1e-5 * p
+    });
+    let report_path = dir.join("report.json");
+    let out = identify(&files, &report_path, None);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report = read_report(&report_path);
+    let names: Vec<&str> = report["effects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["effect"].as_str().unwrap())
+        .collect();
+    let mut sorted = names.clone();
+    sorted.sort();
+    assert_eq!(
+        sorted,
+        ["effective_area", "pressure_dependent_friction"],
+        "{}",
+        report["confidence"]
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

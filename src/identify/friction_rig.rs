@@ -34,9 +34,10 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
+use super::evidence::{Evidence, Rule};
 use super::fit::{self, Parameter};
 use super::report::{
-    self, Candidate, Confidence, Criteria, DataSource, ModelSummary, Report, Score, Values, Window,
+    Candidate, Confidence, Criteria, DataSource, EffectStep, ModelSummary, Report, Values, Window,
 };
 use super::residual;
 use crate::io::{FileError, Location};
@@ -355,6 +356,17 @@ impl Effect {
         }
     }
 
+    /// The form of the effect this candidate takes (the report's `form`).
+    pub fn form(self) -> &'static str {
+        match self {
+            Effect::PressureDependentFriction => "linear",
+            Effect::ConstantLoad => "constant",
+            Effect::EffectiveArea => "linear",
+            Effect::PositionDependentFriction => "linear",
+            Effect::SpringLoad => "linear",
+        }
+    }
+
     pub fn description(self) -> &'static str {
         match self {
             Effect::PressureDependentFriction => {
@@ -401,24 +413,26 @@ fn baseline_parameters() -> Vec<Parameter> {
 }
 
 /// Model of `Fr = F - p A` for one sample: Fig. 4 (sign of v times the magnitude) + B v
-/// (eq. 9), with the effect's terms. `theta` holds the baseline parameters then the
-/// effect's.
-fn predict(effect: Option<Effect>, theta: &[f64], s: &Sample, mid_position: f64) -> f64 {
+/// (eq. 9), with the terms of every effect in `effects`. `theta` holds the baseline
+/// parameters, then each effect's in the order of `effects`.
+fn predict(effects: &[Effect], theta: &[f64], s: &Sample, mid_position: f64) -> f64 {
     let mut coulomb = theta[0];
     let mut stiction = theta[1];
     let mut offset = 0.0;
-    match effect {
-        None => {}
-        Some(Effect::PressureDependentFriction) => {
-            coulomb += theta[5] * s.pressure;
-            stiction += theta[6] * s.pressure;
+    let mut k = baseline_parameters().len();
+    for effect in effects {
+        let own = &theta[k..];
+        match effect {
+            Effect::PressureDependentFriction => {
+                coulomb += own[0] * s.pressure;
+                stiction += own[1] * s.pressure;
+            }
+            Effect::ConstantLoad => offset += own[0],
+            Effect::EffectiveArea => offset += own[0] * s.pressure,
+            Effect::PositionDependentFriction => coulomb += own[0] * (s.position - mid_position),
+            Effect::SpringLoad => offset += own[0] * (s.position - mid_position),
         }
-        Some(Effect::ConstantLoad) => offset = theta[5],
-        Some(Effect::EffectiveArea) => offset = theta[5] * s.pressure,
-        Some(Effect::PositionDependentFriction) => {
-            coulomb += theta[5] * (s.position - mid_position)
-        }
-        Some(Effect::SpringLoad) => offset = theta[5] * (s.position - mid_position),
+        k += effect.parameters().len();
     }
     let law = FrictionLaw {
         coulomb,
@@ -431,7 +445,7 @@ fn predict(effect: Option<Effect>, theta: &[f64], s: &Sample, mid_position: f64)
 
 /// A fitted model's prediction of `Fr` for a sample.
 pub fn prediction(model: &Fitted, s: &Sample, mid_position: f64) -> f64 {
-    predict(model.effect, &model.params, s, mid_position)
+    predict(&model.effects, &model.params, s, mid_position)
 }
 
 /// Options of the analysis.
@@ -447,7 +461,8 @@ pub struct Options {
 /// A fitted model with its residuals on every sample.
 #[derive(Debug, Clone)]
 pub struct Fitted {
-    pub effect: Option<Effect>,
+    /// The effects added to the baseline, in the order they were selected.
+    pub effects: Vec<Effect>,
     pub names: Vec<String>,
     pub params: Vec<f64>,
     pub fit: fit::Fit,
@@ -496,31 +511,38 @@ fn starts(parameters: &[Parameter], friction_level: f64, from: Option<&[f64]>) -
     starts
 }
 
-fn fit_model(
-    effect: Option<Effect>,
-    samples: &[Sample],
-    mid: f64,
-    baseline: Option<&[f64]>,
-) -> Fitted {
+/// The baseline extended by `effects`, fitted to the fit samples, from the grid of
+/// [`starts`] and, if given, from `previous` (the parameters of a model with the first
+/// effects of `effects`; the rest start at "absent").
+fn fit_model(effects: &[Effect], samples: &[Sample], mid: f64, previous: Option<&[f64]>) -> Fitted {
     let mut parameters = baseline_parameters();
-    if let Some(e) = effect {
+    for e in effects {
         parameters.extend(e.parameters());
     }
     let fitted: Vec<&Sample> = samples.iter().filter(|s| s.used && !s.validation).collect();
     let residual = |theta: &[f64], out: &mut [f64]| {
         for (o, s) in out.iter_mut().zip(&fitted) {
-            *o = s.friction - predict(effect, theta, s, mid);
+            *o = s.friction - predict(effects, theta, s, mid);
         }
     };
     let level = median(fitted.iter().map(|s| s.friction.abs()).collect());
-    let starts = starts(&parameters, level, baseline);
+    // A model that extends a fitted one by a further effect starts where that one ended
+    // (its Fig. 4 shape is found; the grid is for the baseline's non-convex (fs, fv)).
+    let starts = match previous {
+        Some(p) if effects.len() > 1 => {
+            let mut s: Vec<f64> = parameters.iter().map(|q| q.start).collect();
+            s[..p.len()].copy_from_slice(p);
+            vec![s]
+        }
+        _ => starts(&parameters, level, previous),
+    };
     let fit = fit::multi_start(&residual, fitted.len(), &parameters, &starts);
     let residual = samples
         .iter()
-        .map(|s| s.friction - predict(effect, &fit.params, s, mid))
+        .map(|s| s.friction - predict(effects, &fit.params, s, mid))
         .collect();
     Fitted {
-        effect,
+        effects: effects.to_vec(),
         names: parameters.iter().map(|p| p.name.clone()).collect(),
         params: fit.params.clone(),
         fit,
@@ -543,8 +565,8 @@ pub fn fit_friction(effect: Effect, samples: &[Sample]) -> Option<(Vec<String>, 
         return None;
     }
     let mid = used.iter().sum::<f64>() / used.len() as f64;
-    let baseline = fit_model(None, samples, mid, None);
-    let fitted = fit_model(Some(effect), samples, mid, Some(&baseline.params));
+    let baseline = fit_model(&[], samples, mid, None);
+    let fitted = fit_model(&[effect], samples, mid, Some(&baseline.params));
     Some((fitted.names, fitted.params))
 }
 
@@ -594,18 +616,11 @@ fn one(value: f64) -> Values {
     Values::from([(COLUMN.to_string(), value)])
 }
 
-fn summary(m: &Fitted, samples: &[Sample], lags: usize) -> (ModelSummary, Score) {
+fn summary(m: &Fitted, samples: &[Sample], lags: usize) -> ModelSummary {
     let validation = segments(samples, &m.residual, true);
     let w = residual::whiteness(&validation, lags);
     let r = residual::autocorrelation(&validation, lags);
-    let score = Score {
-        validation_rmse: rmse(samples, &m.residual, true),
-        bic: m.fit.bic(),
-        whiteness: w.fraction_inside,
-        mean_square_autocorrelation: w.mean_square,
-        white_mean_square: 1.0 / validation.iter().map(|s| s.len()).sum::<usize>().max(1) as f64,
-    };
-    let summary = ModelSummary {
+    ModelSummary {
         parameters: m
             .names
             .iter()
@@ -614,13 +629,12 @@ fn summary(m: &Fitted, samples: &[Sample], lags: usize) -> (ModelSummary, Score)
             .collect(),
         standard_errors: Values::new(),
         rmse: one(rmse(samples, &m.residual, false)),
-        validation_rmse: one(score.validation_rmse),
+        validation_rmse: one(rmse(samples, &m.residual, true)),
         residual_whiteness: one(w.fraction_inside),
         residual_autocorrelation_mean_square: one(w.mean_square),
         residual_autocorrelation: [(COLUMN.to_string(), r)].into(),
-        bic: score.bic,
-    };
-    (summary, score)
+        bic: m.fit.bic(),
+    }
 }
 
 /// Sensitivities of the model output to every parameter of the candidate model (the
@@ -641,8 +655,7 @@ fn sensitivities(effect: Effect, baseline: &[f64], samples: &[&Sample], mid: f64
             samples
                 .iter()
                 .map(|s| {
-                    (predict(Some(effect), &plus, s, mid) - predict(Some(effect), &theta, s, mid))
-                        / h
+                    (predict(&[effect], &plus, s, mid) - predict(&[effect], &theta, s, mid)) / h
                 })
                 .collect()
         })
@@ -745,47 +758,36 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
     let mid = used_positions.iter().sum::<f64>() / used_positions.len() as f64;
     let lags = options.criteria.whiteness_lags;
 
-    let baseline = fit_model(None, &samples, mid, None);
-    let (baseline_summary, baseline_score) = summary(&baseline, &samples, lags);
-    let fit_used: Vec<&Sample> = samples.iter().filter(|s| s.used && !s.validation).collect();
-    let fit_residual: Vec<f64> = samples
-        .iter()
-        .zip(&baseline.residual)
-        .filter(|(s, _)| s.used && !s.validation)
-        .map(|(_, r)| *r)
-        .collect();
-    // Score = share of the baseline residual that the candidate's terms explain beyond what
-    // the baseline's own sensitivities explain (non-zero for those only through the kinks
-    // of the Fig. 4 law and parameters held at their bounds).
-    let base_columns = baseline_parameters().len();
-    let explained = |e: Effect, columns: usize| {
-        let mut s = sensitivities(e, &baseline.params, &fit_used, mid);
-        s.truncate(columns);
-        residual::explained_fraction(&fit_residual, &s)
-    };
-    let baseline_explained = explained(Effect::ConstantLoad, base_columns);
-    let scores: Vec<f64> = Effect::ALL
-        .iter()
-        .map(|&e| (explained(e, usize::MAX) - baseline_explained).max(0.0))
-        .collect();
-    let fitted: Vec<Fitted> = Effect::ALL
-        .par_iter()
-        .map(|&e| fit_model(Some(e), &samples, mid, Some(&baseline.params)))
-        .collect();
-    let summaries: Vec<(ModelSummary, Score)> =
-        fitted.iter().map(|m| summary(m, &samples, lags)).collect();
-    let candidate_scores: Vec<Score> = summaries.iter().map(|s| s.1).collect();
-    let (accepted, verdicts) =
-        report::decide(&options.criteria, &baseline_score, &candidate_scores);
+    let baseline = fit_model(&[], &samples, mid, None);
+    let baseline_summary = summary(&baseline, &samples, lags);
+    let scores = residual_scores(&baseline, &samples, mid);
+    let rule = options.criteria.rule;
+    let selection = select(&samples, mid, &baseline, &rule);
+    method.push(format!(
+        "decision: forward selection, each step the candidate with the lowest validation RMSE among those that pass the blocked test against the model before it (validation runs as blocks; {}), then a backward check that every effect still passes against the model without it; whiteness and spectra are diagnostics only",
+        rule_text(&rule)
+    ));
+    method.extend(selection.notes.iter().cloned());
     let mut order: Vec<usize> = (0..scores.len()).collect();
     order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
-    let candidates: Vec<Candidate> = Effect::ALL
+    let first = selection.steps.first().map(|s| s.0.effects[0]);
+    let candidates: Vec<Candidate> = selection
+        .first_round
         .iter()
         .enumerate()
-        .map(|(i, e)| {
-            let (s, score) = &summaries[i];
+        .map(|(i, (fitted, evidence))| {
+            let e = Effect::ALL[i];
+            let s = summary(fitted, &samples, lags);
+            let verdict = match (Some(e) == first, evidence.verdict(&rule)) {
+                (true, Ok(text)) => format!("accepted: {text}"),
+                (false, Ok(text)) => {
+                    format!("passes the rule but another candidate validates better: {text}")
+                }
+                (_, Err(text)) => format!("rejected: {text}"),
+            };
             Candidate {
                 effect: e.name().to_string(),
+                form: e.form().to_string(),
                 description: e.description().to_string(),
                 parameters: s.parameters.clone(),
                 standard_errors: s.standard_errors.clone(),
@@ -795,23 +797,42 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
                 residual_autocorrelation_mean_square: s
                     .residual_autocorrelation_mean_square
                     .clone(),
-                bic: score.bic,
+                bic: s.bic,
                 residual_score: scores[i],
                 rank: order.iter().position(|&o| o == i).unwrap_or(0) + 1,
-                validation_improvement: report::improvement(
-                    baseline_score.validation_rmse,
-                    score.validation_rmse,
-                ),
-                accepted: accepted == Some(i),
-                verdict: verdicts[i].clone(),
+                validation_improvement: evidence.gain,
+                accepted: Some(e) == first,
+                verdict,
+                evidence: Some(*evidence),
             }
         })
         .collect();
-    let confidence = confidence(&candidates, accepted, &options.criteria);
-    let (after, after_summary) = match accepted {
-        Some(i) => (fitted[i].clone(), summaries[i].0.clone()),
-        None => (baseline.clone(), baseline_summary.clone()),
-    };
+    let after = selection
+        .steps
+        .last()
+        .map_or_else(|| baseline.clone(), |s| s.0.clone());
+    let after_summary = summary(&after, &samples, lags);
+    let effects: Vec<EffectStep> = selection
+        .steps
+        .iter()
+        .map(|(model, evidence)| {
+            let added = *model.effects.last().expect("a step adds an effect");
+            let s = summary(model, &samples, lags);
+            let own: Values = added
+                .parameters()
+                .iter()
+                .map(|p| (p.name.clone(), s.parameters[&p.name]))
+                .collect();
+            EffectStep {
+                effect: added.name().to_string(),
+                form: added.form().to_string(),
+                parameters: own,
+                validation_rmse: s.validation_rmse,
+                evidence: *evidence,
+            }
+        })
+        .collect();
+    let confidence = confidence(&candidates, &effects, &rule);
     let mut pressure_levels: Vec<f64> = (0..files.len())
         .map(|f| {
             let p: Vec<f64> = samples
@@ -837,6 +858,7 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
         },
         method,
         baseline: baseline_summary,
+        settings: Vec::new(),
         residual_correlations: [(
             COLUMN.to_string(),
             correlations(&samples, &baseline.residual),
@@ -845,9 +867,11 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
         residual_spectrum: Default::default(),
         candidates,
         criteria: options.criteria.clone(),
-        effect: accepted.map(|i| Effect::ALL[i].name().to_string()),
+        effect: effects.first().map(|e| e.effect.clone()),
+        effects,
         after: after_summary,
         confidence,
+        suggested_experiment: None,
         calibrated_parameters: None,
     };
     Ok(Identification {
@@ -861,11 +885,168 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
     })
 }
 
-fn confidence(
-    candidates: &[Candidate],
-    accepted: Option<usize>,
-    criteria: &Criteria,
-) -> Confidence {
+/// The rule's thresholds in words, for the report's method.
+pub fn rule_text(rule: &Rule) -> String {
+    format!(
+        "an effect must lower the pooled validation RMSE by {:.0} %, significantly over the blocks (one-sided paired t test on the log ratio of block sums of squares, p < {}) and in {:.0} % of them",
+        100.0 * rule.min_gain,
+        rule.alpha,
+        100.0 * rule.min_share_improved
+    )
+}
+
+/// Ranking of the candidates before they are fitted: the share of the baseline residual
+/// each candidate's terms explain beyond what the baseline's own sensitivities explain
+/// (non-zero for those only through the kinks of the Fig. 4 law and parameters held at
+/// their bounds).
+fn residual_scores(baseline: &Fitted, samples: &[Sample], mid: f64) -> Vec<f64> {
+    let fit_used: Vec<&Sample> = samples.iter().filter(|s| s.used && !s.validation).collect();
+    let fit_residual: Vec<f64> = samples
+        .iter()
+        .zip(&baseline.residual)
+        .filter(|(s, _)| s.used && !s.validation)
+        .map(|(_, r)| *r)
+        .collect();
+    let base_columns = baseline_parameters().len();
+    let explained = |e: Effect, columns: usize| {
+        let mut s = sensitivities(e, &baseline.params, &fit_used, mid);
+        s.truncate(columns);
+        residual::explained_fraction(&fit_residual, &s)
+    };
+    let baseline_explained = explained(Effect::ConstantLoad, base_columns);
+    Effect::ALL
+        .iter()
+        .map(|&e| (explained(e, usize::MAX) - baseline_explained).max(0.0))
+        .collect()
+}
+
+/// Sum of squared residuals of each validation run of each file: the blocks of the
+/// decision rule (`evidence.rs`). A stroke is one pass of the seal over the bore, the
+/// natural unit of repetition of the experiment.
+fn validation_blocks(samples: &[Sample], residual: &[f64]) -> Vec<f64> {
+    let mut blocks: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
+    for (s, r) in samples.iter().zip(residual) {
+        if s.used && s.validation {
+            *blocks.entry((s.file, s.run)).or_default() += r * r;
+        }
+    }
+    blocks.into_values().collect()
+}
+
+/// Most effects the selection adds: the rig's force balance has two physical corrections
+/// to the bore-area model (friction and force offsets that scale with pressure) and one
+/// more for a load the experimenter did not declare.
+const MAX_EFFECTS: usize = 3;
+
+/// What the forward selection found: each accepted model with its evidence against the
+/// model before it, the first round's fits (one per [`Effect::ALL`], against the
+/// baseline), and notes for the report's method.
+struct Selection {
+    steps: Vec<(Fitted, Evidence)>,
+    first_round: Vec<(Fitted, Evidence)>,
+    notes: Vec<String>,
+}
+
+/// Forward selection: from the baseline, each round fits every effect not yet in the model
+/// together with it (every parameter refitted), keeps the one with the lowest validation
+/// error among those the rule accepts against the current model, and stops when none
+/// passes. Then each accepted effect must still pass against the model refitted without
+/// it (backward check), or it is dropped.
+fn select(samples: &[Sample], mid: f64, baseline: &Fitted, rule: &Rule) -> Selection {
+    let blocks = |m: &Fitted| validation_blocks(samples, &m.residual);
+    let mut current = baseline.clone();
+    let mut steps: Vec<(Fitted, Evidence)> = Vec::new();
+    let mut first_round = Vec::new();
+    let mut notes = Vec::new();
+    while steps.len() < MAX_EFFECTS {
+        let remaining: Vec<Effect> = Effect::ALL
+            .into_iter()
+            .filter(|e| !current.effects.contains(e))
+            .collect();
+        let reference = blocks(&current);
+        let fits: Vec<(Fitted, Evidence)> = remaining
+            .par_iter()
+            .map(|&e| {
+                let mut effects = current.effects.clone();
+                effects.push(e);
+                let m = fit_model(&effects, samples, mid, Some(&current.params));
+                let evidence = Evidence::between(&reference, &blocks(&m));
+                (m, evidence)
+            })
+            .collect();
+        if first_round.is_empty() {
+            first_round = fits.clone();
+        }
+        let best = fits
+            .iter()
+            .filter(|(_, e)| e.verdict(rule).is_ok())
+            .min_by(|a, b| a.1.gain.total_cmp(&b.1.gain).reverse());
+        let Some(best) = best.cloned() else {
+            break;
+        };
+        notes.push(format!(
+            "step {}: {} added ({})",
+            steps.len() + 1,
+            best.0.effects.last().expect("an effect").name(),
+            best.1.describe()
+        ));
+        current = best.0.clone();
+        steps.push(best);
+    }
+    // Backward check: an effect that a later one made redundant is dropped.
+    while steps.len() > 1 {
+        let full = &steps.last().expect("steps").0;
+        let redundant = full.effects.iter().enumerate().find_map(|(i, e)| {
+            let mut without = full.effects.clone();
+            without.remove(i);
+            let m = fit_model(&without, samples, mid, None);
+            let evidence = Evidence::between(&blocks(&m), &blocks(full));
+            evidence.verdict(rule).err().map(|why| (*e, why))
+        });
+        let Some((effect, why)) = redundant else {
+            break;
+        };
+        notes.push(format!(
+            "backward check: {} dropped, the model without it is as good ({why})",
+            effect.name()
+        ));
+        let kept: Vec<Effect> = full
+            .effects
+            .iter()
+            .copied()
+            .filter(|e| *e != effect)
+            .collect();
+        steps = cumulative(&kept, samples, mid, baseline, &blocks);
+    }
+    Selection {
+        steps,
+        first_round,
+        notes,
+    }
+}
+
+/// The models baseline + `effects[..=k]` for every k, refitted in turn, each with its
+/// evidence against the one before it.
+fn cumulative(
+    effects: &[Effect],
+    samples: &[Sample],
+    mid: f64,
+    baseline: &Fitted,
+    blocks: &dyn Fn(&Fitted) -> Vec<f64>,
+) -> Vec<(Fitted, Evidence)> {
+    let mut previous = baseline.clone();
+    let mut steps = Vec::new();
+    for k in 0..effects.len() {
+        let m = fit_model(&effects[..=k], samples, mid, Some(&previous.params));
+        let evidence = Evidence::between(&blocks(&previous), &blocks(&m));
+        previous = m.clone();
+        steps.push((m, evidence));
+    }
+    steps
+}
+
+/// The statement of the report: what was added and how firmly, or why nothing was.
+fn confidence(candidates: &[Candidate], effects: &[EffectStep], rule: &Rule) -> Confidence {
     let mut order: Vec<usize> = (0..candidates.len()).collect();
     order.sort_by(|&a, &b| {
         candidates[b]
@@ -874,42 +1055,29 @@ fn confidence(
     });
     let best = order.first().map(|&i| &candidates[i]);
     let runner = order.get(1).map(|&i| &candidates[i]);
-    let best_improvement = best.map_or(0.0, |c| c.validation_improvement);
-    let statement = match (accepted, best, runner) {
-        (Some(i), _, Some(r)) => {
-            let c = &candidates[i];
-            let ranking = if c.rank == 1 {
-                "the residual analysis ranked it first, before any candidate was fitted".to_string()
-            } else {
-                format!("the residual analysis (linearised at the baseline) ranked it {} of {}; the fits decided", c.rank, candidates.len())
-            };
-            let colour = match c.residual_whiteness.get(COLUMN) {
-                Some(&w) if w < 0.5 => format!(
-                    " The residual is whiter but still coloured (whiteness {w:.2}): structure no candidate explains remains, so the fitted coefficients carry more uncertainty than their BIC suggests."
-                ),
-                _ => String::new(),
-            };
-            format!(
-                "{} lowers the validation RMSE by {:.0} % on runs the fit never saw (threshold {:.0} %); the next best explanation, {}, by {:.0} %; {ranking}.{colour} BIC values assume white errors and overstate the evidence; the validation split is the test to trust.",
-                c.effect,
-                100.0 * c.validation_improvement,
-                100.0 * criteria.min_validation_improvement,
-                r.effect,
-                100.0 * r.validation_improvement,
-            )
+    let statement = if effects.is_empty() {
+        match best {
+            Some(b) => format!(
+                "no candidate earns its place ({}): the best, {}, {}",
+                rule_text(rule),
+                b.effect,
+                b.verdict
+            ),
+            None => "no candidates were fitted".to_string(),
         }
-        (None, Some(b), _) => format!(
-            "no candidate earns its place: the best, {}, lowers the validation RMSE by {:.1} % (threshold {:.0} %): {}",
-            b.effect,
-            100.0 * b.validation_improvement,
-            100.0 * criteria.min_validation_improvement,
-            b.verdict
-        ),
-        _ => "no candidates were fitted".to_string(),
+    } else {
+        let steps: Vec<String> = effects
+            .iter()
+            .map(|e| format!("{} ({}: {})", e.effect, e.form, e.evidence.describe()))
+            .collect();
+        format!(
+            "added in turn, each against the model before it on runs the fits never saw: {}. BIC values assume white errors and overstate the evidence; the blocked validation test is the one to trust.",
+            steps.join("; then ")
+        )
     };
     Confidence {
         statement,
-        best_improvement,
+        best_improvement: best.map_or(0.0, |c| c.validation_improvement),
         runner_up: runner.map(|r| r.effect.clone()),
         runner_up_improvement: runner.map(|r| r.validation_improvement),
         not_distinguishable: Vec::new(),

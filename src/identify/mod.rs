@@ -3,6 +3,7 @@
 //! candidate effect with the baseline's parameters, scores it on data the fit never saw and
 //! accepts one only when it clearly earns its place.
 //!
+//! - [`evidence`]: the decision rule: blocked out-of-sample comparisons with a t test.
 //! - [`fit`]: nonlinear least squares (Levenberg-Marquardt, multi-start).
 //! - [`residual`]: autocorrelation and whiteness, cross-correlation, spectrum, score test.
 //! - [`report`]: the JSON report (`formats.md` section 3) and the acceptance rule.
@@ -11,6 +12,7 @@
 //! - [`wrist`]: the wrist-record kind (`formats.md` section 3): valve reconstruction,
 //!   equation error, multiple shooting, baseline calibration, candidate fits, the pipeline.
 
+pub mod evidence;
 pub mod fit;
 pub mod friction_rig;
 pub mod plots;

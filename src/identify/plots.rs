@@ -82,7 +82,7 @@ fn friction_vs_velocity(area: &Area, id: &Identification) -> DrawResult {
         .collect();
     let x_range = padded_range(points.iter().map(|p| p.1));
     let y_range = padded_range(points.iter().map(|p| p.2));
-    let effect = id.after.effect.map_or("none", |e| e.name());
+    let effect = effects_name(&id.after);
     let mut chart = ChartBuilder::on(area)
         .caption(
             format!("Friction vs velocity: baseline (black) and extended ({effect}, colours)"),
@@ -162,7 +162,7 @@ fn friction_vs_velocity(area: &Area, id: &Identification) -> DrawResult {
 fn residual_vs_pressure(area: &Area, id: &Identification) -> DrawResult {
     area.fill(&WHITE)?;
     let panels = area.split_evenly((1, 2));
-    let effect = id.after.effect.map_or("none", |e| e.name());
+    let effect = effects_name(&id.after);
     for (panel, (title, residual)) in panels.iter().zip([
         ("baseline (Fig. 4 + Bv)".to_string(), &id.baseline.residual),
         (format!("extended ({effect})"), &id.after.residual),
@@ -231,7 +231,7 @@ fn autocorrelation(area: &Area, id: &Identification) -> DrawResult {
         .x_desc("lag (samples, 10 ms)")
         .y_desc("autocorrelation")
         .draw()?;
-    let effect = id.after.effect.map_or("none", |e| e.name());
+    let effect = effects_name(&id.after);
     for (values, color, label) in [
         (before, PALETTE[3], "baseline".to_string()),
         (after, PALETTE[0], format!("extended ({effect})")),
@@ -258,4 +258,18 @@ fn autocorrelation(area: &Area, id: &Identification) -> DrawResult {
         .border_style(BLACK)
         .draw()?;
     Ok(())
+}
+
+/// The effects of a friction-rig model joined by "+", or "none".
+fn effects_name(model: &super::friction_rig::Fitted) -> String {
+    if model.effects.is_empty() {
+        "none".to_string()
+    } else {
+        model
+            .effects
+            .iter()
+            .map(|e| e.name())
+            .collect::<Vec<_>>()
+            .join(" + ")
+    }
 }

@@ -326,8 +326,8 @@ impl AxisModel {
         if e.leaks {
             let across = leakage::laminar_flow(e.internal_leakage, y[P1], y[P2]);
             let patm = self.atmospheric_pressure;
-            m1 -= across + leakage::laminar_flow(e.external_leakage, y[P1], patm);
-            m2 += across - leakage::laminar_flow(e.external_leakage, y[P2], patm);
+            m1 -= across + leakage::laminar_flow(e.external_leakage[0], y[P1], patm);
+            m2 += across - leakage::laminar_flow(e.external_leakage[1], y[P2], patm);
         }
         let v1 = chamber::volume(self.dead_volume, area, 1.0, x);
         let v2 = chamber::volume(self.dead_volume, area, -1.0, x);

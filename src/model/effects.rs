@@ -13,8 +13,9 @@ use super::tube::Line;
 pub struct AxisEffects {
     /// C_i, kg/(s Pa) (`leakage.rs`).
     pub internal_leakage: f64,
-    /// C_e, kg/(s Pa) (`leakage.rs`).
-    pub external_leakage: f64,
+    /// C_e of chamber 1 and of chamber 2, kg/(s Pa): the leak of both chambers plus each
+    /// one's own (`leakage.rs`).
+    pub external_leakage: [f64; 2],
     /// Whether either leak is there.
     pub leaks: bool,
     /// The valve-chamber lines (`tube.rs`), when modelled.
@@ -41,8 +42,14 @@ impl AxisEffects {
     pub fn new(p: &AxisParams, n_r_ts: f64) -> Self {
         let mut effects = Self {
             internal_leakage: p.internal_leakage,
-            external_leakage: p.external_leakage,
-            leaks: p.internal_leakage != 0.0 || p.external_leakage != 0.0,
+            external_leakage: [
+                p.external_leakage + p.external_leakage_1,
+                p.external_leakage + p.external_leakage_2,
+            ],
+            leaks: p.internal_leakage != 0.0
+                || p.external_leakage != 0.0
+                || p.external_leakage_1 != 0.0
+                || p.external_leakage_2 != 0.0,
             line: (p.tube_volume > 0.0)
                 .then(|| Line::new(p.tube_volume, p.tube_time_constant, n_r_ts)),
             valve_time_constant: p.valve_time_constant,

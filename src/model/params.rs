@@ -127,6 +127,12 @@ pub struct AxisParams {
     /// is. The friction rig of `formats.md` section 4 puts most of the pressure dependence
     /// of an O-ring here (c_s = 8.1e-6 against c_p = 0.9e-6 N/Pa).
     pub stiction_pressure_coefficient: f64,
+    /// Effect `external_leakage`, one-chamber form: conductance of chamber 1 alone to the
+    /// atmosphere, kg/(s Pa), added to `external_leakage` there (`leakage.rs`): a worn
+    /// fitting or a cracked port leaks out of one chamber, not both. Default 0.
+    pub external_leakage_1: f64,
+    /// The same for chamber 2. Default 0.
+    pub external_leakage_2: f64,
 }
 
 impl AxisParams {
@@ -196,6 +202,8 @@ impl AxisParams {
             friction_pressure_coefficient: 0.0,
             wall_heat_conductance: 0.0,
             stiction_pressure_coefficient: 0.0,
+            external_leakage_1: 0.0,
+            external_leakage_2: 0.0,
         }
     }
 }

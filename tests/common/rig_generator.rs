@@ -58,6 +58,11 @@ pub enum TrueEffect {
     SecondOrderSensor,
     TiltAndSpring,
     NonlinearPressureFriction,
+    /// Heat exchange as different polytropic exponents for filling and for exhausting
+    /// (charging is near adiabatic, discharging nearer isothermal), applied per flow.
+    DirectionalPolytropic,
+    /// An orifice (eq. 8) from chamber 1 alone to the atmosphere: a worn fitting.
+    OneChamberOrificeLeak,
 }
 
 impl TrueEffect {
@@ -85,6 +90,8 @@ impl TrueEffect {
             TrueEffect::SecondOrderSensor => "sensor_lag",
             TrueEffect::TiltAndSpring => "constant_load",
             TrueEffect::NonlinearPressureFriction => "pressure_dependent_friction",
+            TrueEffect::DirectionalPolytropic => "heat_transfer",
+            TrueEffect::OneChamberOrificeLeak => "external_leakage",
         }
     }
 }
@@ -121,6 +128,11 @@ pub mod truth {
     /// per chamber.
     pub const FRICTION_COULOMB_GROWTH: f64 = 2.5e-5;
     pub const FRICTION_STICTION_GROWTH: f64 = 1.5e-6;
+    /// Polytropic exponents of the air let in and of the air let out (their mean 1.2).
+    pub const FILLING_EXPONENT: f64 = 1.3;
+    pub const EXHAUST_EXPONENT: f64 = 1.1;
+    /// The one-chamber leak's orifice, m^2.
+    pub const ONE_CHAMBER_LEAK_AREA: f64 = 4e-9;
 }
 
 /// One synthetic record.
@@ -144,6 +156,11 @@ pub struct Case {
     pub pressure_noise: f64,
     /// Relative growth of the Coulomb friction over the record (the null case's drift).
     pub friction_drift: f64,
+    /// A second undeclared effect acting together with `effect`.
+    pub second: Option<TrueEffect>,
+    /// The rig's true flow-control orifice over the declared one (a needle valve set
+    /// otherwise than the experimenter wrote down): a setting that is off, not an effect.
+    pub orifice_scale: f64,
 }
 
 impl Case {
@@ -163,7 +180,14 @@ impl Case {
             position_noise: 2e-6,
             pressure_noise: 500.0,
             friction_drift: if effect.is_none() { 0.03 } else { 0.0 },
+            second: None,
+            orifice_scale: 1.0,
         }
+    }
+
+    /// The effects the truth has.
+    pub fn effects(&self) -> Vec<TrueEffect> {
+        self.effect.into_iter().chain(self.second).collect()
     }
 
     /// The rig settings the experimenter declares (TOML of `formats.md` section 2): the
@@ -208,7 +232,10 @@ pub fn sampled_inputs(case: &Case) -> (Vec<f64>, Vec<Inputs>) {
         .collect();
     let x_steps = [(0.5, 1.5e-3), (1.5, -1.0e-3), (2.5, 0.5e-3), (3.3, -1.5e-3)];
     let y_steps = [(0.8, -1.2e-3), (1.8, 1.0e-3), (2.8, 0.0), (3.5, 1.5e-3)];
+    // The 4 s pattern repeats on longer records, so that 4x the record is 4x the same
+    // experiment.
     let level = |steps: &[(f64, f64)], t: f64| {
+        let t = t % 4.0;
         steps
             .iter()
             .rev()
@@ -222,7 +249,7 @@ pub fn sampled_inputs(case: &Case) -> (Vec<f64>, Vec<Inputs>) {
             i.axes[0].reference = level(&x_steps, t);
             if case.axes == 2 {
                 i.axes[1].reference = level(&y_steps, t);
-                i.axes[0].load = if t >= 2.0 { 2.0 } else { 0.0 };
+                i.axes[0].load = if t % 4.0 >= 2.0 { 2.0 } else { 0.0 };
             }
             i
         })
@@ -285,7 +312,7 @@ struct AxisDiscrete {
 /// The higher-fidelity wrist of one case.
 struct TrueWrist {
     params: WristParams,
-    effect: Option<TrueEffect>,
+    effects: Vec<TrueEffect>,
     orifice: OrificeLaw,
     /// Relative Coulomb friction growth over `duration`.
     drift: f64,
@@ -298,7 +325,7 @@ impl TrueWrist {
     }
 
     fn is(&self, effect: TrueEffect) -> bool {
-        self.effect == Some(effect)
+        self.effects.contains(&effect)
     }
 
     fn controller(&self, i: usize) -> PiController {
@@ -525,6 +552,11 @@ impl TrueWrist {
             flows[0][1] = -m;
             flows[1][1] = m;
         }
+        if self.is(TrueEffect::OneChamberOrificeLeak) {
+            flows[0][2] = -self
+                .orifice
+                .mass_flow(truth::ONE_CHAMBER_LEAK_AREA, y[o + P1], patm);
+        }
         if self.is(TrueEffect::OrificeExternalLeak) {
             for side in 0..2 {
                 flows[side][2] =
@@ -544,6 +576,23 @@ impl TrueWrist {
             if self.is(TrueEffect::WallHeatTransfer) {
                 (dy[pi], dy[ti]) =
                     self.energy_balance(y[pi], y[ti], volume, volume_rate, &flows[side]);
+            } else if self.is(TrueEffect::DirectionalPolytropic) {
+                // Each flow with its own exponent; the volume work with their mean.
+                let r_ts = g.gas_constant * g.supply_temperature;
+                let n_work = 0.5 * (truth::FILLING_EXPONENT + truth::EXHAUST_EXPONENT);
+                let mass_term: f64 = flows[side]
+                    .iter()
+                    .map(|&m| {
+                        let n = if m > 0.0 {
+                            truth::FILLING_EXPONENT
+                        } else {
+                            truth::EXHAUST_EXPONENT
+                        };
+                        n * r_ts * m
+                    })
+                    .sum();
+                dy[pi] = (mass_term - n_work * y[pi] * volume_rate) / volume;
+                dy[ti] = 0.0;
             } else {
                 let k = g.heat_capacity_ratio;
                 let k_r_ts = k * g.gas_constant * g.supply_temperature;
@@ -695,13 +744,16 @@ pub struct Truth {
 
 /// Simulates the truth of `case` with parameters `params` (noise-free), sampled at the
 /// case's interval; with `drift`, the case's friction drift acts.
-pub fn simulate_truth(case: &Case, params: WristParams, drift: bool) -> Truth {
+pub fn simulate_truth(case: &Case, mut params: WristParams, drift: bool) -> Truth {
     let (times, inputs) = sampled_inputs(case);
     let table = InputTable::new(times.clone(), inputs.clone());
+    for a in [&mut params.x, &mut params.y] {
+        a.orifice_area *= case.orifice_scale;
+    }
     let wrist = TrueWrist {
         orifice: OrificeLaw::new(&params.gas),
         params,
-        effect: case.effect,
+        effects: case.effects(),
         drift: if drift { case.friction_drift } else { 0.0 },
         duration: case.duration,
     };

@@ -47,6 +47,9 @@ impl Scale {
 #[derive(Debug, Clone, Copy)]
 pub struct Candidate {
     pub effect: &'static str,
+    /// Which of the effect's forms (the report's `form`): an effect name of the vocabulary
+    /// covers the forms engineers meet, each its own entry here.
+    pub form: &'static str,
     /// Parameter name without the axis prefix (`internal_leakage`) or a wrist-wide one.
     pub parameter: &'static str,
     pub per_axis: bool,
@@ -72,9 +75,10 @@ pub struct Free {
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
 /// companions are typical values (the line's and the supply's second parameter), which a
 /// later joint fit may free.
-pub const LIBRARY: [Candidate; 9] = [
+pub const LIBRARY: [Candidate; 12] = [
     Candidate {
         effect: "supply_dynamics",
+        form: "refill_orifice",
         parameter: "supply_orifice_area",
         per_axis: false,
         range: (1e-9, 1e-6),
@@ -95,6 +99,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "internal_leakage",
+        form: "laminar",
         parameter: "internal_leakage",
         per_axis: true,
         range: (1e-13, 1e-9),
@@ -104,6 +109,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "external_leakage",
+        form: "laminar_both_chambers",
         parameter: "external_leakage",
         per_axis: true,
         range: (1e-13, 1e-9),
@@ -112,7 +118,29 @@ pub const LIBRARY: [Candidate; 9] = [
         free: &[],
     },
     Candidate {
+        effect: "external_leakage",
+        form: "chamber_1",
+        // A worn fitting or a cracked port leaks out of one chamber only.
+        parameter: "external_leakage_1",
+        per_axis: true,
+        range: (1e-13, 1e-9),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
+        effect: "external_leakage",
+        form: "chamber_2",
+        parameter: "external_leakage_2",
+        per_axis: true,
+        range: (1e-13, 1e-9),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
         effect: "heat_transfer",
+        form: "wall_conductance",
         parameter: "wall_heat_conductance",
         per_axis: true,
         range: (1e-3, 1.0),
@@ -121,7 +149,20 @@ pub const LIBRARY: [Candidate; 9] = [
         free: &[],
     },
     Candidate {
+        effect: "heat_transfer",
+        form: "polytropic",
+        // n between 1 (isothermal) and k (adiabatic, the paper's): the classical reduced
+        // model of heat exchange in a pneumatic chamber (`heat_transfer.rs`).
+        parameter: "polytropic_exponent",
+        per_axis: true,
+        range: (1.0, 1.4),
+        scale: Scale::Linear,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
         effect: "tube_dynamics",
+        form: "lumped_line",
         parameter: "tube_volume",
         per_axis: true,
         // The line switches itself practically off through its time constant: at 0.3 ms,
@@ -143,6 +184,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "valve_dynamics",
+        form: "first_order_spool",
         parameter: "valve_time_constant",
         per_axis: true,
         range: (1e-4, 2e-2),
@@ -152,6 +194,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "sensor_lag",
+        form: "first_order",
         parameter: "sensor_time_constant",
         per_axis: true,
         range: (1e-4, 2e-2),
@@ -161,6 +204,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "constant_load",
+        form: "constant",
         parameter: "constant_load",
         per_axis: true,
         range: (-20.0, 20.0),
@@ -170,6 +214,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "pressure_dependent_friction",
+        form: "linear",
         parameter: "friction_pressure_coefficient",
         per_axis: true,
         range: (1e-8, 1e-4),

@@ -1,0 +1,279 @@
+//! Out-of-sample evidence with an error bar: the decision rule of every identification kind.
+//!
+//! Two models are compared on the validation data cut into blocks (a wrist record: its
+//! multiple-shooting predictions, each restarted from the measured state; the friction
+//! rig: its strokes). Per block `b` the log ratio `d_b = ln(SSE_model,b / SSE_reference,b)`
+//! of the two noise-normalised sums of squares is one paired observation; their mean and
+//! its standard error give a one-sided Student t statistic over the `B` blocks. A model is
+//! better when
+//!
+//! - its pooled validation RMSE is at least [`Rule::min_gain`] lower (the effect size: a
+//!   wrong candidate that takes up a sliver of a real effect gains a little everywhere),
+//! - the mean log ratio is significantly negative (`t < -t_{B-1}(1 - alpha)`), and
+//! - it is lower in at least [`Rule::min_share_improved`] of the blocks (a gain that one
+//!   stretch of the record carries is not a property of the rig).
+//!
+//! Two rivals are told apart only when their difference is significant in the same test.
+//! The test is consistent: the same effect recorded longer gives more blocks of the same
+//! expected log ratio, so `t` grows like `sqrt(B)` and the verdict can only firm up, while
+//! the effect-size floor stays where it is.
+//!
+//! Blocks are not exactly independent (a position-only observer carries the pressures
+//! from one prediction into the next; sensor noise is white, model error is not), so the
+//! error bar is a lower bound; the threshold `alpha` = 1 % leaves room for that.
+
+use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+/// The thresholds of the rule.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Rule {
+    /// Least relative drop of the pooled validation RMSE (0.10 = 10 % lower).
+    pub min_gain: f64,
+    /// One-sided significance level of the blocked t test.
+    pub alpha: f64,
+    /// Least share of the blocks in which the better model is lower.
+    pub min_share_improved: f64,
+    /// Fewest blocks a verdict can rest on.
+    pub min_blocks: usize,
+}
+
+impl Default for Rule {
+    /// 10 %: far above what a wrong candidate's extra parameters gain on data they did not
+    /// see, small enough not to miss an effect of half the size of the 20-30 % cases the
+    /// survey draws. 1 %: a named effect is a claim about the rig a user acts on. Two
+    /// thirds of the blocks: the gain is the rig's, not one stretch's. Four blocks: fewer
+    /// give a t statistic whose own spread is too wide to mean anything.
+    fn default() -> Self {
+        Self {
+            min_gain: 0.10,
+            alpha: 0.01,
+            min_share_improved: 2.0 / 3.0,
+            min_blocks: 4,
+        }
+    }
+}
+
+/// The comparison of a model with a reference model on the same validation blocks.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Evidence {
+    pub blocks: usize,
+    /// Relative drop of the pooled validation RMSE, `1 - sqrt(sum SSE_model / sum
+    /// SSE_reference)` (negative: the model is worse).
+    pub gain: f64,
+    /// Mean over blocks of `ln(SSE_model / SSE_reference)`.
+    pub mean_log_ratio: f64,
+    /// Its standard error over the blocks.
+    pub standard_error: f64,
+    /// `mean_log_ratio / standard_error` (negative: the model is lower).
+    pub t: f64,
+    /// One-sided p value of "the model is not lower" (Student t, B - 1 degrees of freedom).
+    pub p_lower: f64,
+    /// Blocks in which the model's SSE is lower.
+    pub improved: usize,
+}
+
+impl Evidence {
+    /// `model` against `reference`: both the per-block sums of squares of the same blocks.
+    pub fn between(reference: &[f64], model: &[f64]) -> Self {
+        let pairs: Vec<(f64, f64)> = reference
+            .iter()
+            .zip(model)
+            .map(|(&r, &m)| (r, m))
+            .filter(|(r, m)| r.is_finite() && m.is_finite() && *r > 0.0 && *m > 0.0)
+            .collect();
+        let blocks = pairs.len();
+        let d: Vec<f64> = pairs.iter().map(|(r, m)| (m / r).ln()).collect();
+        let mean = d.iter().sum::<f64>() / blocks.max(1) as f64;
+        let variance =
+            d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (blocks.max(2) - 1) as f64;
+        let standard_error = (variance / blocks.max(1) as f64).sqrt();
+        let t = if standard_error > 0.0 {
+            mean / standard_error
+        } else if mean == 0.0 {
+            0.0
+        } else {
+            mean.signum() * f64::INFINITY
+        };
+        let sum = |f: fn(&(f64, f64)) -> f64| pairs.iter().map(f).sum::<f64>();
+        let gain = if blocks > 0 {
+            1.0 - (sum(|p| p.1) / sum(|p| p.0)).sqrt()
+        } else {
+            0.0
+        };
+        Self {
+            blocks,
+            gain,
+            mean_log_ratio: mean,
+            standard_error,
+            t,
+            p_lower: p_lower(t, blocks),
+            improved: pairs.iter().filter(|(r, m)| m < r).count(),
+        }
+    }
+
+    /// Whether the model is lower than the reference beyond chance (the t test alone).
+    pub fn significantly_lower(&self, rule: &Rule) -> bool {
+        self.blocks >= rule.min_blocks && self.p_lower < rule.alpha
+    }
+
+    /// Whether the model is higher than the reference beyond chance.
+    pub fn significantly_higher(&self, rule: &Rule) -> bool {
+        self.blocks >= rule.min_blocks && 1.0 - self.p_lower < rule.alpha
+    }
+
+    /// Whether the model earns its place over the reference: every part of the rule, or
+    /// the reasons it does not.
+    pub fn verdict(&self, rule: &Rule) -> Result<String, String> {
+        let mut failed = Vec::new();
+        if self.blocks < rule.min_blocks {
+            failed.push(format!(
+                "{} validation blocks, needs {}",
+                self.blocks, rule.min_blocks
+            ));
+        }
+        if self.gain < rule.min_gain {
+            failed.push(format!(
+                "validation RMSE {:.1} % lower, needs {:.0} %",
+                100.0 * self.gain,
+                100.0 * rule.min_gain
+            ));
+        }
+        if !self.significantly_lower(rule) {
+            failed.push(format!(
+                "not significant over the blocks (t = {:.2}, p = {:.2e}, needs p < {})",
+                self.t, self.p_lower, rule.alpha
+            ));
+        }
+        let share = self.improved as f64 / self.blocks.max(1) as f64;
+        if share + 1e-12 < rule.min_share_improved {
+            failed.push(format!(
+                "lower in {} of {} blocks, needs {:.0} %",
+                self.improved,
+                self.blocks,
+                100.0 * rule.min_share_improved
+            ));
+        }
+        if failed.is_empty() {
+            Ok(self.describe())
+        } else {
+            Err(failed.join("; "))
+        }
+    }
+
+    /// The figures in words.
+    pub fn describe(&self) -> String {
+        format!(
+            "validation RMSE {:.1} % lower, lower in {} of {} blocks, t = {:.2} (p = {:.1e})",
+            100.0 * self.gain,
+            self.improved,
+            self.blocks,
+            self.t,
+            self.p_lower
+        )
+    }
+}
+
+/// One-sided p value of a t statistic over `blocks` paired observations: the probability
+/// of a statistic this low or lower if the two models were equally good.
+fn p_lower(t: f64, blocks: usize) -> f64 {
+    if blocks < 2 || t.is_nan() {
+        return 1.0;
+    }
+    if t == f64::NEG_INFINITY {
+        return 0.0;
+    }
+    if t == f64::INFINITY {
+        return 1.0;
+    }
+    StudentsT::new(0.0, 1.0, (blocks - 1) as f64)
+        .map(|d| d.cdf(t))
+        .unwrap_or(1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// Per-block sums of squares of white noise of unit variance, `n` samples a block,
+    /// scaled by `scale`.
+    fn blocks(count: usize, n: usize, scale: f64, seed: u64) -> Vec<f64> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        (0..count)
+            .map(|_| {
+                (0..n)
+                    .map(|_| {
+                        // Box-Muller from two uniforms.
+                        let (u, v): (f64, f64) = (rng.random(), rng.random());
+                        let z = (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos();
+                        (scale * z).powi(2)
+                    })
+                    .sum()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn student_t_p_values_match_the_table() {
+        // t_{0.99} with 9 and 30 degrees of freedom: 2.821 and 2.457 (any statistics table).
+        assert!((p_lower(-2.821, 10) - 0.01).abs() < 2e-4);
+        assert!((p_lower(-2.457, 31) - 0.01).abs() < 2e-4);
+        assert!((p_lower(0.0, 10) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn equal_models_are_accepted_at_the_significance_level_only() {
+        // Two models with the same error: the rule must accept about alpha of the time,
+        // and never with the effect-size floor as well.
+        let rule = Rule::default();
+        let mut significant = 0;
+        let trials = 2000;
+        for seed in 0..trials {
+            let a = blocks(12, 30, 1.0, 2 * seed);
+            let b = blocks(12, 30, 1.0, 2 * seed + 1);
+            let e = Evidence::between(&a, &b);
+            significant += usize::from(e.significantly_lower(&rule));
+            assert!(e.verdict(&rule).is_err(), "{e:?}");
+        }
+        let rate = significant as f64 / trials as f64;
+        assert!(rate < 0.02, "false positive rate {rate}");
+    }
+
+    #[test]
+    fn a_model_that_is_lower_in_every_block_is_accepted_and_firmer_with_more_blocks() {
+        let rule = Rule::default();
+        let short = Evidence::between(&blocks(8, 30, 1.3, 1), &blocks(8, 30, 1.0, 2));
+        let long = Evidence::between(&blocks(32, 30, 1.3, 3), &blocks(32, 30, 1.0, 4));
+        assert!(short.verdict(&rule).is_ok(), "{short:?}");
+        assert!(long.verdict(&rule).is_ok(), "{long:?}");
+        // Same effect size (RMSE ratio 1/1.3, gain 23 %), four times the blocks: a larger |t|.
+        assert!((short.gain - 0.23).abs() < 0.05 && (long.gain - 0.23).abs() < 0.03);
+        assert!(long.t < short.t, "short {short:?}, long {long:?}");
+    }
+
+    #[test]
+    fn a_gain_carried_by_one_block_is_refused() {
+        let rule = Rule::default();
+        let reference = vec![30.0; 12];
+        let mut model = vec![30.5; 12];
+        model[0] = 1.0;
+        let e = Evidence::between(&reference, &model);
+        assert!(e.gain > 0.1, "{e:?}");
+        let why = e.verdict(&rule).unwrap_err();
+        assert!(
+            why.contains("not significant") && why.contains("1 of 12"),
+            "{why}"
+        );
+    }
+
+    #[test]
+    fn rivals_apart_only_when_their_difference_is_significant() {
+        let rule = Rule::default();
+        let a = blocks(20, 30, 1.0, 5);
+        let close = blocks(20, 30, 1.02, 6);
+        let far = blocks(20, 30, 1.5, 7);
+        assert!(!Evidence::between(&a, &close).significantly_higher(&rule));
+        assert!(Evidence::between(&a, &far).significantly_higher(&rule));
+    }
+}
