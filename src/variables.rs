@@ -502,7 +502,7 @@ fn build() -> Vec<Variable> {
             access,
         });
     };
-    // Inputs (design.md: x.ref, x.load, y.ref, y.load).
+    // Inputs (docs/fmu.md: x.ref, x.load, y.ref, y.load).
     for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
         push(
             format!("{prefix}.ref"),
@@ -599,7 +599,7 @@ fn later_axis_parameters() -> Vec<AxisParameter> {
     )]
 }
 
-/// Per-axis parameters of the optional effects (issue 4, `formats.md` section 3), appended
+/// Per-axis parameters of the optional effects (issue 4, `docs/formats.md` section 3), appended
 /// after every earlier variable so that no value reference moves. Each is off at its
 /// default; `WristParams::check_consistency` states the "0 = off, else at least ..." rules
 /// a range cannot.

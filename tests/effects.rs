@@ -1,4 +1,4 @@
-//! The optional effects of the model (issue 4, `formats.md` section 3): each one off is the
+//! The optional effects of the model (issue 4, `docs/formats.md` section 3): each one off is the
 //! paper's model bit for bit, each one on does what its physics says, and at extreme legal
 //! parameters everything stays physical.
 

@@ -1,4 +1,4 @@
-//! Rig settings (formats.md s.2), data files (s.1) and `wrist simulate`: values are applied,
+//! Rig settings (docs/formats.md s.2), data files (s.1) and `wrist simulate`: values are applied,
 //! every bad file is an error naming the file and the line or key, and nothing partial is
 //! left behind.
 

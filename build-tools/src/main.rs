@@ -32,7 +32,7 @@ enum Task {
     ModelDescriptions,
     /// Build VibratoryWrist-fmi2.fmu and VibratoryWrist-fmi3.fmu.
     Fmu {
-        /// Rig settings (TOML, formats.md section 2) baked into the FMUs' start values.
+        /// Rig settings (TOML, docs/formats.md section 2) baked into the FMUs' start values.
         #[arg(long, value_name = "RIG.toml")]
         config: Option<PathBuf>,
         /// Folder for the .fmu files.

@@ -1,5 +1,5 @@
 //! `wrist identify`: what does the paper's model miss in measured data, and how much better
-//! is it once that is added. Two experiment kinds (`formats.md` sections 3 and 4):
+//! is it once that is added. Two experiment kinds (`docs/formats.md` sections 3 and 4):
 //!
 //! ```text
 //! wrist identify --data MEASURED.csv --config RIG.toml --report REPORT.json \
@@ -25,12 +25,12 @@ use crate::identify::report::{Criteria, Report};
 #[derive(Debug, clap::Args)]
 #[command(group(clap::ArgGroup::new("kind").required(true).args(["data", "friction_rig"])))]
 pub struct Args {
-    /// Measured wrist record (CSV, formats.md section 1). Repeat it for several records of
+    /// Measured wrist record (CSV, docs/formats.md section 1). Repeat it for several records of
     /// one rig (e.g. runs at several supply pressures): fitted together, each validated on
-    /// its own last share (identify/wrist/records.rs).
+    /// its own last share (docs/identification.md).
     #[arg(long, value_name = "MEASURED.csv", requires = "config")]
     pub data: Vec<PathBuf>,
-    /// Rig settings of the measured record (TOML, formats.md section 2): one for every
+    /// Rig settings of the measured record (TOML, docs/formats.md section 2): one for every
     /// record, or one per --data in the same order. Records may differ only in settings
     /// the identification does not fit (supply pressure, initial pressures, gains, ...).
     #[arg(long, value_name = "RIG.toml", requires = "data")]
@@ -38,7 +38,7 @@ pub struct Args {
     /// Where to write the calibrated rig settings (with --data).
     #[arg(long, value_name = "CALIBRATED.toml", requires = "data")]
     pub calibrated: Option<PathBuf>,
-    /// Friction-rig files (formats.md section 4), all pressure levels of one seal type;
+    /// Friction-rig files (docs/formats.md section 4), all pressure levels of one seal type;
     /// fitted jointly.
     #[arg(long = "friction-rig", value_name = "FILE", num_args = 1.., requires = "bore")]
     pub friction_rig: Vec<PathBuf>,
@@ -49,7 +49,7 @@ pub struct Args {
     /// seal is in pre-sliding) are left out.
     #[arg(long, value_name = "M/S", default_value_t = friction_rig::MIN_SPEED, requires = "bore")]
     pub min_speed: f64,
-    /// Identification report (JSON, formats.md section 3).
+    /// Identification report (JSON, docs/formats.md section 3).
     #[arg(long, value_name = "REPORT.json")]
     pub report: PathBuf,
     /// Directory for PNG plots (created if missing).
@@ -69,7 +69,7 @@ pub fn run(args: Args) -> Result<(), String> {
     friction_rig(&args)
 }
 
-/// Identification on wrist records (`formats.md` section 3): every input is read and
+/// Identification on wrist records (`docs/formats.md` section 3): every input is read and
 /// checked first, the plots and the calibrated settings are written next, the report last
 /// (atomically): on any error there is no report.
 fn wrist_data(args: &Args) -> Result<(), String> {

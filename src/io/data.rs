@@ -1,4 +1,4 @@
-//! Measured wrist data and input signals, `formats.md` section 1: a CSV with a header of
+//! Measured wrist data and input signals, `docs/formats.md` section 1: a CSV with a header of
 //! FMU variable names, `time` (s, increasing) first. Inputs are linearly interpolated between
 //! rows. `x.ref` is required; a missing `*.load` means zero load, a missing `y.ref` a y axis
 //! held at 0. Measured outputs are any output names; other columns are ignored with a notice.

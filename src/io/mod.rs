@@ -1,5 +1,5 @@
 //! Files: rig settings (TOML), measured or input data (CSV), outputs (CSV). The formats are
-//! those of `shared/formats.md`, documented in the README. Every error names the file and
+//! those of `docs/formats.md`. Every error names the file and
 //! the line or key; every output file is written whole or not at all.
 
 pub mod data;

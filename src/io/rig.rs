@@ -1,4 +1,4 @@
-//! Rig settings, `formats.md` section 2: a TOML file with a `[parameters]` table keyed by FMU
+//! Rig settings, `docs/formats.md` section 2: a TOML file with a `[parameters]` table keyed by FMU
 //! parameter names. Everything not given keeps its default (Table 1 / Fig. 4).
 
 use std::path::Path;

@@ -1,4 +1,4 @@
-//! The constants of the optional physical effects of one axis (issue 4, `formats.md`
+//! The constants of the optional physical effects of one axis (issue 4, `docs/formats.md`
 //! section 3), precomputed once per parameter set. Every effect is off by default; an effect
 //! that is off is one predictable branch in the right-hand side and leaves the paper's
 //! arithmetic untouched. The physics of each effect is in the file of its physical part:

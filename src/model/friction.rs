@@ -55,7 +55,7 @@ impl FrictionLaw {
 /// grows with the gauge pressures of the chambers it seals; measurements on pneumatic
 /// cylinders show a friction that rises about linearly with pressure (G. Belforte et al.,
 /// "Measurement of friction force in pneumatic cylinders", Tribotest 10(1), 2003; the
-/// friction-rig data of `formats.md` section 4):
+/// friction-rig data of `docs/formats.md` section 4):
 ///
 /// ```text
 /// Fcoul(P1, P2) = Fcoul + c_p (max(P1 - Patm, 0) + max(P2 - Patm, 0))

@@ -88,7 +88,7 @@ pub struct AxisParams {
     pub p1_initial: f64,
     /// Initial pressure of chamber 2, Pa absolute (as `p1_initial`).
     pub p2_initial: f64,
-    // Optional effects (issue 4, `formats.md` section 3). Each is off at its default, which
+    // Optional effects (issue 4, `docs/formats.md` section 3). Each is off at its default, which
     // is exactly the paper's model; the physics is in the file named in each comment.
     /// Effect `internal_leakage`: conductance C_i of the leak across the piston seal,
     /// kg/(s Pa) (`leakage.rs`). Default 0: sealed piston.
@@ -124,7 +124,7 @@ pub struct AxisParams {
     pub wall_heat_conductance: f64,
     /// Effect `pressure_dependent_friction`: growth c_s of the stiction excess Fstic with
     /// the sum of the chambers' gauge pressures, N/Pa (`friction.rs`). Default 0: Fig. 4 as
-    /// is. The friction rig of `formats.md` section 4 puts most of the pressure dependence
+    /// is. The friction rig of `docs/formats.md` section 4 puts most of the pressure dependence
     /// of an O-ring here (c_s = 8.1e-6 against c_p = 0.9e-6 N/Pa).
     pub stiction_pressure_coefficient: f64,
 }
