@@ -11,8 +11,9 @@ fn root() -> PathBuf {
 /// Folders that are not part of the repository: build output, the Python venvs, caches.
 const SKIPPED_DIRS: [&str; 5] = ["target", "out", ".git", ".venv", "__pycache__"];
 
-/// Third-party text that is not ours to check (the friction-rig data set's own README).
-const THIRD_PARTY: &str = "tests/data/zillen-friction";
+/// Text not checked: the friction-rig data set's own README (third party), and this file,
+/// which spells out the bad references it must catch.
+const NOT_CHECKED: [&str; 2] = ["tests/data/zillen-friction", "tests/docs.rs"];
 
 const TEXT_EXTENSIONS: [&str; 7] = ["rs", "md", "toml", "py", "txt", "sh", "html"];
 
@@ -33,7 +34,7 @@ fn walk(dir: &Path, root: &Path, texts: &mut Vec<PathBuf>, all: &mut Vec<PathBuf
         }
         let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
         let text = TEXT_EXTENSIONS.contains(&extension) || relative == Path::new(".ci/run");
-        if text && !relative.starts_with(THIRD_PARTY) {
+        if text && !NOT_CHECKED.iter().any(|n| relative.starts_with(n)) {
             texts.push(relative.clone());
         }
         all.push(relative);
@@ -73,7 +74,8 @@ fn references(text: &str) -> Vec<(usize, String)> {
             if word.is_empty() || word.contains(['{', '}', '<', '>', '*', '$', '…', '#', '%']) {
                 continue;
             }
-            let is_markdown = word.ends_with(".md") && word.len() > 3;
+            // `self.md` in Python is an attribute, not a file.
+            let is_markdown = word.ends_with(".md") && word.len() > 3 && !word.starts_with("self.");
             let is_repository_path = PREFIXES.iter().any(|p| word.starts_with(p));
             if is_markdown || is_repository_path || word.contains("shared/") {
                 found.push((number + 1, word.to_string()));

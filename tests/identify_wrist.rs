@@ -1,4 +1,4 @@
-//! Equation-error identification (`src/identify_wrist/`) on the synthetic rig data of
+//! Equation-error identification (`src/identify/wrist/`) on the synthetic rig data of
 //! `tests/common/rig_generator.rs`.
 
 mod common;
