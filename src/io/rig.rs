@@ -1,7 +1,8 @@
-//! Rig settings, `formats.md` section 2: a TOML file with a `[parameters]` table keyed by FMU
-//! parameter names. Everything not given keeps its default (Table 1 / Fig. 4). An optional
-//! `[uncertainty]` table gives the relative uncertainty of settings the experimenter is
-//! not sure of (`"x.orifice_area" = 0.2`: +-20 %), which `wrist identify` calibrates.
+//! Rig settings, `docs/formats.md` section 2: a TOML file with a `[parameters]` table keyed
+//! by FMU parameter names. Everything not given keeps its default (Table 1 / Fig. 4). An
+//! optional `[uncertainty]` table gives the relative uncertainty of settings the
+//! experimenter is not sure of (`"x.orifice_area" = 0.2`: +-20 %), which `wrist identify`
+//! calibrates.
 
 use std::path::Path;
 
