@@ -584,6 +584,22 @@ fn build() -> Vec<Variable> {
             );
         }
     }
+    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+        for p in leak_axis_parameters() {
+            push(
+                format!("{prefix}.{}", p.name),
+                Variability::Fixed,
+                p.unit,
+                p.description,
+                (p.min, p.max),
+                Access::AxisParameter {
+                    axis,
+                    get: p.get,
+                    set: p.set,
+                },
+            );
+        }
+    }
     table
 }
 
@@ -596,7 +612,13 @@ fn later_axis_parameters() -> Vec<AxisParameter> {
         0.0,
         1e-4,
         "effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)"
-    ),
+    )]
+}
+
+/// Per-axis parameters of the one-chamber leak form, appended after every earlier variable
+/// so that no value reference moves.
+fn leak_axis_parameters() -> Vec<AxisParameter> {
+    vec![
     axis_parameter!(
         external_leakage_1,
         "kg/(s.Pa)",

@@ -63,7 +63,7 @@ fn check_seal(seal: &str) {
         String::from_utf8_lossy(&out.stderr)
     );
     let report = read_report(&report_path);
-    // Every field formats.md section 3 requires.
+    // Every field docs/formats.md section 3 requires.
     for key in [
         "data",
         "samples",

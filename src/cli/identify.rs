@@ -55,6 +55,11 @@ pub struct Args {
     /// Directory for PNG plots (created if missing).
     #[arg(long, value_name = "DIR")]
     pub plots: Option<PathBuf>,
+    /// With --data: also calibrate the orifice area (+-30 %) and the valve delays (0.5-2x),
+    /// kept if the fit window's BIC falls. Off by default: on the synthetic records they
+    /// absorb part of a line or a leak, and cost run time.
+    #[arg(long, requires = "data")]
+    pub calibrate_extras: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -95,7 +100,7 @@ fn wrist_data(args: &Args) -> Result<(), String> {
         configurations.push(configuration);
     }
     let options = Options {
-        uncertainty: crate::io::rig::uncertainties(&args.config[0]).map_err(|e| e.to_string())?,
+        calibrate_extras: args.calibrate_extras,
         ..Options::default()
     };
     let pairs: Vec<_> = records

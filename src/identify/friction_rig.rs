@@ -1,4 +1,4 @@
-//! The friction-rig experiment (`formats.md` section 4): a cylinder pulled in and out through
+//! The friction-rig experiment (`docs/formats.md` section 4): a cylinder pulled in and out through
 //! its stroke by a test machine at constant chamber pressure, one file per pressure level.
 //!
 //! # File format
@@ -999,7 +999,7 @@ fn select(samples: &[Sample], mid: f64, baseline: &Fitted, rule: &Rule) -> Selec
         let redundant = full.effects.iter().enumerate().find_map(|(i, e)| {
             let mut without = full.effects.clone();
             without.remove(i);
-            let m = fit_model(&without, samples, mid, None);
+            let m = fit_model(&without, samples, mid, Some(&params_without(full, i)));
             let evidence = Evidence::between(&blocks(&m), &blocks(full));
             evidence.verdict(rule).err().map(|why| (*e, why))
         });
@@ -1023,6 +1023,16 @@ fn select(samples: &[Sample], mid: f64, baseline: &Fitted, rule: &Rule) -> Selec
         first_round,
         notes,
     }
+}
+
+/// The parameters of `model` less those of its `i`-th effect: the start of its refit
+/// without that effect (every other parameter where the full fit left it).
+fn params_without(model: &Fitted, i: usize) -> Vec<f64> {
+    let base = baseline_parameters().len();
+    let own = |e: &Effect| e.parameters().len();
+    let start = base + model.effects[..i].iter().map(own).sum::<usize>();
+    let end = start + own(&model.effects[i]);
+    [&model.params[..start], &model.params[end..]].concat()
 }
 
 /// The models baseline + `effects[..=k]` for every k, refitted in turn, each with its

@@ -6,10 +6,10 @@
 //! - [`evidence`]: the decision rule: blocked out-of-sample comparisons with a t test.
 //! - [`fit`]: nonlinear least squares (Levenberg-Marquardt, multi-start).
 //! - [`residual`]: autocorrelation and whiteness, cross-correlation, spectrum, score test.
-//! - [`report`]: the JSON report (`formats.md` section 3) and the acceptance rule.
-//! - [`friction_rig`]: the friction-rig experiment kind (`formats.md` section 4).
+//! - [`report`]: the JSON report (`docs/formats.md` section 3) and the acceptance rule.
+//! - [`friction_rig`]: the friction-rig experiment kind (`docs/formats.md` section 4).
 //! - [`plots`]: PNG plots of a friction-rig identification.
-//! - [`wrist`]: the wrist-record kind (`formats.md` section 3): valve reconstruction,
+//! - [`wrist`]: the wrist-record kind (`docs/formats.md` section 3): valve reconstruction,
 //!   equation error, multiple shooting, baseline calibration, candidate fits, the pipeline.
 
 pub mod evidence;

@@ -1,6 +1,6 @@
 //! Synthetic rig data for the identification tests (issue 4): a wrist of HIGHER fidelity
 //! than the model, with one undeclared effect in it, sampled like the paper's rig (3 ms) with
-//! sensor noise, written as the measured-data CSV of `formats.md` section 1.
+//! sensor noise, written as the measured-data CSV of `docs/formats.md` section 1.
 //!
 //! The generator reuses the model's parts (orifice law, valves with delays, PWM, PI,
 //! Fig. 4 friction, stick/slip) but implements every effect's "true" physics here, and never
@@ -78,7 +78,7 @@ impl TrueEffect {
         TrueEffect::NonlinearPressureFriction,
     ];
 
-    /// The name of the library candidate that should explain it (`formats.md` section 3).
+    /// The name of the library candidate that should explain it (`docs/formats.md` section 3).
     pub fn candidate(self) -> &'static str {
         match self {
             TrueEffect::RegulatorSupply => "supply_dynamics",
@@ -190,7 +190,7 @@ impl Case {
         self.effect.into_iter().chain(self.second).collect()
     }
 
-    /// The rig settings the experimenter declares (TOML of `formats.md` section 2): the
+    /// The rig settings the experimenter declares (TOML of `docs/formats.md` section 2): the
     /// paper's settings, which is all the experimenter knows; the truth differs from them.
     pub fn rig_toml(&self) -> String {
         "# Synthetic rig (tests/common/rig_generator.rs): the paper's Fig. 7 settings.\n[parameters]\n\"x.kp\" = 1.54\n\"y.kp\" = 1.54\n".to_string()
@@ -802,7 +802,7 @@ pub fn simulate_truth(case: &Case, mut params: WristParams, drift: bool) -> Trut
     truth
 }
 
-/// The measured-data CSV (`formats.md` section 1) of a case: the truth with the case's
+/// The measured-data CSV (`docs/formats.md` section 1) of a case: the truth with the case's
 /// baseline offsets, its effect, and seeded noise.
 pub fn generate_csv(case: &Case) -> String {
     generate_csv_with(case, true_baseline())

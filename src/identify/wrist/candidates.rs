@@ -1,4 +1,4 @@
-//! The candidate library on wrist data: each effect of `formats.md` section 3 with the
+//! The candidate library on wrist data: each effect of `docs/formats.md` section 3 with the
 //! parameter that sets its strength, fitted by the multiple-shooting score ([`shooting`]).
 //!
 //! The fit of one candidate is one-dimensional: a coarse grid over the parameter's range
@@ -47,8 +47,7 @@ impl Scale {
 #[derive(Debug, Clone, Copy)]
 pub struct Candidate {
     pub effect: &'static str,
-    /// Which of the effect's forms (the report's `form`): an effect name of the vocabulary
-    /// covers the forms engineers meet, each its own entry here.
+    /// Which of the effect's forms (the report's `form`).
     pub form: &'static str,
     /// Parameter name without the axis prefix (`internal_leakage`) or a wrist-wide one.
     pub parameter: &'static str,
@@ -75,7 +74,7 @@ pub struct Free {
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
 /// companions are typical values (the line's and the supply's second parameter), which a
 /// later joint fit may free.
-pub const LIBRARY: [Candidate; 12] = [
+pub const LIBRARY: [Candidate; 9] = [
     Candidate {
         effect: "supply_dynamics",
         form: "refill_orifice",
@@ -118,45 +117,12 @@ pub const LIBRARY: [Candidate; 12] = [
         free: &[],
     },
     Candidate {
-        effect: "external_leakage",
-        form: "chamber_1",
-        // A worn fitting or a cracked port leaks out of one chamber only.
-        parameter: "external_leakage_1",
-        per_axis: true,
-        range: (1e-13, 1e-9),
-        scale: Scale::Logarithmic,
-        fixed: &[],
-        free: &[],
-    },
-    Candidate {
-        effect: "external_leakage",
-        form: "chamber_2",
-        parameter: "external_leakage_2",
-        per_axis: true,
-        range: (1e-13, 1e-9),
-        scale: Scale::Logarithmic,
-        fixed: &[],
-        free: &[],
-    },
-    Candidate {
         effect: "heat_transfer",
         form: "wall_conductance",
         parameter: "wall_heat_conductance",
         per_axis: true,
         range: (1e-3, 1.0),
         scale: Scale::Logarithmic,
-        fixed: &[],
-        free: &[],
-    },
-    Candidate {
-        effect: "heat_transfer",
-        form: "polytropic",
-        // n between 1 (isothermal) and k (adiabatic, the paper's): the classical reduced
-        // model of heat exchange in a pneumatic chamber (`heat_transfer.rs`).
-        parameter: "polytropic_exponent",
-        per_axis: true,
-        range: (1.0, 1.4),
-        scale: Scale::Linear,
         fixed: &[],
         free: &[],
     },

@@ -70,7 +70,7 @@ impl Default for Settings {
 /// One regressor's estimate.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Term {
-    /// Effect name (`formats.md` section 3) or `baseline:...` for a baseline correction.
+    /// Effect name (`docs/formats.md` section 3) or `baseline:...` for a baseline correction.
     pub name: &'static str,
     pub coefficient: f64,
     pub standard_error: f64,

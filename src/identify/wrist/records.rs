@@ -10,7 +10,7 @@
 //! chamber pressure stays near its mean, and with the wrist's complementary PWM valves it
 //! does (on a synthetic record with the effect: 810 +- 32 kPa gauge, 4 %); across runs at
 //! several supply pressures it moves by a factor of two, which is how the friction rig of
-//! `formats.md` section 4 measures the same effect.
+//! `docs/formats.md` section 4 measures the same effect.
 //!
 //! Predictions of all records are joined into one, numbered by a joined sample index
 //! (record k's sample j is `offset_k + j`), so that everything downstream (scores, report,
