@@ -15,10 +15,11 @@ use vibratory_wrist::io::rig;
 use vibratory_wrist::simulation::Configuration;
 use vibratory_wrist::variables::{self, Causality};
 
-/// The two FMI versions: (file suffix, platform folder, model description generator,
-/// committed model description).
+/// The two FMI versions: (file suffix, `fmiVersion`, platform folder, model description
+/// generator, committed model description).
 struct Flavour {
     suffix: &'static str,
+    fmi_version: &'static str,
     platform: &'static str,
     generate: fn(&Configuration) -> Result<String, String>,
     committed: &'static str,
@@ -27,12 +28,14 @@ struct Flavour {
 const FLAVOURS: [Flavour; 2] = [
     Flavour {
         suffix: "fmi2",
+        fmi_version: "2.0",
         platform: "linux64",
         generate: model_description::fmi2,
         committed: "modelDescription/fmi2/modelDescription.xml",
     },
     Flavour {
         suffix: "fmi3",
+        fmi_version: "3.0",
         platform: "x86_64-linux",
         generate: model_description::fmi3,
         committed: "modelDescription/fmi3/modelDescription.xml",
@@ -67,9 +70,17 @@ pub fn write_model_descriptions(root: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// One FMU written by [`build`].
+pub struct Fmu {
+    pub path: PathBuf,
+    /// `2.0` or `3.0`, as in the model description's `fmiVersion`.
+    pub fmi_version: &'static str,
+    /// The `modelDescription.xml` it holds.
+    pub model_description: String,
+}
+
 /// Builds both FMUs into `out`, with the rig settings of `config` baked in when given.
-/// Returns the paths of the FMUs.
-pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<Fmu>, String> {
     super::run(
         root,
         "cargo",
@@ -95,10 +106,11 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathB
     let mut written = Vec::new();
     for flavour in &FLAVOURS {
         let path = out.join(format!("{MODEL_IDENTIFIER}-{}.fmu", flavour.suffix));
+        let model_description = (flavour.generate)(&configuration)?;
         let mut entries: Vec<(String, Vec<u8>)> = vec![
             (
                 "modelDescription.xml".into(),
-                (flavour.generate)(&configuration)?.into_bytes(),
+                model_description.clone().into_bytes(),
             ),
             (
                 format!("binaries/{}/{MODEL_IDENTIFIER}.so", flavour.platform),
@@ -117,7 +129,11 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathB
         }
         zip_into(&path, &entries)?;
         eprintln!("build-tools: wrote {}", path.display());
-        written.push(path);
+        written.push(Fmu {
+            path,
+            fmi_version: flavour.fmi_version,
+            model_description,
+        });
     }
     Ok(written)
 }

@@ -1,17 +1,20 @@
 //! Task runner of the project (the "xtask" pattern): the README's two commands.
 //!
-//! - `cargo run --release -p build-tools -- all`: builds the FMUs and runs the demo studies
-//!   into `out/`.
+//! - `cargo run --release -p build-tools -- all`: builds the FMUs and their FMI cross-check
+//!   package and runs the demo studies into `out/`.
 //! - `cargo run --release -p build-tools -- test`: every test: Rust (unit, integration, doc),
 //!   then the Python tests against the built FMUs in a local venv it makes itself.
 //! - `cargo run --release -p build-tools -- fmu [--config RIG.toml] [--out DIR]`: the two
 //!   FMUs only (default `out/`).
+//! - `cargo run --release -p build-tools -- cross-check [--out DIR]`: the FMI cross-check
+//!   package only (default `out/cross-check`).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use clap::{Parser, Subcommand};
 
+mod cross_check;
 mod fmu;
 
 #[derive(Parser)]
@@ -23,7 +26,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// Build the FMUs and run the demo studies (Fig. 6 and Fig. 7) into `out/`.
+    /// Build the FMUs and their FMI cross-check package (`out/cross-check`) and run the demo
+    /// studies (Fig. 6 and Fig. 7) into `out/`.
     All,
     /// Run every test: cargo test, then the Python tests (fmpy, ...) in `target/venv`.
     Test,
@@ -39,23 +43,32 @@ enum Task {
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
     },
+    /// Write the FMI cross-check package: `fmus/<2.0|3.0>/cs/linux64/...` with each FMU, its
+    /// inputs, reference result and options (the FMUs are built into `target/fmu`).
+    CrossCheck {
+        /// Folder for the `fmus` tree.
+        #[arg(long, value_name = "DIR", default_value = "out/cross-check")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> std::process::ExitCode {
     let root = workspace_root();
+    // Paths given on the command line are relative to where it was typed.
+    let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
     let result = match Cli::parse().task {
         Task::All => all(&root),
         Task::Test => test(&root),
         Task::ModelDescriptions => fmu::write_model_descriptions(&root),
-        Task::Fmu { config, out } => {
-            let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
-            fmu::build(
-                &root,
-                config.map(|c| cwd.join(c)).as_deref(),
-                &cwd.join(out),
-            )
-            .map(|_| ())
-        }
+        Task::Fmu { config, out } => fmu::build(
+            &root,
+            config.map(|c| cwd.join(c)).as_deref(),
+            &cwd.join(out),
+        )
+        .map(|_| ()),
+        Task::CrossCheck { out } => fmu::build(&root, None, &root.join("target/fmu"))
+            .and_then(|fmus| cross_check::write(&fmus, &cwd.join(out)))
+            .map(|_| ()),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -95,7 +108,8 @@ fn wrist(root: &Path) -> PathBuf {
 fn all(root: &Path) -> Result<(), String> {
     run(root, "cargo", &["build", "--release", "--bin", "wrist"])?;
     let out = root.join("out");
-    fmu::build(root, None, &out)?;
+    let fmus = fmu::build(root, None, &out)?;
+    cross_check::write(&fmus, &out.join("cross-check"))?;
     let wrist = wrist(root);
     let wrist = wrist.to_str().expect("utf-8 path");
     run(root, wrist, &["sweep", "--output-dir", "out"])?;
@@ -132,10 +146,12 @@ fn test(root: &Path) -> Result<(), String> {
         &["test", "--release", "--workspace"],
         &mut tally,
     );
-    // The Python tests step the FMUs of target/fmu.
+    // The Python tests step the FMUs of target/fmu and check their cross-check package
+    // target/cross-check.
     let python = rust
         .and_then(|()| fmu::build(root, None, &root.join("target/fmu")))
-        .and_then(|_fmus| python_tests(root, &mut tally));
+        .and_then(|fmus| cross_check::write(&fmus, &root.join("target/cross-check")))
+        .and_then(|_folders| python_tests(root, &mut tally));
     // One closing line over every runner, so a reader (or CI) sees the whole count.
     println!(
         "all tests: {} passed, {} failed",

@@ -18,6 +18,10 @@ use crate::variables::{self, Causality, ValueKind, Variable};
 /// Name of the model and of its shared library (`binaries/<platform>/VibratoryWrist.so`).
 pub const MODEL_IDENTIFIER: &str = "VibratoryWrist";
 
+/// The package version: the model's `version` in the model descriptions, and the tool
+/// version of the FMI cross-check folders.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 /// Value reference of the independent variable `time` of the FMI 3.0 model description
 /// (FMI 3.0 requires one). It lies far past the variable table, which grows by appending.
 pub const TIME_VALUE_REFERENCE: u32 = 1_000_000;

@@ -15,7 +15,7 @@ use std::sync::OnceLock;
 
 use serde::Serialize;
 
-use super::{LOG_CATEGORIES, MODEL_IDENTIFIER, TIME_VALUE_REFERENCE};
+use super::{LOG_CATEGORIES, MODEL_IDENTIFIER, TIME_VALUE_REFERENCE, VERSION};
 use crate::simulation::Configuration;
 use crate::variables::{self, Causality, ValueKind, Variability, Variable};
 
@@ -408,7 +408,7 @@ pub fn fmi2(configuration: &Configuration) -> Result<String, String> {
         model_name: MODEL_IDENTIFIER,
         guid: guid(),
         description: DESCRIPTION,
-        version: env!("CARGO_PKG_VERSION"),
+        version: VERSION,
         generation_tool: generation_tool(),
         naming: "structured",
         event_indicators: 0,
@@ -633,7 +633,7 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, String> {
         model_name: MODEL_IDENTIFIER,
         token: guid(),
         description: DESCRIPTION,
-        version: env!("CARGO_PKG_VERSION"),
+        version: VERSION,
         generation_tool: generation_tool(),
         naming: "structured",
         co_simulation: fmi3::CoSimulation {
@@ -663,7 +663,7 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, String> {
 }
 
 fn generation_tool() -> String {
-    format!("vibratory-wrist {}", env!("CARGO_PKG_VERSION"))
+    format!("vibratory-wrist {VERSION}")
 }
 
 fn to_xml(value: &impl Serialize) -> Result<String, String> {
