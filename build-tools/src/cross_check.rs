@@ -62,7 +62,7 @@ const OUTPUTS: [&str; 6] = ["x.position", "y.position", "x.p1", "x.p2", "y.p1", 
 /// The native input reader wants strictly increasing times and interpolates linearly
 /// between rows; a step of the cross-check input (two rows at one time) is given to it as a
 /// ramp this long. 1 ns is 2.6e-7 of the communication step, far below anything the
-/// comparison resolves (1 us or 1 ps change the reference by 8e-8 m and 8e-11 m), and far
+/// comparison resolves (1 us or 1 ps change the reference by 7.5e-8 m and 7.5e-11 m), and far
 /// above the rounding of times near 2.5 s (4e-16 s).
 const NATIVE_STEP_WIDTH: f64 = 1e-9;
 

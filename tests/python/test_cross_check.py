@@ -11,6 +11,7 @@ half-width, is on its edge; see SHIFT).
 import functools
 import os
 import pathlib
+import subprocess
 import tomllib
 
 import numpy as np
@@ -101,6 +102,36 @@ def test_the_files_follow_the_cross_check_conventions(folder):
     assert len(reference) == n + 1
     assert reference["time"][0] == opts["StartTime"] and reference["time"][-1] == opts["StopTime"]
     assert np.allclose(np.diff(reference["time"]), opts["StepSize"], rtol=0, atol=1e-12)
+
+
+# build-tools' NATIVE_STEP_WIDTH: the native input reader wants increasing times, so the
+# reference was computed with each step of `_in.csv` as a ramp this long.
+NATIVE_STEP_WIDTH = 1e-9
+
+
+def test_the_reference_is_the_native_simulators(wrist, tmp_path):
+    # The reference is `wrist simulate`'s result to the last digit, not an importer's: what
+    # fmpy is compared with below is independent of fmpy.
+    folder = FOLDERS[0]
+    opts = read_ref_opt_file(files(folder)[f"{MODEL}_ref.opt"])
+    lines = files(folder)[f"{MODEL}_in.csv"].read_text().splitlines()
+    native, last = [lines[0]], -np.inf
+    for line in lines[1:]:
+        time, rest = line.split(",", 1)
+        time = float(time) if float(time) > last else last + NATIVE_STEP_WIDTH
+        native.append(f"{time!r},{rest}")
+        last = time
+    inputs, out = tmp_path / "inputs.csv", tmp_path / "native.csv"
+    inputs.write_text("\n".join(native) + "\n")
+    subprocess.run(
+        [str(wrist), "simulate", "--input", str(inputs), "--duration", repr(opts["StopTime"]),
+         "--output-interval", repr(opts["StepSize"]), "--output", str(out)],
+        check=True,
+    )
+    result = np.genfromtxt(out, delimiter=",", names=True, deletechars="")
+    reference = read_csv(files(folder)[f"{MODEL}_ref.csv"])
+    for name in reference.dtype.names:
+        assert np.array_equal(result[name], reference[name]), name
 
 
 def test_the_reference_follows_its_inputs():
