@@ -502,7 +502,7 @@ fn build() -> Vec<Variable> {
             access,
         });
     };
-    // Inputs (design.md: x.ref, x.load, y.ref, y.load).
+    // Inputs (docs/fmu.md: x.ref, x.load, y.ref, y.load).
     for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
         push(
             format!("{prefix}.ref"),
@@ -596,10 +596,24 @@ fn later_axis_parameters() -> Vec<AxisParameter> {
         0.0,
         1e-4,
         "effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)"
+    ),
+    axis_parameter!(
+        external_leakage_1,
+        "kg/(s.Pa)",
+        0.0,
+        1e-8,
+        "effect external_leakage, one-chamber form: laminar conductance of chamber 1 alone to the atmosphere (0: sealed)"
+    ),
+    axis_parameter!(
+        external_leakage_2,
+        "kg/(s.Pa)",
+        0.0,
+        1e-8,
+        "effect external_leakage, one-chamber form: laminar conductance of chamber 2 alone to the atmosphere (0: sealed)"
     )]
 }
 
-/// Per-axis parameters of the optional effects (issue 4, `formats.md` section 3), appended
+/// Per-axis parameters of the optional effects (issue 4, `docs/formats.md` section 3), appended
 /// after every earlier variable so that no value reference moves. Each is off at its
 /// default; `WristParams::check_consistency` states the "0 = off, else at least ..." rules
 /// a range cannot.
