@@ -306,6 +306,18 @@ fn synthetic_set(
     (dir, files)
 }
 
+/// `wrist identify` on a synthetic set in `dir`: its report (the run must succeed).
+fn identify_synthetic(dir: &Path, files: &[PathBuf]) -> Value {
+    let report_path = dir.join("report.json");
+    let out = identify(files, &report_path, None);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    read_report(&report_path)
+}
+
 #[test]
 fn pure_fig4_friction_names_no_effect() {
     // Coulomb 4 N, stiction 2 N at every pressure, drifting by +-4 % over a file (seal
@@ -315,14 +327,7 @@ fn pure_fig4_friction_names_no_effect() {
         let drift = 1.0 + 0.04 * (2.0 * std::f64::consts::PI * t / 70.0).sin();
         fig4(v, 4.0 * drift, 2.0 * drift)
     });
-    let report_path = dir.join("report.json");
-    let out = identify(&files, &report_path, None);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report = read_report(&report_path);
+    let report = identify_synthetic(&dir, &files);
     assert!(report["effect"].is_null(), "{}", report["confidence"]);
     for c in report["candidates"].as_array().unwrap() {
         assert_eq!(c["accepted"], false);
@@ -344,14 +349,7 @@ fn friction_growing_with_pressure_by_a_power_law_is_traced() {
         let bar = p.max(0.0) * 1e-5;
         fig4(v, 2.0 + 2.5 * bar.powf(0.6), 1.0 + 0.8 * bar.powf(0.6))
     });
-    let report_path = dir.join("report.json");
-    let out = identify(&files, &report_path, None);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report = read_report(&report_path);
+    let report = identify_synthetic(&dir, &files);
     assert_eq!(
         report["effect"], "pressure_dependent_friction",
         "{}",
@@ -372,14 +370,7 @@ fn friction_growing_with_pressure_and_an_area_offset_are_both_traced() {
         let bar = p.max(0.0) * 1e-5;
         fig4(v, 2.0 + 2.5 * bar.powf(0.6), 1.0 + 0.8 * bar.powf(0.6)) + 1e-5 * p
     });
-    let report_path = dir.join("report.json");
-    let out = identify(&files, &report_path, None);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let report = read_report(&report_path);
+    let report = identify_synthetic(&dir, &files);
     let names: Vec<&str> = report["effects"]
         .as_array()
         .unwrap()
