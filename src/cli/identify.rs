@@ -186,15 +186,6 @@ pub fn wrist_table(report: &Report) -> String {
         );
     }
     out += &effects_lines(report, after_name);
-    for s in &report.settings {
-        out += &format!("setting: {}\n", s.statement);
-    }
-    if let Some(s) = &report.suggested_experiment {
-        out += &format!(
-            "to tell {} from {}: {} (predicted separation {:.1} noise units, {:.1} now)\n",
-            s.between[0], s.between[1], s.experiment, s.separation, s.separation_now
-        );
-    }
     out += &parameter_table(&report.after);
     out += "candidates (rank by residual score):\n";
     let mut candidates: Vec<_> = report.candidates.iter().collect();

@@ -99,60 +99,6 @@ pub struct Candidate {
     pub evidence: Option<Evidence>,
 }
 
-/// A rig setting declared with an uncertainty and calibrated: a setting that is off is
-/// reported here, not as an effect.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Setting {
-    pub name: String,
-    /// The value the rig TOML declares (or the default).
-    pub declared: f64,
-    /// The value of the recommended model.
-    pub calibrated: f64,
-    /// Relative uncertainty it was declared with (0.1: +-10 %).
-    pub uncertainty: f64,
-    /// `calibrated / declared`.
-    pub ratio: f64,
-    /// Whether the calibration left the declared uncertainty.
-    pub outside: bool,
-    /// In words: "x.orifice_area 0.79 of declared, outside +-10 %".
-    pub statement: String,
-}
-
-impl Setting {
-    pub fn new(name: &str, declared: f64, calibrated: f64, uncertainty: f64) -> Self {
-        let ratio = calibrated / declared;
-        let outside = (ratio - 1.0).abs() > uncertainty;
-        Self {
-            name: name.to_string(),
-            declared,
-            calibrated,
-            uncertainty,
-            ratio,
-            outside,
-            statement: format!(
-                "{name} {ratio:.2} of declared, {} +-{:.0} %",
-                if outside { "outside" } else { "within" },
-                100.0 * uncertainty
-            ),
-        }
-    }
-}
-
-/// The experiment predicted to separate two rivals the record could not tell apart
-/// (`identify/wrist/experiment.rs`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Suggestion {
-    pub experiment: String,
-    /// The two rivals.
-    pub between: [String; 2],
-    /// RMS of the second rival's prediction error on the first's simulated record under
-    /// that experiment, in units of the noise (mean over the columns it measures): about
-    /// 1 cannot separate them.
-    pub separation: f64,
-    /// The same for the experiment as it was recorded.
-    pub separation_now: f64,
-}
-
 /// One effect of the forward selection, after it was added to the model before it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EffectStep {
@@ -240,9 +186,6 @@ pub struct Report {
     /// How the data were prepared (exclusions, derivatives, sign conventions).
     pub method: Vec<String>,
     pub baseline: ModelSummary,
-    /// Rig settings declared uncertain and calibrated (wrist records).
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub settings: Vec<Setting>,
     /// Correlation of the baseline's validation-and-fit residual with candidate signals
     /// (pressure, velocity, position, direction, ...), per column.
     pub residual_correlations: BTreeMap<String, Values>,
@@ -261,9 +204,6 @@ pub struct Report {
     /// or the baseline itself when none.
     pub after: ModelSummary,
     pub confidence: Confidence,
-    /// When rivals stay indistinguishable: the experiment that would separate them best.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub suggested_experiment: Option<Suggestion>,
     /// Path of the calibrated rig TOML (`docs/formats.md` section 2), or null when none is
     /// written (the friction rig's cylinder is not a wrist axis).
     pub calibrated_parameters: Option<String>,

@@ -101,7 +101,6 @@ impl Identification {
             validation_window: self.window(1),
             method: self.method.clone(),
             baseline: summary(&self.baseline, lags),
-            settings: Vec::new(),
             residual_correlations: correlations(self),
             residual_spectrum: spectrum(self),
             candidates,
@@ -128,7 +127,6 @@ impl Identification {
                     .map(|e| e.to_string())
                     .collect(),
             },
-            suggested_experiment: None,
             calibrated_parameters: calibrated.map(|p| p.display().to_string()),
         }
     }
