@@ -308,11 +308,10 @@ fn null_records_name_no_effect() {
 }
 
 #[test]
-fn null_two_axis_record_names_none_in_under_a_minute_and_its_calibration_simulates() {
+fn null_two_axis_record_names_none_and_its_calibration_simulates() {
+    // The cost of this record is measured by `cargo bench --bench identify`, not here.
     let case = Case::new(None, 2, true, 301);
-    let (report, elapsed, dir) = assert_none(&case);
-    // Performance (issue 4): a 4 s two-axis record in under a minute on two cores.
-    assert!(elapsed < 60.0, "{elapsed} s");
+    let (report, _, dir) = assert_none(&case);
     // The report has the format's fields, per measured column.
     for key in [
         "baseline",
