@@ -40,6 +40,10 @@ pub struct InputTable {
     /// only instants the event solver has to stop at. Constant stretches and straight
     /// ramps through several samples cost no event.
     kinks: Vec<f64>,
+    /// The sample interval when the samples are evenly spaced (a logger's fixed rate, to
+    /// 1e-9 of it): the row of a time is then computed, not searched for. An identification
+    /// asks for the inputs at every solver step, and the search was a sixth of its time.
+    uniform_step: Option<f64>,
 }
 
 impl InputTable {
@@ -48,11 +52,34 @@ impl InputTable {
         assert_eq!(times.len(), values.len(), "one input row per time");
         assert!(!times.is_empty(), "an input table needs a row");
         let kinks = kinks(&times, &values);
+        let uniform_step = uniform_step(&times);
         Self {
             times,
             values,
             kinks,
+            uniform_step,
         }
+    }
+
+    /// The number of samples at or before `t`.
+    fn rows_up_to(&self, t: f64) -> usize {
+        let n = self.times.len();
+        if let Some(step) = self.uniform_step {
+            let guess = ((t - self.times[0]) / step).floor();
+            if guess.is_finite() && guess >= 0.0 && guess < (n - 1) as f64 {
+                // Rounding can put the guess one row off either way; the rows around it
+                // decide.
+                let mut i = guess as usize + 1;
+                while i > 0 && self.times[i - 1] > t {
+                    i -= 1;
+                }
+                while i < n && self.times[i] <= t {
+                    i += 1;
+                }
+                return i;
+            }
+        }
+        self.times.partition_point(|&ti| ti <= t)
     }
 
     pub fn times(&self) -> &[f64] {
@@ -62,7 +89,7 @@ impl InputTable {
 
 impl InputSignal for InputTable {
     fn at(&self, t: f64) -> Inputs {
-        let i = self.times.partition_point(|&ti| ti <= t);
+        let i = self.rows_up_to(t);
         if i == 0 {
             return self.values[0];
         }
@@ -84,6 +111,19 @@ impl InputSignal for InputTable {
         let i = self.kinks.partition_point(|&ti| ti <= t);
         self.kinks.get(i).copied()
     }
+}
+
+/// The common interval of evenly spaced `times` (each within 1e-9 of it), if they are.
+fn uniform_step(times: &[f64]) -> Option<f64> {
+    let n = times.len();
+    if n < 2 {
+        return None;
+    }
+    let step = (times[n - 1] - times[0]) / (n - 1) as f64;
+    let even = times
+        .windows(2)
+        .all(|w| ((w[1] - w[0]) - step).abs() <= 1e-9 * step);
+    (step > 0.0 && even).then_some(step)
 }
 
 /// Sample times where the slope of the piecewise-linear signal changes (held constant
@@ -302,4 +342,37 @@ pub fn simulate(
         trajectory.outputs.push(sim.outputs(&inputs.at(t)));
     }
     trajectory
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn inputs(r: f64) -> Inputs {
+        let mut i = Inputs::default();
+        i.axes[0].reference = r;
+        i
+    }
+
+    /// The computed row of an evenly sampled table is the searched one: interpolation at
+    /// and between samples, before the first and after the last, equals the definition.
+    #[test]
+    fn evenly_spaced_samples_interpolate_as_searched_ones() {
+        let times: Vec<f64> = (0..400).map(|k| 0.1 + k as f64 * 0.003).collect();
+        let values: Vec<Inputs> = (0..400).map(|k| inputs((k as f64 * 0.7).sin())).collect();
+        let table = InputTable::new(times.clone(), values.clone());
+        assert!(table.uniform_step.is_some());
+        for k in 0..4000 {
+            let t = 0.05 + k as f64 * 0.000_31;
+            let i = times.partition_point(|&ti| ti <= t);
+            assert_eq!(table.rows_up_to(t), i, "t = {t}");
+        }
+        for (k, &t) in times.iter().enumerate() {
+            assert_eq!(table.at(t), values[k], "at sample {k}");
+        }
+        // Uneven samples are searched.
+        let mut uneven = times;
+        uneven[7] += 0.001;
+        assert!(InputTable::new(uneven, values).uniform_step.is_none());
+    }
 }

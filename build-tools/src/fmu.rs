@@ -84,7 +84,15 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<Fmu>,
     super::run(
         root,
         "cargo",
-        &["build", "--release", "--lib", "-p", "vibratory-wrist"],
+        &[
+            "build",
+            "--release",
+            "--lib",
+            "-p",
+            "vibratory-wrist",
+            "-p",
+            "build-tools",
+        ],
     )?;
     let configuration = match config {
         Some(path) => rig::load(path).map_err(|e| e.to_string())?,

@@ -384,6 +384,15 @@ impl Effect {
     }
 
     /// The effect's own parameters (fitted along with the baseline's), starting at "absent".
+    /// How many parameters the effect adds (the length of [`Effect::parameters`], without
+    /// building their names: [`predict`] asks for it at every sample).
+    fn parameter_count(self) -> usize {
+        match self {
+            Effect::PressureDependentFriction => 2,
+            _ => 1,
+        }
+    }
+
     fn parameters(self) -> Vec<Parameter> {
         match self {
             Effect::PressureDependentFriction => vec![
@@ -402,6 +411,9 @@ impl Effect {
 
 /// Baseline parameters: the Fig. 4 law and eq. 9's viscous coefficient, all >= 0, named as
 /// the FMU parameters of an axis.
+/// The number of [`baseline_parameters`].
+const BASELINE_COUNT: usize = 5;
+
 fn baseline_parameters() -> Vec<Parameter> {
     vec![
         Parameter::non_negative("coulomb_friction", 3.0, 5.0),
@@ -419,7 +431,7 @@ fn predict(effects: &[Effect], theta: &[f64], s: &Sample, mid_position: f64) -> 
     let mut coulomb = theta[0];
     let mut stiction = theta[1];
     let mut offset = 0.0;
-    let mut k = baseline_parameters().len();
+    let mut k = BASELINE_COUNT;
     for effect in effects {
         let own = &theta[k..];
         match effect {
@@ -432,7 +444,7 @@ fn predict(effects: &[Effect], theta: &[f64], s: &Sample, mid_position: f64) -> 
             Effect::PositionDependentFriction => coulomb += own[0] * (s.position - mid_position),
             Effect::SpringLoad => offset += own[0] * (s.position - mid_position),
         }
-        k += effect.parameters().len();
+        k += effect.parameter_count();
     }
     let law = FrictionLaw {
         coulomb,
@@ -1095,6 +1107,14 @@ fn confidence(candidates: &[Candidate], effects: &[EffectStep], rule: &Rule) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn parameter_counts_are_the_lengths_of_the_parameter_lists() {
+        assert_eq!(BASELINE_COUNT, baseline_parameters().len());
+        for e in Effect::ALL {
+            assert_eq!(e.parameter_count(), e.parameters().len(), "{e:?}");
+        }
+    }
 
     #[test]
     fn parses_si_units_and_drops_the_start_up_rows() {
