@@ -141,7 +141,7 @@ fn stripped_library(root: &Path, out: &Path) -> Result<Vec<u8>, String> {
     bytes
 }
 
-fn zip_into(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
+pub(crate) fn zip_into(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     vibratory_wrist::io::write_atomically(path, |w| {
         let mut buffer = std::io::Cursor::new(Vec::new());
         {

@@ -6,6 +6,8 @@
 //!   then the Python tests against the built FMUs in a local venv it makes itself.
 //! - `cargo run --release -p build-tools -- fmu [--config RIG.toml] [--out DIR]`: the two
 //!   FMUs only (default `out/`).
+//! - `cargo run --release -p build-tools -- ssp [--arm ARM.fmu] [--calibrated RIG.toml]
+//!   [--out DIR]`: the FMUs and the SSP package of the wrist on an arm (system.rs).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -13,6 +15,7 @@ use std::process::Command;
 use clap::{Parser, Subcommand};
 
 mod fmu;
+mod system;
 
 #[derive(Parser)]
 #[command(about = "Builds, demos and tests vibratory-wrist")]
@@ -23,7 +26,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// Build the FMUs and run the demo studies (Fig. 6 and Fig. 7) into `out/`.
+    /// Build the FMUs, the SSP package of the wrist on the robot arm and run the demo studies
+    /// (Fig. 6 and Fig. 7) into `out/`.
     All,
     /// Run every test: cargo test, then the Python tests (fmpy, ...) in `target/venv`.
     Test,
@@ -36,6 +40,21 @@ enum Task {
         #[arg(long, value_name = "RIG.toml")]
         config: Option<PathBuf>,
         /// Folder for the .fmu files.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// Build the FMUs and `WristOnArm.ssp`: the wrist's FMI 2.0 FMU on an arm as an SSP 1.0
+    /// system (docs/system.md).
+    Ssp {
+        /// The arm, an FMI 2.0 co-simulation FMU with the outputs x.ref, y.ref (m) and
+        /// x.load, y.load (N); default: the robot arm of examples/robot_arm (pythonfmu).
+        #[arg(long, value_name = "ARM.fmu")]
+        arm: Option<PathBuf>,
+        /// Rig settings of the Calibrated.ssd variant (e.g. `wrist identify --calibrated`
+        /// output); default: identified from a record the build simulates.
+        #[arg(long, value_name = "RIG.toml")]
+        calibrated: Option<PathBuf>,
+        /// Folder for the FMUs and the package.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
     },
@@ -55,6 +74,23 @@ fn main() -> std::process::ExitCode {
                 &cwd.join(out),
             )
             .map(|_| ())
+        }
+        Task::Ssp {
+            arm,
+            calibrated,
+            out,
+        } => {
+            let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
+            let out = cwd.join(out);
+            fmu::build(&root, None, &out).and_then(|_| {
+                system::build(
+                    &root,
+                    &out,
+                    arm.map(|a| cwd.join(a)).as_deref(),
+                    calibrated.map(|c| cwd.join(c)).as_deref(),
+                )
+                .map(|_| ())
+            })
         }
     };
     match result {
@@ -96,6 +132,7 @@ fn all(root: &Path) -> Result<(), String> {
     run(root, "cargo", &["build", "--release", "--bin", "wrist"])?;
     let out = root.join("out");
     fmu::build(root, None, &out)?;
+    system::build(root, &out, None, None)?;
     let wrist = wrist(root);
     let wrist = wrist.to_str().expect("utf-8 path");
     run(root, wrist, &["sweep", "--output-dir", "out"])?;
@@ -132,10 +169,12 @@ fn test(root: &Path) -> Result<(), String> {
         &["test", "--release", "--workspace"],
         &mut tally,
     );
-    // The Python tests step the FMUs of target/fmu.
+    // The Python tests step the FMUs and the SSP package of target/fmu, built by the code
+    // the main job builds out/ with.
+    let fmu_dir = root.join("target/fmu");
     let python = rust
-        .and_then(|()| fmu::build(root, None, &root.join("target/fmu")))
-        .and_then(|_fmus| python_tests(root, &mut tally));
+        .and_then(|()| fmu::build(root, None, &fmu_dir))
+        .and_then(|_fmus| python_tests(root, &fmu_dir, &mut tally));
     // One closing line over every runner, so a reader (or CI) sees the whole count.
     println!(
         "all tests: {} passed, {} failed",
@@ -207,12 +246,19 @@ fn run_counting(dir: &Path, program: &str, args: &[&str], tally: &mut Tally) -> 
     }
 }
 
-/// The Python tests (tests/python) in a venv of their own, made here when missing.
-fn python_tests(root: &Path, tally: &mut Tally) -> Result<(), String> {
-    let tests = root.join("tests/python");
-    if !tests.join("requirements.txt").exists() {
-        return Ok(());
-    }
+/// The Python tests (tests/python) in the venv, after the SSP package of `fmu_dir`
+/// (`system::build`).
+fn python_tests(root: &Path, fmu_dir: &Path, tally: &mut Tally) -> Result<(), String> {
+    let venv = venv(root)?;
+    system::build(root, fmu_dir, None, None)?;
+    let python = venv.join("bin/python");
+    let python = python.to_str().expect("utf-8 path");
+    run_counting(root, python, &["-m", "pytest", "-q", "tests/python"], tally)
+}
+
+/// The venv `target/venv` with tests/python/requirements.txt installed (the Python tests,
+/// and pythonfmu, which makes the robot-arm FMU), made here when missing.
+pub(crate) fn venv(root: &Path) -> Result<PathBuf, String> {
     let venv = root.join("target/venv");
     if !venv.join("bin/python").exists() {
         run(
@@ -235,5 +281,5 @@ fn python_tests(root: &Path, tally: &mut Tally) -> Result<(), String> {
             "tests/python/requirements.txt",
         ],
     )?;
-    run_counting(root, python, &["-m", "pytest", "-q", "tests/python"], tally)
+    Ok(venv)
 }

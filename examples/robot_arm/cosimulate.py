@@ -32,6 +32,7 @@ class Unit:
         self.md = read_model_description(str(path))
         self.dir = extract(str(path))
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        self.integer = {v.name for v in self.md.modelVariables if v.type in ("Integer", "Int32")}
         identifier = self.md.coSimulation.modelIdentifier
         self.fmi3 = self.md.fmiVersion.startswith("3")
         cls = FMU3Slave if self.fmi3 else FMU2Slave
@@ -50,12 +51,14 @@ class Unit:
             self.fmu.enterInitializationMode()
 
     def set(self, values):
-        names = list(values)
-        vrs = [self.vr[n] for n in names]
-        if self.fmi3:
-            self.fmu.setFloat64(vrs, [values[n] for n in names])
-        else:
-            self.fmu.setReal(vrs, [values[n] for n in names])
+        reals = [n for n in values if n not in self.integer]
+        integers = [n for n in values if n in self.integer]
+        set_real = self.fmu.setFloat64 if self.fmi3 else self.fmu.setReal
+        set_integer = self.fmu.setInt32 if self.fmi3 else self.fmu.setInteger
+        if reals:
+            set_real([self.vr[n] for n in reals], [float(values[n]) for n in reals])
+        if integers:
+            set_integer([self.vr[n] for n in integers], [int(values[n]) for n in integers])
 
     def get(self, names):
         vrs = [self.vr[n] for n in names]
@@ -71,7 +74,7 @@ class Unit:
         shutil.rmtree(self.dir, ignore_errors=True)
 
 
-def cosimulate(wrist_fmu, arm_fmu, stop=2.0, step=1e-3, arm_parameters=None):
+def cosimulate(wrist_fmu, arm_fmu, stop=2.0, step=1e-3, arm_parameters=None, wrist_parameters=None):
     """The coupled run: a dict of equally long arrays, one per signal, with `time`."""
     arm = Unit(arm_fmu, "arm", stop=stop)
     wrist = Unit(wrist_fmu, "wrist", stop=stop)
@@ -79,6 +82,8 @@ def cosimulate(wrist_fmu, arm_fmu, stop=2.0, step=1e-3, arm_parameters=None):
         unit.enter_initialization()
     if arm_parameters:
         arm.set(arm_parameters)
+    if wrist_parameters:
+        wrist.set(wrist_parameters)
     arm.fmu.exitInitializationMode()
     wrist.set(arm.get(ARM_TO_WRIST))
     wrist.fmu.exitInitializationMode()

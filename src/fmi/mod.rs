@@ -10,6 +10,7 @@
 pub mod model_description;
 pub mod resources;
 pub mod snapshot;
+pub mod ssp;
 
 use crate::model::Inputs;
 use crate::simulation::{Configuration, InputSignal, Outputs, Simulation};

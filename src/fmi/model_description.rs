@@ -76,7 +76,7 @@ pub fn guid() -> &'static str {
 }
 
 /// An XML number: shortest text that reads back as the same `f64`.
-fn number(value: f64) -> String {
+pub(crate) fn number(value: f64) -> String {
     // Both forms are the shortest digits that round-trip; take the shorter text.
     let (plain, scientific) = (format!("{value}"), format!("{value:e}"));
     if plain.len() <= scientific.len() {
@@ -107,7 +107,7 @@ fn variability_name(v: Variability) -> &'static str {
 }
 
 /// The unit attribute of a variable: none for dimensionless and integer variables.
-fn unit_of(v: &Variable) -> Option<String> {
+pub(crate) fn unit_of(v: &Variable) -> Option<String> {
     (v.kind == ValueKind::Real && v.unit != "1").then(|| v.unit.to_string())
 }
 
@@ -662,7 +662,7 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, String> {
     to_xml(&description)
 }
 
-fn generation_tool() -> String {
+pub(crate) fn generation_tool() -> String {
     format!("vibratory-wrist {}", env!("CARGO_PKG_VERSION"))
 }
 

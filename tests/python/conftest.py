@@ -1,7 +1,9 @@
-"""Shared fixtures of the Python tests: where the FMUs and the `wrist` command are.
+"""Shared fixtures of the Python tests: where the FMUs, the SSP package and the `wrist`
+command are.
 
-The FMUs are built by `cargo run --release -p build-tools -- test` (or `-- fmu --out
-target/fmu`) before pytest runs; a missing FMU is a failure, never a skip.
+The FMUs, the robot-arm FMU (pythonfmu) and `WristOnArm.ssp` are built by `cargo run
+--release -p build-tools -- test` (or `-- ssp --out target/fmu`) before pytest runs, with the
+code the main job builds out/ with; a missing file is a failure, never a skip.
 """
 
 import os
@@ -17,7 +19,7 @@ WRIST = ROOT / "target" / "release" / "wrist"
 def _existing(path: pathlib.Path) -> pathlib.Path:
     if not path.is_file():
         pytest.fail(
-            f"{path} is missing: build it with `cargo run --release -p build-tools -- fmu --out {FMU_DIR}`"
+            f"{path} is missing: build it with `cargo run --release -p build-tools -- ssp --out {FMU_DIR}`"
         )
     return path
 
@@ -35,3 +37,21 @@ def fmu3() -> pathlib.Path:
 @pytest.fixture(scope="session")
 def wrist() -> pathlib.Path:
     return _existing(WRIST)
+
+
+@pytest.fixture(scope="session")
+def arm_fmu() -> pathlib.Path:
+    """The robot arm of examples/robot_arm, an FMU made by another tool (pythonfmu)."""
+    return _existing(FMU_DIR / "RobotArm.fmu")
+
+
+@pytest.fixture(scope="session")
+def ssp() -> pathlib.Path:
+    """WristOnArm.ssp: the wrist and the robot arm as an SSP 1.0 system."""
+    return _existing(FMU_DIR / "WristOnArm.ssp")
+
+
+@pytest.fixture(scope="session")
+def calibrated_rig() -> pathlib.Path:
+    """The `wrist identify --calibrated` output the package's calibrated variant is made of."""
+    return _existing(FMU_DIR / "system" / "calibrated.toml")

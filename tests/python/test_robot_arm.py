@@ -1,5 +1,8 @@
 """The robot-arm example: an FMU built with another tool (pythonfmu) co-simulated with the
 wrist FMU by the example's master; the coupling moves the wrist as the physics says.
+
+The physics assertions take the signals of any master (`assert_...`), so that test_ssp.py
+holds the SSP engines to the same ones.
 """
 
 import csv
@@ -15,17 +18,6 @@ EXAMPLE = ROOT / "examples" / "robot_arm"
 sys.path.insert(0, str(EXAMPLE))
 
 from cosimulate import cosimulate  # noqa: E402
-
-
-@pytest.fixture(scope="session")
-def arm_fmu(tmp_path_factory):
-    out = tmp_path_factory.mktemp("arm")
-    pythonfmu = pathlib.Path(sys.executable).with_name("pythonfmu")
-    subprocess.run([str(pythonfmu), "build", "-f", str(EXAMPLE / "robot_arm.py"), "-d", str(out)],
-                   check=True, cwd=out)
-    fmu = out / "RobotArm.fmu"
-    assert fmu.is_file()
-    return fmu
 
 
 def test_pythonfmu_arm_validates(arm_fmu):
@@ -53,16 +45,20 @@ def inner(signals):
     return (t > 0.3) & (t < t[-1] - 0.1)
 
 
-@pytest.mark.parametrize("wrist", ["fmu2", "fmu3"])
-def test_the_tip_load_pushes_the_wrist_along_the_load(wrist, request, arm_fmu):
-    # References at zero: only the d'Alembert force of the accelerating tip acts.
-    s = cosimulate(request.getfixturevalue(wrist), arm_fmu, arm_parameters={"follow_error": 0.0})
+# Arm parameters of the two experiments: references at zero, so that only the d'Alembert
+# force of the accelerating tip acts; no inertial load (masses 0 in the arm), so that the
+# wrist is told only to make up the arm's lag.
+LOAD_ONLY = {"follow_error": 0.0}
+REFERENCE_ONLY = {"mass_x": 0.0, "mass_y": 0.0}
+
+
+def assert_the_load_pushes_the_wrist_along_the_load(s, label):
     inside = inner(s)
     for axis in "xy":
         assert np.abs(s[f"{axis}.ref"]).max() == 0.0
         assert np.abs(s[f"{axis}.load"]).max() > 5.0  # m * r * (2 pi f)^2, about 8-10 N
         r = np.corrcoef(mean_position(s, axis)[inside], s[f"{axis}.load"][inside])[0, 1]
-        print(f"{wrist} {axis}: corr(mean position, load) = {r:.3f}")
+        print(f"{label} {axis}: corr(mean position, load) = {r:.3f}")
         assert r > 0.8, (axis, r)
 
 
@@ -72,9 +68,7 @@ def lagged_correlation(follower, leader, max_lag):
     return max((np.corrcoef(follower[lag:], leader[: n - lag])[0, 1], lag) for lag in range(max_lag))
 
 
-def test_the_wrist_follows_the_arms_tracking_error(fmu2, arm_fmu):
-    # No inertial load (masses 0 in the arm): the wrist is told to make up the arm's lag.
-    s = cosimulate(fmu2, arm_fmu, arm_parameters={"mass_x": 0.0, "mass_y": 0.0})
+def assert_the_wrist_follows_the_arms_tracking_error(s, label):
     inside = inner(s)
     for axis in "xy":
         assert np.abs(s[f"{axis}.load"]).max() == 0.0
@@ -83,15 +77,26 @@ def test_the_wrist_follows_the_arms_tracking_error(fmu2, arm_fmu):
         # The wrist follows with a delay (valve delays, chamber filling, the soft P loop of
         # Kp = 1.54): its mean position is the reference delayed by some tens of ms.
         r, lag = lagged_correlation(mean_position(s, axis)[inside], ref, 200)
-        print(f"{axis}: mean position = reference delayed by {lag} ms (corr {r:.4f})")
+        print(f"{label} {axis}: mean position = reference delayed by {lag} ms (corr {r:.4f})")
         assert r > 0.95 and 10 <= lag < 200, (axis, r, lag)
     # ...and so the end effector (tip + wrist) is closer to the circle than the tip alone.
     for axis in "xy":
         arm_error = s[f"desired.{axis}"] - s[f"tip.{axis}"]
         effector_error = arm_error - mean_position(s, axis)
         rms = lambda e: np.sqrt(np.mean(e[inside] ** 2))
-        print(f"{axis}: rms error arm {rms(arm_error):.2e} m, arm + wrist {rms(effector_error):.2e} m")
+        print(f"{label} {axis}: rms error arm {rms(arm_error):.2e} m, arm + wrist {rms(effector_error):.2e} m")
         assert rms(effector_error) < 0.85 * rms(arm_error)
+
+
+@pytest.mark.parametrize("wrist", ["fmu2", "fmu3"])
+def test_the_tip_load_pushes_the_wrist_along_the_load(wrist, request, arm_fmu):
+    s = cosimulate(request.getfixturevalue(wrist), arm_fmu, arm_parameters=LOAD_ONLY)
+    assert_the_load_pushes_the_wrist_along_the_load(s, wrist)
+
+
+def test_the_wrist_follows_the_arms_tracking_error(fmu2, arm_fmu):
+    s = cosimulate(fmu2, arm_fmu, arm_parameters=REFERENCE_ONLY)
+    assert_the_wrist_follows_the_arms_tracking_error(s, "fmu2")
 
 
 def test_the_example_writes_csv_and_png(fmu2, arm_fmu, tmp_path):
