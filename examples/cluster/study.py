@@ -100,7 +100,7 @@ def _unzipped(data):
 
 def run_case(fmu, case, stop=STOP, step=STEP):
     """One case: the FMU (bytes, or a path) simulated with fmpy with the case's start values;
-    the x axis' vibration over the settled part."""
+    the x axis' vibration over the settled part ({name: value} of RESULTS)."""
     from fmpy import simulate_fmu
 
     data = fmu if isinstance(fmu, bytes) else pathlib.Path(fmu).read_bytes()
@@ -108,7 +108,6 @@ def run_case(fmu, case, stop=STOP, step=STEP):
                           start_values=case, output=["x.position"])
     x = result["x.position"][result["time"] >= SETTLED_FROM]
     return {
-        **case,
         "x_peak_to_peak": float(np.ptp(x)),
         "x_rms": float(np.sqrt(np.mean((x - x.mean()) ** 2))),
         "x_mean": float(x.mean()),
@@ -116,6 +115,7 @@ def run_case(fmu, case, stop=STOP, step=STEP):
 
 
 def run_serial(fmu, cases):
+    """The study here, case after case: the results of `run_case`, in the order of `cases`."""
     return [run_case(fmu, case) for case in cases]
 
 
@@ -133,7 +133,7 @@ def submit(client, fmu, cases):
 
 
 def run_dask(client, fmu, cases):
-    """The study on the cluster of `client`: the rows of `run_serial`."""
+    """The study on the cluster of `client`: what `run_serial` returns."""
     return client.gather(submit(client, fmu, cases))
 
 
@@ -162,8 +162,10 @@ def main():
         if not args.rig:
             parser.error("--monte-carlo needs --rig RIG.toml")
         cases = monte_carlo_cases(rig_parameters(args.rig), args.monte_carlo, args.seed)
+        shown = MONTE_CARLO  # a case holds every parameter of the rig; the table the drawn ones
     else:
         cases = grid_cases()
+        shown = list(GRID)
     if args.serial:
         rows = run_serial(args.fmu, cases)
     else:
@@ -176,7 +178,7 @@ def main():
             with LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
                               dashboard_address=None) as cluster, Client(cluster) as client:
                 rows = run_dask(client, args.fmu, cases)
-    write_csv(args.out, rows)
+    write_csv(args.out, [{**{k: case[k] for k in shown}, **row} for case, row in zip(cases, rows)])
     print(f"wrote {args.out}: {len(rows)} cases")
 
 

@@ -40,10 +40,11 @@ def bits(rows):
     return [{k: float(v).hex() for k, v in row.items()} for row in rows]
 
 
-def test_the_serial_study_varies_the_vibration_as_the_physics_says(serial):
+def test_the_serial_study_varies_the_vibration_as_the_physics_says(cases, serial):
     # A sanity check of the table the cluster runs are held to: a lower carrier frequency
     # leaves the valves open longer per period, so the piston travels further.
-    by = {(r["x.carrier_frequency"], r["x.mass"], r["x.orifice_area"]): r["x_peak_to_peak"] for r in serial}
+    by = {(c["x.carrier_frequency"], c["x.mass"], c["x.orifice_area"]): r["x_peak_to_peak"]
+          for c, r in zip(cases, serial)}
     for mass in study.GRID["x.mass"]:
         for area in study.GRID["x.orifice_area"]:
             assert by[(10.0, mass, area)] > by[(18.0, mass, area)], (mass, area)
@@ -86,3 +87,14 @@ def test_a_worker_closed_mid_study_loses_no_result(client, fmu2, cases, serial):
     assert lost <= rerun, lost - rerun
     # ...and the study is the serial one.
     assert bits(rows) == bits(serial)
+
+
+def test_monte_carlo_cases_are_drawn_once_from_the_seed(calibrated_rig):
+    base = study.rig_parameters(calibrated_rig)
+    first, again = study.monte_carlo_cases(base, 16, seed=7), study.monte_carlo_cases(base, 16, seed=7)
+    assert first == again and first != study.monte_carlo_cases(base, 16, seed=8)
+    for case in first:
+        for name in study.MONTE_CARLO:
+            assert abs(case[name] / base[name] - 1) <= study.SPREAD
+        assert {k: v for k, v in case.items() if k not in study.MONTE_CARLO} == \
+            {k: v for k, v in base.items() if k not in study.MONTE_CARLO}
