@@ -257,8 +257,13 @@ fn python_tests(root: &Path, fmu_dir: &Path, tally: &mut Tally) -> Result<(), St
 }
 
 /// The venv `target/venv` with tests/python/requirements.txt installed (the Python tests,
-/// and pythonfmu, which makes the robot-arm FMU), made here when missing.
+/// and pythonfmu, which makes the robot-arm FMU), made here when missing; pip runs once per
+/// build-tools run.
 pub(crate) fn venv(root: &Path) -> Result<PathBuf, String> {
+    static READY: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    if let Some(venv) = READY.get() {
+        return Ok(venv.clone());
+    }
     let venv = root.join("target/venv");
     if !venv.join("bin/python").exists() {
         run(
@@ -281,5 +286,5 @@ pub(crate) fn venv(root: &Path) -> Result<PathBuf, String> {
             "tests/python/requirements.txt",
         ],
     )?;
-    Ok(venv)
+    Ok(READY.get_or_init(|| venv).clone())
 }

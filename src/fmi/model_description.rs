@@ -137,8 +137,11 @@ struct Unit {
     base: BaseUnit,
 }
 
+/// The `BaseUnit` element of FMI 2.0 / 3.0 and SSP 1.0 (`ssc:BaseUnit`): SI base-unit
+/// exponents, factor and offset, each left out at its default (exponent 0, factor 1,
+/// offset 0).
 #[derive(Serialize)]
-struct BaseUnit {
+pub(crate) struct BaseUnit {
     #[serde(rename = "@kg", skip_serializing_if = "Option::is_none")]
     kg: Option<i32>,
     #[serde(rename = "@m", skip_serializing_if = "Option::is_none")]
@@ -149,6 +152,35 @@ struct BaseUnit {
     a: Option<i32>,
     #[serde(rename = "@K", skip_serializing_if = "Option::is_none")]
     k: Option<i32>,
+    #[serde(rename = "@mol", skip_serializing_if = "Option::is_none")]
+    mol: Option<i32>,
+    #[serde(rename = "@cd", skip_serializing_if = "Option::is_none")]
+    cd: Option<i32>,
+    #[serde(rename = "@rad", skip_serializing_if = "Option::is_none")]
+    rad: Option<i32>,
+    #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
+    factor: Option<String>,
+    #[serde(rename = "@offset", skip_serializing_if = "Option::is_none")]
+    offset: Option<String>,
+}
+
+impl BaseUnit {
+    /// From the exponents of kg, m, s, A, K, mol, cd, rad (the standards' order).
+    pub(crate) fn new(exponents: [i32; 8], factor: f64, offset: f64) -> BaseUnit {
+        let e = exponents.map(|x| (x != 0).then_some(x));
+        BaseUnit {
+            kg: e[0],
+            m: e[1],
+            s: e[2],
+            a: e[3],
+            k: e[4],
+            mol: e[5],
+            cd: e[6],
+            rad: e[7],
+            factor: (factor != 1.0).then(|| number(factor)),
+            offset: (offset != 0.0).then(|| number(offset)),
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -171,16 +203,9 @@ fn unit_definitions() -> Result<UnitDefinitions, String> {
                 v.name
             )
         })?;
-        let nonzero = |x: i32| (x != 0).then_some(x);
         units.push(Unit {
             name,
-            base: BaseUnit {
-                kg: nonzero(e[0]),
-                m: nonzero(e[1]),
-                s: nonzero(e[2]),
-                a: nonzero(e[3]),
-                k: nonzero(e[4]),
-            },
+            base: BaseUnit::new([e[0], e[1], e[2], e[3], e[4], 0, 0, 0], 1.0, 0.0),
         });
     }
     Ok(UnitDefinitions { units })
@@ -435,7 +460,7 @@ pub fn fmi2(configuration: &Configuration) -> Result<String, String> {
             initial_unknowns: unknowns(),
         },
     };
-    to_xml(&description)
+    to_xml(&description, "model description")
 }
 
 // ---------------------------------------------------------------- FMI 3.0
@@ -659,20 +684,21 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, String> {
         },
         structure: fmi3::ModelStructure { entries },
     };
-    to_xml(&description)
+    to_xml(&description, "model description")
 }
 
 pub(crate) fn generation_tool() -> String {
     format!("vibratory-wrist {}", env!("CARGO_PKG_VERSION"))
 }
 
-fn to_xml(value: &impl Serialize) -> Result<String, String> {
+/// An XML document of `value`, indented; `what` names it in the error.
+pub(crate) fn to_xml(value: &impl Serialize, what: &str) -> Result<String, String> {
     let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let mut serializer = quick_xml::se::Serializer::new(&mut xml);
     serializer.indent(' ', 2);
     value
         .serialize(serializer)
-        .map_err(|e| format!("cannot write the model description: {e}"))?;
+        .map_err(|e| format!("cannot write the {what}: {e}"))?;
     xml.push('\n');
     Ok(xml)
 }

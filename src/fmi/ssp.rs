@@ -16,7 +16,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::model_description::{base_unit, number, unit_of};
+use super::model_description::{base_unit, number, to_xml, unit_of, BaseUnit};
 use crate::simulation::Configuration;
 use crate::variables::{self, Causality, ValueKind};
 
@@ -366,7 +366,7 @@ pub fn ssd(system: &System) -> Result<String, String> {
             },
         },
     };
-    xml::write(&document)
+    to_xml(&document, "SSP file")
 }
 
 /// The parameter set `name` with every parameter of the wrist at its value in
@@ -405,7 +405,7 @@ pub fn ssv(name: &str, configuration: &Configuration) -> Result<String, String> 
         },
         units: xml::units(&units),
     };
-    xml::write(&document)
+    to_xml(&document, "SSP file")
 }
 
 /// What is read from another FMU's `modelDescription.xml` (everything else is ignored).
@@ -493,18 +493,7 @@ mod md {
 
 /// The XML of the SSD and SSV files, in the element order of the SSP 1.0 schemas.
 mod xml {
-    use super::{number, Component, Kind, Serialize, Type, Unit};
-
-    pub fn write(value: &impl Serialize) -> Result<String, String> {
-        let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-        let mut serializer = quick_xml::se::Serializer::new(&mut xml);
-        serializer.indent(' ', 2);
-        value
-            .serialize(serializer)
-            .map_err(|e| format!("cannot write the SSP file: {e}"))?;
-        xml.push('\n');
-        Ok(xml)
-    }
+    use super::{BaseUnit, Component, Kind, Serialize, Type, Unit};
 
     #[derive(Serialize)]
     #[serde(rename = "ssd:SystemStructureDescription")]
@@ -683,53 +672,13 @@ mod xml {
         base: BaseUnit,
     }
 
-    /// Exponents that are zero, a factor of 1 and an offset of 0 are left out (the defaults).
-    #[derive(Serialize)]
-    struct BaseUnit {
-        #[serde(rename = "@kg", skip_serializing_if = "Option::is_none")]
-        kg: Option<i32>,
-        #[serde(rename = "@m", skip_serializing_if = "Option::is_none")]
-        m: Option<i32>,
-        #[serde(rename = "@s", skip_serializing_if = "Option::is_none")]
-        s: Option<i32>,
-        #[serde(rename = "@A", skip_serializing_if = "Option::is_none")]
-        a: Option<i32>,
-        #[serde(rename = "@K", skip_serializing_if = "Option::is_none")]
-        k: Option<i32>,
-        #[serde(rename = "@mol", skip_serializing_if = "Option::is_none")]
-        mol: Option<i32>,
-        #[serde(rename = "@cd", skip_serializing_if = "Option::is_none")]
-        cd: Option<i32>,
-        #[serde(rename = "@rad", skip_serializing_if = "Option::is_none")]
-        rad: Option<i32>,
-        #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
-        factor: Option<String>,
-        #[serde(rename = "@offset", skip_serializing_if = "Option::is_none")]
-        offset: Option<String>,
-    }
-
     pub fn units(units: &[Unit]) -> Units {
-        let nonzero = |x: i32| (x != 0).then_some(x);
         Units {
             units: units
                 .iter()
-                .map(|u| {
-                    let e = u.exponents;
-                    UnitXml {
-                        name: u.name.clone(),
-                        base: BaseUnit {
-                            kg: nonzero(e[0]),
-                            m: nonzero(e[1]),
-                            s: nonzero(e[2]),
-                            a: nonzero(e[3]),
-                            k: nonzero(e[4]),
-                            mol: nonzero(e[5]),
-                            cd: nonzero(e[6]),
-                            rad: nonzero(e[7]),
-                            factor: (u.factor != 1.0).then(|| number(u.factor)),
-                            offset: (u.offset != 0.0).then(|| number(u.offset)),
-                        },
-                    }
+                .map(|u| UnitXml {
+                    name: u.name.clone(),
+                    base: BaseUnit::new(u.exponents, u.factor, u.offset),
                 })
                 .collect(),
         }
@@ -952,6 +901,37 @@ mod tests {
         assert!(e.contains("`arm.x.load` is in kN"), "{e}");
         let kilo = &arm.interface.units[0];
         assert_eq!((kilo.exponents[0], kilo.factor), (1, 1000.0));
+    }
+
+    #[test]
+    fn the_ssd_has_the_connections_units_and_master_step() {
+        let mut wrist = wrist();
+        wrist.parameters = Some("resources/fig7.ssv".into());
+        let mut arm = other(&model_description(&ARM, NEWTON));
+        let connections = couple(&wrist, &mut arm).unwrap();
+        let mut system = System {
+            name: "S".into(),
+            description: "d".into(),
+            components: vec![arm, wrist],
+            connections,
+            stop_time: 2.0,
+            step: 1e-3,
+        };
+        let text = ssd(&system).unwrap();
+        for expected in [
+            "<ssd:Connection startElement=\"arm\" startConnector=\"x.load\" endElement=\"wrist\" endConnector=\"x.load\"/>",
+            "<ssd:ParameterBinding source=\"resources/fig7.ssv\"/>",
+            "<ssd:DefaultExperiment startTime=\"0\" stopTime=\"2\">",
+            "<osp:FixedStepAlgorithm baseStepSize=\"1e-3\"/>",
+            "<ssc:Unit name=\"N\">\n      <ssc:BaseUnit kg=\"1\" m=\"1\" s=\"-2\"/>",
+        ] {
+            assert!(text.contains(expected), "{expected} not in\n{text}");
+        }
+        // Each unit is defined once, though both components use it.
+        assert_eq!(text.matches("<ssc:Unit name=\"N\">").count(), 1);
+        system.connections[0].to.1 = "x.nothing".into();
+        let e = ssd(&system).unwrap_err();
+        assert!(e.contains("`wrist.x.nothing`: no such connector"), "{e}");
     }
 
     #[test]
