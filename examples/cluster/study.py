@@ -60,7 +60,7 @@ def grid_cases(grid=GRID):
 
 
 def rig_parameters(path):
-    """The `[parameters]` of a rig TOML (formats.md section 2), keyed by FMU name."""
+    """The `[parameters]` of a rig TOML (docs/formats.md section 2), keyed by FMU name."""
     with open(path, "rb") as f:
         document = tomllib.load(f)
     if "parameters" not in document:
