@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{28f866e9-2235-5837-9932-b0056572951b}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{bdfa4e2e-df31-5405-ae53-d893736358ee}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -162,7 +162,11 @@
     <Float64 name="y.friction_pressure_coefficient" valueReference="92" description="effect pressure_dependent_friction: Coulomb friction growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact" unit="N/Pa" min="0" max="1e-4" start="0"/>
     <Float64 name="y.wall_heat_conductance" valueReference="93" description="effect heat_transfer, wall form: heat conductance hA of each chamber's air to its walls (0: adiabatic)" causality="parameter" variability="fixed" initial="exact" unit="W/K" min="0" max="1" start="0"/>
     <Float64 name="x.stiction_pressure_coefficient" valueReference="94" description="effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact" unit="N/Pa" min="0" max="1e-4" start="0"/>
-    <Float64 name="y.stiction_pressure_coefficient" valueReference="95" description="effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact" unit="N/Pa" min="0" max="1e-4" start="0"/>
+    <Float64 name="x.external_leakage_1" valueReference="95" description="effect external_leakage, one-chamber form: laminar conductance of chamber 1 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact" unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
+    <Float64 name="x.external_leakage_2" valueReference="96" description="effect external_leakage, one-chamber form: laminar conductance of chamber 2 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact" unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
+    <Float64 name="y.stiction_pressure_coefficient" valueReference="97" description="effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact" unit="N/Pa" min="0" max="1e-4" start="0"/>
+    <Float64 name="y.external_leakage_1" valueReference="98" description="effect external_leakage, one-chamber form: laminar conductance of chamber 1 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact" unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
+    <Float64 name="y.external_leakage_2" valueReference="99" description="effect external_leakage, one-chamber form: laminar conductance of chamber 2 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact" unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4"/>
