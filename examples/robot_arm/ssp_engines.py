@@ -152,13 +152,13 @@ def run_fmpy(ssp, stop=2.0, overrides=None, variant=DEFAULT_VARIANT):
 
 def run_ecos(ssp, stop=2.0, overrides=None, variant=DEFAULT_VARIANT):
     """ecos: the package with the parameter set the variant binds (ecos applies a bound set
-    when it is chosen by its name). ecos sets values only after initialization, too late
-    for an FMU's fixed parameters, so it takes no overrides."""
+    when it is chosen by its name). A simulation made from a package sets values only once
+    it runs (after `init`), too late for an FMU's fixed parameters, so it takes no overrides."""
     from ecospy import EcosSimulation
     from fmpy.ssp.ssd import read_ssd
 
     if overrides:
-        raise ValueError("ecos sets values after initialization only: no overrides of parameters")
+        raise ValueError("ecos sets values of a package's simulation only after init: no overrides of parameters")
     step = step_of(ssp, variant)
     steps = round(stop / step)
     with as_default(ssp, variant) as package:
