@@ -67,9 +67,9 @@ fn references(text: &str) -> Vec<(usize, String)> {
     ];
     let mut found = Vec::new();
     for (number, line) in text.lines().enumerate() {
-        for word in line.split(|c: char| {
-            c.is_whitespace() || "`()[]\"',;:|=!?".contains(c) || c == '\\'
-        }) {
+        for word in
+            line.split(|c: char| c.is_whitespace() || "`()[]\"',;:|=!?".contains(c) || c == '\\')
+        {
             let word = word.trim_end_matches(['.', ',']);
             if word.is_empty() || word.contains(['{', '}', '<', '>', '*', '$', '…', '#', '%']) {
                 continue;
@@ -147,12 +147,22 @@ fn every_file_the_repository_refers_to_is_in_it() {
 fn the_reference_check_catches_what_the_issue_saw() {
     let (_, all) = repository();
     let file = Path::new("README.md");
-    for bad in ["design.md", "shared/paper", "../shared/formats.md", "docs/nothing.md"] {
+    for bad in [
+        "design.md",
+        "shared/paper",
+        "../shared/formats.md",
+        "docs/nothing.md",
+    ] {
         let found = references(&format!("see `{bad}` there"));
         assert_eq!(found.len(), 1, "{bad} not seen as a reference: {found:?}");
         assert!(!resolves(&found[0].1, file, &all), "{bad} resolved");
     }
-    for good in ["docs/formats.md", "formats.md", "src/io/data.rs", "tests/data/README.md"] {
+    for good in [
+        "docs/formats.md",
+        "formats.md",
+        "src/io/data.rs",
+        "tests/data/README.md",
+    ] {
         assert!(resolves(good, file, &all), "{good} not found");
     }
     // Relative to the file: docs/fmu.md links `model.md`.
