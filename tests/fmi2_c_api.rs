@@ -832,8 +832,10 @@ fn reset_gives_a_fresh_instance_and_instances_share_nothing() {
     }
 }
 
+/// Errors always reach the logger, with logging off and whatever the categories (as in the
+/// Reference FMUs); events only with logging on and `logEvents` enabled.
 #[test]
-fn the_logger_gets_the_copied_name_and_the_environment_only_when_logging_is_on() {
+fn the_logger_gets_errors_always_and_events_only_when_logging_is_on() {
     let fmu = fmu();
     let name = String::from("arm.wrist");
     let (c, environment) = fmu.instantiate(&name, guid(), &fmu.resources);
@@ -849,18 +851,36 @@ fn the_logger_gets_the_copied_name_and_the_environment_only_when_logging_is_on()
         fmu.symbol("fmi2SetDebugLogging");
     assert_eq!(unsafe { set_logging(c, 0, 0, std::ptr::null()) }, OK);
     let before = messages_of(environment).len();
-    assert_eq!(fmu.set_real(c, &[999_999], &[0.0]), ERROR);
-    assert_eq!(
-        messages_of(environment).len(),
-        before,
-        "logging off: silent"
+    assert_eq!(fmu.call0("fmi2Reset", c), OK);
+    assert_eq!(messages_of(environment).len(), before, "logging off: no events");
+    // A bad value with logging off: the message that names it still reaches the logger.
+    let mass = vr("x.mass");
+    assert_eq!(fmu.set_real(c, &[mass], &[-1.0]), ERROR);
+    let messages = messages_of(environment);
+    assert_eq!(messages.len(), before + 1, "logging off: errors still logged");
+    let last = messages.last().unwrap();
+    assert!(
+        last.text.contains("x.mass") && last.text.contains("outside its range"),
+        "{last:#?}"
     );
-    // On again, errors only: events are not reported.
+    assert_eq!(last.status, ERROR);
+    assert_eq!(fmu.call0("fmi2Reset", c), OK);
+    // On again, events only: errors are still reported, events now too.
+    let events = CString::new("logEvents").unwrap();
+    assert_eq!(
+        unsafe { set_logging(c, 1, 1, [events.as_ptr()].as_ptr()) },
+        OK
+    );
+    let before = messages_of(environment).len();
+    assert_eq!(fmu.call0("fmi2Reset", c), OK);
+    assert!(messages_of(environment).len() > before, "logEvents is on");
+    // Errors only: events are not reported, errors are.
     let errors = CString::new("logStatusError").unwrap();
     assert_eq!(
         unsafe { set_logging(c, 1, 1, [errors.as_ptr()].as_ptr()) },
         OK
     );
+    let before = messages_of(environment).len();
     assert_eq!(fmu.call0("fmi2Reset", c), OK);
     assert_eq!(messages_of(environment).len(), before, "logEvents is off");
     assert_eq!(fmu.set_real(c, &[999_999], &[0.0]), ERROR);
@@ -903,5 +923,26 @@ fn baked_rig_settings_are_read_from_resources_with_or_without_trailing_slash() {
         assert_eq!(status, OK);
         assert_eq!(values, [3.15, 20.0, 1.7], "{uri}");
         baked.free(c);
+    }
+}
+
+/// What an importer's user reads in the FMUs: the packaging date in the model description,
+/// and documentation that names the default solver (the event solver, not RK4 sub-steps).
+#[test]
+fn the_packaged_fmus_are_dated_and_document_the_default_solver() {
+    for fmu in <[PathBuf; 2]>::from(common::fmus("fmi2_c_api")) {
+        let dir = common::unzip(&fmu);
+        let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).unwrap();
+        let at = xml.find("generationDateAndTime=\"").expect("a generation date");
+        let date = &xml[at + 23..at + 23 + 20];
+        assert!(
+            date.len() == 20 && date.ends_with('Z') && &date[4..5] == "-" && &date[10..11] == "T",
+            "{date}"
+        );
+        let html =
+            std::fs::read_to_string(dir.path().join("documentation/index.html")).unwrap();
+        assert!(!html.contains("sub-steps"), "{}", fmu.display());
+        assert!(html.contains("event-accurate Dormand-Prince 5(4)"));
+        assert!(html.contains("Warnings and errors always reach"));
     }
 }

@@ -95,11 +95,12 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathB
     let mut written = Vec::new();
     for flavour in &FLAVOURS {
         let path = out.join(format!("{MODEL_IDENTIFIER}-{}.fmu", flavour.suffix));
+        let xml = model_description::with_generation_date(
+            &(flavour.generate)(&configuration)?,
+            &generation_date(),
+        );
         let mut entries: Vec<(String, Vec<u8>)> = vec![
-            (
-                "modelDescription.xml".into(),
-                (flavour.generate)(&configuration)?.into_bytes(),
-            ),
+            ("modelDescription.xml".into(), xml.into_bytes()),
             (
                 format!("binaries/{}/{MODEL_IDENTIFIER}.so", flavour.platform),
                 library.clone(),
@@ -120,6 +121,20 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathB
         written.push(path);
     }
     Ok(written)
+}
+
+/// The packaging time for `generationDateAndTime`, UTC: `SOURCE_DATE_EPOCH` when set (for
+/// reproducible builds), else now.
+fn generation_date() -> String {
+    let seconds = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.trim().parse::<u64>().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs())
+        });
+    model_description::utc_date_time(seconds)
 }
 
 /// The release cdylib without debug information (`objcopy --strip-debug`), or as built
@@ -179,11 +194,17 @@ fn documentation(root: &Path, configuration: &Configuration) -> Result<String, S
          Vibratory Wrist for Robotic Assembly</i>: two axes, each a PI controller (eq. 1), a \
          PWM modulator (eqs. 2-3), two 3-way solenoid valves with opening and closing \
          delays, flow-control orifices (eq. 8), two adiabatic chambers (eq. 7) and a piston \
-         with viscous, Coulomb and stiction friction (eq. 9, Fig. 4), integrated with the \
-         paper's fixed-step RK4 in sub-steps of <code>step_size</code> within each \
-         communication step. SI units; pressures absolute; x = 0 is mid-stroke. Inputs are \
-         held over a communication step (FMI 2.0: extrapolated with the input derivatives \
-         when the importer sets them).</p>\n<h2>Variables</h2>\n<table><tr><th>name</th>\
+         with viscous, Coulomb and stiction friction (eq. 9, Fig. 4). By default \
+         (<code>solver</code> = 0) it is integrated by an event-accurate Dormand-Prince 5(4) \
+         with relative tolerance <code>tolerance</code> that steps exactly to every PWM \
+         comparator crossing, valve transition, stick/slip change and end stop; \
+         communication points are output points of that one integration. \
+         <code>solver</code> = 1 selects the paper's fixed-step RK4 with step \
+         <code>step_size</code>. SI units; pressures absolute; x = 0 is mid-stroke. Inputs \
+         are held over a communication step (FMI 2.0: extrapolated with the input \
+         derivatives when the importer sets them). Warnings and errors always reach the \
+         importer's logger, naming the call and the variable; the <code>logEvents</code> \
+         messages only when logging is on.</p>\n<h2>Variables</h2>\n<table><tr><th>name</th>\
          <th>value reference</th><th>causality</th><th>variability</th><th>type</th>\
          <th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n",
     );

@@ -92,8 +92,10 @@ impl Category {
 /// Where log messages go: the importer's callback, wrapped by the C layer.
 pub type LogSink = Box<dyn Fn(Status, &'static str, &str)>;
 
-/// The logger of one instance: the importer's callback, called only when logging is on and
-/// the message's category is enabled.
+/// The logger of one instance: the importer's callback. Warnings, errors and fatal errors
+/// always reach it, whatever `loggingOn` and the categories say (as in the Reference FMUs: a
+/// master that leaves logging off still learns why a call failed); the chatter of
+/// `logEvents` (status OK) only when logging is on and its category is enabled.
 pub struct Logger {
     sink: Option<LogSink>,
     on: bool,
@@ -134,10 +136,9 @@ impl Logger {
     }
 
     pub fn log(&self, status: Status, category: Category, message: &str) {
-        if !self.on {
-            return;
-        }
-        if !(self.enabled[category as usize] || self.enabled[Category::All as usize]) {
+        let always = matches!(status, Status::Warning | Status::Error | Status::Fatal);
+        let enabled = self.enabled[category as usize] || self.enabled[Category::All as usize];
+        if !always && !(self.on && enabled) {
             return;
         }
         if let Some(sink) = &self.sink {

@@ -8,8 +8,9 @@
 //! - FMI 3.0 (`fmi3ModelDescription.xsd`): CoSimulation, UnitDefinitions, LogCategories,
 //!   DefaultExperiment, ModelVariables, ModelStructure (Output, InitialUnknown).
 //!
-//! No generation date is written, so the output is a pure function of the table and the
-//! start values (the committed files are compared with it by a test).
+//! No generation date is written here, so the output is a pure function of the table and the
+//! start values (the committed files are compared with it by a test); the packager adds
+//! `generationDateAndTime` to the copy in each FMU ([`with_generation_date`]).
 
 use std::sync::OnceLock;
 
@@ -662,6 +663,34 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, String> {
     to_xml(&description)
 }
 
+/// `xml` with the attribute `generationDateAndTime="date"` after `generationTool` (the root
+/// element of both standards carries both).
+pub fn with_generation_date(xml: &str, date: &str) -> String {
+    let tool = format!("generationTool=\"{}\"", generation_tool());
+    xml.replacen(&tool, &format!("{tool} generationDateAndTime=\"{date}\""), 1)
+}
+
+/// Seconds since 1970-01-01T00:00:00Z as an `xs:dateTime` in UTC (`2026-01-02T03:04:05Z`).
+pub fn utc_date_time(seconds: u64) -> String {
+    let (days, rest) = (seconds / 86_400, seconds % 86_400);
+    // Civil date from days since the epoch (H. Hinnant's algorithm).
+    let z = days as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rest / 3600,
+        rest % 3600 / 60,
+        rest % 60
+    )
+}
+
 fn generation_tool() -> String {
     format!("vibratory-wrist {}", env!("CARGO_PKG_VERSION"))
 }
@@ -680,6 +709,20 @@ fn to_xml(value: &impl Serialize) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn generation_dates_are_utc_date_times() {
+        assert_eq!(utc_date_time(0), "1970-01-01T00:00:00Z");
+        assert_eq!(utc_date_time(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(utc_date_time(1_767_323_045), "2026-01-02T03:04:05Z");
+        let xml = fmi2(&Configuration::default()).unwrap();
+        assert!(!xml.contains("generationDateAndTime"));
+        let dated = with_generation_date(&xml, "2026-01-02T03:04:05Z");
+        assert!(dated.contains(&format!(
+            "generationTool=\"{}\" generationDateAndTime=\"2026-01-02T03:04:05Z\"",
+            generation_tool()
+        )));
+    }
 
     #[test]
     fn every_unit_of_the_table_has_base_units() {
