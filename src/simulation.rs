@@ -31,7 +31,8 @@ impl InputSignal for Inputs {
 }
 
 /// Inputs given at sample times, linearly interpolated between them and held constant
-/// before the first and after the last sample.
+/// before the first and after the last sample. Two rows at the same time are a step: the
+/// first holds up to that instant, the second from it on (as fmpy reads input tables).
 #[derive(Debug, Clone, PartialEq)]
 pub struct InputTable {
     times: Vec<f64>,
@@ -43,7 +44,8 @@ pub struct InputTable {
 }
 
 impl InputTable {
-    /// `times` strictly increasing, one `Inputs` per time, at least one row.
+    /// `times` non-decreasing (a repeated time is a step), one `Inputs` per time, at least
+    /// one row.
     pub fn new(times: Vec<f64>, values: Vec<Inputs>) -> Self {
         assert_eq!(times.len(), values.len(), "one input row per time");
         assert!(!times.is_empty(), "an input table needs a row");
@@ -90,8 +92,9 @@ impl InputSignal for InputTable {
 /// before the first and after the last sample, so those two are kinks unless the signal
 /// is flat next to them).
 fn kinks(times: &[f64], values: &[Inputs]) -> Vec<f64> {
+    let step = |i: usize| i > 0 && i < times.len() && times[i] == times[i - 1];
     let slope = |i: usize| -> [f64; 4] {
-        if i == 0 || i >= times.len() {
+        if i == 0 || i >= times.len() || step(i) {
             return [0.0; 4];
         }
         let dt = times[i] - times[i - 1];
@@ -103,10 +106,12 @@ fn kinks(times: &[f64], values: &[Inputs]) -> Vec<f64> {
             (b[1].load - a[1].load) / dt,
         ]
     };
-    (0..times.len())
-        .filter(|&i| slope(i) != slope(i + 1))
+    let mut kinks: Vec<f64> = (0..times.len())
+        .filter(|&i| step(i) || slope(i) != slope(i + 1))
         .map(|i| times[i])
-        .collect()
+        .collect();
+    kinks.dedup();
+    kinks
 }
 
 /// Outputs of one axis at one instant.
@@ -265,10 +270,13 @@ impl Simulation {
     }
 }
 
-/// Outputs sampled at uniform times.
+/// Inputs and outputs sampled at uniform times.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Trajectory {
     pub times: Vec<f64>,
+    /// The inputs applied at each time (part of the record: a simulated run can be read
+    /// back as data).
+    pub inputs: Vec<Inputs>,
     pub outputs: Vec<Outputs>,
 }
 
@@ -287,19 +295,41 @@ pub fn simulate(
     duration: f64,
     interval: f64,
 ) -> Trajectory {
+    simulate_with_progress(params, solver, inputs, duration, interval, |_| true)
+        .expect("never stopped")
+}
+
+/// Like [`simulate`], calling `progress` with the simulated time after every output sample;
+/// when it returns `false` the run stops and `None` is returned (nothing of it is kept).
+pub fn simulate_with_progress(
+    params: WristParams,
+    solver: SolverSettings,
+    inputs: &impl InputSignal,
+    duration: f64,
+    interval: f64,
+    mut progress: impl FnMut(f64) -> bool,
+) -> Option<Trajectory> {
     let mut sim = Simulation::new(params, solver, 0.0, &inputs.at(0.0));
     let samples = rk4::steps_for(duration, interval);
     let mut trajectory = Trajectory {
         times: Vec::with_capacity(samples + 1),
+        inputs: Vec::with_capacity(samples + 1),
         outputs: Vec::with_capacity(samples + 1),
     };
-    trajectory.times.push(0.0);
-    trajectory.outputs.push(sim.outputs(&inputs.at(0.0)));
+    let record = |trajectory: &mut Trajectory, sim: &Simulation, t: f64| {
+        let at = inputs.at(t);
+        trajectory.times.push(t);
+        trajectory.inputs.push(at);
+        trajectory.outputs.push(sim.outputs(&at));
+    };
+    record(&mut trajectory, &sim, 0.0);
     for k in 1..=samples {
         let t = duration * k as f64 / samples as f64;
         sim.advance_to(t, inputs);
-        trajectory.times.push(t);
-        trajectory.outputs.push(sim.outputs(&inputs.at(t)));
+        record(&mut trajectory, &sim, t);
+        if !progress(t) {
+            return None;
+        }
     }
-    trajectory
+    Some(trajectory)
 }

@@ -787,6 +787,23 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
     table().iter().find(|v| v.name == name)
 }
 
+/// The name of the variable (among those `keep` accepts) nearest to `name`, when it is near
+/// enough to be a typo: at most 2 edits, and fewer than a third of the name's length for
+/// short names. For "did you mean" hints.
+pub fn closest_name(name: &str, keep: impl Fn(&Variable) -> bool) -> Option<&'static str> {
+    let limit = (name.chars().count() / 3).clamp(1, 2);
+    table()
+        .iter()
+        .filter(|v| keep(v))
+        .map(|v| {
+            let distance = strsim::levenshtein(&name.to_lowercase(), &v.name.to_lowercase());
+            (distance, v.name.as_str())
+        })
+        .filter(|&(distance, _)| distance <= limit)
+        .min_by_key(|&(distance, _)| distance)
+        .map(|(_, n)| n)
+}
+
 /// The variables of one causality, in table order.
 pub fn of_causality(causality: Causality) -> impl Iterator<Item = &'static Variable> {
     table().iter().filter(move |v| v.causality() == causality)

@@ -38,6 +38,7 @@ fn run(
         let t = duration * k as f64 / n as f64;
         sim.advance_to(t, inputs);
         trajectory.times.push(t);
+        trajectory.inputs.push(inputs.at(t));
         trajectory.outputs.push(sim.outputs(&inputs.at(t)));
     }
     (trajectory, sim)

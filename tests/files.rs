@@ -71,6 +71,8 @@ fn rig_errors_name_the_key() {
             "unknown parameter",
         ),
         ("[solver]\nstep = 1\n", "solver", "unknown section"),
+        ("\"x.mass\" = 2.0\n", "x.mass", "outside the [parameters] table"),
+        ("x.mass = 2.0\n", "x", "outside the [parameters] table"),
     ] {
         let e = parse_rig(text).unwrap_err();
         assert_eq!(e.location, Location::Key(key.into()), "{text}: {e}");
@@ -94,10 +96,16 @@ fn parse_data(text: &str) -> Result<data::Record, vibratory_wrist::io::FileError
 
 #[test]
 fn data_columns_are_mapped_by_name_and_interpolated() {
-    let r = parse_data("time,x.ref,x.position,extra\n0,0,1e-6,7\n1,1e-3,2e-6,8\n").unwrap();
+    let text = "time,x.ref,x.position,extra\n0,0,1e-6,7\n1,1e-3,2e-6,8\n";
+    let e = parse_data(text).unwrap_err();
+    assert_eq!(e.location, Location::Line(1), "an unknown column is an error: {e}");
+    let options = data::Options {
+        ignore_unknown_columns: true,
+    };
+    let r = data::parse_with(text.as_bytes(), Path::new("data.csv"), options).unwrap();
     assert_eq!(r.times, vec![0.0, 1.0]);
     assert_eq!(r.column("x.position"), Some(&[1e-6, 2e-6][..]));
-    assert_eq!(r.notices.len(), 1, "the unknown column is noticed");
+    assert_eq!(r.notices.len(), 1, "the ignored column is noticed");
     let signal = r.input_table();
     assert!((signal.at(0.25).axes[0].reference - 0.25e-3).abs() < 1e-15);
     assert_eq!(
@@ -123,7 +131,7 @@ fn data_errors_name_the_line() {
         (
             "time,x.ref\n0,0\n0.2,0\n0.1,0\n",
             Location::Line(4),
-            "does not increase",
+            "goes back",
         ),
         (
             "time,x.ref,x.load\n0,0,0\n0.1,0\n",
@@ -193,9 +201,10 @@ fn simulate_follows_a_reference_step_from_an_input_file() {
     let mut reader = csv::Reader::from_path(&output).unwrap();
     let header: Vec<String> = reader.headers().unwrap().iter().map(String::from).collect();
     let expected: Vec<String> = std::iter::once("time".to_string())
+        .chain(variables::of_causality(Causality::Input).map(|v| v.name.clone()))
         .chain(variables::of_causality(Causality::Output).map(|v| v.name.clone()))
         .collect();
-    assert_eq!(header, expected, "time and every FMU output");
+    assert_eq!(header, expected, "time, the inputs and every FMU output");
     let column = |name: &str| header.iter().position(|h| h == name).unwrap();
     let (t, x, y) = (column("time"), column("x.position"), column("y.position"));
     let rows: Vec<Vec<f64>> = reader

@@ -20,6 +20,7 @@ use crate::solver::{SolverKind, SolverSettings, DEFAULT_TOLERANCE};
 /// Writes work_precision.csv and work_precision.png to --output-dir and prints the
 /// table and the target ratios against RK4 at 0.2 ms (the paper's solver).
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Simulated time, s.
     #[arg(long, value_name = "S", default_value_t = 2.0)]
@@ -125,11 +126,13 @@ pub fn run_once(solver: SolverSettings, duration: f64, interval: f64) -> (Trajec
     let n = (duration / interval).round() as usize;
     let mut trajectory = Trajectory::default();
     trajectory.times.push(0.0);
+    trajectory.inputs.push(inputs);
     trajectory.outputs.push(sim.outputs(&inputs));
     for k in 1..=n {
         let t = duration * k as f64 / n as f64;
         sim.advance_to(t, &inputs);
         trajectory.times.push(t);
+        trajectory.inputs.push(inputs);
         trajectory.outputs.push(sim.outputs(&inputs));
     }
     let events = sim.event_integrator().events();

@@ -6,7 +6,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use super::search::{check_search, check_settle, configuration, write_json, MAX_TRIALS};
-use crate::io::{rig, write_atomically};
+use crate::io::{check_output_path, rig, write_atomically};
 use crate::search::design::{self, Candidate, DesignGrid, DesignProblem};
 use crate::search::{offsets, plots};
 
@@ -18,15 +18,16 @@ use crate::search::{offsets, plots};
 /// both ends included). Every candidate is scored on the same random offsets. Writes a heat
 /// map of the p90 over (fx, fy) and the best settings as a rig TOML.
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Rig settings the candidates start from (TOML); defaults: the paper.
     #[arg(long, value_name = "RIG.toml")]
     pub config: Option<PathBuf>,
     /// Radial clearance c, m.
-    #[arg(long, value_name = "C")]
+    #[arg(long, allow_hyphen_values = true, value_name = "C")]
     pub clearance: f64,
     /// Radius R of the disc of initial position errors, m.
-    #[arg(long, value_name = "R")]
+    #[arg(long, allow_hyphen_values = true, value_name = "R")]
     pub error_radius: f64,
     /// x carrier frequencies, Hz.
     #[arg(long, value_name = "LIST", default_value = "8:24:2")]
@@ -41,16 +42,16 @@ pub struct Args {
     #[arg(long, value_name = "LIST")]
     pub y_orifice_areas: Option<String>,
     /// Insertion force F_i, N.
-    #[arg(long, value_name = "F", default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_name = "F", default_value_t = 0.0)]
     pub insertion_force: f64,
     /// Coefficient of sliding friction between peg and surface.
-    #[arg(long, value_name = "MU", default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_name = "MU", default_value_t = 0.0)]
     pub surface_friction: f64,
     /// Search time S, s.
-    #[arg(long, value_name = "S", default_value_t = 5.0)]
+    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 5.0)]
     pub duration: f64,
     /// Vibration in the air before the peg touches the surface, s (as `wrist search`).
-    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 0.0)]
     pub settle: f64,
     /// Monte-Carlo offsets per candidate.
     #[arg(long, value_name = "N", default_value_t = 4000)]
@@ -132,6 +133,11 @@ pub fn run(args: Args) -> Result<(), String> {
         ));
     }
     check_settle(args.settle)?;
+    check_output_path("--heat-map", &args.heat_map)?;
+    check_output_path("--best", &args.best)?;
+    if let Some(file) = &args.report {
+        check_output_path("--report", file)?;
+    }
     let optional = |option: &str, text: &Option<String>| {
         text.as_ref()
             .map_or(Ok(Vec::new()), |t| parse_list(option, t))

@@ -18,6 +18,7 @@ use crate::studies::fig7;
 /// fig7_phase.png (x-y trajectory) and fig7_summary.csv (dominant frequencies,
 /// peak-to-peak, fraction of the bounding box covered).
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Rig settings (TOML); defaults: the paper's Fig. 7.
     #[arg(long, value_name = "RIG.toml")]

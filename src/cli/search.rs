@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::io::{rig, write_atomically, FileError, Location};
+use crate::io::{check_output_path, prepare_output_dir, rig, write_atomically, FileError, Location};
 use crate::search::{self, offsets, surface, Point, SampledPath, Summary, SurfaceFriction};
 use crate::simulation::Configuration;
 
@@ -15,28 +15,29 @@ use crate::simulation::Configuration;
 /// first time |p(t) + e0| <= clearance. Offsets e0 are uniform over the disc of radius
 /// --error-radius (seeded Monte Carlo) or read from --offsets. Lengths in m, times in s.
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Rig settings (TOML, `[parameters]` keyed by FMU parameter names); defaults: the paper.
     #[arg(long, value_name = "RIG.toml")]
     pub config: Option<PathBuf>,
     /// Radial clearance c between peg and hole, m.
-    #[arg(long, value_name = "C")]
+    #[arg(long, allow_hyphen_values = true, value_name = "C")]
     pub clearance: f64,
     /// Radius R of the disc of initial position errors, m.
-    #[arg(long, value_name = "R")]
+    #[arg(long, allow_hyphen_values = true, value_name = "R")]
     pub error_radius: f64,
     /// Insertion force F_i pressing the peg on the surface while it searches, N.
-    #[arg(long, value_name = "F", default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_name = "F", default_value_t = 0.0)]
     pub insertion_force: f64,
     /// Coefficient of sliding friction mu between peg and surface (0: free wrist).
-    #[arg(long, value_name = "MU", default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_name = "MU", default_value_t = 0.0)]
     pub surface_friction: f64,
     /// Search time S, s.
-    #[arg(long, value_name = "S", default_value_t = 5.0)]
+    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 5.0)]
     pub duration: f64,
     /// Vibration in the air before the peg touches the surface, s: 0 searches from rest
     /// (the transient included); about 1 s searches with the steady vibration.
-    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 0.0)]
     pub settle: f64,
     /// Number of Monte-Carlo offsets.
     #[arg(long, value_name = "N", default_value_t = 10_000)]
@@ -181,13 +182,20 @@ pub fn run(args: Args) -> Result<(), String> {
         Some(path) => read_offsets(path).map_err(|e| e.to_string())?,
         None => offsets::uniform_on_disc(args.trials, args.error_radius, args.seed),
     };
+    for (flag, file) in [("--report", &args.report), ("--times", &args.times)] {
+        if let Some(file) = file {
+            check_output_path(flag, file)?;
+        }
+    }
     if let Some(dir) = &args.plots {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("{}: cannot create the plot directory: {e}", dir.display()))?;
+        prepare_output_dir("--plots", dir)?;
     }
     let path = search::search_path(&configuration, &friction, args.settle, args.duration);
     if path.times.last().copied() != Some(args.duration) {
         return Err("the simulation failed (non-finite state); check the rig settings".into());
+    }
+    for warning in implausible(&path, args.clearance, args.error_radius, &offsets) {
+        eprintln!("warning: {warning}");
     }
     let times = search::times_to_find(&path, &offsets, args.clearance);
     let summary = search::summarise(&times);
@@ -236,6 +244,39 @@ pub fn run(args: Args) -> Result<(), String> {
         plot(dir, &path, &offsets, &times, &map, &args)?;
     }
     Ok(())
+}
+
+/// Warnings for settings that cannot mean what they say on this rig: a clearance at least
+/// the error radius (every offset is found at once), or an error radius beyond the reach of
+/// the vibration (the outer offsets are never found; a length in mm instead of m does it).
+pub fn implausible(
+    path: &SampledPath,
+    clearance: f64,
+    error_radius: f64,
+    offsets: &[Point],
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    if clearance >= error_radius {
+        warnings.push(format!(
+            "--clearance {clearance} m is not smaller than --error-radius {error_radius} m: \
+             every offset is within the clearance and found at t = 0"
+        ));
+    }
+    let reach = path
+        .points
+        .iter()
+        .map(|p| p[0].hypot(p[1]))
+        .fold(0.0, f64::max);
+    let farthest = offsets.iter().map(|o| o[0].hypot(o[1])).fold(0.0, f64::max);
+    if farthest > reach + clearance {
+        warnings.push(format!(
+            "offsets up to {farthest:.3e} m, but the vibration reaches only {reach:.3e} m from \
+             its reference (+ clearance {clearance} m): offsets beyond {:.3e} m are never found; \
+             lengths are in m (0.5 mm = 0.5e-3)",
+            reach + clearance
+        ));
+    }
+    warnings
 }
 
 fn print_summary(s: &Summary, coverage: f64, peak_to_peak: [f64; 2], args: &Args) {

@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
-use crate::io::{data, output, rig};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::io::{check_output_path, data, output, rig};
 use crate::model::Inputs;
 use crate::simulation::{self, Configuration, InputSignal};
 use crate::solver::{SolverKind, SolverSettings};
@@ -13,20 +15,27 @@ use crate::variables;
 /// Without --input both references are 0 and there is no load: the wrist vibrates about
 /// mid-stroke at its carrier frequencies (Fig. 7 of the paper with the default settings).
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Rig settings (TOML, `[parameters]` keyed by FMU parameter names); defaults: the paper.
     #[arg(long, value_name = "RIG.toml")]
     pub config: Option<PathBuf>,
-    /// Inputs over time (CSV: time,x.ref[,x.load,y.ref,y.load]), linearly interpolated.
+    /// Inputs over time (CSV: time,x.ref[,x.load,y.ref,y.load]; m and N), linearly
+    /// interpolated; two rows at the same time are a step (docs/formats.md section 1).
     #[arg(long, value_name = "INPUTS.csv")]
     pub input: Option<PathBuf>,
+    /// Skip (with a notice) columns of --input that are not FMU inputs or outputs, instead
+    /// of refusing the file.
+    #[arg(long, requires = "input")]
+    pub ignore_unknown_columns: bool,
     /// Simulated time, s.
-    #[arg(long, value_name = "S")]
+    #[arg(long, allow_hyphen_values = true, value_name = "S")]
     pub duration: f64,
     /// Interval between output rows, s.
-    #[arg(long, value_name = "S", default_value_t = 1e-3)]
+    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 1e-3)]
     pub output_interval: f64,
-    /// Output CSV: time and every FMU output (SI).
+    /// Output CSV: time, the inputs and every FMU output (SI); readable back by --input and
+    /// by `wrist identify --data`.
     #[arg(long, value_name = "OUT.csv")]
     pub output: PathBuf,
     /// Also plot positions and pressures to this PNG.
@@ -37,10 +46,10 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub solver: Option<SolverChoice>,
     /// Step of the RK4 solver, s (overrides `step_size`; the paper's is 0.2e-3).
-    #[arg(long, value_name = "S")]
+    #[arg(long, allow_hyphen_values = true, value_name = "S")]
     pub step: Option<f64>,
     /// Relative tolerance of the event solver (overrides `tolerance`).
-    #[arg(long, value_name = "T")]
+    #[arg(long, allow_hyphen_values = true, value_name = "T")]
     pub tolerance: Option<f64>,
 }
 
@@ -79,6 +88,13 @@ fn solver_settings(base: SolverSettings, args: &Args) -> Result<SolverSettings, 
     Ok(s)
 }
 
+/// The most output rows a run may have: a row is about 300 bytes of CSV and 250 bytes of
+/// memory, so this is about 3 GB of CSV. Longer runs need a longer --output-interval.
+pub const MAX_OUTPUT_ROWS: f64 = 1e7;
+
+/// Runs longer than this (simulated seconds) show a progress bar (on a terminal only).
+const PROGRESS_AFTER_S: f64 = 100.0;
+
 pub fn run(args: Args) -> Result<(), String> {
     if !(args.duration > 0.0 && args.duration.is_finite()) {
         return Err(format!(
@@ -88,9 +104,22 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     if !(args.output_interval > 0.0 && args.output_interval.is_finite()) {
         return Err(format!(
-            "--output-interval must be positive, got {}",
+            "--output-interval must be a positive number of seconds, got {}",
             args.output_interval
         ));
+    }
+    let rows = args.duration / args.output_interval;
+    if rows > MAX_OUTPUT_ROWS {
+        return Err(format!(
+            "--duration {} s at --output-interval {} s is {rows:.3e} output rows, more than \
+             the {MAX_OUTPUT_ROWS:.0e} allowed (about 3 GB of CSV): raise --output-interval \
+             or shorten --duration",
+            args.duration, args.output_interval
+        ));
+    }
+    check_output_path("--output", &args.output)?;
+    if let Some(plot) = &args.plot {
+        check_output_path("--plot", plot)?;
     }
     let mut configuration = match &args.config {
         Some(path) => rig::load(path).map_err(|e| e.to_string())?,
@@ -99,31 +128,90 @@ pub fn run(args: Args) -> Result<(), String> {
     configuration.solver = solver_settings(configuration.solver, &args)?;
     let trajectory = match &args.input {
         Some(path) => {
-            let record = data::load(path).map_err(|e| e.to_string())?;
+            let options = data::Options {
+                ignore_unknown_columns: args.ignore_unknown_columns,
+            };
+            let record = data::load_with(path, options).map_err(|e| e.to_string())?;
             for notice in &record.notices {
                 eprintln!("notice: {notice}");
+            }
+            for warning in reference_warnings(&record, &configuration, path) {
+                eprintln!("warning: {warning}");
             }
             run_with(configuration, &record.input_table(), &args)
         }
         None => run_with(configuration, &Inputs::default(), &args),
-    };
+    }?;
     output::write_csv(&args.output, &trajectory).map_err(|e| e.to_string())?;
+    let mut wrote = args.output.display().to_string();
     if let Some(plot) = &args.plot {
         crate::plot::time_responses(plot, &trajectory).map_err(|e| e.to_string())?;
+        wrote = format!("{wrote} and {}", plot.display());
     }
+    eprintln!(
+        "wrote {wrote} ({} rows, {} s simulated)",
+        trajectory.times.len(),
+        args.duration
+    );
     Ok(())
+}
+
+/// One warning per axis whose reference leaves the stroke: the piston then sits at its end
+/// stop, which a reference in mm instead of m gives (the range check lets up to 1 m pass).
+pub fn reference_warnings(
+    record: &data::Record,
+    configuration: &Configuration,
+    path: &std::path::Path,
+) -> Vec<String> {
+    let mut warnings = Vec::new();
+    for (axis, prefix) in variables::AXIS_NAMES.iter().enumerate() {
+        let half = 0.5 * configuration.params.axis(axis).stroke;
+        let outside = record
+            .inputs
+            .iter()
+            .position(|i| i.axes[axis].reference.abs() > half);
+        if let Some(row) = outside {
+            let value = record.inputs[row].axes[axis].reference;
+            warnings.push(format!(
+                "{}, line {}: {prefix}.ref = {value} m is outside the stroke (end stops at \
+                 +-{half} m, {prefix}.stroke = {} m): the piston will sit at its end stop; \
+                 references are in m (1 mm = 0.001)",
+                path.display(),
+                row + 2,
+                2.0 * half
+            ));
+        }
+    }
+    warnings
 }
 
 fn run_with(
     configuration: Configuration,
     inputs: &impl InputSignal,
     args: &Args,
-) -> simulation::Trajectory {
-    simulation::simulate(
+) -> Result<simulation::Trajectory, String> {
+    let bar = if args.duration > PROGRESS_AFTER_S {
+        ProgressBar::new(args.duration.ceil() as u64).with_style(
+            ProgressStyle::with_template(
+                "simulating {bar:40} {pos}/{len} s simulated, {elapsed} elapsed, about {eta} left",
+            )
+            .expect("valid template"),
+        )
+    } else {
+        ProgressBar::hidden()
+    };
+    let trajectory = simulation::simulate_with_progress(
         configuration.params,
         configuration.solver,
         inputs,
         args.duration,
         args.output_interval,
+        |t| {
+            bar.set_position(t as u64);
+            true
+        },
     )
+    .expect("runs to the end");
+    bar.finish_and_clear();
+    Ok(trajectory)
 }

@@ -17,13 +17,17 @@ use crate::studies::fig6::{self, Point};
 ///
 /// Writes fig6.csv (mass, orifice area, frequency, magnitude = mean peak-to-peak per carrier
 /// period, SI) and fig6.png. Runs the grid in parallel.
+/// The Fig. 6 frequencies as `--frequencies` takes them (and `--help` shows them).
+const DEFAULT_FREQUENCIES: &str = "6,8,10,12,14,16";
+
 #[derive(Debug, clap::Args)]
+#[command(allow_negative_numbers = true)]
 pub struct Args {
     /// Rig settings applied before the grid values (TOML); defaults: the paper.
     #[arg(long, value_name = "RIG.toml")]
     pub config: Option<PathBuf>,
     /// Carrier frequencies, Hz, comma separated.
-    #[arg(long, value_delimiter = ',', default_values_t = fig6::FREQUENCIES)]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = DEFAULT_FREQUENCIES)]
     pub frequencies: Vec<f64>,
     /// Directory for fig6.csv and fig6.png (created if missing).
     #[arg(long, value_name = "DIR", default_value = "out")]
@@ -131,4 +135,22 @@ fn plot_points(path: &std::path::Path, points: &[Point]) -> Result<(), crate::io
     }
     root.present()
         .map_err(|e| crate::io::FileError::new(path, crate::io::Location::File, e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_frequencies_are_fig6s_and_help_shows_them_with_commas() {
+        let parsed: Vec<f64> = DEFAULT_FREQUENCIES
+            .split(',')
+            .map(|f| f.parse().unwrap())
+            .collect();
+        assert_eq!(parsed, fig6::FREQUENCIES);
+        let mut command = <crate::cli::Cli as clap::CommandFactory>::command();
+        let sweep = command.find_subcommand_mut("sweep").unwrap();
+        let help = sweep.render_long_help().to_string();
+        assert!(help.contains("[default: 6,8,10,12,14,16]"), "{help}");
+    }
 }

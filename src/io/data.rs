@@ -1,7 +1,10 @@
 //! Measured wrist data and input signals, `docs/formats.md` section 1: a CSV with a header of
-//! FMU variable names, `time` (s, increasing) first. Inputs are linearly interpolated between
-//! rows. `x.ref` is required; a missing `*.load` means zero load, a missing `y.ref` a y axis
-//! held at 0. Measured outputs are any output names; other columns are ignored with a notice.
+//! FMU variable names, `time` (s, never decreasing; a repeated time is a step) first. Inputs
+//! are linearly interpolated between rows and checked against their variables' ranges, as the
+//! FMU checks them. `x.ref` is required; a missing `*.load` means zero load, a missing `y.ref`
+//! a y axis held at 0. Measured outputs are any output names. Any other column is an error
+//! with the nearest name as a suggestion, or, with [`Options::ignore_unknown_columns`], ignored
+//! with a notice.
 
 use std::path::Path;
 
@@ -36,6 +39,14 @@ impl Record {
     }
 }
 
+/// How strictly a data file is read.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Options {
+    /// Ignore (with a notice) columns that are not FMU inputs or outputs instead of refusing
+    /// the file: `wrist simulate --ignore-unknown-columns`.
+    pub ignore_unknown_columns: bool,
+}
+
 /// What a column of the file holds.
 enum Column {
     Time,
@@ -44,16 +55,30 @@ enum Column {
     Ignored,
 }
 
-/// Reads a data file.
+/// Reads a data file; an unknown column is an error.
 pub fn load(path: &Path) -> Result<Record, FileError> {
-    let file = std::fs::File::open(path)
-        .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?;
-    parse(file, path)
+    load_with(path, Options::default())
 }
 
-/// Parses data from `reader` (named `path` in messages).
+/// Reads a data file with `options`.
+pub fn load_with(path: &Path, options: Options) -> Result<Record, FileError> {
+    let file = std::fs::File::open(path)
+        .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?;
+    parse_with(file, path, options)
+}
+
+/// Parses data from `reader` (named `path` in messages); an unknown column is an error.
 pub fn parse(reader: impl std::io::Read, path: &Path) -> Result<Record, FileError> {
-    parse_limited(LineLimited::new(reader), path).map_err(|e| e.into_file_error(path))
+    parse_with(reader, path, Options::default())
+}
+
+/// Parses data from `reader` (named `path` in messages) with `options`.
+pub fn parse_with(
+    reader: impl std::io::Read,
+    path: &Path,
+    options: Options,
+) -> Result<Record, FileError> {
+    parse_limited(LineLimited::new(reader), path, options).map_err(|e| e.into_file_error(path))
 }
 
 /// A data error, or a line too long to be data (found by the reader, below csv).
@@ -90,7 +115,11 @@ impl ParseError {
     }
 }
 
-fn parse_limited(reader: impl std::io::Read, path: &Path) -> Result<Record, ParseError> {
+fn parse_limited(
+    reader: impl std::io::Read,
+    path: &Path,
+    options: Options,
+) -> Result<Record, ParseError> {
     let mut csv = csv::ReaderBuilder::new()
         .has_headers(true)
         .flexible(true)
@@ -111,7 +140,7 @@ fn parse_limited(reader: impl std::io::Read, path: &Path) -> Result<Record, Pars
         measured: Vec::new(),
         notices: Vec::new(),
     };
-    let columns = classify(&headers, path, &mut record)?;
+    let columns = classify(&headers, path, options, &mut record)?;
     for (index, row) in csv.records().enumerate() {
         let line = index + 2;
         let row = row.map_err(|e| ParseError::Csv(e, line))?;
@@ -138,14 +167,20 @@ fn parse_limited(reader: impl std::io::Read, path: &Path) -> Result<Record, Pars
 fn classify(
     headers: &csv::StringRecord,
     path: &Path,
+    options: Options,
     record: &mut Record,
 ) -> Result<Vec<Column>, FileError> {
     if headers.get(0) != Some("time") {
-        return Err(FileError::new(
-            path,
-            Location::Line(1),
-            "the first column must be `time` (s)",
-        ));
+        let first = headers.get(0).unwrap_or("");
+        let message = match [';', '\t', '|'].into_iter().find(|&c| first.contains(c)) {
+            Some(delimiter) => format!(
+                "the header `{first}` is separated by `{}`: columns must be separated by \
+                 commas (`time,x.ref,...`)",
+                delimiter.escape_default()
+            ),
+            None => format!("the first column must be `time` (s), found `{first}`"),
+        };
+        return Err(FileError::new(path, Location::Line(1), message));
     }
     let mut columns = Vec::with_capacity(headers.len());
     for (i, name) in headers.iter().enumerate() {
@@ -163,12 +198,39 @@ fn classify(
                 record.measured.push((name.to_string(), Vec::new()));
                 Column::Measured(record.measured.len() - 1)
             }
-            _ => {
+            _ if options.ignore_unknown_columns => {
                 record.notices.push(format!(
                     "{}: column `{name}` is not an FMU input or output; ignored",
                     path.display()
                 ));
                 Column::Ignored
+            }
+            Some(_) => {
+                return Err(FileError::new(
+                    path,
+                    Location::Line(1),
+                    format!(
+                        "column `{name}` is a parameter, not an input or output: set it in the \
+                         rig settings (--config RIG.toml, `[parameters]`)"
+                    ),
+                ))
+            }
+            None => {
+                let hint = match variables::closest_name(name, |v| {
+                    matches!(v.causality(), Causality::Input | Causality::Output)
+                }) {
+                    Some(near) => format!(" (did you mean `{near}`?)"),
+                    None => String::new(),
+                };
+                return Err(FileError::new(
+                    path,
+                    Location::Line(1),
+                    format!(
+                        "column `{name}` is not an FMU input or output{hint}; `wrist \
+                         parameters` lists them (`wrist simulate --ignore-unknown-columns` \
+                         skips such columns)"
+                    ),
+                ));
             }
         };
         columns.push(column);
@@ -210,18 +272,27 @@ fn read_row(
             })?;
         match column {
             Column::Time => {
+                // A repeated time is a step of the inputs (as fmpy reads its input tables):
+                // the row before it holds up to that instant, the row after it from then on.
                 if let Some(&last) = record.times.last() {
-                    if value <= last {
+                    if value < last {
                         return Err(FileError::new(
                             path,
                             Location::Line(line),
-                            format!("time {value} does not increase (previous row: {last})"),
+                            format!(
+                                "time {value} goes back (previous row: {last}); times may \
+                                 repeat (a step) but not decrease"
+                            ),
                         ));
                     }
                 }
                 record.times.push(value);
             }
             Column::Input(variable) => {
+                // The FMU's own range check, so a file the FMU would refuse is refused here.
+                variable
+                    .check(value)
+                    .map_err(|e| FileError::new(path, Location::Line(line), e))?;
                 variable.set_input(&mut inputs, value);
             }
             Column::Measured(k) => record.measured[*k].1.push(value),

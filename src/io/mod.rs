@@ -9,6 +9,28 @@ pub mod rig;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+/// `x` for people to read: at most 15 significant digits (every f64 has them exact), trailing
+/// zeros dropped, plain between 1e-3 and 1e6 and in exponent form outside. So a computed
+/// 1.1310000000000001e-4 (1.131 cm^2 in m^2) reads `1.131e-4`, while every value given in a
+/// file or on a command line, which has fewer digits, reads exactly as it was written.
+pub fn short_number(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    let exponent_form = format!("{x:.14e}");
+    let (mantissa, exponent) = exponent_form.split_once('e').expect("exponent form");
+    let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+    let exponent: i32 = exponent.parse().expect("an integer exponent");
+    if (-3..6).contains(&exponent) {
+        let value: f64 = format!("{mantissa}e{exponent}").parse().expect("a number");
+        let fraction_digits = mantissa.split_once('.').map_or(0, |(_, f)| f.len() as i32);
+        let decimals = (fraction_digits - exponent).max(0);
+        format!("{value:.*}", decimals as usize)
+    } else {
+        format!("{mantissa}e{exponent}")
+    }
+}
+
 /// Where in a file an error is.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Location {
@@ -107,6 +129,45 @@ impl<R: std::io::Read> std::io::Read for LineLimited<R> {
     }
 }
 
+/// Checks, before a run, that `path` can be written: its folder exists and takes a file, and
+/// `path` is not a folder. So a bad `--output` or `--plot` fails at once with one line, not
+/// after the run (and not after another output was written). `flag` names the option.
+pub fn check_output_path(flag: &str, path: &Path) -> Result<(), String> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let fail = |why: String| Err(format!("{flag} {}: {why}", path.display()));
+    if path.is_dir() {
+        return fail("is a folder, not a file".into());
+    }
+    if !folder.is_dir() {
+        return fail(format!(
+            "the folder {} does not exist (create it first)",
+            folder.display()
+        ));
+    }
+    if path.file_name().is_none() {
+        return fail("not a file name".into());
+    }
+    probe(folder).map_err(|e| format!("{flag} {}: cannot write in {}: {e}", path.display(), folder.display()))
+}
+
+/// Whether a file can be made in `folder` (made and removed at once).
+fn probe(folder: &Path) -> std::io::Result<()> {
+    let probe = folder.join(format!(".wrist-probe-{}", std::process::id()));
+    std::fs::File::create(&probe)?;
+    std::fs::remove_file(&probe)
+}
+
+/// Checks, before a run, that `dir` is a folder files can be written in, making it when it
+/// is missing. `flag` names the option.
+pub fn prepare_output_dir(flag: &str, dir: &Path) -> Result<(), String> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| format!("{flag} {}: cannot create the folder: {e}", dir.display()))?;
+    probe(dir).map_err(|e| format!("{flag} {}: cannot write in it: {e}", dir.display()))
+}
+
 /// Writes `path` atomically: `write` fills a temporary file beside it, which replaces
 /// `path` only when `write` succeeded. On failure `path` is untouched and no temporary file
 /// is left.
@@ -137,4 +198,29 @@ pub fn write_atomically(
         let _ = std::fs::remove_file(&temporary);
     }
     result.map_err(fail)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short_number;
+
+    #[test]
+    fn short_numbers_drop_the_binary_noise_and_keep_what_was_written() {
+        assert_eq!(short_number(1.131e-4 * (1.0 + f64::EPSILON)), "1.131e-4");
+        assert_eq!(short_number(1.131 * 1e-4), "1.131e-4");
+        assert_eq!(short_number(0.1 + 0.2), "0.3");
+        assert_eq!(short_number(2.15), "2.15");
+        assert_eq!(short_number(14.0), "14");
+        assert_eq!(short_number(-0.005), "-0.005");
+        assert_eq!(short_number(588399.0), "588399");
+        assert_eq!(short_number(1e6), "1e6");
+        assert_eq!(short_number(98066.5), "98066.5");
+        assert_eq!(short_number(5.089e-8), "5.089e-8");
+        assert_eq!(short_number(0.0), "0");
+        assert_eq!(short_number(f64::INFINITY), "inf");
+        assert_eq!(short_number(123456.789), "123456.789");
+        for x in [2.15, 5.089e-8, 1e300, -3.25e-7, 0.001, 999999.0] {
+            assert_eq!(short_number(x).parse::<f64>().unwrap(), x, "{x}");
+        }
+    }
 }

@@ -39,16 +39,24 @@ pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configurati
     let mut configuration = base;
     for (section, value) in &document {
         if section != "parameters" {
-            return Err(FileError::new(
-                path,
-                Location::Key(section.clone()),
-                "unknown section or key; rig settings go in a [parameters] table",
-            ));
+            let dotted = value.as_table().is_some_and(|t| {
+                t.keys()
+                    .any(|k| is_parameter(&format!("{section}.{k}")))
+            });
+            let message = if (is_parameter(section) && !value.is_table()) || dotted {
+                "a parameter outside the [parameters] table; put it under a `[parameters]` line"
+            } else {
+                "unknown section or key; rig settings go in a [parameters] table"
+            };
+            return Err(FileError::new(path, Location::Key(section.clone()), message));
         }
         let table = value.as_table().ok_or_else(|| {
             FileError::new(path, Location::Key(section.clone()), "must be a table")
         })?;
         for (key, value) in table {
+            if let Some(sub) = value.as_table() {
+                return Err(dotted_key(path, key, sub));
+            }
             set(&mut configuration, key, value)
                 .map_err(|m| FileError::new(path, Location::Key(key.clone()), m))?;
         }
@@ -60,10 +68,42 @@ pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configurati
     Ok(configuration)
 }
 
+fn is_parameter(name: &str) -> bool {
+    variables::by_name(name).is_some_and(|v| v.causality() == Causality::Parameter)
+}
+
+/// The error for a table inside `[parameters]`: TOML reads the bare `x.mass = 2.15` as the
+/// key `mass` of a table `x`, so the name must be quoted.
+fn dotted_key(path: &Path, key: &str, table: &toml::Table) -> FileError {
+    let (sub, value) = table.iter().next().map_or(("mass", None), |(k, v)| (k.as_str(), Some(v)));
+    let full = format!("{key}.{sub}");
+    let written = value.map_or("...".to_string(), |v| v.to_string());
+    let message = if is_parameter(&full) {
+        format!(
+            "unknown parameter: a bare {full} = {written} is a TOML dotted key (a table \
+             `{key}`); write the name in quotes: \"{full}\" = {written}"
+        )
+    } else {
+        format!(
+            "unknown parameter (`{full}` read as a TOML dotted key); parameter names are \
+             written in quotes, e.g. \"x.mass\" = 2.15 (`wrist parameters` lists them all)"
+        )
+    };
+    FileError::new(path, Location::Key(full), message)
+}
+
 fn set(configuration: &mut Configuration, key: &str, value: &toml::Value) -> Result<(), String> {
     let variable = variables::by_name(key)
         .filter(|v| v.causality() == Causality::Parameter)
-        .ok_or_else(|| "unknown parameter (`wrist parameters` lists them all)".to_string())?;
+        .ok_or_else(|| {
+            let near = variables::closest_name(key, |v| v.causality() == Causality::Parameter);
+            match near {
+                Some(near) => format!(
+                    "unknown parameter (did you mean \"{near}\"? `wrist parameters` lists them all)"
+                ),
+                None => "unknown parameter (`wrist parameters` lists them all)".to_string(),
+            }
+        })?;
     let number = match value {
         toml::Value::Float(f) => *f,
         toml::Value::Integer(i) => *i as f64,
@@ -74,19 +114,62 @@ fn set(configuration: &mut Configuration, key: &str, value: &toml::Value) -> Res
     Ok(())
 }
 
-/// Every parameter of `configuration` as a rig-settings TOML, in table order.
+/// `configuration` as a rig-settings TOML, in table order: the parameters that differ from
+/// the paper's defaults as settings (exact values), every other one as a comment with its
+/// default, so the file says what was changed and still lists everything.
 pub fn to_toml(configuration: &Configuration, comment: &str) -> String {
+    let default = Configuration::default();
     let mut text = String::new();
     for line in comment.lines() {
         text.push_str(&format!("# {line}\n"));
     }
+    text.push_str("# Settings that differ from the paper's defaults; the others, commented out, keep\n");
+    text.push_str("# their defaults (`wrist parameters` describes every one).\n");
     text.push_str("[parameters]\n");
     for variable in variables::of_causality(Causality::Parameter) {
         let value = variable.parameter(configuration).expect("a parameter");
-        text.push_str(&format!(
-            "\"{}\" = {:?}  # {}\n",
-            variable.name, value, variable.unit
-        ));
+        let unchanged = variable.parameter(&default).expect("a parameter");
+        if value.to_bits() == unchanged.to_bits() {
+            text.push_str(&format!(
+                "# \"{}\" = {}  # {}, default\n",
+                variable.name,
+                super::short_number(value),
+                variable.unit
+            ));
+        } else {
+            text.push_str(&format!(
+                "\"{}\" = {:?}  # {}\n",
+                variable.name, value, variable.unit
+            ));
+        }
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_changed_parameters_are_settings_and_the_file_reads_back() {
+        let mut configuration = Configuration::default();
+        configuration.params.x.carrier_frequency = 15.0;
+        configuration.params.y.orifice_area = 1.2345e-7;
+        let text = to_toml(&configuration, "best of a design");
+        let settings: Vec<&str> = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && *l != "[parameters]")
+            .collect();
+        assert_eq!(
+            settings,
+            [
+                "\"x.carrier_frequency\" = 15.0  # Hz",
+                "\"y.orifice_area\" = 1.2345e-7  # m2"
+            ],
+            "{text}"
+        );
+        assert!(text.contains("# \"x.piston_area\" = 1.131e-4  # m2, default"), "{text}");
+        let back = parse(&text, Path::new("best.toml"), Configuration::default()).unwrap();
+        assert_eq!(back, configuration);
+    }
 }

@@ -128,10 +128,11 @@ pub fn coverage(
             .y_desc("offset e0, y (mm)")
             .draw()?;
         let grey = RGBColor(225, 225, 225);
+        let hi = coverage_scale(&map.times, duration);
         chart.draw_series(map.offsets.iter().zip(&map.times).map(|(e, t)| {
             let (x, y) = (e[0] * 1e3, e[1] * 1e3);
             let fill = match t {
-                Some(t) => colour(t / duration),
+                Some(t) => colour(t / hi),
                 None => grey,
             };
             Rectangle::new(
@@ -139,11 +140,34 @@ pub fn coverage(
                 fill.filled(),
             )
         }))?;
-        colour_bar(&bar, 0.0, duration, "time to find (s)")?;
+        // The legend entry for the grey cells (an empty series carries it).
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label(format!("not found within {duration} s"))
+            .legend(move |(x, y)| Rectangle::new([(x, y - 6), (x + 12, y + 6)], grey.filled()));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+        colour_bar(&bar, 0.0, hi, "time to find (s)")?;
         root.present()?;
         Ok(())
     };
     draw().map_err(|e| plot_error(file, e))
+}
+
+/// The top of the coverage map's colour scale: the longest time-to-find among the cells
+/// found (so the colours spread over the times that occur, not over a duration most cells
+/// never need), or the duration when none is found.
+pub fn coverage_scale(times: &[Option<f64>], duration: f64) -> f64 {
+    let longest = times.iter().flatten().copied().fold(0.0, f64::max);
+    if longest > 0.0 {
+        longest
+    } else {
+        duration
+    }
 }
 
 /// A vertical colour bar from `lo` to `hi`.
@@ -336,4 +360,16 @@ pub fn drawn_atomically(
         let _ = std::fs::remove_file(&temporary);
     }
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::coverage_scale;
+
+    #[test]
+    fn the_coverage_colours_span_the_times_that_occur() {
+        assert_eq!(coverage_scale(&[Some(0.2), None, Some(0.7)], 5.0), 0.7);
+        assert_eq!(coverage_scale(&[None, None], 5.0), 5.0);
+        assert_eq!(coverage_scale(&[Some(0.0)], 5.0), 5.0);
+    }
 }
