@@ -311,6 +311,21 @@ use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
 /// Random sequences per FMI version (a few seconds each).
 const SEQUENCES: u32 = 20_000;
+
+/// The sequences to run: [`SEQUENCES`], or `WRIST_FUZZ_SEQUENCES` when set (the memcheck
+/// run of `build-tools memcheck` under valgrind, some 30 times slower, runs fewer).
+fn fuzz_sequences() -> u32 {
+    std::env::var("WRIST_FUZZ_SEQUENCES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(SEQUENCES)
+}
+
+/// Under valgrind (`WRIST_MEMCHECK` set) the resident set is valgrind's, not the FMU's:
+/// memcheck judges the memory there, so the resident-set bounds are not applied.
+fn under_memcheck() -> bool {
+    std::env::var_os("WRIST_MEMCHECK").is_some()
+}
 /// Growth of the resident set allowed over one version's fuzzing, bytes: a leaked saved
 /// state (8 KiB serialized, more in memory) per thousand sequences would already exceed it,
 /// while the other tests of this file, running in parallel, may move it by a little.
@@ -637,7 +652,7 @@ fn fuzz(
     let start = Instant::now();
     let rss_before = rss();
     let mut runner = TestRunner::new(Config {
-        cases: SEQUENCES,
+        cases: fuzz_sequences(),
         failure_persistence: None,
         ..Config::default()
     });
@@ -666,7 +681,7 @@ fn fuzz(
         start.elapsed().as_secs_f64()
     );
     assert!(
-        rss_after < rss_before + FUZZ_RSS_BOUND,
+        under_memcheck() || rss_after < rss_before + FUZZ_RSS_BOUND,
         "{name}: RSS {rss_before} -> {rss_after} over the fuzzing"
     );
 }

@@ -6,6 +6,8 @@
 //!   then the Python tests against the built FMUs in a local venv it makes itself.
 //! - `cargo run --release -p build-tools -- fmu [--config RIG.toml] [--out DIR]`: the two
 //!   FMUs only (default `out/`).
+//! - `cargo run --release -p build-tools -- memcheck`: the FMUs' C-API walks and the fuzzer
+//!   under valgrind memcheck (CI runs it after the tests).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -27,6 +29,11 @@ enum Task {
     All,
     /// Run every test: cargo test, then the Python tests (fmpy, ...) in `target/venv`.
     Test,
+    /// Run the FMUs' C-API walks (every function in every state, tests/fmi2_c_api.rs and
+    /// tests/fmi3_c_api.rs) and the call-sequence fuzzer (tests/robustness.rs, fewer
+    /// sequences) under valgrind memcheck;
+    /// any memcheck error fails the run. CI runs it after the tests.
+    Memcheck,
     /// Rewrite the committed model descriptions modelDescription/fmi{2,3}/modelDescription.xml
     /// from the variable table (a test fails while they differ).
     ModelDescriptions,
@@ -46,6 +53,7 @@ fn main() -> std::process::ExitCode {
     let result = match Cli::parse().task {
         Task::All => all(&root),
         Task::Test => test(&root),
+        Task::Memcheck => memcheck(&root),
         Task::ModelDescriptions => fmu::write_model_descriptions(&root),
         Task::Fmu { config, out } => {
             let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
@@ -75,17 +83,7 @@ fn workspace_root() -> PathBuf {
 
 /// Runs a command in `dir`, failing with its description when it does not succeed.
 pub(crate) fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String> {
-    eprintln!("build-tools: {program} {}", args.join(" "));
-    let status = Command::new(program)
-        .args(args)
-        .current_dir(dir)
-        .status()
-        .map_err(|e| format!("cannot start {program}: {e}"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
-    }
+    run_with_env(dir, program, args, &[])
 }
 
 fn wrist(root: &Path) -> PathBuf {
@@ -142,6 +140,75 @@ fn test(root: &Path) -> Result<(), String> {
         tally.passed, tally.failed
     );
     python
+}
+
+/// Sequences per FMI version the fuzzer runs under valgrind (20 000 natively).
+const MEMCHECK_FUZZ_SEQUENCES: &str = "1000";
+
+/// The C-API walks and the fuzzer under valgrind memcheck (`--error-exitcode`: an invalid
+/// read or write, a use of uninitialised memory or a bad free fails the test binary). Leaks
+/// are left to the resident-set tests of tests/robustness.rs: the harness leaks on purpose
+/// (callbacks of refused instantiations). The tests' own FMU build (`cargo run -p
+/// build-tools`) runs outside valgrind, which does not follow child processes.
+fn memcheck(root: &Path) -> Result<(), String> {
+    let start = std::time::Instant::now();
+    let runner = "target.x86_64-unknown-linux-gnu.runner = \
+                  [\"valgrind\", \"--error-exitcode=97\", \"--quiet\", \"--leak-check=no\"]";
+    let common = ["test", "--release", "--config", runner];
+    // The walk of every exported function in every state, FMI 2.0 and FMI 3.0.
+    let mut walks = common.to_vec();
+    walks.extend([
+        "--test",
+        "fmi2_c_api",
+        "--test",
+        "fmi3_c_api",
+        "every_function_in_every_state",
+    ]);
+    run(root, "cargo", &walks)?;
+    let mut fuzz = common.to_vec();
+    fuzz.extend([
+        "--test",
+        "robustness",
+        "random_fmi2_and_fmi3_call_sequences",
+        "--",
+        "--nocapture",
+    ]);
+    run_with_env(
+        root,
+        "cargo",
+        &fuzz,
+        &[
+            ("WRIST_FUZZ_SEQUENCES", MEMCHECK_FUZZ_SEQUENCES),
+            ("WRIST_MEMCHECK", "1"),
+        ],
+    )?;
+    eprintln!(
+        "build-tools: memcheck: no errors ({:.0} s)",
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// Runs a command in `dir` with extra environment variables, failing with its description
+/// when it does not succeed.
+fn run_with_env(
+    dir: &Path,
+    program: &str,
+    args: &[&str],
+    env: &[(&str, &str)],
+) -> Result<(), String> {
+    eprintln!("build-tools: {program} {}", args.join(" "));
+    let status = Command::new(program)
+        .args(args)
+        .envs(env.iter().copied())
+        .current_dir(dir)
+        .status()
+        .map_err(|e| format!("cannot start {program}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
+    }
 }
 
 /// Tests counted over several runners, from their summary lines.
