@@ -1,4 +1,4 @@
-//! The identification report (JSON, `formats.md` section 3), shared by every experiment kind
+//! The identification report (JSON, `docs/formats.md` section 3), shared by every experiment kind
 //! (wrist records and the friction rig), and the decision rule that accepts or rejects the
 //! best candidate effect.
 //!
@@ -13,6 +13,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use super::evidence::{Evidence, Rule};
 use crate::io::{write_atomically, FileError};
 
 /// A name -> value table (parameters, errors per column); sorted for stable output.
@@ -66,6 +67,9 @@ pub struct ModelSummary {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Candidate {
     pub effect: String,
+    /// Which of the effect's forms this candidate is (`linear`, `polytropic`, ...).
+    #[serde(default)]
+    pub form: String,
     /// What the candidate adds, in words, with its equation.
     pub description: String,
     /// Every fitted parameter (baseline and the effect's own).
@@ -90,6 +94,76 @@ pub struct Candidate {
     pub accepted: bool,
     /// Why it was accepted or not.
     pub verdict: String,
+    /// Its blocked comparison with the baseline on the validation data (`evidence.rs`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub evidence: Option<Evidence>,
+}
+
+/// A rig setting declared with an uncertainty and calibrated: a setting that is off is
+/// reported here, not as an effect.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Setting {
+    pub name: String,
+    /// The value the rig TOML declares (or the default).
+    pub declared: f64,
+    /// The value of the recommended model.
+    pub calibrated: f64,
+    /// Relative uncertainty it was declared with (0.1: +-10 %).
+    pub uncertainty: f64,
+    /// `calibrated / declared`.
+    pub ratio: f64,
+    /// Whether the calibration left the declared uncertainty.
+    pub outside: bool,
+    /// In words: "x.orifice_area 0.79 of declared, outside +-10 %".
+    pub statement: String,
+}
+
+impl Setting {
+    pub fn new(name: &str, declared: f64, calibrated: f64, uncertainty: f64) -> Self {
+        let ratio = calibrated / declared;
+        let outside = (ratio - 1.0).abs() > uncertainty;
+        Self {
+            name: name.to_string(),
+            declared,
+            calibrated,
+            uncertainty,
+            ratio,
+            outside,
+            statement: format!(
+                "{name} {ratio:.2} of declared, {} +-{:.0} %",
+                if outside { "outside" } else { "within" },
+                100.0 * uncertainty
+            ),
+        }
+    }
+}
+
+/// The experiment predicted to separate two rivals the record could not tell apart
+/// (`identify/wrist/experiment.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Suggestion {
+    pub experiment: String,
+    /// The two rivals.
+    pub between: [String; 2],
+    /// RMS of the second rival's prediction error on the first's simulated record under
+    /// that experiment, in units of the noise (mean over the columns it measures): about
+    /// 1 cannot separate them.
+    pub separation: f64,
+    /// The same for the experiment as it was recorded.
+    pub separation_now: f64,
+}
+
+/// One effect of the forward selection, after it was added to the model before it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EffectStep {
+    pub effect: String,
+    pub form: String,
+    /// The effect's own fitted parameters.
+    pub parameters: Values,
+    /// Validation RMSE of the model with this effect and every one before it.
+    pub validation_rmse: Values,
+    /// The model with it against the model before it, on the validation blocks.
+    pub evidence: Evidence,
 }
 
 /// The acceptance rule, stated in the report.
@@ -106,6 +180,9 @@ pub struct Criteria {
     /// refused over 1 lag in 20).
     pub require_whiter_residual: bool,
     pub whiteness_lags: usize,
+    /// The blocked out-of-sample rule (`evidence.rs`) of the forward selection, which the
+    /// friction rig decides by (wrist records still by the margins above).
+    pub rule: Rule,
 }
 
 impl Default for Criteria {
@@ -119,6 +196,7 @@ impl Default for Criteria {
             require_lower_bic: true,
             require_whiter_residual: true,
             whiteness_lags: super::residual::DEFAULT_LAGS,
+            rule: Rule::default(),
         }
     }
 }
@@ -162,6 +240,9 @@ pub struct Report {
     /// How the data were prepared (exclusions, derivatives, sign conventions).
     pub method: Vec<String>,
     pub baseline: ModelSummary,
+    /// Rig settings declared uncertain and calibrated (wrist records).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub settings: Vec<Setting>,
     /// Correlation of the baseline's validation-and-fit residual with candidate signals
     /// (pressure, velocity, position, direction, ...), per column.
     pub residual_correlations: BTreeMap<String, Values>,
@@ -171,13 +252,19 @@ pub struct Report {
     pub residual_spectrum: BTreeMap<String, Vec<SpectralLine>>,
     pub candidates: Vec<Candidate>,
     pub criteria: Criteria,
-    /// The accepted effect, or `null` when none earns its place.
+    /// The first effect of `effects`, or `null` when none earns its place.
     pub effect: Option<String>,
-    /// The model the tool recommends: the baseline extended by `effect`, or the baseline
-    /// itself when `effect` is null.
+    /// Every effect the forward selection accepted, in order (`[]` when none).
+    #[serde(default)]
+    pub effects: Vec<EffectStep>,
+    /// The model the tool recommends: the baseline extended by every effect of `effects`,
+    /// or the baseline itself when none.
     pub after: ModelSummary,
     pub confidence: Confidence,
-    /// Path of the calibrated rig TOML (`formats.md` section 2), or null when none is
+    /// When rivals stay indistinguishable: the experiment that would separate them best.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub suggested_experiment: Option<Suggestion>,
+    /// Path of the calibrated rig TOML (`docs/formats.md` section 2), or null when none is
     /// written (the friction rig's cylinder is not a wrist axis).
     pub calibrated_parameters: Option<String>,
 }

@@ -1,5 +1,5 @@
-//! Rig settings, `docs/formats.md` section 2: a TOML file with a `[parameters]` table keyed by FMU
-//! parameter names. Everything not given keeps its default (Table 1 / Fig. 4).
+//! Rig settings, `docs/formats.md` section 2: a TOML file with a `[parameters]` table keyed
+//! by FMU parameter names. Everything not given keeps its default (Table 1 / Fig. 4).
 
 use std::path::Path;
 
@@ -12,6 +12,11 @@ pub const MAX_RIG_BYTES: u64 = 1 << 20;
 
 /// Reads a rig-settings file on top of the default configuration.
 pub fn load(path: &Path) -> Result<Configuration, FileError> {
+    parse(&read(path)?, path, Configuration::default())
+}
+
+/// The text of a rig-settings file, refused when it is too large to be one.
+fn read(path: &Path) -> Result<String, FileError> {
     let size = std::fs::metadata(path)
         .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?
         .len();
@@ -22,22 +27,30 @@ pub fn load(path: &Path) -> Result<Configuration, FileError> {
             format!("{size} bytes: rig settings are a few hundred lines at most (limit {MAX_RIG_BYTES} bytes); is this the right file?"),
         ));
     }
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))?;
-    parse(&text, path, Configuration::default())
+    std::fs::read_to_string(path)
+        .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))
 }
 
-/// Applies the settings in `text` (from `path`, for messages) on top of `base`.
-pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configuration, FileError> {
-    let document: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+/// `text` parsed as TOML, an error naming the line where it is not.
+fn document(text: &str, path: &Path) -> Result<toml::Table, FileError> {
+    text.parse().map_err(|e: toml::de::Error| {
         let location = e
             .span()
             .map(|span| Location::Line(1 + text[..span.start].matches('\n').count()))
             .unwrap_or(Location::File);
         FileError::new(path, location, format!("not valid TOML: {}", e.message()))
-    })?;
+    })
+}
+
+/// Applies the settings in `text` (from `path`, for messages) on top of `base`.
+pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configuration, FileError> {
+    let document = document(text, path)?;
     let mut configuration = base;
     for (section, value) in &document {
+        if section == "uncertainty" {
+            // Read by `uncertainties`.
+            continue;
+        }
         if section != "parameters" {
             let dotted = value.as_table().is_some_and(|t| {
                 t.keys()

@@ -1,4 +1,4 @@
-//! The candidate library on wrist data: each effect of `formats.md` section 3 with the
+//! The candidate library on wrist data: each effect of `docs/formats.md` section 3 with the
 //! parameter that sets its strength, fitted by the multiple-shooting score ([`shooting`]).
 //!
 //! The fit of one candidate is one-dimensional: a coarse grid over the parameter's range
@@ -47,6 +47,8 @@ impl Scale {
 #[derive(Debug, Clone, Copy)]
 pub struct Candidate {
     pub effect: &'static str,
+    /// Which of the effect's forms (the report's `form`).
+    pub form: &'static str,
     /// Parameter name without the axis prefix (`internal_leakage`) or a wrist-wide one.
     pub parameter: &'static str,
     pub per_axis: bool,
@@ -75,6 +77,7 @@ pub struct Free {
 pub const LIBRARY: [Candidate; 9] = [
     Candidate {
         effect: "supply_dynamics",
+        form: "refill_orifice",
         parameter: "supply_orifice_area",
         per_axis: false,
         range: (1e-9, 1e-6),
@@ -95,6 +98,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "internal_leakage",
+        form: "laminar",
         parameter: "internal_leakage",
         per_axis: true,
         range: (1e-13, 1e-9),
@@ -104,6 +108,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "external_leakage",
+        form: "laminar_both_chambers",
         parameter: "external_leakage",
         per_axis: true,
         range: (1e-13, 1e-9),
@@ -113,6 +118,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "heat_transfer",
+        form: "wall_conductance",
         parameter: "wall_heat_conductance",
         per_axis: true,
         range: (1e-3, 1.0),
@@ -122,6 +128,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "tube_dynamics",
+        form: "lumped_line",
         parameter: "tube_volume",
         per_axis: true,
         // The line switches itself practically off through its time constant: at 0.3 ms,
@@ -143,6 +150,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "valve_dynamics",
+        form: "first_order_spool",
         parameter: "valve_time_constant",
         per_axis: true,
         range: (1e-4, 2e-2),
@@ -152,6 +160,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "sensor_lag",
+        form: "first_order",
         parameter: "sensor_time_constant",
         per_axis: true,
         range: (1e-4, 2e-2),
@@ -161,6 +170,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "constant_load",
+        form: "constant",
         parameter: "constant_load",
         per_axis: true,
         range: (-20.0, 20.0),
@@ -170,6 +180,7 @@ pub const LIBRARY: [Candidate; 9] = [
     },
     Candidate {
         effect: "pressure_dependent_friction",
+        form: "linear",
         parameter: "friction_pressure_coefficient",
         per_axis: true,
         range: (1e-8, 1e-4),

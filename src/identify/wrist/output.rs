@@ -1,4 +1,4 @@
-//! What a wrist identification hands back: the JSON report of `formats.md` section 3, the
+//! What a wrist identification hands back: the JSON report of `docs/formats.md` section 3, the
 //! calibrated rig settings and the PNG plots.
 
 use std::collections::BTreeMap;
@@ -34,7 +34,7 @@ impl Identification {
         self.accepted.map(|i| self.candidates[i].candidate.effect)
     }
 
-    /// The report (`formats.md` section 3); `calibrated` is where the calibrated rig TOML
+    /// The report (`docs/formats.md` section 3); `calibrated` is where the calibrated rig TOML
     /// is written, if anywhere.
     pub fn report(&self, data: &[String], calibrated: Option<&Path>, lags: usize) -> Report {
         let base_score = score_of(&self.baseline, &self.noise, lags);
@@ -47,6 +47,7 @@ impl Identification {
                 let score = score_of(&f.scored, &self.noise, lags);
                 Candidate {
                     effect: f.candidate.effect.to_string(),
+                    form: f.candidate.form.to_string(),
                     description: description(f.candidate.effect).to_string(),
                     parameters: summary.parameters,
                     standard_errors: summary.standard_errors,
@@ -64,6 +65,7 @@ impl Identification {
                     ),
                     accepted: self.accepted == Some(i),
                     verdict: self.verdicts[i].clone(),
+                    evidence: None,
                 }
             })
             .collect();
@@ -99,6 +101,7 @@ impl Identification {
             validation_window: self.window(1),
             method: self.method.clone(),
             baseline: summary(&self.baseline, lags),
+            settings: Vec::new(),
             residual_correlations: correlations(self),
             residual_spectrum: spectrum(self),
             candidates,
@@ -110,6 +113,9 @@ impl Identification {
                 self.pressures,
             ),
             effect: self.effect().map(str::to_string),
+            // Wrist records name at most one effect (the forward selection is the friction
+            // rig's so far); its entry has no blocked evidence, the margins decided.
+            effects: Vec::new(),
             after: summary(self.after(), lags),
             confidence: Confidence {
                 statement,
@@ -122,6 +128,7 @@ impl Identification {
                     .map(|e| e.to_string())
                     .collect(),
             },
+            suggested_experiment: None,
             calibrated_parameters: calibrated.map(|p| p.display().to_string()),
         }
     }
@@ -142,7 +149,7 @@ fn summary(s: &Scored, lags: usize) -> ModelSummary {
     }
 }
 
-/// What each candidate adds, in words (`formats.md` section 3; `params.rs` has the
+/// What each candidate adds, in words (`docs/formats.md` section 3; `params.rs` has the
 /// equations and sources).
 pub fn description(effect: &str) -> &'static str {
     match effect {
