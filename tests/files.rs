@@ -71,7 +71,11 @@ fn rig_errors_name_the_key() {
             "unknown parameter",
         ),
         ("[solver]\nstep = 1\n", "solver", "unknown section"),
-        ("\"x.mass\" = 2.0\n", "x.mass", "outside the [parameters] table"),
+        (
+            "\"x.mass\" = 2.0\n",
+            "x.mass",
+            "outside the [parameters] table",
+        ),
         ("x.mass = 2.0\n", "x", "outside the [parameters] table"),
     ] {
         let e = parse_rig(text).unwrap_err();
@@ -98,7 +102,11 @@ fn parse_data(text: &str) -> Result<data::Record, vibratory_wrist::io::FileError
 fn data_columns_are_mapped_by_name_and_interpolated() {
     let text = "time,x.ref,x.position,extra\n0,0,1e-6,7\n1,1e-3,2e-6,8\n";
     let e = parse_data(text).unwrap_err();
-    assert_eq!(e.location, Location::Line(1), "an unknown column is an error: {e}");
+    assert_eq!(
+        e.location,
+        Location::Line(1),
+        "an unknown column is an error: {e}"
+    );
     let options = data::Options {
         ignore_unknown_columns: true,
     };

@@ -57,7 +57,12 @@ fn a_typo_in_an_optional_column_is_an_error_with_a_suggestion() {
     let out = simulate_inputs(&dir, "time,x.ref,x.lod\n0,0,0\n1,0,10\n", "0.5", &[]);
     assert_fails_with(
         &out,
-        &["inputs.csv, line 1", "`x.lod`", "did you mean `x.load`?", "--ignore-unknown-columns"],
+        &[
+            "inputs.csv, line 1",
+            "`x.lod`",
+            "did you mean `x.load`?",
+            "--ignore-unknown-columns",
+        ],
     );
     assert!(!dir.join("out.csv").exists(), "no output on error");
     // Explicitly ignored: a notice, and the run goes on.
@@ -110,7 +115,11 @@ fn a_dotted_toml_key_says_to_quote_the_name() {
     ]);
     assert_fails_with(
         &out,
-        &["rig.toml, key \"x.mass\"", "TOML dotted key", "\"x.mass\" = 2.15"],
+        &[
+            "rig.toml, key \"x.mass\"",
+            "TOML dotted key",
+            "\"x.mass\" = 2.15",
+        ],
     );
     // A misspelt quoted name gets a suggestion.
     let rig = write(&dir, "rig.toml", "[parameters]\n\"x.mas\" = 2.15\n");
@@ -143,7 +152,10 @@ fn a_negative_number_is_checked_as_a_number() {
     );
     assert!(!stderr(&out).contains("unexpected argument"));
     let out = wrist(&["search", "--clearance", "-1e-5", "--error-radius", "5e-4"]);
-    assert_fails_with(&out, &["--clearance must be a finite number > 0 (m), got -0.00001"]);
+    assert_fails_with(
+        &out,
+        &["--clearance must be a finite number > 0 (m), got -0.00001"],
+    );
 }
 
 #[test]
@@ -153,7 +165,10 @@ fn an_input_outside_its_range_is_refused_and_one_outside_the_stroke_warned() {
     let out = simulate_inputs(&dir, "time,x.ref\n0,0\n0.5,2\n", "0.5", &[]);
     assert_fails_with(
         &out,
-        &["inputs.csv, line 3", "x.ref = 2 is outside its range [-1, 1] m"],
+        &[
+            "inputs.csv, line 3",
+            "x.ref = 2 is outside its range [-1, 1] m",
+        ],
     );
     // 0.5 meant as mm: inside the range, outside the +-5 mm stroke: a warning, exit 0.
     let out = simulate_inputs(&dir, "time,x.ref,y.ref\n0,0,0\n0.5,0.5,0.001\n", "0.5", &[]);
@@ -267,7 +282,11 @@ fn a_semicolon_separated_file_is_told_the_delimiter() {
     let out = simulate_inputs(&dir, "time;x.ref\n0;0\n1;0.001\n", "0.5", &[]);
     assert_fails_with(
         &out,
-        &["inputs.csv, line 1", "separated by `;`", "separated by commas"],
+        &[
+            "inputs.csv, line 1",
+            "separated by `;`",
+            "separated by commas",
+        ],
     );
 }
 
@@ -307,7 +326,14 @@ fn an_interrupted_run_leaves_no_file() {
     let dir = scratch("interrupt");
     let csv = dir.join("out.csv");
     let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_wrist"))
-        .args(["simulate", "--duration", "20000", "--output-interval", "0.01", "--output"])
+        .args([
+            "simulate",
+            "--duration",
+            "20000",
+            "--output-interval",
+            "0.01",
+            "--output",
+        ])
         .arg(&csv)
         .stderr(std::process::Stdio::null())
         .spawn()
@@ -329,7 +355,8 @@ fn an_interrupted_run_leaves_no_file() {
 #[test]
 fn simulate_output_is_a_record_identify_takes() {
     let dir = scratch("loop");
-    let inputs = "time,x.ref,x.load\n0,0,0\n0.8,0,0\n0.8,0.001,0\n1.6,0.001,0\n1.6,-0.001,5\n2.5,-0.001,5\n";
+    let inputs =
+        "time,x.ref,x.load\n0,0,0\n0.8,0,0\n0.8,0.001,0\n1.6,0.001,0\n1.6,-0.001,5\n2.5,-0.001,5\n";
     let out = simulate_inputs(&dir, inputs, "2.5", &["--output-interval", "0.003"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let record = vibratory_wrist::io::data::load(&dir.join("out.csv")).unwrap();

@@ -852,12 +852,20 @@ fn the_logger_gets_errors_always_and_events_only_when_logging_is_on() {
     assert_eq!(unsafe { set_logging(c, 0, 0, std::ptr::null()) }, OK);
     let before = messages_of(environment).len();
     assert_eq!(fmu.call0("fmi2Reset", c), OK);
-    assert_eq!(messages_of(environment).len(), before, "logging off: no events");
+    assert_eq!(
+        messages_of(environment).len(),
+        before,
+        "logging off: no events"
+    );
     // A bad value with logging off: the message that names it still reaches the logger.
     let mass = vr("x.mass");
     assert_eq!(fmu.set_real(c, &[mass], &[-1.0]), ERROR);
     let messages = messages_of(environment);
-    assert_eq!(messages.len(), before + 1, "logging off: errors still logged");
+    assert_eq!(
+        messages.len(),
+        before + 1,
+        "logging off: errors still logged"
+    );
     let last = messages.last().unwrap();
     assert!(
         last.text.contains("x.mass") && last.text.contains("outside its range"),
@@ -933,14 +941,15 @@ fn the_packaged_fmus_are_dated_and_document_the_default_solver() {
     for fmu in <[PathBuf; 2]>::from(common::fmus("fmi2_c_api")) {
         let dir = common::unzip(&fmu);
         let xml = std::fs::read_to_string(dir.path().join("modelDescription.xml")).unwrap();
-        let at = xml.find("generationDateAndTime=\"").expect("a generation date");
+        let at = xml
+            .find("generationDateAndTime=\"")
+            .expect("a generation date");
         let date = &xml[at + 23..at + 23 + 20];
         assert!(
             date.len() == 20 && date.ends_with('Z') && &date[4..5] == "-" && &date[10..11] == "T",
             "{date}"
         );
-        let html =
-            std::fs::read_to_string(dir.path().join("documentation/index.html")).unwrap();
+        let html = std::fs::read_to_string(dir.path().join("documentation/index.html")).unwrap();
         assert!(!html.contains("sub-steps"), "{}", fmu.display());
         assert!(html.contains("event-accurate Dormand-Prince 5(4)"));
         assert!(html.contains("Warnings and errors always reach"));

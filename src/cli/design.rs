@@ -42,16 +42,36 @@ pub struct Args {
     #[arg(long, value_name = "LIST")]
     pub y_orifice_areas: Option<String>,
     /// Insertion force F_i, N.
-    #[arg(long, allow_hyphen_values = true, value_name = "F", default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "F",
+        default_value_t = 0.0
+    )]
     pub insertion_force: f64,
     /// Coefficient of sliding friction between peg and surface.
-    #[arg(long, allow_hyphen_values = true, value_name = "MU", default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "MU",
+        default_value_t = 0.0
+    )]
     pub surface_friction: f64,
     /// Search time S, s.
-    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 5.0)]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "S",
+        default_value_t = 5.0
+    )]
     pub duration: f64,
     /// Vibration in the air before the peg touches the surface, s (as `wrist search`).
-    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "S",
+        default_value_t = 0.0
+    )]
     pub settle: f64,
     /// Monte-Carlo offsets per candidate.
     #[arg(long, value_name = "N", default_value_t = 4000)]

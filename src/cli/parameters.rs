@@ -52,7 +52,10 @@ mod tests {
         let mut text = Vec::new();
         super::print_table(&mut text).unwrap();
         let text = String::from_utf8(text).unwrap();
-        let area = text.lines().find(|l| l.trim_start().starts_with("x.piston_area ")).unwrap();
+        let area = text
+            .lines()
+            .find(|l| l.trim_start().starts_with("x.piston_area "))
+            .unwrap();
         assert!(area.contains(" 1.131e-4 "), "{area}");
         assert!(!text.contains("0000000"), "binary noise printed");
         // The description column starts at the same place on every row.

@@ -4,7 +4,9 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
-use crate::io::{check_output_path, prepare_output_dir, rig, write_atomically, FileError, Location};
+use crate::io::{
+    check_output_path, prepare_output_dir, rig, write_atomically, FileError, Location,
+};
 use crate::search::{self, offsets, surface, Point, SampledPath, Summary, SurfaceFriction};
 use crate::simulation::Configuration;
 
@@ -27,17 +29,37 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true, value_name = "R")]
     pub error_radius: f64,
     /// Insertion force F_i pressing the peg on the surface while it searches, N.
-    #[arg(long, allow_hyphen_values = true, value_name = "F", default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "F",
+        default_value_t = 0.0
+    )]
     pub insertion_force: f64,
     /// Coefficient of sliding friction mu between peg and surface (0: free wrist).
-    #[arg(long, allow_hyphen_values = true, value_name = "MU", default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "MU",
+        default_value_t = 0.0
+    )]
     pub surface_friction: f64,
     /// Search time S, s.
-    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 5.0)]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "S",
+        default_value_t = 5.0
+    )]
     pub duration: f64,
     /// Vibration in the air before the peg touches the surface, s: 0 searches from rest
     /// (the transient included); about 1 s searches with the steady vibration.
-    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "S",
+        default_value_t = 0.0
+    )]
     pub settle: f64,
     /// Number of Monte-Carlo offsets.
     #[arg(long, value_name = "N", default_value_t = 10_000)]

@@ -32,7 +32,12 @@ pub struct Args {
     #[arg(long, allow_hyphen_values = true, value_name = "S")]
     pub duration: f64,
     /// Interval between output rows, s.
-    #[arg(long, allow_hyphen_values = true, value_name = "S", default_value_t = 1e-3)]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "S",
+        default_value_t = 1e-3
+    )]
     pub output_interval: f64,
     /// Output CSV: time, the inputs and every FMU output (SI); readable back by --input and
     /// by `wrist identify --data`.

@@ -138,7 +138,7 @@ impl Logger {
     pub fn log(&self, status: Status, category: Category, message: &str) {
         let always = matches!(status, Status::Warning | Status::Error | Status::Fatal);
         let enabled = self.enabled[category as usize] || self.enabled[Category::All as usize];
-        if !always && !(self.on && enabled) {
+        if !(always || (self.on && enabled)) {
             return;
         }
         if let Some(sink) = &self.sink {

@@ -667,7 +667,11 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, String> {
 /// element of both standards carries both).
 pub fn with_generation_date(xml: &str, date: &str) -> String {
     let tool = format!("generationTool=\"{}\"", generation_tool());
-    xml.replacen(&tool, &format!("{tool} generationDateAndTime=\"{date}\""), 1)
+    xml.replacen(
+        &tool,
+        &format!("{tool} generationDateAndTime=\"{date}\""),
+        1,
+    )
 }
 
 /// Seconds since 1970-01-01T00:00:00Z as an `xs:dateTime` in UTC (`2026-01-02T03:04:05Z`).

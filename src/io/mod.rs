@@ -150,7 +150,13 @@ pub fn check_output_path(flag: &str, path: &Path) -> Result<(), String> {
     if path.file_name().is_none() {
         return fail("not a file name".into());
     }
-    probe(folder).map_err(|e| format!("{flag} {}: cannot write in {}: {e}", path.display(), folder.display()))
+    probe(folder).map_err(|e| {
+        format!(
+            "{flag} {}: cannot write in {}: {e}",
+            path.display(),
+            folder.display()
+        )
+    })
 }
 
 /// Whether a file can be made in `folder` (made and removed at once).

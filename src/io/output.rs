@@ -24,7 +24,11 @@ pub fn write_to(w: &mut dyn Write, trajectory: &Trajectory) -> std::io::Result<(
         write!(w, ",{}", v.name)?;
     }
     writeln!(w)?;
-    assert_eq!(trajectory.inputs.len(), trajectory.times.len(), "one input row per time");
+    assert_eq!(
+        trajectory.inputs.len(),
+        trajectory.times.len(),
+        "one input row per time"
+    );
     let rows = trajectory.times.iter().zip(&trajectory.inputs);
     for ((t, i), o) in rows.zip(&trajectory.outputs) {
         write!(w, "{t}")?;

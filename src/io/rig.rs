@@ -52,16 +52,19 @@ pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configurati
             continue;
         }
         if section != "parameters" {
-            let dotted = value.as_table().is_some_and(|t| {
-                t.keys()
-                    .any(|k| is_parameter(&format!("{section}.{k}")))
-            });
+            let dotted = value
+                .as_table()
+                .is_some_and(|t| t.keys().any(|k| is_parameter(&format!("{section}.{k}"))));
             let message = if (is_parameter(section) && !value.is_table()) || dotted {
                 "a parameter outside the [parameters] table; put it under a `[parameters]` line"
             } else {
                 "unknown section or key; rig settings go in a [parameters] table"
             };
-            return Err(FileError::new(path, Location::Key(section.clone()), message));
+            return Err(FileError::new(
+                path,
+                Location::Key(section.clone()),
+                message,
+            ));
         }
         let table = value.as_table().ok_or_else(|| {
             FileError::new(path, Location::Key(section.clone()), "must be a table")
@@ -88,7 +91,10 @@ fn is_parameter(name: &str) -> bool {
 /// The error for a table inside `[parameters]`: TOML reads the bare `x.mass = 2.15` as the
 /// key `mass` of a table `x`, so the name must be quoted.
 fn dotted_key(path: &Path, key: &str, table: &toml::Table) -> FileError {
-    let (sub, value) = table.iter().next().map_or(("mass", None), |(k, v)| (k.as_str(), Some(v)));
+    let (sub, value) = table
+        .iter()
+        .next()
+        .map_or(("mass", None), |(k, v)| (k.as_str(), Some(v)));
     let full = format!("{key}.{sub}");
     let written = value.map_or("...".to_string(), |v| v.to_string());
     let message = if is_parameter(&full) {
@@ -136,7 +142,9 @@ pub fn to_toml(configuration: &Configuration, comment: &str) -> String {
     for line in comment.lines() {
         text.push_str(&format!("# {line}\n"));
     }
-    text.push_str("# Settings that differ from the paper's defaults; the others, commented out, keep\n");
+    text.push_str(
+        "# Settings that differ from the paper's defaults; the others, commented out, keep\n",
+    );
     text.push_str("# their defaults (`wrist parameters` describes every one).\n");
     text.push_str("[parameters]\n");
     for variable in variables::of_causality(Causality::Parameter) {
@@ -181,7 +189,10 @@ mod tests {
             ],
             "{text}"
         );
-        assert!(text.contains("# \"x.piston_area\" = 1.131e-4  # m2, default"), "{text}");
+        assert!(
+            text.contains("# \"x.piston_area\" = 1.131e-4  # m2, default"),
+            "{text}"
+        );
         let back = parse(&text, Path::new("best.toml"), Configuration::default()).unwrap();
         assert_eq!(back, configuration);
     }
