@@ -145,48 +145,84 @@ fn test(root: &Path) -> Result<(), String> {
 /// Sequences per FMI version the fuzzer runs under valgrind (20 000 natively).
 const MEMCHECK_FUZZ_SEQUENCES: &str = "1000";
 
+/// The test binaries memcheck runs, each with its test-name filter.
+const MEMCHECK_TESTS: [(&str, &str); 3] = [
+    ("fmi2_c_api", "every_function_in_every_state"),
+    ("fmi3_c_api", "every_function_in_every_state"),
+    ("robustness", "random_fmi2_and_fmi3_call_sequences"),
+];
+
 /// The C-API walks and the fuzzer under valgrind memcheck (`--error-exitcode`: an invalid
 /// read or write, a use of uninitialised memory or a bad free fails the test binary). Leaks
 /// are left to the resident-set tests of tests/robustness.rs: the harness leaks on purpose
-/// (callbacks of refused instantiations). The tests' own FMU build (`cargo run -p
-/// build-tools`) runs outside valgrind, which does not follow child processes.
+/// (callbacks of refused instantiations). The FMUs are built first and handed to the tests
+/// (`WRIST_TEST_FMUS`), and the test binaries run directly: no cargo inside valgrind, and
+/// the library is built once for the FMUs and once for the tests.
 fn memcheck(root: &Path) -> Result<(), String> {
     let start = std::time::Instant::now();
-    let runner = "target.x86_64-unknown-linux-gnu.runner = \
-                  [\"valgrind\", \"--error-exitcode=97\", \"--quiet\", \"--leak-check=no\"]";
-    let common = ["test", "--release", "--config", runner];
-    // The walk of every exported function in every state, FMI 2.0 and FMI 3.0.
-    let mut walks = common.to_vec();
-    walks.extend([
-        "--test",
-        "fmi2_c_api",
-        "--test",
-        "fmi3_c_api",
-        "every_function_in_every_state",
-    ]);
-    run(root, "cargo", &walks)?;
-    let mut fuzz = common.to_vec();
-    fuzz.extend([
-        "--test",
-        "robustness",
-        "random_fmi2_and_fmi3_call_sequences",
-        "--",
-        "--nocapture",
-    ]);
-    run_with_env(
-        root,
-        "cargo",
-        &fuzz,
-        &[
-            ("WRIST_FUZZ_SEQUENCES", MEMCHECK_FUZZ_SEQUENCES),
-            ("WRIST_MEMCHECK", "1"),
-        ],
-    )?;
+    let fmus = root.join("target/fmu-memcheck");
+    fmu::build(root, None, &fmus)?;
+    let mut args = vec!["test", "--release", "--no-run", "--message-format=json"];
+    for (test, _) in MEMCHECK_TESTS {
+        args.extend(["--test", test]);
+    }
+    eprintln!("build-tools: cargo {}", args.join(" "));
+    let built = Command::new("cargo")
+        .args(&args)
+        .current_dir(root)
+        .stderr(std::process::Stdio::inherit())
+        .output()
+        .map_err(|e| format!("cannot start cargo: {e}"))?;
+    if !built.status.success() {
+        return Err(format!(
+            "`cargo {}` failed ({})",
+            args.join(" "),
+            built.status
+        ));
+    }
+    let messages = String::from_utf8_lossy(&built.stdout);
+    let built_at = std::time::Instant::now();
+    let fmus = fmus.to_str().expect("utf-8 path");
+    for (test, filter) in MEMCHECK_TESTS {
+        let executable = test_executable(&messages, test)
+            .ok_or_else(|| format!("cargo did not report the test binary {test}"))?;
+        run_with_env(
+            root,
+            "valgrind",
+            &[
+                "--error-exitcode=97",
+                "--quiet",
+                "--leak-check=no",
+                &executable,
+                filter,
+                "--test-threads=1",
+            ],
+            &[
+                ("WRIST_TEST_FMUS", fmus),
+                ("WRIST_FUZZ_SEQUENCES", MEMCHECK_FUZZ_SEQUENCES),
+                ("WRIST_MEMCHECK", "1"),
+            ],
+        )?;
+    }
     eprintln!(
-        "build-tools: memcheck: no errors ({:.0} s)",
-        start.elapsed().as_secs_f64()
+        "build-tools: memcheck: no errors ({:.0} s in all, {:.0} s under valgrind)",
+        start.elapsed().as_secs_f64(),
+        built_at.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+/// The path of integration test `name`'s binary in cargo's JSON messages.
+fn test_executable(messages: &str, name: &str) -> Option<String> {
+    let target = format!("\"name\":\"{name}\"");
+    let line = messages.lines().find(|l| {
+        l.contains("\"reason\":\"compiler-artifact\"")
+            && l.contains("\"kind\":[\"test\"]")
+            && l.contains(&target)
+    })?;
+    let at = line.find("\"executable\":\"")? + "\"executable\":\"".len();
+    let end = line[at..].find('"')?;
+    Some(line[at..at + end].to_string())
 }
 
 /// Runs a command in `dir` with extra environment variables, failing with its description

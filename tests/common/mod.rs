@@ -34,9 +34,22 @@ pub fn root() -> &'static Path {
 
 /// Paths of `VibratoryWrist-fmi2.fmu` and `VibratoryWrist-fmi3.fmu`, built into
 /// `target/fmu-tests/<name>` (one folder per test binary: they run in parallel).
+/// With `WRIST_TEST_FMUS=DIR` (set by `build-tools memcheck`, which runs the tests under
+/// valgrind) the FMUs already built in DIR.
 pub fn fmus(name: &str) -> (PathBuf, PathBuf) {
     static BUILT: OnceLock<(PathBuf, PathBuf)> = OnceLock::new();
-    BUILT.get_or_init(|| build(name, None)).clone()
+    BUILT
+        .get_or_init(|| match std::env::var_os("WRIST_TEST_FMUS") {
+            Some(dir) => {
+                let dir = PathBuf::from(dir);
+                (
+                    dir.join("VibratoryWrist-fmi2.fmu"),
+                    dir.join("VibratoryWrist-fmi3.fmu"),
+                )
+            }
+            None => build(name, None),
+        })
+        .clone()
 }
 
 /// Builds the FMUs into `target/fmu-tests/<name>`, with rig settings baked in when given.
