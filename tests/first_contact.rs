@@ -319,8 +319,10 @@ fn an_impossible_run_length_is_refused_at_once_and_success_says_what_was_written
     );
 }
 
-/// Ctrl-C in the middle of a long run: the process ends and leaves neither the output nor
-/// a partial file (the output is written whole, after the run).
+/// Interrupted in the middle of a long run, the process ends and leaves neither the output
+/// nor a partial file (the output is written whole, after the run). The signal is SIGTERM:
+/// Ctrl-C's SIGINT has the same default action, but a test runner started in the
+/// background (as CI may start it) passes SIGINT on ignored, and the run would go on.
 #[test]
 fn an_interrupted_run_leaves_no_file() {
     let dir = scratch("interrupt");
@@ -340,7 +342,7 @@ fn an_interrupted_run_leaves_no_file() {
         .unwrap();
     std::thread::sleep(std::time::Duration::from_millis(700));
     let kill = std::process::Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
+        .args(["-TERM", &child.id().to_string()])
         .status()
         .unwrap();
     assert!(kill.success());
