@@ -47,10 +47,6 @@ pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configurati
     let document = document(text, path)?;
     let mut configuration = base;
     for (section, value) in &document {
-        if section == "uncertainty" {
-            // Read by `uncertainties`.
-            continue;
-        }
         if section != "parameters" {
             let dotted = value
                 .as_table()
