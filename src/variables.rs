@@ -584,6 +584,22 @@ fn build() -> Vec<Variable> {
             );
         }
     }
+    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+        for p in leak_axis_parameters() {
+            push(
+                format!("{prefix}.{}", p.name),
+                Variability::Fixed,
+                p.unit,
+                p.description,
+                (p.min, p.max),
+                Access::AxisParameter {
+                    axis,
+                    get: p.get,
+                    set: p.set,
+                },
+            );
+        }
+    }
     table
 }
 
@@ -596,7 +612,13 @@ fn later_axis_parameters() -> Vec<AxisParameter> {
         0.0,
         1e-4,
         "effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)"
-    ),
+    )]
+}
+
+/// Per-axis parameters of the one-chamber leak form, appended after every earlier variable
+/// so that no value reference moves.
+fn leak_axis_parameters() -> Vec<AxisParameter> {
+    vec![
     axis_parameter!(
         external_leakage_1,
         "kg/(s.Pa)",
@@ -799,6 +821,23 @@ pub fn by_value_reference(vr: u32) -> Option<&'static Variable> {
 /// The variable with this name.
 pub fn by_name(name: &str) -> Option<&'static Variable> {
     table().iter().find(|v| v.name == name)
+}
+
+/// The name of the variable (among those `keep` accepts) nearest to `name`, when it is near
+/// enough to be a typo: at most 2 edits, and fewer than a third of the name's length for
+/// short names. For "did you mean" hints.
+pub fn closest_name(name: &str, keep: impl Fn(&Variable) -> bool) -> Option<&'static str> {
+    let limit = (name.chars().count() / 3).clamp(1, 2);
+    table()
+        .iter()
+        .filter(|v| keep(v))
+        .map(|v| {
+            let distance = strsim::levenshtein(&name.to_lowercase(), &v.name.to_lowercase());
+            (distance, v.name.as_str())
+        })
+        .filter(|&(distance, _)| distance <= limit)
+        .min_by_key(|&(distance, _)| distance)
+        .map(|(_, n)| n)
 }
 
 /// The variables of one causality, in table order.

@@ -15,10 +15,11 @@ use vibratory_wrist::io::rig;
 use vibratory_wrist::simulation::Configuration;
 use vibratory_wrist::variables::{self, Causality};
 
-/// The two FMI versions: (file suffix, platform folder, model description generator,
-/// committed model description).
+/// The two FMI versions: (file suffix, `fmiVersion`, platform folder, model description
+/// generator, committed model description).
 struct Flavour {
     suffix: &'static str,
+    fmi_version: &'static str,
     platform: &'static str,
     generate: fn(&Configuration) -> Result<String, String>,
     committed: &'static str,
@@ -27,12 +28,14 @@ struct Flavour {
 const FLAVOURS: [Flavour; 2] = [
     Flavour {
         suffix: "fmi2",
+        fmi_version: "2.0",
         platform: "linux64",
         generate: model_description::fmi2,
         committed: "modelDescription/fmi2/modelDescription.xml",
     },
     Flavour {
         suffix: "fmi3",
+        fmi_version: "3.0",
         platform: "x86_64-linux",
         generate: model_description::fmi3,
         committed: "modelDescription/fmi3/modelDescription.xml",
@@ -67,9 +70,17 @@ pub fn write_model_descriptions(root: &Path) -> Result<(), String> {
     Ok(())
 }
 
+/// One FMU written by [`build`].
+pub struct Fmu {
+    pub path: PathBuf,
+    /// `2.0` or `3.0`, as in the model description's `fmiVersion`.
+    pub fmi_version: &'static str,
+    /// The `modelDescription.xml` it holds.
+    pub model_description: String,
+}
+
 /// Builds both FMUs into `out`, with the rig settings of `config` baked in when given.
-/// Returns the paths of the FMUs.
-pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<Fmu>, String> {
     super::run(
         root,
         "cargo",
@@ -95,10 +106,14 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathB
     let mut written = Vec::new();
     for flavour in &FLAVOURS {
         let path = out.join(format!("{MODEL_IDENTIFIER}-{}.fmu", flavour.suffix));
+        let model_description = model_description::with_generation_date(
+            &(flavour.generate)(&configuration)?,
+            &generation_date(),
+        );
         let mut entries: Vec<(String, Vec<u8>)> = vec![
             (
                 "modelDescription.xml".into(),
-                (flavour.generate)(&configuration)?.into_bytes(),
+                model_description.clone().into_bytes(),
             ),
             (
                 format!("binaries/{}/{MODEL_IDENTIFIER}.so", flavour.platform),
@@ -117,9 +132,27 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<PathB
         }
         zip_into(&path, &entries)?;
         eprintln!("build-tools: wrote {}", path.display());
-        written.push(path);
+        written.push(Fmu {
+            path,
+            fmi_version: flavour.fmi_version,
+            model_description,
+        });
     }
     Ok(written)
+}
+
+/// The packaging time for `generationDateAndTime`, UTC: `SOURCE_DATE_EPOCH` when set (for
+/// reproducible builds), else now.
+fn generation_date() -> String {
+    let seconds = std::env::var("SOURCE_DATE_EPOCH")
+        .ok()
+        .and_then(|s| s.trim().parse::<u64>().ok())
+        .unwrap_or_else(|| {
+            std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(0, |d| d.as_secs())
+        });
+    model_description::utc_date_time(seconds)
 }
 
 /// The release cdylib without debug information (`objcopy --strip-debug`), or as built
@@ -179,11 +212,17 @@ fn documentation(root: &Path, configuration: &Configuration) -> Result<String, S
          Vibratory Wrist for Robotic Assembly</i>: two axes, each a PI controller (eq. 1), a \
          PWM modulator (eqs. 2-3), two 3-way solenoid valves with opening and closing \
          delays, flow-control orifices (eq. 8), two adiabatic chambers (eq. 7) and a piston \
-         with viscous, Coulomb and stiction friction (eq. 9, Fig. 4), integrated with the \
-         paper's fixed-step RK4 in sub-steps of <code>step_size</code> within each \
-         communication step. SI units; pressures absolute; x = 0 is mid-stroke. Inputs are \
-         held over a communication step (FMI 2.0: extrapolated with the input derivatives \
-         when the importer sets them).</p>\n<h2>Variables</h2>\n<table><tr><th>name</th>\
+         with viscous, Coulomb and stiction friction (eq. 9, Fig. 4). By default \
+         (<code>solver</code> = 0) it is integrated by an event-accurate Dormand-Prince 5(4) \
+         with relative tolerance <code>tolerance</code> that steps exactly to every PWM \
+         comparator crossing, valve transition, stick/slip change and end stop; \
+         communication points are output points of that one integration. \
+         <code>solver</code> = 1 selects the paper's fixed-step RK4 with step \
+         <code>step_size</code>. SI units; pressures absolute; x = 0 is mid-stroke. Inputs \
+         are held over a communication step (FMI 2.0: extrapolated with the input \
+         derivatives when the importer sets them). Warnings and errors always reach the \
+         importer's logger, naming the call and the variable; the <code>logEvents</code> \
+         messages only when logging is on.</p>\n<h2>Variables</h2>\n<table><tr><th>name</th>\
          <th>value reference</th><th>causality</th><th>variability</th><th>type</th>\
          <th>unit</th><th>start</th><th>min</th><th>max</th><th>description</th></tr>\n",
     );

@@ -1,19 +1,24 @@
 //! Task runner of the project (the "xtask" pattern): the README's two commands.
 //!
-//! - `cargo run --release -p build-tools -- all`: builds the FMUs and runs the demo studies
-//!   into `out/`.
+//! - `cargo run --release -p build-tools -- all`: builds the FMUs and their FMI cross-check
+//!   package and runs the demo studies into `out/`.
 //! - `cargo run --release -p build-tools -- test`: every test: Rust (unit, integration, doc),
 //!   then the Python tests against the built FMUs in a local venv it makes itself.
 //! - `cargo run --release -p build-tools -- fmu [--config RIG.toml] [--out DIR]`: the two
 //!   FMUs only (default `out/`).
 //! - `cargo run --release -p build-tools -- ssp [--arm ARM.fmu] [--calibrated RIG.toml]
 //!   [--out DIR]`: the FMUs and the SSP package of the wrist on an arm (system.rs).
+//! - `cargo run --release -p build-tools -- memcheck`: the FMUs' C-API walks and the fuzzer
+//!   under valgrind memcheck (CI runs it after the tests).
+//! - `cargo run --release -p build-tools -- cross-check [--out DIR]`: the FMI cross-check
+//!   package only (default `out/cross-check`).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use clap::{Parser, Subcommand};
 
+mod cross_check;
 mod fmu;
 mod system;
 
@@ -26,11 +31,16 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// Build the FMUs, the SSP package of the wrist on the robot arm and run the demo studies
-    /// (Fig. 6 and Fig. 7) into `out/`.
+    /// Build the FMUs, their FMI cross-check package (`out/cross-check`) and the SSP package
+    /// of the wrist on the robot arm, and run the demo studies (Fig. 6 and Fig. 7) into `out/`.
     All,
     /// Run every test: cargo test, then the Python tests (fmpy, ...) in `target/venv`.
     Test,
+    /// Run the FMUs' C-API walks (every function in every state, tests/fmi2_c_api.rs and
+    /// tests/fmi3_c_api.rs) and the call-sequence fuzzer (tests/robustness.rs, fewer
+    /// sequences) under valgrind memcheck;
+    /// any memcheck error fails the run. CI runs it after the tests.
+    Memcheck,
     /// Rewrite the committed model descriptions modelDescription/fmi{2,3}/modelDescription.xml
     /// from the variable table (a test fails while they differ).
     ModelDescriptions,
@@ -58,29 +68,38 @@ enum Task {
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
     },
+    /// Write the FMI cross-check package: `fmus/<2.0|3.0>/cs/linux64/...` with each FMU, its
+    /// inputs, reference result and options (the FMUs are built into `target/fmu`).
+    CrossCheck {
+        /// Folder for the `fmus` tree.
+        #[arg(long, value_name = "DIR", default_value = "out/cross-check")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> std::process::ExitCode {
     let root = workspace_root();
+    // Paths given on the command line are relative to where it was typed.
+    let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
     let result = match Cli::parse().task {
         Task::All => all(&root),
         Task::Test => test(&root),
+        Task::Memcheck => memcheck(&root),
         Task::ModelDescriptions => fmu::write_model_descriptions(&root),
-        Task::Fmu { config, out } => {
-            let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
-            fmu::build(
-                &root,
-                config.map(|c| cwd.join(c)).as_deref(),
-                &cwd.join(out),
-            )
-            .map(|_| ())
-        }
+        Task::Fmu { config, out } => fmu::build(
+            &root,
+            config.map(|c| cwd.join(c)).as_deref(),
+            &cwd.join(out),
+        )
+        .map(|_| ()),
+        Task::CrossCheck { out } => fmu::build(&root, None, &root.join("target/fmu"))
+            .and_then(|fmus| cross_check::write(&fmus, &cwd.join(out)))
+            .map(|_| ()),
         Task::Ssp {
             arm,
             calibrated,
             out,
         } => {
-            let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
             let out = cwd.join(out);
             fmu::build(&root, None, &out).and_then(|_| {
                 system::build(
@@ -111,17 +130,7 @@ fn workspace_root() -> PathBuf {
 
 /// Runs a command in `dir`, failing with its description when it does not succeed.
 pub(crate) fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String> {
-    eprintln!("build-tools: {program} {}", args.join(" "));
-    let status = Command::new(program)
-        .args(args)
-        .current_dir(dir)
-        .status()
-        .map_err(|e| format!("cannot start {program}: {e}"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
-    }
+    run_with_env(dir, program, args, &[])
 }
 
 fn wrist(root: &Path) -> PathBuf {
@@ -131,7 +140,8 @@ fn wrist(root: &Path) -> PathBuf {
 fn all(root: &Path) -> Result<(), String> {
     run(root, "cargo", &["build", "--release", "--bin", "wrist"])?;
     let out = root.join("out");
-    fmu::build(root, None, &out)?;
+    let fmus = fmu::build(root, None, &out)?;
+    cross_check::write(&fmus, &out.join("cross-check"))?;
     system::build(root, &out, None, None)?;
     let wrist = wrist(root);
     let wrist = wrist.to_str().expect("utf-8 path");
@@ -170,17 +180,123 @@ fn test(root: &Path) -> Result<(), String> {
         &mut tally,
     );
     // The Python tests step the FMUs and the SSP package of target/fmu, built by the code
-    // the main job builds out/ with.
+    // the main job builds out/ with, and check their cross-check package target/cross-check.
     let fmu_dir = root.join("target/fmu");
     let python = rust
         .and_then(|()| fmu::build(root, None, &fmu_dir))
-        .and_then(|_fmus| python_tests(root, &fmu_dir, &mut tally));
+        .and_then(|fmus| cross_check::write(&fmus, &root.join("target/cross-check")))
+        .and_then(|_folders| python_tests(root, &fmu_dir, &mut tally));
     // One closing line over every runner, so a reader (or CI) sees the whole count.
     println!(
         "all tests: {} passed, {} failed",
         tally.passed, tally.failed
     );
     python
+}
+
+/// Sequences per FMI version the fuzzer runs under valgrind (20 000 natively).
+const MEMCHECK_FUZZ_SEQUENCES: &str = "1000";
+
+/// The test binaries memcheck runs, each with its test-name filter.
+const MEMCHECK_TESTS: [(&str, &str); 3] = [
+    ("fmi2_c_api", "every_function_in_every_state"),
+    ("fmi3_c_api", "every_function_in_every_state"),
+    ("robustness", "random_fmi2_and_fmi3_call_sequences"),
+];
+
+/// The C-API walks and the fuzzer under valgrind memcheck (`--error-exitcode`: an invalid
+/// read or write, a use of uninitialised memory or a bad free fails the test binary). Leaks
+/// are left to the resident-set tests of tests/robustness.rs: the harness leaks on purpose
+/// (callbacks of refused instantiations). The FMUs are built first and handed to the tests
+/// (`WRIST_TEST_FMUS`), and the test binaries run directly: no cargo inside valgrind, and
+/// the library is built once for the FMUs and once for the tests.
+fn memcheck(root: &Path) -> Result<(), String> {
+    let start = std::time::Instant::now();
+    let fmus = root.join("target/fmu-memcheck");
+    fmu::build(root, None, &fmus)?;
+    let mut args = vec!["test", "--release", "--no-run", "--message-format=json"];
+    for (test, _) in MEMCHECK_TESTS {
+        args.extend(["--test", test]);
+    }
+    eprintln!("build-tools: cargo {}", args.join(" "));
+    let built = Command::new("cargo")
+        .args(&args)
+        .current_dir(root)
+        .stderr(std::process::Stdio::inherit())
+        .output()
+        .map_err(|e| format!("cannot start cargo: {e}"))?;
+    if !built.status.success() {
+        return Err(format!(
+            "`cargo {}` failed ({})",
+            args.join(" "),
+            built.status
+        ));
+    }
+    let messages = String::from_utf8_lossy(&built.stdout);
+    let built_at = std::time::Instant::now();
+    let fmus = fmus.to_str().expect("utf-8 path");
+    for (test, filter) in MEMCHECK_TESTS {
+        let executable = test_executable(&messages, test)
+            .ok_or_else(|| format!("cargo did not report the test binary {test}"))?;
+        run_with_env(
+            root,
+            "valgrind",
+            &[
+                "--error-exitcode=97",
+                "--quiet",
+                "--leak-check=no",
+                &executable,
+                filter,
+                "--test-threads=1",
+            ],
+            &[
+                ("WRIST_TEST_FMUS", fmus),
+                ("WRIST_FUZZ_SEQUENCES", MEMCHECK_FUZZ_SEQUENCES),
+                ("WRIST_MEMCHECK", "1"),
+            ],
+        )?;
+    }
+    eprintln!(
+        "build-tools: memcheck: no errors ({:.0} s in all, {:.0} s under valgrind)",
+        start.elapsed().as_secs_f64(),
+        built_at.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// The path of integration test `name`'s binary in cargo's JSON messages.
+fn test_executable(messages: &str, name: &str) -> Option<String> {
+    let target = format!("\"name\":\"{name}\"");
+    let line = messages.lines().find(|l| {
+        l.contains("\"reason\":\"compiler-artifact\"")
+            && l.contains("\"kind\":[\"test\"]")
+            && l.contains(&target)
+    })?;
+    let at = line.find("\"executable\":\"")? + "\"executable\":\"".len();
+    let end = line[at..].find('"')?;
+    Some(line[at..at + end].to_string())
+}
+
+/// Runs a command in `dir` with extra environment variables, failing with its description
+/// when it does not succeed.
+fn run_with_env(
+    dir: &Path,
+    program: &str,
+    args: &[&str],
+    env: &[(&str, &str)],
+) -> Result<(), String> {
+    eprintln!("build-tools: {program} {}", args.join(" "));
+    let status = Command::new(program)
+        .args(args)
+        .envs(env.iter().copied())
+        .current_dir(dir)
+        .status()
+        .map_err(|e| format!("cannot start {program}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
+    }
 }
 
 /// Tests counted over several runners, from their summary lines.

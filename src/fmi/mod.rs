@@ -19,6 +19,10 @@ use crate::variables::{self, Causality, ValueKind, Variable};
 /// Name of the model and of its shared library (`binaries/<platform>/VibratoryWrist.so`).
 pub const MODEL_IDENTIFIER: &str = "VibratoryWrist";
 
+/// The package version: the model's `version` in the model descriptions, and the tool
+/// version of the FMI cross-check folders.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 /// Value reference of the independent variable `time` of the FMI 3.0 model description
 /// (FMI 3.0 requires one). It lies far past the variable table, which grows by appending.
 pub const TIME_VALUE_REFERENCE: u32 = 1_000_000;
@@ -93,8 +97,10 @@ impl Category {
 /// Where log messages go: the importer's callback, wrapped by the C layer.
 pub type LogSink = Box<dyn Fn(Status, &'static str, &str)>;
 
-/// The logger of one instance: the importer's callback, called only when logging is on and
-/// the message's category is enabled.
+/// The logger of one instance: the importer's callback. Warnings, errors and fatal errors
+/// always reach it, whatever `loggingOn` and the categories say (as in the Reference FMUs: a
+/// master that leaves logging off still learns why a call failed); the chatter of
+/// `logEvents` (status OK) only when logging is on and its category is enabled.
 pub struct Logger {
     sink: Option<LogSink>,
     on: bool,
@@ -135,10 +141,9 @@ impl Logger {
     }
 
     pub fn log(&self, status: Status, category: Category, message: &str) {
-        if !self.on {
-            return;
-        }
-        if !(self.enabled[category as usize] || self.enabled[Category::All as usize]) {
+        let always = matches!(status, Status::Warning | Status::Error | Status::Fatal);
+        let enabled = self.enabled[category as usize] || self.enabled[Category::All as usize];
+        if !(always || (self.on && enabled)) {
             return;
         }
         if let Some(sink) = &self.sink {
