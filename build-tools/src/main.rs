@@ -6,6 +6,10 @@
 //!   then the Python tests against the built FMUs in a local venv it makes itself.
 //! - `cargo run --release -p build-tools -- fmu [--config RIG.toml] [--out DIR]`: the two
 //!   FMUs only (default `out/`).
+//! - `cargo run --release -p build-tools -- ssp [--arm ARM.fmu] [--calibrated RIG.toml]
+//!   [--out DIR]`: the FMUs and the SSP package of the wrist on an arm (system.rs).
+//! - `cargo run --release -p build-tools -- memcheck`: the FMUs' C-API walks and the fuzzer
+//!   under valgrind memcheck (CI runs it after the tests).
 //! - `cargo run --release -p build-tools -- cross-check [--out DIR]`: the FMI cross-check
 //!   package only (default `out/cross-check`).
 
@@ -16,6 +20,7 @@ use clap::{Parser, Subcommand};
 
 mod cross_check;
 mod fmu;
+mod system;
 
 #[derive(Parser)]
 #[command(about = "Builds, demos and tests vibratory-wrist")]
@@ -26,11 +31,16 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Task {
-    /// Build the FMUs and their FMI cross-check package (`out/cross-check`) and run the demo
-    /// studies (Fig. 6 and Fig. 7) into `out/`.
+    /// Build the FMUs, their FMI cross-check package (`out/cross-check`) and the SSP package
+    /// of the wrist on the robot arm, and run the demo studies (Fig. 6 and Fig. 7) into `out/`.
     All,
     /// Run every test: cargo test, then the Python tests (fmpy, ...) in `target/venv`.
     Test,
+    /// Run the FMUs' C-API walks (every function in every state, tests/fmi2_c_api.rs and
+    /// tests/fmi3_c_api.rs) and the call-sequence fuzzer (tests/robustness.rs, fewer
+    /// sequences) under valgrind memcheck;
+    /// any memcheck error fails the run. CI runs it after the tests.
+    Memcheck,
     /// Rewrite the committed model descriptions modelDescription/fmi{2,3}/modelDescription.xml
     /// from the variable table (a test fails while they differ).
     ModelDescriptions,
@@ -40,6 +50,21 @@ enum Task {
         #[arg(long, value_name = "RIG.toml")]
         config: Option<PathBuf>,
         /// Folder for the .fmu files.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// Build the FMUs and `WristOnArm.ssp`: the wrist's FMI 2.0 FMU on an arm as an SSP 1.0
+    /// system (docs/system.md).
+    Ssp {
+        /// The arm, an FMI 2.0 co-simulation FMU with the outputs x.ref, y.ref (m) and
+        /// x.load, y.load (N); default: the robot arm of examples/robot_arm (pythonfmu).
+        #[arg(long, value_name = "ARM.fmu")]
+        arm: Option<PathBuf>,
+        /// Rig settings of the Calibrated.ssd variant (e.g. `wrist identify --calibrated`
+        /// output); default: identified from a record the build simulates.
+        #[arg(long, value_name = "RIG.toml")]
+        calibrated: Option<PathBuf>,
+        /// Folder for the FMUs and the package.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
     },
@@ -59,6 +84,7 @@ fn main() -> std::process::ExitCode {
     let result = match Cli::parse().task {
         Task::All => all(&root),
         Task::Test => test(&root),
+        Task::Memcheck => memcheck(&root),
         Task::ModelDescriptions => fmu::write_model_descriptions(&root),
         Task::Fmu { config, out } => fmu::build(
             &root,
@@ -69,6 +95,22 @@ fn main() -> std::process::ExitCode {
         Task::CrossCheck { out } => fmu::build(&root, None, &root.join("target/fmu"))
             .and_then(|fmus| cross_check::write(&fmus, &cwd.join(out)))
             .map(|_| ()),
+        Task::Ssp {
+            arm,
+            calibrated,
+            out,
+        } => {
+            let out = cwd.join(out);
+            fmu::build(&root, None, &out).and_then(|_| {
+                system::build(
+                    &root,
+                    &out,
+                    arm.map(|a| cwd.join(a)).as_deref(),
+                    calibrated.map(|c| cwd.join(c)).as_deref(),
+                )
+                .map(|_| ())
+            })
+        }
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -88,17 +130,7 @@ fn workspace_root() -> PathBuf {
 
 /// Runs a command in `dir`, failing with its description when it does not succeed.
 pub(crate) fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String> {
-    eprintln!("build-tools: {program} {}", args.join(" "));
-    let status = Command::new(program)
-        .args(args)
-        .current_dir(dir)
-        .status()
-        .map_err(|e| format!("cannot start {program}: {e}"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
-    }
+    run_with_env(dir, program, args, &[])
 }
 
 fn wrist(root: &Path) -> PathBuf {
@@ -110,6 +142,7 @@ fn all(root: &Path) -> Result<(), String> {
     let out = root.join("out");
     let fmus = fmu::build(root, None, &out)?;
     cross_check::write(&fmus, &out.join("cross-check"))?;
+    system::build(root, &out, None, None)?;
     let wrist = wrist(root);
     let wrist = wrist.to_str().expect("utf-8 path");
     run(root, wrist, &["sweep", "--output-dir", "out"])?;
@@ -146,18 +179,124 @@ fn test(root: &Path) -> Result<(), String> {
         &["test", "--release", "--workspace"],
         &mut tally,
     );
-    // The Python tests step the FMUs of target/fmu and check their cross-check package
-    // target/cross-check.
+    // The Python tests step the FMUs and the SSP package of target/fmu, built by the code
+    // the main job builds out/ with, and check their cross-check package target/cross-check.
+    let fmu_dir = root.join("target/fmu");
     let python = rust
-        .and_then(|()| fmu::build(root, None, &root.join("target/fmu")))
+        .and_then(|()| fmu::build(root, None, &fmu_dir))
         .and_then(|fmus| cross_check::write(&fmus, &root.join("target/cross-check")))
-        .and_then(|_folders| python_tests(root, &mut tally));
+        .and_then(|_folders| python_tests(root, &fmu_dir, &mut tally));
     // One closing line over every runner, so a reader (or CI) sees the whole count.
     println!(
         "all tests: {} passed, {} failed",
         tally.passed, tally.failed
     );
     python
+}
+
+/// Sequences per FMI version the fuzzer runs under valgrind (20 000 natively).
+const MEMCHECK_FUZZ_SEQUENCES: &str = "1000";
+
+/// The test binaries memcheck runs, each with its test-name filter.
+const MEMCHECK_TESTS: [(&str, &str); 3] = [
+    ("fmi2_c_api", "every_function_in_every_state"),
+    ("fmi3_c_api", "every_function_in_every_state"),
+    ("robustness", "random_fmi2_and_fmi3_call_sequences"),
+];
+
+/// The C-API walks and the fuzzer under valgrind memcheck (`--error-exitcode`: an invalid
+/// read or write, a use of uninitialised memory or a bad free fails the test binary). Leaks
+/// are left to the resident-set tests of tests/robustness.rs: the harness leaks on purpose
+/// (callbacks of refused instantiations). The FMUs are built first and handed to the tests
+/// (`WRIST_TEST_FMUS`), and the test binaries run directly: no cargo inside valgrind, and
+/// the library is built once for the FMUs and once for the tests.
+fn memcheck(root: &Path) -> Result<(), String> {
+    let start = std::time::Instant::now();
+    let fmus = root.join("target/fmu-memcheck");
+    fmu::build(root, None, &fmus)?;
+    let mut args = vec!["test", "--release", "--no-run", "--message-format=json"];
+    for (test, _) in MEMCHECK_TESTS {
+        args.extend(["--test", test]);
+    }
+    eprintln!("build-tools: cargo {}", args.join(" "));
+    let built = Command::new("cargo")
+        .args(&args)
+        .current_dir(root)
+        .stderr(std::process::Stdio::inherit())
+        .output()
+        .map_err(|e| format!("cannot start cargo: {e}"))?;
+    if !built.status.success() {
+        return Err(format!(
+            "`cargo {}` failed ({})",
+            args.join(" "),
+            built.status
+        ));
+    }
+    let messages = String::from_utf8_lossy(&built.stdout);
+    let built_at = std::time::Instant::now();
+    let fmus = fmus.to_str().expect("utf-8 path");
+    for (test, filter) in MEMCHECK_TESTS {
+        let executable = test_executable(&messages, test)
+            .ok_or_else(|| format!("cargo did not report the test binary {test}"))?;
+        run_with_env(
+            root,
+            "valgrind",
+            &[
+                "--error-exitcode=97",
+                "--quiet",
+                "--leak-check=no",
+                &executable,
+                filter,
+                "--test-threads=1",
+            ],
+            &[
+                ("WRIST_TEST_FMUS", fmus),
+                ("WRIST_FUZZ_SEQUENCES", MEMCHECK_FUZZ_SEQUENCES),
+                ("WRIST_MEMCHECK", "1"),
+            ],
+        )?;
+    }
+    eprintln!(
+        "build-tools: memcheck: no errors ({:.0} s in all, {:.0} s under valgrind)",
+        start.elapsed().as_secs_f64(),
+        built_at.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// The path of integration test `name`'s binary in cargo's JSON messages.
+fn test_executable(messages: &str, name: &str) -> Option<String> {
+    let target = format!("\"name\":\"{name}\"");
+    let line = messages.lines().find(|l| {
+        l.contains("\"reason\":\"compiler-artifact\"")
+            && l.contains("\"kind\":[\"test\"]")
+            && l.contains(&target)
+    })?;
+    let at = line.find("\"executable\":\"")? + "\"executable\":\"".len();
+    let end = line[at..].find('"')?;
+    Some(line[at..at + end].to_string())
+}
+
+/// Runs a command in `dir` with extra environment variables, failing with its description
+/// when it does not succeed.
+fn run_with_env(
+    dir: &Path,
+    program: &str,
+    args: &[&str],
+    env: &[(&str, &str)],
+) -> Result<(), String> {
+    eprintln!("build-tools: {program} {}", args.join(" "));
+    let status = Command::new(program)
+        .args(args)
+        .envs(env.iter().copied())
+        .current_dir(dir)
+        .status()
+        .map_err(|e| format!("cannot start {program}: {e}"))?;
+    if status.success() {
+        Ok(())
+    } else {
+        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
+    }
 }
 
 /// Tests counted over several runners, from their summary lines.
@@ -223,11 +362,23 @@ fn run_counting(dir: &Path, program: &str, args: &[&str], tally: &mut Tally) -> 
     }
 }
 
-/// The Python tests (tests/python) in a venv of their own, made here when missing.
-fn python_tests(root: &Path, tally: &mut Tally) -> Result<(), String> {
-    let tests = root.join("tests/python");
-    if !tests.join("requirements.txt").exists() {
-        return Ok(());
+/// The Python tests (tests/python) in the venv, after the SSP package of `fmu_dir`
+/// (`system::build`).
+fn python_tests(root: &Path, fmu_dir: &Path, tally: &mut Tally) -> Result<(), String> {
+    let venv = venv(root)?;
+    system::build(root, fmu_dir, None, None)?;
+    let python = venv.join("bin/python");
+    let python = python.to_str().expect("utf-8 path");
+    run_counting(root, python, &["-m", "pytest", "-q", "tests/python"], tally)
+}
+
+/// The venv `target/venv` with tests/python/requirements.txt installed (the Python tests,
+/// and pythonfmu, which makes the robot-arm FMU), made here when missing; pip runs once per
+/// build-tools run.
+pub(crate) fn venv(root: &Path) -> Result<PathBuf, String> {
+    static READY: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
+    if let Some(venv) = READY.get() {
+        return Ok(venv.clone());
     }
     let venv = root.join("target/venv");
     if !venv.join("bin/python").exists() {
@@ -251,5 +402,5 @@ fn python_tests(root: &Path, tally: &mut Tally) -> Result<(), String> {
             "tests/python/requirements.txt",
         ],
     )?;
-    run_counting(root, python, &["-m", "pytest", "-q", "tests/python"], tally)
+    Ok(READY.get_or_init(|| venv).clone())
 }

@@ -8,8 +8,9 @@
 //! - FMI 3.0 (`fmi3ModelDescription.xsd`): CoSimulation, UnitDefinitions, LogCategories,
 //!   DefaultExperiment, ModelVariables, ModelStructure (Output, InitialUnknown).
 //!
-//! No generation date is written, so the output is a pure function of the table and the
-//! start values (the committed files are compared with it by a test).
+//! No generation date is written here, so the output is a pure function of the table and the
+//! start values (the committed files are compared with it by a test); the packager adds
+//! `generationDateAndTime` to the copy in each FMU ([`with_generation_date`]).
 
 use std::sync::OnceLock;
 
@@ -76,7 +77,7 @@ pub fn guid() -> &'static str {
 }
 
 /// An XML number: shortest text that reads back as the same `f64`.
-fn number(value: f64) -> String {
+pub(crate) fn number(value: f64) -> String {
     // Both forms are the shortest digits that round-trip; take the shorter text.
     let (plain, scientific) = (format!("{value}"), format!("{value:e}"));
     if plain.len() <= scientific.len() {
@@ -107,7 +108,7 @@ fn variability_name(v: Variability) -> &'static str {
 }
 
 /// The unit attribute of a variable: none for dimensionless and integer variables.
-fn unit_of(v: &Variable) -> Option<String> {
+pub(crate) fn unit_of(v: &Variable) -> Option<String> {
     (v.kind == ValueKind::Real && v.unit != "1").then(|| v.unit.to_string())
 }
 
@@ -137,8 +138,11 @@ struct Unit {
     base: BaseUnit,
 }
 
+/// The `BaseUnit` element of FMI 2.0 / 3.0 and SSP 1.0 (`ssc:BaseUnit`): SI base-unit
+/// exponents, factor and offset, each left out at its default (exponent 0, factor 1,
+/// offset 0).
 #[derive(Serialize)]
-struct BaseUnit {
+pub(crate) struct BaseUnit {
     #[serde(rename = "@kg", skip_serializing_if = "Option::is_none")]
     kg: Option<i32>,
     #[serde(rename = "@m", skip_serializing_if = "Option::is_none")]
@@ -149,6 +153,35 @@ struct BaseUnit {
     a: Option<i32>,
     #[serde(rename = "@K", skip_serializing_if = "Option::is_none")]
     k: Option<i32>,
+    #[serde(rename = "@mol", skip_serializing_if = "Option::is_none")]
+    mol: Option<i32>,
+    #[serde(rename = "@cd", skip_serializing_if = "Option::is_none")]
+    cd: Option<i32>,
+    #[serde(rename = "@rad", skip_serializing_if = "Option::is_none")]
+    rad: Option<i32>,
+    #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
+    factor: Option<String>,
+    #[serde(rename = "@offset", skip_serializing_if = "Option::is_none")]
+    offset: Option<String>,
+}
+
+impl BaseUnit {
+    /// From the exponents of kg, m, s, A, K, mol, cd, rad (the standards' order).
+    pub(crate) fn new(exponents: [i32; 8], factor: f64, offset: f64) -> BaseUnit {
+        let e = exponents.map(|x| (x != 0).then_some(x));
+        BaseUnit {
+            kg: e[0],
+            m: e[1],
+            s: e[2],
+            a: e[3],
+            k: e[4],
+            mol: e[5],
+            cd: e[6],
+            rad: e[7],
+            factor: (factor != 1.0).then(|| number(factor)),
+            offset: (offset != 0.0).then(|| number(offset)),
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -171,16 +204,9 @@ fn unit_definitions() -> Result<UnitDefinitions, String> {
                 v.name
             )
         })?;
-        let nonzero = |x: i32| (x != 0).then_some(x);
         units.push(Unit {
             name,
-            base: BaseUnit {
-                kg: nonzero(e[0]),
-                m: nonzero(e[1]),
-                s: nonzero(e[2]),
-                a: nonzero(e[3]),
-                k: nonzero(e[4]),
-            },
+            base: BaseUnit::new([e[0], e[1], e[2], e[3], e[4], 0, 0, 0], 1.0, 0.0),
         });
     }
     Ok(UnitDefinitions { units })
@@ -435,7 +461,7 @@ pub fn fmi2(configuration: &Configuration) -> Result<String, String> {
             initial_unknowns: unknowns(),
         },
     };
-    to_xml(&description)
+    to_xml(&description, "model description")
 }
 
 // ---------------------------------------------------------------- FMI 3.0
@@ -659,20 +685,53 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, String> {
         },
         structure: fmi3::ModelStructure { entries },
     };
-    to_xml(&description)
+    to_xml(&description, "model description")
 }
 
-fn generation_tool() -> String {
+/// `xml` with the attribute `generationDateAndTime="date"` after `generationTool` (the root
+/// element of both standards carries both).
+pub fn with_generation_date(xml: &str, date: &str) -> String {
+    let tool = format!("generationTool=\"{}\"", generation_tool());
+    xml.replacen(
+        &tool,
+        &format!("{tool} generationDateAndTime=\"{date}\""),
+        1,
+    )
+}
+
+/// Seconds since 1970-01-01T00:00:00Z as an `xs:dateTime` in UTC (`2026-01-02T03:04:05Z`).
+pub fn utc_date_time(seconds: u64) -> String {
+    let (days, rest) = (seconds / 86_400, seconds % 86_400);
+    // Civil date from days since the epoch (H. Hinnant's algorithm).
+    let z = days as i64 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = doy - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        rest / 3600,
+        rest % 3600 / 60,
+        rest % 60
+    )
+}
+
+pub(crate) fn generation_tool() -> String {
     format!("vibratory-wrist {VERSION}")
 }
 
-fn to_xml(value: &impl Serialize) -> Result<String, String> {
+/// An XML document of `value`, indented; `what` names it in the error.
+pub(crate) fn to_xml(value: &impl Serialize, what: &str) -> Result<String, String> {
     let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let mut serializer = quick_xml::se::Serializer::new(&mut xml);
     serializer.indent(' ', 2);
     value
         .serialize(serializer)
-        .map_err(|e| format!("cannot write the model description: {e}"))?;
+        .map_err(|e| format!("cannot write the {what}: {e}"))?;
     xml.push('\n');
     Ok(xml)
 }
@@ -680,6 +739,20 @@ fn to_xml(value: &impl Serialize) -> Result<String, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn generation_dates_are_utc_date_times() {
+        assert_eq!(utc_date_time(0), "1970-01-01T00:00:00Z");
+        assert_eq!(utc_date_time(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(utc_date_time(1_767_323_045), "2026-01-02T03:04:05Z");
+        let xml = fmi2(&Configuration::default()).unwrap();
+        assert!(!xml.contains("generationDateAndTime"));
+        let dated = with_generation_date(&xml, "2026-01-02T03:04:05Z");
+        assert!(dated.contains(&format!(
+            "generationTool=\"{}\" generationDateAndTime=\"2026-01-02T03:04:05Z\"",
+            generation_tool()
+        )));
+    }
 
     #[test]
     fn every_unit_of_the_table_has_base_units() {
