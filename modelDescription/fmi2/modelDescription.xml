@@ -351,13 +351,7 @@
     <ScalarVariable name="x.stiction_pressure_coefficient" valueReference="94" description="effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/Pa" min="0" max="1e-4" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="x.external_leakage_1" valueReference="95" description="effect external_leakage, one-chamber form: laminar conductance of chamber 1 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
-    </ScalarVariable>
-    <ScalarVariable name="x.external_leakage_2" valueReference="96" description="effect external_leakage, one-chamber form: laminar conductance of chamber 2 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
-    </ScalarVariable>
-    <ScalarVariable name="y.stiction_pressure_coefficient" valueReference="97" description="effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="y.stiction_pressure_coefficient" valueReference="95" description="effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/Pa" min="0" max="1e-4" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="x.external_leakage_1" valueReference="96" description="effect external_leakage, one-chamber form: laminar conductance of chamber 1 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact">
