@@ -8,7 +8,6 @@
 //! days. `cargo bench --bench identify [-- 4 16 42]` (lengths in seconds, default 4 and 16).
 
 #[path = "../tests/common/rig_generator.rs"]
-#[allow(dead_code)]
 mod rig_generator;
 
 use std::time::Instant;
