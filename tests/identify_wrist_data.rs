@@ -301,6 +301,105 @@ fn tilt_and_spring_are_named_as_a_constant_load_from_two_positions_only() {
     assert_found(&Case::new(Some(TrueEffect::TiltAndSpring), 2, false, 503));
 }
 
+/// Records of the generator in forms other than the candidates': a chamber whose air
+/// enters near adiabatically and leaves nearer isothermally (exponents 1.3 and 1.1, per
+/// flow): heat_transfer, and in its polytropic form (one exponent for all flows, between
+/// the two), not the wall conductance, not a valve lag.
+#[test]
+fn directional_polytropic_exchange_is_named_heat_transfer_in_its_polytropic_form() {
+    let case = Case::new(Some(TrueEffect::DirectionalPolytropic), 2, true, 410);
+    let report = assert_found(&case);
+    let first = &report["effects"][0];
+    assert_eq!(first["form"], "polytropic", "{first}");
+    let n = first["parameters"]["x.polytropic_exponent"]
+        .as_f64()
+        .unwrap();
+    assert!((1.05..1.35).contains(&n), "n = {n}");
+}
+
+/// The flow-control orifice set 20 % tighter than declared, nothing else: a setting that
+/// is off is calibrated and reported outside its +-10 % uncertainty, and no effect is named
+/// for it.
+#[test]
+fn an_orifice_set_tighter_than_declared_is_a_setting_outside_its_uncertainty_not_an_effect() {
+    let mut case = Case::new(None, 2, true, 411);
+    case.name = "orifice-off-xy-pressures".into();
+    case.friction_drift = 0.0;
+    case.orifice_scale = 0.8;
+    let (report, _, _) = assert_none(&case);
+    for axis in ["x", "y"] {
+        let name = format!("{axis}.orifice_area");
+        let setting = report["settings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s["name"] == name.as_str())
+            .unwrap_or_else(|| panic!("no {name} in {}", report["settings"]));
+        assert_eq!(setting["outside"], true, "{setting}");
+        let ratio = setting["ratio"].as_f64().unwrap();
+        assert!((0.72..0.88).contains(&ratio), "{setting}");
+    }
+}
+
+/// An orifice leak out of chamber 1 alone (a worn fitting), one axis, position only: the
+/// leak is named external_leakage, not the load its one-sidedness resembles. On the
+/// standard 4 s the two stay "not distinguishable" (both lower the validation error by
+/// more than 90 %, over 7 blocks their difference is not significant); the record here is
+/// the same experiment run three times as long, which the rule must then decide.
+#[test]
+fn a_leak_out_of_one_chamber_is_named_external_leakage_from_one_position_only() {
+    let mut case = Case::new(Some(TrueEffect::OneChamberOrificeLeak), 1, false, 412);
+    case.duration = 3.0 * case.duration + 0.002;
+    case.name = "one-chamber-leak-x-position-12s".into();
+    let report = assert_found(&case);
+    assert_eq!(
+        report["effects"][0]["form"], "chamber_1",
+        "{}",
+        report["effects"]
+    );
+}
+
+/// A seal leak across the piston and a tilt with a hose spring at once, two axes with
+/// pressures: both are named, in the `effects` list, each step significant against the
+/// model before it.
+#[test]
+fn a_seal_leak_and_a_tilt_together_are_both_named() {
+    let mut case = Case::new(Some(TrueEffect::OrificeInternalLeak), 2, true, 413);
+    case.second = Some(TrueEffect::TiltAndSpring);
+    case.name = "leak-and-tilt-xy-pressures".into();
+    let (report, _, _) = identify(&case);
+    let names: Vec<&str> = report["effects"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["effect"].as_str().unwrap())
+        .collect();
+    assert!(
+        names.contains(&"internal_leakage") && names.contains(&"constant_load"),
+        "{names:?}: {}",
+        report["confidence"]
+    );
+    for e in report["effects"].as_array().unwrap() {
+        assert!(e["evidence"]["p_lower"].as_f64().unwrap() < 0.01, "{e}");
+    }
+}
+
+/// The same rig with the same leak recorded four times longer (the 4 s experiment
+/// repeated): the same effect, on evidence at least as firm.
+#[test]
+fn the_same_leak_recorded_four_times_longer_gives_the_same_verdict() {
+    let short = Case::new(Some(TrueEffect::OrificeInternalLeak), 2, true, 414);
+    let mut long = short.clone();
+    long.duration = 4.0 * short.duration + 0.003;
+    long.name = "internal_leakage-xy-pressures-16s".into();
+    let (a, _, _) = identify(&short);
+    let (b, _, _) = identify(&long);
+    assert_eq!(a["effect"], "internal_leakage", "{}", a["confidence"]);
+    assert_eq!(b["effect"], a["effect"], "{}", b["confidence"]);
+    let p = |r: &Value| r["effects"][0]["evidence"]["p_lower"].as_f64().unwrap();
+    assert!(p(&b) <= p(&a), "p {} (4 s) -> {} (16 s)", p(&a), p(&b));
+}
+
 #[test]
 fn null_records_name_no_effect() {
     assert_none(&Case::new(None, 1, true, 404));

@@ -55,11 +55,6 @@ pub struct Args {
     /// Directory for PNG plots (created if missing).
     #[arg(long, value_name = "DIR")]
     pub plots: Option<PathBuf>,
-    /// With --data: also calibrate the orifice area (+-30 %) and the valve delays (0.5-2x),
-    /// kept if the fit window's BIC falls. Off by default: on the synthetic records they
-    /// absorb part of a line or a leak, and cost run time.
-    #[arg(long, requires = "data")]
-    pub calibrate_extras: bool,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
@@ -100,7 +95,7 @@ fn wrist_data(args: &Args) -> Result<(), String> {
         configurations.push(configuration);
     }
     let options = Options {
-        calibrate_extras: args.calibrate_extras,
+        uncertainty: crate::io::rig::uncertainties(&args.config[0]).map_err(|e| e.to_string())?,
         ..Options::default()
     };
     let pairs: Vec<_> = records
@@ -186,6 +181,15 @@ pub fn wrist_table(report: &Report) -> String {
         );
     }
     out += &effects_lines(report, after_name);
+    for s in &report.settings {
+        out += &format!("setting: {}\n", s.statement);
+    }
+    if let Some(s) = &report.suggested_experiment {
+        out += &format!(
+            "to tell {} from {}: {} (predicted separation {:.1} noise units, {:.1} now)\n",
+            s.between[0], s.between[1], s.experiment, s.separation, s.separation_now
+        );
+    }
     out += &parameter_table(&report.after);
     out += "candidates (rank by residual score):\n";
     let mut candidates: Vec<_> = report.candidates.iter().collect();

@@ -870,6 +870,7 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
         },
         method,
         baseline: baseline_summary,
+        settings: Vec::new(),
         residual_correlations: [(
             COLUMN.to_string(),
             correlations(&samples, &baseline.residual),
@@ -882,6 +883,7 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
         effects,
         after: after_summary,
         confidence,
+        suggested_experiment: None,
         calibrated_parameters: None,
     };
     Ok(Identification {

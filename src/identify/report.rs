@@ -99,6 +99,60 @@ pub struct Candidate {
     pub evidence: Option<Evidence>,
 }
 
+/// A rig setting declared with an uncertainty and calibrated: a setting that is off is
+/// reported here, not as an effect.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Setting {
+    pub name: String,
+    /// The value the rig TOML declares (or the default).
+    pub declared: f64,
+    /// The value of the recommended model.
+    pub calibrated: f64,
+    /// Relative uncertainty it was declared with (0.1: +-10 %).
+    pub uncertainty: f64,
+    /// `calibrated / declared`.
+    pub ratio: f64,
+    /// Whether the calibration left the declared uncertainty.
+    pub outside: bool,
+    /// In words: "x.orifice_area 0.79 of declared, outside +-10 %".
+    pub statement: String,
+}
+
+impl Setting {
+    pub fn new(name: &str, declared: f64, calibrated: f64, uncertainty: f64) -> Self {
+        let ratio = calibrated / declared;
+        let outside = (ratio - 1.0).abs() > uncertainty;
+        Self {
+            name: name.to_string(),
+            declared,
+            calibrated,
+            uncertainty,
+            ratio,
+            outside,
+            statement: format!(
+                "{name} {ratio:.2} of declared, {} +-{:.0} %",
+                if outside { "outside" } else { "within" },
+                100.0 * uncertainty
+            ),
+        }
+    }
+}
+
+/// The experiment predicted to separate two rivals the record could not tell apart
+/// (`identify/wrist/experiment.rs`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Suggestion {
+    pub experiment: String,
+    /// The two rivals.
+    pub between: [String; 2],
+    /// RMS of the second rival's prediction error on the first's simulated record under
+    /// that experiment, in units of the noise (mean over the columns it measures): about
+    /// 1 cannot separate them.
+    pub separation: f64,
+    /// The same for the experiment as it was recorded.
+    pub separation_now: f64,
+}
+
 /// One effect of the forward selection, after it was added to the model before it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EffectStep {
@@ -112,37 +166,21 @@ pub struct EffectStep {
     pub evidence: Evidence,
 }
 
-/// The acceptance rule, stated in the report.
+/// The acceptance rule, stated in the report: the blocked test of `evidence.rs` and the
+/// lags of the whiteness diagnostics.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Criteria {
-    /// A candidate must lower the validation RMSE by at least this fraction.
-    pub min_validation_improvement: f64,
-    /// And have a lower BIC than the baseline.
-    pub require_lower_bic: bool,
-    /// And a whiter validation residual: mean r_k^2 lower, and, where the candidate's
-    /// residual is nearly white ([`NEAR_WHITE`]), the whiteness fraction not lower by more
-    /// than one lag in `whiteness_lags` (the fraction counts lags, so on a strongly coloured
-    /// residual chance decides it: a sensor-lag fit with mean r^2 100 times lower was
-    /// refused over 1 lag in 20).
-    pub require_whiter_residual: bool,
-    pub whiteness_lags: usize,
-    /// The blocked out-of-sample rule (`evidence.rs`) of the forward selection, which the
-    /// friction rig decides by (wrist records still by the margins above).
+    #[serde(flatten)]
     pub rule: Rule,
+    /// Lags 1..=L of the residual autocorrelation reported as a diagnostic.
+    pub whiteness_lags: usize,
 }
 
 impl Default for Criteria {
-    /// 10 %: far above what the extra parameters of a wrong candidate gain on data they did
-    /// not see (in the null test of `tests/identify_friction_rig.rs`, Fig. 4 friction with
-    /// drift and coloured noise, every candidate gains less than 1 %), small enough not to
-    /// miss an effect of half the size of the 20-30 % cases.
     fn default() -> Self {
         Self {
-            min_validation_improvement: 0.10,
-            require_lower_bic: true,
-            require_whiter_residual: true,
-            whiteness_lags: super::residual::DEFAULT_LAGS,
             rule: Rule::default(),
+            whiteness_lags: super::residual::DEFAULT_LAGS,
         }
     }
 }
@@ -186,6 +224,9 @@ pub struct Report {
     /// How the data were prepared (exclusions, derivatives, sign conventions).
     pub method: Vec<String>,
     pub baseline: ModelSummary,
+    /// Rig settings declared uncertain and calibrated (wrist records).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub settings: Vec<Setting>,
     /// Correlation of the baseline's validation-and-fit residual with candidate signals
     /// (pressure, velocity, position, direction, ...), per column.
     pub residual_correlations: BTreeMap<String, Values>,
@@ -204,6 +245,9 @@ pub struct Report {
     /// or the baseline itself when none.
     pub after: ModelSummary,
     pub confidence: Confidence,
+    /// When rivals stay indistinguishable: the experiment that would separate them best.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub suggested_experiment: Option<Suggestion>,
     /// Path of the calibrated rig TOML (`docs/formats.md` section 2), or null when none is
     /// written (the friction rig's cylinder is not a wrist axis).
     pub calibrated_parameters: Option<String>,
@@ -219,103 +263,6 @@ impl Report {
     }
 }
 
-/// What the decision rule needs of a model, reduced to one scalar error (for several
-/// columns the caller combines them, e.g. RMSE normalised by noise level).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Score {
-    pub validation_rmse: f64,
-    pub bic: f64,
-    pub whiteness: f64,
-    pub mean_square_autocorrelation: f64,
-    /// What a white residual of the same length gives as `mean_square_autocorrelation`
-    /// (1/N: each r_k of white noise has variance 1/N).
-    pub white_mean_square: f64,
-}
-
-/// The verdict on each candidate and the index of the accepted one: the candidate with the
-/// lowest validation error is accepted when it passes every criterion; otherwise none is
-/// (a tool that always names an effect is wrong).
-pub fn decide(
-    criteria: &Criteria,
-    baseline: &Score,
-    candidates: &[Score],
-) -> (Option<usize>, Vec<String>) {
-    let verdicts: Vec<(bool, String)> = candidates
-        .iter()
-        .map(|c| check(criteria, baseline, c))
-        .collect();
-    let best = (0..candidates.len()).min_by(|&a, &b| {
-        candidates[a]
-            .validation_rmse
-            .total_cmp(&candidates[b].validation_rmse)
-    });
-    let accepted = best.filter(|&i| verdicts[i].0);
-    let texts = verdicts
-        .into_iter()
-        .enumerate()
-        .map(|(i, (passes, text))| match (Some(i) == accepted, passes) {
-            (true, _) => format!("accepted: {text}"),
-            (false, true) => {
-                format!("passes the criteria but another candidate validates better: {text}")
-            }
-            (false, false) => format!("rejected: {text}"),
-        })
-        .collect();
-    (accepted, texts)
-}
-
-/// The count of lags inside the band says whether a residual is white only where it nearly
-/// is: a mean r_k^2 within this factor of white noise's 1/N. Beyond it both models' lags
-/// are far outside the band and the count is where an oscillating autocovariance happens
-/// to cross zero (three runs at several supply pressures with a pressure-dependent
-/// friction: the right candidate's mean r^2 31 times lower, yet 0.00 of its lags inside
-/// against the baseline's 0.17, with mean r^2 some 10^5 times white noise's).
-const NEAR_WHITE: f64 = 10.0;
-
-fn check(criteria: &Criteria, baseline: &Score, c: &Score) -> (bool, String) {
-    let improvement = improvement(baseline.validation_rmse, c.validation_rmse);
-    let mut failed = Vec::new();
-    if improvement < criteria.min_validation_improvement {
-        failed.push(format!(
-            "validation RMSE {:.1} % lower, needs {:.0} %",
-            100.0 * improvement,
-            100.0 * criteria.min_validation_improvement
-        ));
-    }
-    if criteria.require_lower_bic && c.bic >= baseline.bic {
-        failed.push(format!(
-            "BIC {:.1} not below the baseline's {:.1}",
-            c.bic, baseline.bic
-        ));
-    }
-    let one_lag = 1.0 / criteria.whiteness_lags.max(1) as f64;
-    let near_white = c.mean_square_autocorrelation <= NEAR_WHITE * c.white_mean_square;
-    let fewer_inside = near_white && c.whiteness + one_lag < baseline.whiteness - 1e-12;
-    if criteria.require_whiter_residual
-        && (fewer_inside || c.mean_square_autocorrelation >= baseline.mean_square_autocorrelation)
-    {
-        failed.push(format!(
-            "residual not whiter (whiteness {:.2} vs {:.2}, mean r^2 {:.3} vs {:.3})",
-            c.whiteness,
-            baseline.whiteness,
-            c.mean_square_autocorrelation,
-            baseline.mean_square_autocorrelation
-        ));
-    }
-    if failed.is_empty() {
-        (
-            true,
-            format!(
-                "validation RMSE {:.1} % lower, BIC {:.1} lower, residual whiter",
-                100.0 * improvement,
-                baseline.bic - c.bic
-            ),
-        )
-    } else {
-        (false, failed.join("; "))
-    }
-}
-
 /// Relative drop from `before` to `after` (0.25 = 25 % lower).
 pub fn improvement(before: f64, after: f64) -> f64 {
     if before > 0.0 {
@@ -328,71 +275,6 @@ pub fn improvement(before: f64, after: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A score of a validation window of 1000 samples.
-    fn score(rmse: f64, bic: f64, white: f64, ms: f64) -> Score {
-        Score {
-            validation_rmse: rmse,
-            bic,
-            whiteness: white,
-            mean_square_autocorrelation: ms,
-            white_mean_square: 1e-3,
-        }
-    }
-
-    #[test]
-    fn accepts_only_a_clear_winner() {
-        let criteria = Criteria::default();
-        let baseline = score(1.0, 100.0, 0.2, 0.5);
-        let good = score(0.7, 50.0, 0.3, 0.3);
-        let small = score(0.95, 90.0, 0.3, 0.3);
-        let (chosen, verdicts) = decide(&criteria, &baseline, &[small, good]);
-        assert_eq!(chosen, Some(1));
-        assert!(verdicts[0].starts_with("rejected"), "{verdicts:?}");
-        let (chosen, _) = decide(&criteria, &baseline, &[small]);
-        assert_eq!(chosen, None);
-    }
-
-    #[test]
-    fn only_the_best_validating_candidate_is_accepted() {
-        let criteria = Criteria::default();
-        let baseline = score(1.0, 100.0, 0.2, 0.5);
-        let good = score(0.8, 50.0, 0.3, 0.3);
-        let better = score(0.6, 60.0, 0.3, 0.3);
-        let (chosen, verdicts) = decide(&criteria, &baseline, &[good, better]);
-        assert_eq!(chosen, Some(1));
-        assert!(verdicts[0].starts_with("passes"), "{verdicts:?}");
-    }
-
-    #[test]
-    fn a_better_error_with_a_more_coloured_residual_is_rejected() {
-        let criteria = Criteria::default();
-        let baseline = score(1.0, 100.0, 0.2, 0.5);
-        let coloured = score(0.5, 10.0, 0.1, 0.6);
-        assert_eq!(decide(&criteria, &baseline, &[coloured]).0, None);
-    }
-
-    #[test]
-    fn a_nearly_white_residual_may_have_one_lag_fewer_inside_the_band_not_two() {
-        let criteria = Criteria::default();
-        let lag = 1.0 / criteria.whiteness_lags as f64;
-        // Mean r_k^2 of 5e-3: five times white noise's 1/N.
-        let baseline = score(1.0, 100.0, 0.9, 8e-3);
-        let one_fewer = score(0.3, 10.0, 0.9 - lag, 5e-3);
-        assert_eq!(decide(&criteria, &baseline, &[one_fewer]).0, Some(0));
-        let two_fewer = score(0.3, 10.0, 0.9 - 2.0 * lag, 5e-3);
-        assert_eq!(decide(&criteria, &baseline, &[two_fewer]).0, None);
-    }
-
-    #[test]
-    fn far_from_white_the_lag_count_does_not_decide_only_the_coloured_power() {
-        let criteria = Criteria::default();
-        let baseline = score(1.0, 100.0, 0.17, 1832.0);
-        let none_inside = score(0.45, 10.0, 0.0, 58.0);
-        assert_eq!(decide(&criteria, &baseline, &[none_inside]).0, Some(0));
-        let more_coloured = score(0.45, 10.0, 0.5, 1900.0);
-        assert_eq!(decide(&criteria, &baseline, &[more_coloured]).0, None);
-    }
 
     #[test]
     fn untagged_windows_serialise_as_the_format_says() {

@@ -1,5 +1,8 @@
 //! Rig settings, `docs/formats.md` section 2: a TOML file with a `[parameters]` table keyed
-//! by FMU parameter names. Everything not given keeps its default (Table 1 / Fig. 4).
+//! by FMU parameter names. Everything not given keeps its default (Table 1 / Fig. 4). An
+//! optional `[uncertainty]` table gives the relative uncertainty of settings the
+//! experimenter is not sure of (`"x.orifice_area" = 0.2`: +-20 %), which `wrist identify`
+//! calibrates.
 
 use std::path::Path;
 
@@ -31,6 +34,46 @@ fn read(path: &Path) -> Result<String, FileError> {
         .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))
 }
 
+/// The `[uncertainty]` table of a rig-settings file: relative uncertainties (>= 0) by
+/// parameter name, in file order; empty when the file has none.
+pub fn uncertainties(path: &Path) -> Result<Vec<(String, f64)>, FileError> {
+    let text = read(path)?;
+    let document = document(&text, path)?;
+    let Some(value) = document.get("uncertainty") else {
+        return Ok(Vec::new());
+    };
+    let table = value.as_table().ok_or_else(|| {
+        FileError::new(path, Location::Key("uncertainty".into()), "must be a table")
+    })?;
+    table
+        .iter()
+        .map(|(key, value)| {
+            let fail = |m: String| FileError::new(path, Location::Key(key.clone()), m);
+            variables::by_name(key)
+                .filter(|v| v.causality() == Causality::Parameter)
+                .ok_or_else(|| {
+                    fail("unknown parameter (`wrist parameters` lists them all)".into())
+                })?;
+            let u = match value {
+                toml::Value::Float(f) => *f,
+                toml::Value::Integer(i) => *i as f64,
+                other => {
+                    return Err(fail(format!(
+                        "expected a number, found {}",
+                        other.type_str()
+                    )))
+                }
+            };
+            if !(0.0..=1.0).contains(&u) {
+                return Err(fail(format!(
+                    "relative uncertainty {u} must be between 0 and 1 (0.1: +-10 %)"
+                )));
+            }
+            Ok((key.clone(), u))
+        })
+        .collect()
+}
+
 /// `text` parsed as TOML, an error naming the line where it is not.
 fn document(text: &str, path: &Path) -> Result<toml::Table, FileError> {
     text.parse().map_err(|e: toml::de::Error| {
@@ -47,6 +90,10 @@ pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configurati
     let document = document(text, path)?;
     let mut configuration = base;
     for (section, value) in &document {
+        if section == "uncertainty" {
+            // Read by `uncertainties`.
+            continue;
+        }
         if section != "parameters" {
             let dotted = value
                 .as_table()

@@ -47,7 +47,8 @@ impl Scale {
 #[derive(Debug, Clone, Copy)]
 pub struct Candidate {
     pub effect: &'static str,
-    /// Which of the effect's forms (the report's `form`).
+    /// Which of the effect's forms (the report's `form`): an effect name of the vocabulary
+    /// covers the forms engineers meet, each its own entry here.
     pub form: &'static str,
     /// Parameter name without the axis prefix (`internal_leakage`) or a wrist-wide one.
     pub parameter: &'static str,
@@ -74,7 +75,7 @@ pub struct Free {
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
 /// companions are typical values (the line's and the supply's second parameter), which a
 /// later joint fit may free.
-pub const LIBRARY: [Candidate; 9] = [
+pub const LIBRARY: [Candidate; 12] = [
     Candidate {
         effect: "supply_dynamics",
         form: "refill_orifice",
@@ -117,12 +118,45 @@ pub const LIBRARY: [Candidate; 9] = [
         free: &[],
     },
     Candidate {
+        effect: "external_leakage",
+        form: "chamber_1",
+        // A worn fitting or a cracked port leaks out of one chamber only.
+        parameter: "external_leakage_1",
+        per_axis: true,
+        range: (1e-13, 1e-9),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
+        effect: "external_leakage",
+        form: "chamber_2",
+        parameter: "external_leakage_2",
+        per_axis: true,
+        range: (1e-13, 1e-9),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
         effect: "heat_transfer",
         form: "wall_conductance",
         parameter: "wall_heat_conductance",
         per_axis: true,
         range: (1e-3, 1.0),
         scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
+        effect: "heat_transfer",
+        form: "polytropic",
+        // n between 1 (isothermal) and k (adiabatic, the paper's): the classical reduced
+        // model of heat exchange in a pneumatic chamber (`heat_transfer.rs`).
+        parameter: "polytropic_exponent",
+        per_axis: true,
+        range: (1.0, 1.4),
+        scale: Scale::Linear,
         fixed: &[],
         free: &[],
     },

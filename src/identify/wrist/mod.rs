@@ -40,6 +40,7 @@
 pub mod candidates;
 pub mod equation_error;
 pub mod estimate;
+pub mod experiment;
 pub mod initial_pressures;
 pub mod noise;
 pub mod output;

@@ -4,20 +4,19 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use super::pipeline::{rmse, score_of, whiteness, Identification, Scored};
+use super::pipeline::{rmse, whiteness, Identification, Scored};
 use crate::identify::report::{
-    improvement, Candidate, Confidence, DataSource, ModelSummary, Report, SpectralLine, Values,
-    Window,
+    Candidate, Confidence, DataSource, EffectStep, ModelSummary, Report, Setting, SpectralLine,
+    Values, Window,
 };
 use crate::identify::residual;
 use crate::io::{FileError, Location};
 use crate::plot::{lines, Series, PALETTE};
 
 impl Identification {
-    /// The scored model the tool recommends: the accepted candidate's, or the baseline.
+    /// The scored model the tool recommends: the last accepted effect's, or the baseline.
     pub fn after(&self) -> &Scored {
-        self.accepted
-            .map_or(&self.baseline, |i| &self.candidates[i].scored)
+        self.steps.last().map_or(&self.baseline, |s| &s.scored)
     }
 
     /// The fit (`which` 0) or validation (1) window of the report: the record's, or one
@@ -29,22 +28,25 @@ impl Identification {
         }
     }
 
-    /// The accepted effect's name.
+    /// The first accepted effect's name.
     pub fn effect(&self) -> Option<&'static str> {
-        self.accepted.map(|i| self.candidates[i].candidate.effect)
+        self.steps.first().map(|s| s.candidate.effect)
+    }
+
+    /// Every accepted effect's name, in order.
+    pub fn effects(&self) -> Vec<&'static str> {
+        self.steps.iter().map(|s| s.candidate.effect).collect()
     }
 
     /// The report (`docs/formats.md` section 3); `calibrated` is where the calibrated rig TOML
     /// is written, if anywhere.
     pub fn report(&self, data: &[String], calibrated: Option<&Path>, lags: usize) -> Report {
-        let base_score = score_of(&self.baseline, &self.noise, lags);
         let candidates: Vec<Candidate> = self
             .candidates
             .iter()
             .enumerate()
             .map(|(i, f)| {
                 let summary = summary(&f.scored, lags);
-                let score = score_of(&f.scored, &self.noise, lags);
                 Candidate {
                     effect: f.candidate.effect.to_string(),
                     form: f.candidate.form.to_string(),
@@ -59,13 +61,10 @@ impl Identification {
                     bic: summary.bic,
                     residual_score: f.residual_score,
                     rank: self.ranks[i],
-                    validation_improvement: improvement(
-                        base_score.validation_rmse,
-                        score.validation_rmse,
-                    ),
+                    validation_improvement: f.evidence.gain,
                     accepted: self.accepted == Some(i),
                     verdict: self.verdicts[i].clone(),
-                    evidence: None,
+                    evidence: Some(f.evidence),
                 }
             })
             .collect();
@@ -101,6 +100,14 @@ impl Identification {
             validation_window: self.window(1),
             method: self.method.clone(),
             baseline: summary(&self.baseline, lags),
+            settings: self
+                .settings
+                .iter()
+                .map(|(name, declared, u)| {
+                    let calibrated = self.after().values.get(name).copied().unwrap_or(*declared);
+                    Setting::new(name, *declared, calibrated, *u)
+                })
+                .collect(),
             residual_correlations: correlations(self),
             residual_spectrum: spectrum(self),
             candidates,
@@ -112,9 +119,22 @@ impl Identification {
                 self.pressures,
             ),
             effect: self.effect().map(str::to_string),
-            // Wrist records name at most one effect (the forward selection is the friction
-            // rig's so far); its entry has no blocked evidence, the margins decided.
-            effects: Vec::new(),
+            effects: self
+                .steps
+                .iter()
+                .map(|step| {
+                    let s = summary(&step.scored, lags);
+                    let all: Vec<String> = s.parameters.keys().cloned().collect();
+                    let own = super::pipeline::own_names(&step.candidate, &all);
+                    EffectStep {
+                        effect: step.candidate.effect.to_string(),
+                        form: step.candidate.form.to_string(),
+                        parameters: own.iter().map(|n| (n.clone(), s.parameters[n])).collect(),
+                        validation_rmse: s.validation_rmse,
+                        evidence: step.evidence,
+                    }
+                })
+                .collect(),
             after: summary(self.after(), lags),
             confidence: Confidence {
                 statement,
@@ -127,6 +147,7 @@ impl Identification {
                     .map(|e| e.to_string())
                     .collect(),
             },
+            suggested_experiment: self.suggested_experiment.clone(),
             calibrated_parameters: calibrated.map(|p| p.display().to_string()),
         }
     }
@@ -246,9 +267,18 @@ fn confidence(id: &Identification, chosen: f64, runner_up: Option<&Candidate>) -
         );
     }
     match id.effect() {
-        Some(e) => format!(
-            "{e}: validation error {:.1} % below the calibrated baseline's{runner}; {data}",
-            100.0 * chosen
+        Some(_) => format!(
+            "added in turn, each against the model before it on the validation window: {}{runner}; {data}",
+            id.steps
+                .iter()
+                .map(|s| format!(
+                    "{} ({}: {})",
+                    s.candidate.effect,
+                    s.candidate.form,
+                    s.evidence.describe()
+                ))
+                .collect::<Vec<_>>()
+                .join("; then ")
         ),
         None => format!(
             "no effect earns its place: the best candidate lowers the validation error by \

@@ -35,8 +35,9 @@ use super::candidates::{Candidate, Free, Scale, LIBRARY};
 use super::equation_error::{piston_forces, AxisSignals, Settings as EquationSettings};
 use super::records::Part;
 use super::shooting::{predict, Prediction, Settings};
+use crate::identify::evidence::{Evidence, Rule};
 use crate::identify::fit::{self, least_squares_with, Parameter};
-use crate::identify::report::{self, Criteria, Score, Values};
+use crate::identify::report::{Criteria, Values};
 use crate::identify::residual;
 use crate::io::data::Record;
 use crate::model::WristParams;
@@ -50,8 +51,9 @@ pub struct Options {
     pub fit_fraction: f64,
     pub shooting: Settings,
     pub criteria: Criteria,
-    /// Whether [`CALIBRATION_EXTRAS`] are tried in the calibration.
-    pub calibrate_extras: bool,
+    /// Relative uncertainties of rig settings declared in the rig TOML, by FMU name
+    /// (added to, or replacing, [`DEFAULT_UNCERTAINTY`]).
+    pub uncertainty: Vec<(String, f64)>,
 }
 
 impl Default for Options {
@@ -60,7 +62,7 @@ impl Default for Options {
             fit_fraction: 0.7,
             shooting: Settings::default(),
             criteria: Criteria::default(),
-            calibrate_extras: false,
+            uncertainty: Vec::new(),
         }
     }
 }
@@ -68,24 +70,43 @@ impl Default for Options {
 /// The baseline parameters calibrated on each measured axis.
 pub const CALIBRATED: [&str; 3] = ["coulomb_friction", "stiction_friction", "viscous_friction"];
 
-/// Baseline parameters the paper gives for its rig but another rig may not match, each
-/// with the factors of the rig value it may take (`params.rs` documents them as
-/// uncertain): the flow control valve's effective orifice area (a throttle set by hand;
-/// +-30 %, more would let it stand in for a leak or a line) and the valve delays (Table 1
-/// gives one value for a batch of solenoid valves). They are tried together as an extra
-/// of the calibration, from the calibrated friction, and kept only if the fit window's
-/// BIC says so. Opt-in ([`Options::calibrate_extras`], `--calibrate-extras`): on the
-/// synthetic records of tests/common/rig_generator.rs, which have the paper's orifice and
-/// delays, the BIC kept them and they took up part of the effects (a 4-segment line was
-/// then named an external leak, a null position-only record a sensor lag), at 3-4 times
-/// the run time (the initial pressures are not: multiple shooting restarts from the
-/// measured pressures, and on position-only axes the observer forgets its start within a
-/// few carrier periods).
-pub const CALIBRATION_EXTRAS: [(&str, f64, f64); 3] = [
-    ("orifice_area", 0.7, 1.3),
-    ("valve_delay_on", 0.5, 2.0),
-    ("valve_delay_off", 0.5, 2.0),
-];
+/// Rig settings a rig may not match as declared, with the relative uncertainty each is
+/// taken to have unless the rig TOML's `[uncertainty]` table says otherwise: the flow
+/// control valve's effective orifice area (a needle valve set by hand and read off a scale;
+/// +-10 %). Table 1's valve delays, the sensor gain and the supply pressure are taken as
+/// declared by default: a user who doubts them declares an uncertainty and they are
+/// calibrated too. A setting calibrated outside its uncertainty is reported as such, never
+/// as an effect (`Identification::settings`).
+pub const DEFAULT_UNCERTAINTY: [(&str, f64); 1] = [("orifice_area", 0.10)];
+
+/// How far beyond its declared uncertainty a setting may be calibrated, in units of the
+/// uncertainty: a uniform prior over three of them, so that a setting that is off is
+/// found and reported rather than left to an effect to stand in for.
+pub const SETTING_REACH: f64 = 3.0;
+
+/// The settings calibrated on the measured `axes`: the per-axis defaults of
+/// [`DEFAULT_UNCERTAINTY`] and every declared one, by FMU name, with their relative
+/// uncertainties (a declared one replaces the default; 0 takes a default out).
+fn uncertain_settings(declared: &[(String, f64)], axes: &[usize]) -> Vec<(String, f64)> {
+    let mut out: Vec<(String, f64)> = axes
+        .iter()
+        .flat_map(|&i| {
+            DEFAULT_UNCERTAINTY
+                .iter()
+                .map(move |(p, u)| (format!("{}.{p}", AXIS_NAMES[i]), *u))
+        })
+        .collect();
+    for (name, u) in declared {
+        out.retain(|(n, _)| n != name);
+        let axis_measured = name
+            .split_once('.')
+            .is_none_or(|(prefix, _)| axes.iter().any(|&i| AXIS_NAMES[i] == prefix));
+        if *u > 0.0 && axis_measured {
+            out.push((name.clone(), *u));
+        }
+    }
+    out
+}
 
 /// The calibrated baseline parameters stay within these factors of the rig's values: Fig. 4
 /// measured the friction on this rig, so a factor 2 either way is generous for another
@@ -145,6 +166,17 @@ pub struct FittedCandidate {
     /// How its Levenberg-Marquardt fit went (start, evaluations, termination).
     pub fit_note: String,
     pub residual_score: f64,
+    /// Against the model it was added to, on the validation blocks.
+    pub evidence: Evidence,
+}
+
+/// One effect of the forward selection: the candidate added and the model after it.
+#[derive(Debug, Clone)]
+pub struct Step {
+    pub candidate: Candidate,
+    pub scored: Scored,
+    /// The model with it against the model before it.
+    pub evidence: Evidence,
 }
 
 /// The result of a wrist identification.
@@ -159,8 +191,16 @@ pub struct Identification {
     pub windows: Vec<[[f64; 2]; 2]>,
     pub pressures: bool,
     pub baseline: Scored,
+    /// The first round of the selection: every candidate fitted on the baseline.
     pub candidates: Vec<FittedCandidate>,
-    /// Index into `candidates` of the accepted one.
+    /// The effects accepted, in order; the last one's model is the one recommended.
+    pub steps: Vec<Step>,
+    /// The settings calibrated as uncertain: FMU name, declared value, relative
+    /// uncertainty.
+    pub settings: Vec<(String, f64, f64)>,
+    /// When rivals stay: the experiment that would tell the first two apart.
+    pub suggested_experiment: Option<crate::identify::report::Suggestion>,
+    /// Index into `candidates` of the first accepted one.
     pub accepted: Option<usize>,
     pub verdicts: Vec<String>,
     /// Position only: the effect that passed the decision rule and the others the record
@@ -379,7 +419,14 @@ impl Problem<'_> {
                 let parameters: Vec<Parameter> = names
                     .iter()
                     .zip(&start)
-                    .map(|(n, &s)| Parameter::non_negative(n, s, s.abs().max(1e-12)))
+                    .map(|(n, &s)| {
+                        if range_of(n).is_some_and(|r| r.0 < 0.0) {
+                            // An accepted effect of either sign (a constant load).
+                            Parameter::free(n, s, s.abs().max(1.0))
+                        } else {
+                            Parameter::non_negative(n, s, s.abs().max(1e-12))
+                        }
+                    })
                     .collect();
                 least_squares_with(&residual, self.n_fit, &parameters, STEP, patience)
             })
@@ -548,7 +595,7 @@ fn mean_start(starts: impl Iterator<Item = Vec<f64>>) -> Option<Vec<f64>> {
 fn is_fitted(name: &str) -> bool {
     let base = name.split_once('.').map_or(name, |(_, b)| b);
     CALIBRATED.contains(&base)
-        || CALIBRATION_EXTRAS.iter().any(|e| e.0 == base)
+        || DEFAULT_UNCERTAINTY.iter().any(|e| e.0 == base)
         || LIBRARY
             .iter()
             .any(|c| c.parameter == base || c.free.iter().any(|f| f.name == base))
@@ -698,7 +745,10 @@ fn probe(candidate: &Candidate) -> f64 {
     let (lo, hi) = candidate.range;
     match candidate.scale {
         Scale::Logarithmic => (lo * hi).sqrt(),
-        Scale::Linear => 0.1 * hi,
+        // A force either way: a tenth of the way from "off" (0); a positive range (the
+        // polytropic exponent, off at its upper end k): its middle.
+        Scale::Linear if lo < 0.0 => 0.1 * hi,
+        Scale::Linear => 0.5 * (lo + hi),
     }
 }
 
@@ -827,16 +877,29 @@ pub fn identify_records(
         ));
     }
 
-    // Step 2: the baseline.
-    let names: Vec<String> = axes
+    // Step 2: the baseline: the uncertain friction and the rig settings declared uncertain.
+    let friction: Vec<String> = axes
         .iter()
         .flat_map(|&i| CALIBRATED.map(|p| format!("{}.{p}", AXIS_NAMES[i])))
         .collect();
-    let nominal: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
-    problem.bounds = names
+    let settings = uncertain_settings(&options.uncertainty, &axes);
+    let names: Vec<String> = friction
         .iter()
-        .zip(&nominal)
-        .map(|(n, &v)| (n.clone(), BOUND_LOW * v, BOUND_HIGH * v))
+        .cloned()
+        .chain(settings.iter().map(|s| s.0.clone()))
+        .collect();
+    let nominal: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+    problem.bounds = friction
+        .iter()
+        .map(|n| {
+            let v = value_of(rig, n);
+            (n.clone(), BOUND_LOW * v, BOUND_HIGH * v)
+        })
+        .chain(settings.iter().map(|(n, u)| {
+            let v = value_of(rig, n);
+            let reach = SETTING_REACH * u;
+            (n.clone(), v * (1.0 - reach).max(0.05), v * (1.0 + reach))
+        }))
         .collect();
     let second = if pressures {
         mean_start(problem.parts.iter().filter_map(|part| {
@@ -845,71 +908,26 @@ pub fn identify_records(
     } else {
         None
     }
-    .unwrap_or_else(|| nominal.iter().map(|v| 1.2 * v).collect());
+    .unwrap_or_else(|| {
+        names
+            .iter()
+            .zip(&nominal)
+            .map(|(n, v)| if friction.contains(n) { 1.2 * v } else { *v })
+            .collect()
+    });
     let baseline_start: Values = names.iter().cloned().zip(second.clone()).collect();
     let (calibrated, values) = problem.calibrate(rig, &names, &[nominal.clone(), second], 12);
     method.push(format!(
-        "baseline calibrated on the fit window (bounds {BOUND_LOW}-{BOUND_HIGH} x the rig \
-         values): {}",
+        "baseline calibrated on the fit window (friction within {BOUND_LOW}-{BOUND_HIGH} x \
+         the rig values; each setting declared uncertain within {SETTING_REACH} times its \
+         uncertainty): {}",
         names
             .iter()
             .zip(nominal.iter().zip(&values))
-            .map(|(n, (a, b))| format!("{n} {a:.4} -> {b:.4}"))
+            .map(|(n, (a, b))| format!("{n} {a:.4e} -> {b:.4e}"))
             .collect::<Vec<_>>()
             .join(", ")
     ));
-    // The uncertain extras, kept only if the BIC of the fit window falls.
-    let (calibrated, names, values) = if !options.calibrate_extras {
-        (calibrated, names, values)
-    } else {
-        let extras: Vec<(String, f64, f64)> = axes
-            .iter()
-            .flat_map(|&i| {
-                CALIBRATION_EXTRAS.map(|(p, lo, hi)| (format!("{}.{p}", AXIS_NAMES[i]), lo, hi))
-            })
-            .collect();
-        let mut wider = problem.bounds.clone();
-        wider.extend(extras.iter().map(|(n, lo, hi)| {
-            let v = value_of(rig, n);
-            (n.clone(), lo * v, hi * v)
-        }));
-        let mut all_names = names.clone();
-        all_names.extend(extras.iter().map(|e| e.0.clone()));
-        let mut start = values.clone();
-        start.extend(extras.iter().map(|e| value_of(rig, &e.0)));
-        let mut extended = problem;
-        extended.bounds = wider;
-        let (with_extras, extra_values) = extended.calibrate(rig, &all_names, &[start], 6);
-        let bic =
-            |p: &WristParams, k: usize| fit::bic(extended.sum_of_squares(p), extended.n_fit, k);
-        let (before, after) = (
-            bic(&calibrated, names.len()),
-            bic(&with_extras, all_names.len()),
-        );
-        let keep = after < before;
-        method.push(format!(
-            "calibration extras (orifice area, valve delays): BIC {before:.1} -> {after:.1}, {}",
-            if keep {
-                format!(
-                    "kept: {}",
-                    extras
-                        .iter()
-                        .zip(&extra_values[names.len()..])
-                        .map(|(e, v)| format!("{} {:.4e} -> {v:.4e}", e.0, value_of(rig, &e.0)))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
-            } else {
-                "not kept (rig values)".to_string()
-            }
-        ));
-        problem = extended;
-        if keep {
-            (with_extras, all_names, extra_values)
-        } else {
-            (calibrated, names, values)
-        }
-    };
     let base_values: Values = names.iter().cloned().zip(values.clone()).collect();
     let mut baseline = problem
         .score(calibrated, base_values.clone())
@@ -923,33 +941,7 @@ pub fn identify_records(
 
     // Step 3: rank by the share of the residual each candidate's sensitivity explains
     // beyond the baseline parameters' own sensitivities (score test, linearised).
-    let residual_at = |p: &WristParams| {
-        let mut out = vec![0.0; problem.n_fit];
-        problem.residuals(p, &mut out);
-        out
-    };
-    let r0 = residual_at(&calibrated);
-    let base_sens: Vec<Vec<f64>> = (0..names.len())
-        .into_par_iter()
-        .map(|j| {
-            let mut v = values.clone();
-            v[j] *= 1.0 + 5.0 * STEP;
-            let r = residual_at(&with_values(&calibrated, &names, &v));
-            r.iter().zip(&r0).map(|(a, b)| a - b).collect()
-        })
-        .collect();
-    let explained_base = residual::explained_fraction(&r0, &base_sens);
-    let scores: Vec<f64> = LIBRARY
-        .par_iter()
-        .map(|c| {
-            let cnames = candidate_names(c, &axes);
-            let p = with_fixed(c, &calibrated, &cnames, probe(c));
-            let r = residual_at(&p);
-            let mut regressors = base_sens.clone();
-            regressors.push(r.iter().zip(&r0).map(|(a, b)| a - b).collect());
-            (residual::explained_fraction(&r0, &regressors) - explained_base).max(0.0)
-        })
-        .collect();
+    let scores = residual_scores(&problem, &axes, &calibrated, &names, &values, &[]);
     let mut order: Vec<usize> = (0..LIBRARY.len()).collect();
     order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
     let mut ranks = vec![0; LIBRARY.len()];
@@ -1011,96 +1003,67 @@ pub fn identify_records(
             starts.keys().copied().collect::<Vec<_>>().join(", ")
         ));
     }
-    let fitted: Vec<FittedCandidate> = LIBRARY
-        .par_iter()
-        .zip(scores.par_iter())
-        .filter_map(|(c, &score)| {
-            let (scored, fit_note) = fit_candidate(
-                &problem,
-                c,
-                &axes,
-                (&calibrated, &names, &values),
-                starts.get(c.effect),
-            )?;
-            Some(FittedCandidate {
-                candidate: *c,
-                scored,
-                fit_note,
-                residual_score: score,
-            })
-        })
-        .collect();
-    method.extend(fitted.iter().map(|f| f.fit_note.clone()));
+    let rule = criteria_for(&options.criteria, pressures).rule;
+    let selection = select(
+        &problem,
+        &axes,
+        Current {
+            scored: baseline.clone(),
+            names: names.clone(),
+            values: values.clone(),
+            effects: Vec::new(),
+        },
+        &starts,
+        &scores,
+        &rule,
+    );
+    method.extend(selection.notes.iter().cloned());
+    let fitted = selection.first_round;
     let fitted_ranks: Vec<usize> = fitted
         .iter()
         .map(|f| {
             ranks[LIBRARY
                 .iter()
-                .position(|c| c.effect == f.candidate.effect)
+                .position(|c| c.effect == f.candidate.effect && c.form == f.candidate.form)
                 .expect("from the library")]
         })
         .collect();
-
-    // Step 5: decide.
-    let base_score = score_of(&baseline, &noise, options.criteria.whiteness_lags);
-    let candidate_scores: Vec<Score> = fitted
+    let first = selection.steps.first().map(|s| s.candidate);
+    let accepted = first.and_then(|c| {
+        fitted
+            .iter()
+            .position(|f| f.candidate.effect == c.effect && f.candidate.form == c.form)
+    });
+    let verdicts: Vec<String> = fitted
         .iter()
-        .map(|f| score_of(&f.scored, &noise, options.criteria.whiteness_lags))
-        .collect();
-    let criteria = criteria_for(&options.criteria, pressures);
-    let (accepted, mut verdicts) = report::decide(&criteria, &base_score, &candidate_scores);
-    // Named only if no other effect validates nearly as well: with pressures a supply sag
-    // and an external leak both lower the chamber pressures (on the supply record the
-    // leak validated 53 %, the supply 49.5 % lower). The fit-window BIC rule and the lag
-    // aliases hold only through the position: with pressures the supply's free volume
-    // fits the fit window of the leak record better (BIC) yet validates 4 % against the
-    // leak's 65 %, and the validation window is the issue's judge.
-    let passed = accepted;
-    let effects: Vec<&str> = fitted.iter().map(|f| f.candidate.effect).collect();
-    let (aliases, max_bic_deficit): (&[(&str, &str)], f64) = if pressures {
-        (&[], f64::INFINITY)
-    } else {
-        (
-            &super::estimate::POSITION_ALIASES,
-            super::estimate::MAX_BIC_DEFICIT,
+        .enumerate()
+        .map(
+            |(i, f)| match (Some(i) == accepted, f.evidence.verdict(&rule)) {
+                (true, Ok(text)) => format!("accepted: {text}"),
+                (false, Ok(text))
+                    if selection.not_distinguishable.contains(&f.candidate.effect) =>
+                {
+                    format!("not distinguishable from the best: {text}")
+                }
+                (false, Ok(text)) => {
+                    format!("passes the rule but another candidate validates better: {text}")
+                }
+                (_, Err(text)) => format!("rejected: {text}"),
+            },
         )
-    };
-    let (accepted, rivals) = super::estimate::separate(
-        &base_score,
-        &candidate_scores,
-        &effects,
-        accepted,
-        aliases,
-        max_bic_deficit,
-    );
-    let mut not_distinguishable: Vec<&'static str> = Vec::new();
-    if let (Some(best), false) = (passed, rivals.is_empty()) {
-        not_distinguishable.push(fitted[best].candidate.effect);
-        not_distinguishable.extend(rivals.iter().map(|&j| fitted[j].candidate.effect));
-        verdicts[best] = format!(
-            "not distinguishable from {} (estimate.rs): {}",
-            not_distinguishable[1..].join(", "),
-            verdicts[best].trim_start_matches("accepted: ")
-        );
-    }
-    method.push(
-        "decision: validation RMSE = mean over columns of RMSE / noise level; 'whiter' = \
-         the residual's autocovariance at lags 1..=L in units of the noise variance has a \
-         lower mean square and, where it is nearly white (mean square within 10 x white \
-         noise's 1/N), no more than one lag fewer inside the 99 % band of white noise"
-            .to_string(),
-    );
-    if !pressures {
-        method.push(format!(
-            "position only: the effect is named only if no other candidate validates within \
-             {:.0} % of the baseline's error of it, none has a fit-window BIC more than {} \
-             below it, and, for sensor_lag or valve_dynamics, the other lag does not lower \
-             the validation error too (estimate.rs); otherwise null, with the effects left \
-             open in confidence.not_distinguishable",
-            100.0 * super::estimate::MIN_VALIDATION_MARGIN,
-            super::estimate::MAX_BIC_DEFICIT
-        ));
-    }
+        .collect();
+    let not_distinguishable = selection.not_distinguishable;
+    let suggested_experiment = suggestion(&problem, &fitted, &not_distinguishable);
+    method.push(format!(
+        "decision: forward selection, each step the candidate with the lowest validation error \
+         among those that pass the blocked test against the model before it (each \
+         multiple-shooting prediction of the validation window is a block; {}), \
+         named only if every passing candidate of another effect validates significantly \
+         worse in the same test; then a backward check that every effect still passes \
+         against the model refitted without it; at most {MAX_EFFECTS} effects; whiteness \
+         and spectra are diagnostics only",
+        crate::identify::friction_rig::rule_text(&rule)
+    ));
     // Each record's windows in its own time.
     let windows: Vec<[[f64; 2]; 2]> = problem
         .parts
@@ -1121,6 +1084,12 @@ pub fn identify_records(
         pressures,
         baseline,
         candidates: fitted,
+        steps: selection.steps,
+        suggested_experiment,
+        settings: settings
+            .iter()
+            .map(|(n, u)| (n.clone(), value_of(rig, n), *u))
+            .collect(),
         accepted,
         verdicts,
         not_distinguishable,
@@ -1134,20 +1103,418 @@ pub fn identify_records(
     })
 }
 
-/// The acceptance rule for this record. Position only: a candidate must lower the
-/// validation error by at least 30 %. With the pressures estimated by the model, the
-/// baseline has slack that any leak-like candidate takes up: on the null record of the
-/// synthetic rig (tests/identify_wrist_data.rs) `external_leakage` gains 23 %, while the
-/// effects that act on the motion itself (sensor lag, an undeclared load) gain 70-90 %.
+/// The acceptance rule for this record. Position only, the effect-size floor is 30 %: the
+/// pressures there are the model's own estimate, whose slack any leak-like candidate takes
+/// up a little of everywhere (on the null record of the synthetic rig,
+/// tests/identify_wrist_data.rs, `external_leakage` gained 23 %), while the effects that
+/// act on the motion gain 70-90 %.
 pub fn criteria_for(criteria: &Criteria, pressures: bool) -> Criteria {
-    if pressures {
-        criteria.clone()
-    } else {
-        Criteria {
-            min_validation_improvement: criteria.min_validation_improvement.max(0.30),
-            ..criteria.clone()
-        }
+    let mut out = criteria.clone();
+    if !pressures {
+        out.rule.min_gain = out.rule.min_gain.max(0.30);
     }
+    out
+}
+
+/// Most effects one record is asked to carry: beyond three the fits of a 4 s record have
+/// more freedom than its validation window can check.
+pub const MAX_EFFECTS: usize = 3;
+
+/// The model the selection stands on: its scores, every fitted parameter (baseline and
+/// accepted effects) and the effects it has.
+#[derive(Clone)]
+struct Current {
+    scored: Scored,
+    names: Vec<String>,
+    values: Vec<f64>,
+    effects: Vec<&'static str>,
+}
+
+/// What the forward selection found.
+struct Selection {
+    steps: Vec<Step>,
+    first_round: Vec<FittedCandidate>,
+    /// The best candidate of a round and the rivals of other effects it was not
+    /// significantly better than, when that stopped the selection in its first round.
+    not_distinguishable: Vec<&'static str>,
+    notes: Vec<String>,
+}
+
+/// Noise-normalised sum of squares of each multiple-shooting prediction of `p`: the
+/// blocks of the decision rule (`evidence.rs`). Each prediction restarts from the measured
+/// state, so its error is its own.
+pub fn validation_blocks(p: &Prediction, noise: &[f64]) -> Vec<f64> {
+    let mut ends: Vec<usize> = p.segment_starts.iter().skip(1).copied().collect();
+    ends.push(p.samples.len());
+    p.segment_starts
+        .iter()
+        .zip(ends)
+        .map(|(&a, b)| {
+            p.residuals
+                .iter()
+                .zip(noise)
+                .map(|(r, sigma)| r[a..b].iter().map(|e| (e / sigma).powi(2)).sum::<f64>())
+                .sum()
+        })
+        .collect()
+}
+
+/// The score test of every library candidate at the model `params` (fitted `names` =
+/// `values`): the share of the fit-window residual its sensitivity explains beyond the
+/// fitted parameters' own sensitivities (linearised, one simulation per candidate and per
+/// parameter). Candidates of the effects in `skip` score 0 without a simulation.
+fn residual_scores(
+    problem: &Problem,
+    axes: &[usize],
+    params: &WristParams,
+    names: &[String],
+    values: &[f64],
+    skip: &[&str],
+) -> Vec<f64> {
+    let residual_at = |p: &WristParams| {
+        let mut out = vec![0.0; problem.n_fit];
+        problem.residuals(p, &mut out);
+        out
+    };
+    let r0 = residual_at(params);
+    let sensitivities: Vec<Vec<f64>> = (0..names.len())
+        .into_par_iter()
+        .map(|j| {
+            let mut v = values.to_vec();
+            v[j] *= 1.0 + 5.0 * STEP;
+            let r = residual_at(&with_values(params, names, &v));
+            r.iter().zip(&r0).map(|(a, b)| a - b).collect()
+        })
+        .collect();
+    let explained = residual::explained_fraction(&r0, &sensitivities);
+    LIBRARY
+        .par_iter()
+        .map(|c| {
+            if skip.contains(&c.effect) {
+                return 0.0;
+            }
+            let cnames = candidate_names(c, axes);
+            let r = residual_at(&with_fixed(c, params, &cnames, probe(c)));
+            let mut regressors = sensitivities.clone();
+            regressors.push(r.iter().zip(&r0).map(|(a, b)| a - b).collect());
+            (residual::explained_fraction(&r0, &regressors) - explained).max(0.0)
+        })
+        .collect()
+}
+
+/// Candidates fitted in each round after the first: the best of the score test at the
+/// current model. The first round fits every candidate (the report lists them all against
+/// the baseline); a later round asks what the current model still lacks, and the score
+/// test ranks that for one simulation per candidate where a fit costs hundreds.
+const SCREENED: usize = 3;
+
+/// Forward selection over the library: each round fits every candidate whose effect the
+/// model does not have yet on top of the current model (its strength, companions and every
+/// parameter fitted so far together), and adds the one with the lowest validation error
+/// among those the rule accepts against the current model, provided every passing
+/// candidate of another effect validates significantly worse than it; it stops when none
+/// passes, when rivals stay, or at [`MAX_EFFECTS`]. Forms of one effect compete inside
+/// the round; the best one is the form reported. A backward check then refits the model
+/// without each effect in turn and drops an effect the others made redundant.
+fn select(
+    problem: &Problem,
+    axes: &[usize],
+    baseline: Current,
+    starts: &std::collections::BTreeMap<&'static str, Values>,
+    scores: &[f64],
+    rule: &Rule,
+) -> Selection {
+    let noise = &problem.noise;
+    let blocks = |s: &Scored| validation_blocks(&s.validation, noise);
+    let mut current = baseline.clone();
+    let mut steps: Vec<Step> = Vec::new();
+    let mut first_round = Vec::new();
+    let mut not_distinguishable = Vec::new();
+    let mut notes = Vec::new();
+    while steps.len() < MAX_EFFECTS {
+        let reference = blocks(&current.scored);
+        let round_scores = if steps.is_empty() {
+            scores.to_vec()
+        } else {
+            residual_scores(
+                problem,
+                axes,
+                &current.scored.params,
+                &current.names,
+                &current.values,
+                &current.effects,
+            )
+        };
+        let mut chosen: Vec<usize> = (0..LIBRARY.len())
+            .filter(|&i| !current.effects.contains(&LIBRARY[i].effect))
+            .collect();
+        if !steps.is_empty() {
+            chosen.sort_by(|&a, &b| round_scores[b].total_cmp(&round_scores[a]));
+            chosen.truncate(SCREENED);
+            notes.push(format!(
+                "step {}: screened by the score test at the current model: {}",
+                steps.len() + 1,
+                chosen
+                    .iter()
+                    .map(|&i| format!(
+                        "{} ({}) {:.3}",
+                        LIBRARY[i].effect, LIBRARY[i].form, round_scores[i]
+                    ))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+        let fitted: Vec<FittedCandidate> = chosen
+            .par_iter()
+            .map(|&i| (&LIBRARY[i], round_scores[i]))
+            .filter_map(|(c, score)| {
+                let (scored, fit_note) = fit_candidate(
+                    problem,
+                    c,
+                    axes,
+                    (&current.scored.params, &current.names, &current.values),
+                    starts.get(c.effect),
+                )?;
+                let evidence = Evidence::between(&reference, &blocks(&scored));
+                Some(FittedCandidate {
+                    candidate: *c,
+                    scored,
+                    fit_note,
+                    residual_score: score,
+                    evidence,
+                })
+            })
+            .collect();
+        notes.extend(fitted.iter().map(|f| {
+            format!(
+                "step {}: {} ({}) {}",
+                steps.len() + 1,
+                f.candidate.effect,
+                f.candidate.form,
+                f.fit_note
+            )
+        }));
+        if first_round.is_empty() {
+            first_round = fitted.clone();
+        }
+        let passing: Vec<&FittedCandidate> = fitted
+            .iter()
+            .filter(|f| f.evidence.verdict(rule).is_ok())
+            .collect();
+        let Some(best) = passing
+            .iter()
+            .copied()
+            .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
+        else {
+            break;
+        };
+        let mut rivals: Vec<&'static str> = passing
+            .iter()
+            .filter(|f| f.candidate.effect != best.candidate.effect)
+            .filter(|f| {
+                !Evidence::between(&blocks(&best.scored), &blocks(&f.scored))
+                    .significantly_higher(rule)
+            })
+            .map(|f| f.candidate.effect)
+            .collect();
+        // Position only, a lag in the loop is a lag in the loop (`estimate.rs`).
+        if !problem.pressures {
+            let partners = super::estimate::POSITION_ALIASES
+                .iter()
+                .filter_map(|&(a, b)| {
+                    let e = best.candidate.effect;
+                    (e == a).then_some(b).or((e == b).then_some(a))
+                });
+            for partner in partners {
+                let lowers = fitted
+                    .iter()
+                    .any(|f| f.candidate.effect == partner && f.evidence.gain > 0.0);
+                if lowers && !rivals.contains(&partner) {
+                    rivals.push(partner);
+                }
+            }
+        }
+        if !rivals.is_empty() {
+            notes.push(format!(
+                "step {}: {} validates best but not significantly better than {}: stopped",
+                steps.len() + 1,
+                best.candidate.effect,
+                rivals.join(", ")
+            ));
+            if steps.is_empty() {
+                not_distinguishable.push(best.candidate.effect);
+                for r in rivals {
+                    if !not_distinguishable.contains(&r) {
+                        not_distinguishable.push(r);
+                    }
+                }
+            }
+            break;
+        }
+        notes.push(format!(
+            "step {}: {} ({}) added: {}",
+            steps.len() + 1,
+            best.candidate.effect,
+            best.candidate.form,
+            best.evidence.describe()
+        ));
+        let (names, values): (Vec<String>, Vec<f64>) = best
+            .scored
+            .values
+            .iter()
+            .map(|(n, v)| (n.clone(), *v))
+            .unzip();
+        current = Current {
+            scored: best.scored.clone(),
+            names,
+            values,
+            effects: [current.effects.as_slice(), &[best.candidate.effect]].concat(),
+        };
+        steps.push(Step {
+            candidate: best.candidate,
+            scored: best.scored.clone(),
+            evidence: best.evidence,
+        });
+    }
+    backward_check(problem, &baseline, &mut steps, &mut notes, rule);
+    Selection {
+        steps,
+        first_round,
+        not_distinguishable,
+        notes,
+    }
+}
+
+/// The experiment that would separate the first two of `rivals` (effect names) best, from
+/// their best-validating fits of the first round (`experiment.rs`), on the first record.
+fn suggestion(
+    problem: &Problem,
+    fitted: &[FittedCandidate],
+    rivals: &[&'static str],
+) -> Option<crate::identify::report::Suggestion> {
+    let fit_of = |effect: &str| {
+        fitted
+            .iter()
+            .filter(|f| f.candidate.effect == effect)
+            .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
+    };
+    let (a, b) = (fit_of(rivals.first()?)?, fit_of(rivals.get(1)?)?);
+    let part = &problem.parts[0];
+    let position_noise = problem.noise.first().copied()?;
+    super::experiment::suggest(
+        part.record,
+        [a.candidate.effect, b.candidate.effect],
+        &part.params(&a.scored.params),
+        &part.params(&b.scored.params),
+        position_noise,
+        problem.pressures,
+    )
+}
+
+/// The names of every parameter that `c` fits (strength and companions) on any axis.
+pub fn own_names(c: &Candidate, names: &[String]) -> Vec<String> {
+    names
+        .iter()
+        .filter(|n| {
+            let base = n.split_once('.').map_or(n.as_str(), |(_, b)| b);
+            base == c.parameter || c.free.iter().any(|f| f.name == base)
+        })
+        .cloned()
+        .collect()
+}
+
+/// Drops from `steps` each effect the model without it explains as well: the final
+/// model's parameters less the effect's (back at their "off" defaults), refitted, must
+/// fail the rule against the final model for the effect to be dropped, else it is kept.
+fn backward_check(
+    problem: &Problem,
+    baseline: &Current,
+    steps: &mut Vec<Step>,
+    notes: &mut Vec<String>,
+    rule: &Rule,
+) {
+    if steps.len() < 2 {
+        return;
+    }
+    let noise = &problem.noise;
+    let blocks = |s: &Scored| validation_blocks(&s.validation, noise);
+    let last = steps.last().expect("steps").scored.clone();
+    let off = WristParams::default();
+    let redundant: Vec<usize> = (0..steps.len())
+        .filter(|&k| {
+            let c = &steps[k].candidate;
+            let all: Vec<String> = last.values.keys().cloned().collect();
+            let own = own_names(c, &all);
+            let kept: Vec<String> = all.iter().filter(|n| !own.contains(n)).cloned().collect();
+            let defaults: Vec<f64> = own.iter().map(|n| value_of(&off, n)).collect();
+            let without = with_values(&last.params, &own, &defaults);
+            let start: Vec<f64> = kept.iter().map(|n| last.values[n]).collect();
+            let (params, theta) = problem.calibrate(&without, &kept, &[start], PATIENCE);
+            let Some(refitted) = problem.score(params, kept.iter().cloned().zip(theta).collect())
+            else {
+                return false;
+            };
+            let evidence = Evidence::between(&blocks(&refitted), &blocks(&last));
+            match evidence.verdict(rule) {
+                Ok(_) => false,
+                Err(why) => {
+                    notes.push(format!(
+                        "backward check: {} dropped, the model refitted without it is as good ({why})",
+                        c.effect
+                    ));
+                    true
+                }
+            }
+        })
+        .collect();
+    if redundant.is_empty() {
+        return;
+    }
+    // The kept effects' last model carries the dropped one: rebuild the chain from the
+    // baseline with the dropped effects switched off in each step's model.
+    let mut previous = baseline.scored.clone();
+    let dropped: Vec<Candidate> = redundant.iter().map(|&k| steps[k].candidate).collect();
+    let mut kept_steps = Vec::new();
+    for (k, step) in steps.iter().enumerate() {
+        if redundant.contains(&k) {
+            continue;
+        }
+        let all: Vec<String> = step.scored.values.keys().cloned().collect();
+        let own: Vec<String> = dropped.iter().flat_map(|c| own_names(c, &all)).collect();
+        let defaults: Vec<f64> = own.iter().map(|n| value_of(&off, n)).collect();
+        let params = with_values(&step.scored.params, &own, &defaults);
+        let values: Values = step
+            .scored
+            .values
+            .iter()
+            .filter(|(n, _)| !own.contains(n))
+            .map(|(n, v)| (n.clone(), *v))
+            .collect();
+        let Some(scored) = problem.score(params, values) else {
+            continue;
+        };
+        let evidence = Evidence::between(&blocks(&previous), &blocks(&scored));
+        previous = scored.clone();
+        kept_steps.push(Step {
+            candidate: step.candidate,
+            scored,
+            evidence,
+        });
+    }
+    *steps = kept_steps;
+}
+
+/// The range a fitted parameter stays in: a candidate's strength or companion range, by
+/// its name without the axis prefix; `None` for the baseline's (bounded by the problem).
+fn range_of(name: &str) -> Option<(f64, f64)> {
+    let base = name.split_once('.').map_or(name, |(_, b)| b);
+    LIBRARY.iter().find_map(|c| {
+        if c.parameter == base {
+            Some(c.range)
+        } else {
+            c.free.iter().find(|f| f.name == base).map(|f| f.range)
+        }
+    })
 }
 
 /// `params` with candidate `c` at `value` on `names` (and its fixed companions); an axis
@@ -1250,15 +1617,17 @@ fn fit_candidate(
     // The candidate's strength and its free companions stay in their plausible ranges (a
     // line volume beyond the dead volume has no meaning, and the model would not run; a
     // line time constant near the solver's floor makes it crawl).
-    let ranges: Vec<(f64, f64)> = std::iter::repeat_n((lo, hi), cnames.len())
-        .chain(companions.iter().map(|c| c.2))
+    // The effects accepted before keep theirs.
+    let ranges: Vec<Option<(f64, f64)>> = std::iter::repeat_n(Some((lo, hi)), cnames.len())
+        .chain(companions.iter().map(|c| Some(c.2)))
+        .chain(names.iter().map(|n| range_of(n)))
         .collect();
     let clamp = |theta: &[f64]| -> Vec<f64> {
         let bounded = problem.bounded(&all_names, theta);
         bounded
             .iter()
-            .enumerate()
-            .map(|(j, &v)| ranges.get(j).map_or(v, |r| v.clamp(r.0, r.1)))
+            .zip(&ranges)
+            .map(|(&v, r)| r.map_or(v, |r| v.clamp(r.0, r.1)))
             .collect()
     };
     let residual = |theta: &[f64], out: &mut [f64]| {
@@ -1277,6 +1646,9 @@ fn fit_candidate(
                 Parameter::free(n, s, typical)
             } else if j < cnames.len() {
                 Parameter::non_negative(n, s, typical)
+            } else if ranges[j].is_some_and(|r| r.0 < 0.0) {
+                // An accepted effect of either sign (a constant load).
+                Parameter::free(n, s, s.abs().max(1.0))
             } else {
                 Parameter::non_negative(n, s, s.abs().max(1e-12))
             }
@@ -1399,49 +1771,4 @@ pub fn whiteness(
         acf.insert(name.clone(), residual::autocorrelation(&segments, lags));
     }
     (fraction, mean_square, acf)
-}
-
-/// The decision rule's view of a model: noise-normalised validation RMSE averaged over the
-/// columns, BIC on the fit window, and the residual's whiteness measured against the noise
-/// floor: its autocovariance at lags 1..=L in units of the noise variance, `r_k s^2 /
-/// sigma^2` (`s^2` the residual's variance, `sigma` the column's noise level), as the
-/// fraction of lags inside the 99 % band of white noise (+-2.576/sqrt(N)) and as its mean
-/// square. Not the normalised `r_k` of the report: once a candidate removes the large
-/// systematic part of a prediction error, what is left is small but its normalised
-/// autocorrelation can be as high (half the size and the same shape has the same r_k); its
-/// coloured part against the noise floor is what a missing effect leaves and a right one
-/// removes.
-pub fn score_of(s: &Scored, noise: &[f64], lags: usize) -> Score {
-    let rms = s.validation.rms();
-    let validation_rmse =
-        rms.iter().zip(noise).map(|((_, e), n)| e / n).sum::<f64>() / rms.len().max(1) as f64;
-    let (_, _, acf) = whiteness(&s.validation, lags);
-    let columns = noise.len().max(1) as f64;
-    let (mut inside, mut coloured, mut white) = (0.0, 0.0, 0.0);
-    for ((name, r), sigma) in s
-        .validation
-        .columns
-        .iter()
-        .zip(&s.validation.residuals)
-        .zip(noise)
-    {
-        let n = r.len().max(1) as f64;
-        let m = r.iter().sum::<f64>() / n;
-        let variance = r.iter().map(|e| (e - m) * (e - m)).sum::<f64>() / n;
-        let scale = variance / (sigma * sigma);
-        let band = residual::band_99(r.len());
-        let tail = &acf[name][1..];
-        let count = tail.len().max(1) as f64;
-        inside += tail.iter().filter(|rk| (*rk * scale).abs() <= band).count() as f64 / count;
-        coloured += tail.iter().map(|rk| (rk * scale).powi(2)).sum::<f64>() / count;
-        white += 1.0 / n;
-    }
-    let n: usize = s.fit.residuals.iter().map(Vec::len).sum();
-    Score {
-        validation_rmse,
-        bic: fit::bic(s.fit_sum_of_squares, n, s.fitted_count),
-        whiteness: inside / columns,
-        mean_square_autocorrelation: coloured / columns,
-        white_mean_square: white / columns,
-    }
 }
