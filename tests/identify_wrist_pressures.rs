@@ -55,14 +55,17 @@ fn identify_with(case: &Case, params: WristParams) -> (Value, String) {
     (value, text)
 }
 
-/// The value of `"name" = value  # unit` in a rig TOML.
-fn toml_value(text: &str, name: &str) -> f64 {
+/// The value of `"name" = value  # unit` in a rig TOML, and whether it is a setting (false:
+/// the line is commented out, the parameter keeps its default).
+fn toml_value(text: &str, name: &str) -> (f64, bool) {
+    let key = format!("\"{name}\"");
     let line = text
         .lines()
-        .find(|l| l.starts_with(&format!("\"{name}\"")))
+        .find(|l| l.trim_start_matches("# ").starts_with(&key))
         .unwrap_or_else(|| panic!("no {name}"));
+    let setting = line.starts_with(&key);
     let cell = line.split('=').nth(1).unwrap();
-    cell.split('#').next().unwrap().trim().parse().unwrap()
+    (cell.split('#').next().unwrap().trim().parse().unwrap(), setting)
 }
 
 /// Every fitted parameter of the baseline and of every candidate has a positive standard
@@ -102,7 +105,8 @@ fn standard_errors_are_reported_and_the_start_pressures_come_from_the_data() {
         ("x.p1_initial", truth.p1[0][0]),
         ("x.p2_initial", truth.p2[0][0]),
     ] {
-        let got = toml_value(&calibrated, name);
+        let (got, setting) = toml_value(&calibrated, name);
+        assert!(setting, "{name} is not among the settings");
         assert!(
             (got - want).abs() < 1500.0,
             "{name}: {got} vs the truth's {want}"
@@ -110,7 +114,10 @@ fn standard_errors_are_reported_and_the_start_pressures_come_from_the_data() {
     }
     // y has no measured pressures: the rig's assumption stays.
     let rig = vibratory_wrist::model::WristParams::default();
-    assert_eq!(toml_value(&calibrated, "y.p1_initial"), rig.y.p1_initial);
+    assert_eq!(
+        toml_value(&calibrated, "y.p1_initial"),
+        (rig.y.p1_initial, false)
+    );
 }
 
 /// A second-order sensor on both axes, with pressures: named as sensor_lag, with the

@@ -35,7 +35,11 @@ enum Task {
     /// of the wrist on the robot arm, and run the demo studies (Fig. 6 and Fig. 7) into `out/`.
     All,
     /// Run every test: cargo test, then the Python tests (fmpy, ...) in `target/venv`.
-    Test,
+    Test {
+        /// Only the Python tests (tests/python), against freshly built FMUs.
+        #[arg(long)]
+        python_only: bool,
+    },
     /// Run the FMUs' C-API walks (every function in every state, tests/fmi2_c_api.rs and
     /// tests/fmi3_c_api.rs) and the call-sequence fuzzer (tests/robustness.rs, fewer
     /// sequences) under valgrind memcheck;
@@ -83,7 +87,7 @@ fn main() -> std::process::ExitCode {
     let cwd = std::env::current_dir().unwrap_or_else(|_| root.clone());
     let result = match Cli::parse().task {
         Task::All => all(&root),
-        Task::Test => test(&root),
+        Task::Test { python_only } => test(&root, python_only),
         Task::Memcheck => memcheck(&root),
         Task::ModelDescriptions => fmu::write_model_descriptions(&root),
         Task::Fmu { config, out } => fmu::build(
@@ -171,14 +175,18 @@ fn identify_friction_rig(root: &Path, wrist: &str) -> Result<(), String> {
     Ok(())
 }
 
-fn test(root: &Path) -> Result<(), String> {
+fn test(root: &Path, python_only: bool) -> Result<(), String> {
     let mut tally = Tally::default();
-    let rust = run_counting(
-        root,
-        "cargo",
-        &["test", "--release", "--workspace"],
-        &mut tally,
-    );
+    let rust = if python_only {
+        Ok(())
+    } else {
+        run_counting(
+            root,
+            "cargo",
+            &["test", "--release", "--workspace", "--no-fail-fast"],
+            &mut tally,
+        )
+    };
     // The Python tests step the FMUs and the SSP package of target/fmu, built by the code
     // the main job builds out/ with, and check their cross-check package target/cross-check.
     let fmu_dir = root.join("target/fmu");
