@@ -65,7 +65,10 @@ fn toml_value(text: &str, name: &str) -> (f64, bool) {
         .unwrap_or_else(|| panic!("no {name}"));
     let setting = line.starts_with(&key);
     let cell = line.split('=').nth(1).unwrap();
-    (cell.split('#').next().unwrap().trim().parse().unwrap(), setting)
+    (
+        cell.split('#').next().unwrap().trim().parse().unwrap(),
+        setting,
+    )
 }
 
 /// Every fitted parameter of the baseline and of every candidate has a positive standard
