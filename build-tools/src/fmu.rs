@@ -81,19 +81,7 @@ pub struct Fmu {
 
 /// Builds both FMUs into `out`, with the rig settings of `config` baked in when given.
 pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<Fmu>, String> {
-    super::run(
-        root,
-        "cargo",
-        &[
-            "build",
-            "--release",
-            "--lib",
-            "-p",
-            "vibratory-wrist",
-            "-p",
-            "build-tools",
-        ],
-    )?;
+    super::cargo_build(root, &["--lib"])?;
     let configuration = match config {
         Some(path) => rig::load(path).map_err(|e| e.to_string())?,
         None => Configuration::default(),

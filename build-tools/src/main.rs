@@ -137,12 +137,21 @@ pub(crate) fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String
     run_with_env(dir, program, args, &[])
 }
 
+/// `cargo build --release` of `target` (`--lib`, `--bin wrist`) with the packages of
+/// `cargo run -p build-tools` selected, so that every build resolves the same features
+/// and shares one build of the library (another selection rebuilds it, about a minute).
+pub(crate) fn cargo_build(root: &Path, target: &[&str]) -> Result<(), String> {
+    let mut args = vec!["build", "--release", "-p", "vibratory-wrist", "-p", "build-tools"];
+    args.extend(target);
+    run(root, "cargo", &args)
+}
+
 fn wrist(root: &Path) -> PathBuf {
     root.join("target/release/wrist")
 }
 
 fn all(root: &Path) -> Result<(), String> {
-    run(root, "cargo", &["build", "--release", "--bin", "wrist"])?;
+    cargo_build(root, &["--bin", "wrist"])?;
     let out = root.join("out");
     let fmus = fmu::build(root, None, &out)?;
     cross_check::write(&fmus, &out.join("cross-check"))?;

@@ -144,7 +144,7 @@ fn calibrated_rig(root: &Path, dir: &Path) -> Result<PathBuf, String> {
         "fig7.toml",
         &rig::to_toml(&Configuration::default(), "The Fig. 7 rig (the defaults)"),
     )?;
-    super::run(root, "cargo", &["build", "--release", "--bin", "wrist"])?;
+    super::cargo_build(root, &["--bin", "wrist"])?;
     let wrist = root.join("target/release/wrist");
     let calibrated = dir.join("calibrated.toml");
     super::run(

@@ -104,10 +104,12 @@ def test_the_parameter_sets_are_the_fig7_rig_and_the_calibrated_rig(ssp, calibra
               for v in wrist.modelVariables if v.causality == "parameter"}
     fig7 = values_of(read_ssv(str(ssp), resource="resources/fig7.ssv"))
     assert fig7 == starts
-    # Calibrated: exactly the `wrist identify --calibrated` TOML, every parameter.
+    # Calibrated: exactly the `wrist identify --calibrated` TOML, which sets the parameters
+    # the calibration changed and leaves every other one at its default.
     calibrated = values_of(read_ssv(str(ssp), resource="resources/calibrated.ssv"))
     toml = tomllib.loads(calibrated_rig.read_text())["parameters"]
-    assert calibrated == toml
+    assert toml and all(fig7[k] != v for k, v in toml.items())
+    assert calibrated == {**fig7, **toml}
     changed = sorted(k for k in fig7 if fig7[k] != calibrated[k])
     print("calibrated differs from Fig. 7 in", changed)
     assert "x.coulomb_friction" in changed
