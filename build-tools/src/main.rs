@@ -141,7 +141,14 @@ pub(crate) fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String
 /// `cargo run -p build-tools` selected, so that every build resolves the same features
 /// and shares one build of the library (another selection rebuilds it, about a minute).
 pub(crate) fn cargo_build(root: &Path, target: &[&str]) -> Result<(), String> {
-    let mut args = vec!["build", "--release", "-p", "vibratory-wrist", "-p", "build-tools"];
+    let mut args = vec![
+        "build",
+        "--release",
+        "-p",
+        "vibratory-wrist",
+        "-p",
+        "build-tools",
+    ];
     args.extend(target);
     run(root, "cargo", &args)
 }
