@@ -63,6 +63,35 @@ fn check_seal(seal: &str) {
         String::from_utf8_lossy(&out.stderr)
     );
     let report = read_report(&report_path);
+    // The printed table: every fitted parameter with its unit, a standard error where the
+    // fit determines it, a value held at its bound 0 printed as such.
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let table: Vec<&str> = stdout
+        .lines()
+        .skip_while(|l| !l.starts_with("fitted parameters"))
+        .skip(2)
+        .take_while(|l| l.starts_with("  "))
+        .collect();
+    assert_eq!(
+        table.len(),
+        report["after"]["parameters"].as_object().unwrap().len(),
+        "{stdout}"
+    );
+    for row in &table {
+        let unit = row.split_whitespace().last().unwrap();
+        assert!(
+            ["N", "s/m", "m/s", "m^2", "N/Pa", "N/m"].contains(&unit) || row.ends_with("N s/m"),
+            "{row}"
+        );
+        assert!(
+            row.contains("+- ") || row.contains(" 0  (at bound)"),
+            "{row}"
+        );
+        assert!(!row.contains("+- -"), "{row}");
+    }
+    for (name, se) in report["after"]["standard_errors"].as_object().unwrap() {
+        assert!(se.as_f64().unwrap() > 0.0, "{seal}: {name}");
+    }
     // Every field docs/formats.md section 3 requires.
     for key in [
         "data",

@@ -222,14 +222,23 @@ fn effects_lines(report: &Report, after_name: &str) -> String {
 /// The fitted parameters of `model` with their standard errors (`identify::fit::
 /// standard_errors`; "-" where the fit does not determine one).
 fn parameter_table(model: &crate::identify::report::ModelSummary) -> String {
-    let mut out = "fitted parameters (value +- standard error):\n".to_string();
+    let mut out = format!(
+        "fitted parameters:\n  {:<36}{:>12}  {:<16}{}\n",
+        "name", "value", "+- std. error", "unit"
+    );
     for (name, value) in &model.parameters {
-        let error = model
-            .standard_errors
-            .get(name)
-            .filter(|e| e.is_finite())
-            .map_or("-".to_string(), |e| format!("{e:.3e}"));
-        out += &format!("  {name:<36}{value:>12.4e} +- {error}\n");
+        let error = model.standard_errors.get(name).filter(|e| e.is_finite());
+        let (value, error) = match error {
+            Some(e) => (format!("{value:.4e}"), format!("+- {e:.2e}")),
+            // Friction-rig values at their bound are exactly 0 (`friction_rig.rs`).
+            None if *value == 0.0 => ("0".to_string(), "(at bound)".to_string()),
+            None => (format!("{value:.4e}"), "(not determined)".to_string()),
+        };
+        let unit = crate::variables::by_name(name)
+            .map(|v| v.unit)
+            .or_else(|| friction_rig::unit_of(name))
+            .unwrap_or("");
+        out += &format!("  {name:<36}{value:>12}  {error:<16}{unit}\n");
     }
     out
 }

@@ -478,6 +478,9 @@ pub struct Fitted {
     pub names: Vec<String>,
     pub params: Vec<f64>,
     pub fit: fit::Fit,
+    /// Standard error of each of `params` from the fit's Jacobian (`fit::standard_errors`;
+    /// NaN where the fit samples do not determine it, e.g. a value held at its bound 0).
+    pub standard_errors: Vec<f64>,
     /// `measured - model` for every sample (used or not).
     pub residual: Vec<f64>,
 }
@@ -523,6 +526,26 @@ fn starts(parameters: &[Parameter], friction_level: f64, from: Option<&[f64]>) -
     starts
 }
 
+/// Whether the fitted value `v` of `p` sits at its bound 0 (within a millionth of its
+/// scale): a one-sided estimate without a standard error.
+fn at_bound(p: &Parameter, v: f64) -> bool {
+    p.non_negative && v <= p.scale * 1e-6
+}
+
+/// The unit of a fitted friction-rig parameter (the baseline's and every effect's).
+pub fn unit_of(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "coulomb_friction" | "stiction_friction" | "constant_load" => "N",
+        "stribeck_rate" => "s/m",
+        "stribeck_velocity" => "m/s",
+        "viscous_friction" => "N s/m",
+        "area_correction" => "m^2",
+        "x.friction_pressure_coefficient" | "x.stiction_pressure_coefficient" => "N/Pa",
+        "coulomb_position_coefficient" | "spring_stiffness" => "N/m",
+        _ => return None,
+    })
+}
+
 /// The baseline extended by `effects`, fitted to the fit samples, from the grid of
 /// [`starts`] and, if given, from `previous` (the parameters of a model with the first
 /// effects of `effects`; the rest start at "absent").
@@ -549,15 +572,34 @@ fn fit_model(effects: &[Effect], samples: &[Sample], mid: f64, previous: Option<
         _ => starts(&parameters, level, previous),
     };
     let fit = fit::multi_start(&residual, fitted.len(), &parameters, &starts);
+    let steps: Vec<f64> = parameters
+        .iter()
+        .zip(&fit.params)
+        .map(|(p, v)| (v.abs() * 1e-4).max(p.scale * 1e-6))
+        .collect();
+    let standard_errors = fit::standard_errors(&residual, fitted.len(), &fit.params, &steps);
+    let standard_errors = parameters
+        .iter()
+        .zip(&fit.params)
+        .zip(standard_errors)
+        .map(|((p, &v), e)| if at_bound(p, v) { f64::NAN } else { e })
+        .collect();
+    // A value at its bound is the bound (what is left is the transformation's rounding).
+    let params: Vec<f64> = parameters
+        .iter()
+        .zip(&fit.params)
+        .map(|(p, &v)| if at_bound(p, v) { 0.0 } else { v })
+        .collect();
     let residual = samples
         .iter()
-        .map(|s| s.friction - predict(effects, &fit.params, s, mid))
+        .map(|s| s.friction - predict(effects, &params, s, mid))
         .collect();
     Fitted {
         effects: effects.to_vec(),
         names: parameters.iter().map(|p| p.name.clone()).collect(),
-        params: fit.params.clone(),
+        params,
         fit,
+        standard_errors,
         residual,
     }
 }
@@ -639,7 +681,13 @@ fn summary(m: &Fitted, samples: &[Sample], lags: usize) -> ModelSummary {
             .cloned()
             .zip(m.params.iter().copied())
             .collect(),
-        standard_errors: Values::new(),
+        standard_errors: m
+            .names
+            .iter()
+            .cloned()
+            .zip(m.standard_errors.iter().copied())
+            .filter(|(_, e)| e.is_finite())
+            .collect(),
         rmse: one(rmse(samples, &m.residual, false)),
         validation_rmse: one(rmse(samples, &m.residual, true)),
         residual_whiteness: one(w.fraction_inside),
@@ -1109,10 +1157,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn parameter_counts_are_the_lengths_of_the_parameter_lists() {
+    fn parameter_counts_are_the_lengths_of_the_parameter_lists_and_each_has_a_unit() {
         assert_eq!(BASELINE_COUNT, baseline_parameters().len());
+        for p in baseline_parameters() {
+            assert!(unit_of(&p.name).is_some(), "{}", p.name);
+        }
         for e in Effect::ALL {
             assert_eq!(e.parameter_count(), e.parameters().len(), "{e:?}");
+            for p in e.parameters() {
+                assert!(unit_of(&p.name).is_some(), "{}", p.name);
+            }
         }
     }
 
