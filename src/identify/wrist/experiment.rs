@@ -152,7 +152,7 @@ pub fn suggest(
 
 /// The noise-free record that rig `params` would give under `inputs` at `times`: the
 /// sensor position of each of `axes`, and the chamber pressures if `pressures`.
-fn simulated_record(
+pub(super) fn simulated_record(
     params: &WristParams,
     times: &[f64],
     inputs: &[Inputs],
