@@ -568,36 +568,29 @@ fn build() -> Vec<Variable> {
         }
     }
     append_effects(&mut push);
-    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
-        for p in later_axis_parameters() {
-            push(
-                format!("{prefix}.{}", p.name),
-                Variability::Fixed,
-                p.unit,
-                p.description,
-                (p.min, p.max),
-                Access::AxisParameter {
-                    axis,
-                    get: p.get,
-                    set: p.set,
-                },
-            );
-        }
-    }
-    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
-        for p in leak_axis_parameters() {
-            push(
-                format!("{prefix}.{}", p.name),
-                Variability::Fixed,
-                p.unit,
-                p.description,
-                (p.min, p.max),
-                Access::AxisParameter {
-                    axis,
-                    get: p.get,
-                    set: p.set,
-                },
-            );
+    // Per-axis groups added later, each after every earlier variable (both axes of one
+    // group before the next) so that no value reference moves.
+    let later: [fn() -> Vec<AxisParameter>; 3] = [
+        later_axis_parameters,
+        leak_axis_parameters,
+        heat_axis_parameters,
+    ];
+    for group in later {
+        for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+            for p in group() {
+                push(
+                    format!("{prefix}.{}", p.name),
+                    Variability::Fixed,
+                    p.unit,
+                    p.description,
+                    (p.min, p.max),
+                    Access::AxisParameter {
+                        axis,
+                        get: p.get,
+                        set: p.set,
+                    },
+                );
+            }
         }
     }
     table
@@ -632,6 +625,26 @@ fn leak_axis_parameters() -> Vec<AxisParameter> {
         0.0,
         1e-8,
         "effect external_leakage, one-chamber form: laminar conductance of chamber 2 alone to the atmosphere (0: sealed)"
+    )]
+}
+
+/// Per-axis parameters of the charging/discharging form of heat transfer, appended after
+/// every earlier variable so that no value reference moves.
+fn heat_axis_parameters() -> Vec<AxisParameter> {
+    vec![
+    axis_parameter!(
+        charging_exponent,
+        "1",
+        0.0,
+        2.0,
+        "effect heat_transfer, charging/discharging form: exponent of the air let in, 1 to k (0: polytropic_exponent or k)"
+    ),
+    axis_parameter!(
+        discharging_exponent,
+        "1",
+        0.0,
+        2.0,
+        "effect heat_transfer, charging/discharging form: exponent of the air let out, 1 to k (0: polytropic_exponent or k)"
     )]
 }
 

@@ -302,19 +302,32 @@ fn tilt_and_spring_are_named_as_a_constant_load_from_two_positions_only() {
 }
 
 /// Records of the generator in forms other than the candidates': a chamber whose air
-/// enters near adiabatically and leaves nearer isothermally (exponents 1.3 and 1.1, per
-/// flow): heat_transfer, and in its polytropic form (one exponent for all flows, between
-/// the two), not the wall conductance, not a valve lag.
+/// enters near adiabatically and leaves nearer isothermally (exponents 1.3 and 1.1, each
+/// flow at its own, the volume work at their mean): heat_transfer, in the form with
+/// exponents of their own for charging and discharging (Richer & Hurmuzlu's, on the net
+/// flow), the charging one the higher on both axes, and the orifice areas not calibrated
+/// outside their uncertainty to stand in for it.
 #[test]
-fn directional_polytropic_exchange_is_named_heat_transfer_in_its_polytropic_form() {
+fn directional_heat_exchange_is_named_heat_transfer_in_its_charging_discharging_form() {
     let case = Case::new(Some(TrueEffect::DirectionalPolytropic), 2, true, 410);
     let report = assert_found(&case);
     let first = &report["effects"][0];
-    assert_eq!(first["form"], "polytropic", "{first}");
-    let n = first["parameters"]["x.polytropic_exponent"]
-        .as_f64()
-        .unwrap();
-    assert!((1.05..1.35).contains(&n), "n = {n}");
+    assert_eq!(first["form"], "charging_discharging", "{first}");
+    for axis in ["x", "y"] {
+        let n = |name: &str| {
+            first["parameters"][format!("{axis}.{name}")]
+                .as_f64()
+                .unwrap()
+        };
+        let (charging, discharging) = (n("charging_exponent"), n("discharging_exponent"));
+        assert!(
+            (1.0..=1.4).contains(&discharging) && charging > discharging + 0.05,
+            "{axis}: charging {charging}, discharging {discharging}"
+        );
+    }
+    for setting in report["settings"].as_array().unwrap() {
+        assert_eq!(setting["outside"], false, "{setting}");
+    }
 }
 
 /// The flow-control orifice set 20 % tighter than declared, nothing else: a setting that
@@ -427,7 +440,11 @@ fn null_two_axis_record_names_none_and_its_calibration_simulates() {
             "{column}"
         );
     }
-    assert_eq!(report["candidates"].as_array().unwrap().len(), 9);
+    // Every form of every effect of the library is fitted in the first round.
+    assert_eq!(
+        report["candidates"].as_array().unwrap().len(),
+        vibratory_wrist::identify::wrist::candidates::LIBRARY.len()
+    );
     for plot in ["autocorrelation", "residual_spectrum"] {
         assert!(dir.join(format!("plots/x.position_{plot}.png")).exists());
     }

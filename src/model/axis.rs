@@ -93,6 +93,9 @@ pub struct AxisModel {
     dead_volume: f64,
     k: f64,
     k_r_ts: f64,
+    /// `n R Ts` of the air let in and of the air let out of a chamber: `k_r_ts` both,
+    /// unless the charging/discharging form of `heat_transfer` gives them their own.
+    flow_r_ts: [f64; 2],
     gas_constant: f64,
     temperature: f64,
     supply_pressure: f64,
@@ -111,6 +114,8 @@ impl AxisModel {
         // Effect `heat_transfer`: a polytropic exponent replaces k in eq. (7), once, here.
         let n = heat_transfer::exponent(p.polytropic_exponent, gas.heat_capacity_ratio);
         let n_r_ts = n * gas.gas_constant * gas.supply_temperature;
+        let flow_r_ts = [p.charging_exponent, p.discharging_exponent]
+            .map(|e| heat_transfer::exponent(e, n) * gas.gas_constant * gas.supply_temperature);
         let effects = AxisEffects::new(p, n_r_ts);
         Self {
             piston: Piston {
@@ -137,6 +142,7 @@ impl AxisModel {
             dead_volume: p.dead_volume - effects.line.map_or(0.0, |line| line.volume),
             k: n,
             k_r_ts: n_r_ts,
+            flow_r_ts,
             gas_constant: gas.gas_constant,
             temperature: gas.supply_temperature,
             supply_pressure,
@@ -337,8 +343,9 @@ impl AxisModel {
             (dy[P1], dy[T1]) = self.wall_rates(y[P1], y[T1], v1, area * velocity, m1);
             (dy[P2], dy[T2]) = self.wall_rates(y[P2], y[T2], v2, -area * velocity, m2);
         } else {
-            dy[P1] = chamber::pressure_rate(self.k, self.k_r_ts, y[P1], v1, area * velocity, m1);
-            dy[P2] = chamber::pressure_rate(self.k, self.k_r_ts, y[P2], v2, -area * velocity, m2);
+            let r_ts = |m: f64| heat_transfer::flow_coefficient(self.flow_r_ts, m);
+            dy[P1] = chamber::pressure_rate(self.k, r_ts(m1), y[P1], v1, area * velocity, m1);
+            dy[P2] = chamber::pressure_rate(self.k, r_ts(m2), y[P2], v2, -area * velocity, m2);
             (dy[T1], dy[T2]) = (0.0, 0.0);
         }
         dy[INTEGRAL] = self

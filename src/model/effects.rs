@@ -32,6 +32,9 @@ pub struct AxisEffects {
     pub stiction_pressure_coefficient: f64,
     /// h A, W/K; 0: no chamber temperature (`heat_transfer.rs`).
     pub wall_heat_conductance: f64,
+    /// Whether the air let in and the air let out have exponents of their own
+    /// (`heat_transfer.rs`, charging/discharging form).
+    pub directional_heat: bool,
     /// Whether every effect of the axis is off: the right-hand side then takes the paper's
     /// own short path (the polytropic exponent, folded into the constants, needs no other).
     pub none: bool,
@@ -58,6 +61,7 @@ impl AxisEffects {
             friction_pressure_coefficient: p.friction_pressure_coefficient,
             stiction_pressure_coefficient: p.stiction_pressure_coefficient,
             wall_heat_conductance: p.wall_heat_conductance,
+            directional_heat: p.charging_exponent != 0.0 || p.discharging_exponent != 0.0,
             none: false,
         };
         effects.none = !effects.leaks
@@ -67,7 +71,8 @@ impl AxisEffects {
             && effects.constant_load == 0.0
             && effects.friction_pressure_coefficient == 0.0
             && effects.stiction_pressure_coefficient == 0.0
-            && effects.wall_heat_conductance == 0.0;
+            && effects.wall_heat_conductance == 0.0
+            && !effects.directional_heat;
         effects
     }
 }

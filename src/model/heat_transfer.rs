@@ -16,8 +16,19 @@
 //!
 //! The parameter `polytropic_exponent` is n; 0 means "not given": the paper's k. Being a
 //! constant, it is folded into the chamber constants once per parameter set, so this form
-//! costs nothing in the right-hand side. The other form, wall heat flow with a chamber
-//! temperature state, is [`wall_rates`].
+//! costs nothing in the right-hand side.
+//!
+//! Charging/discharging form: Richer & Hurmuzlu give the air let in and the air let out
+//! coefficients of their own (filling is fast and near adiabatic, exhausting slower and
+//! nearer isothermal), the volume work keeping n:
+//!
+//! ```text
+//! dP/dt = -n P (dV/dt) / V + n_m R Ts m / V,   n_m = n_c (m > 0) or n_d (m < 0)
+//! ```
+//!
+//! with `charging_exponent` n_c and `discharging_exponent` n_d (0: n), taken on the
+//! chamber's net flow m as in their model ([`flow_coefficient`]). The third form, wall heat
+//! flow with a chamber temperature state, is [`wall_rates`].
 
 /// The exponent of eq. (7): `polytropic_exponent` when given (> 0), else the adiabatic `k`.
 #[inline]
@@ -29,7 +40,19 @@ pub fn exponent(polytropic_exponent: f64, heat_capacity_ratio: f64) -> f64 {
     }
 }
 
-/// The second form of the effect: wall heat flow (`wall_heat_conductance`, W/K). The chamber
+/// `n_m R Ts` of the charging/discharging form for a chamber's net inflow `mass_flow`:
+/// `flow_r_ts[0]` (charging) for an inflow, `flow_r_ts[1]` (discharging) for an outflow.
+/// Continuous in the pressure rate, whose flow term is 0 where the choice changes.
+#[inline]
+pub fn flow_coefficient(flow_r_ts: [f64; 2], mass_flow: f64) -> f64 {
+    if mass_flow > 0.0 {
+        flow_r_ts[0]
+    } else {
+        flow_r_ts[1]
+    }
+}
+
+/// The third form of the effect: wall heat flow (`wall_heat_conductance`, W/K). The chamber
 /// air gets a temperature T of its own (a state), exchanges `h A (Ts - T)` with the walls
 /// (taken at Ts), receives inflow at Ts and loses outflow at T (first law for an open
 /// volume of ideal gas; the net flow decides the direction, an approximation when leaks and

@@ -133,6 +133,12 @@ pub struct AxisParams {
     pub external_leakage_1: f64,
     /// The same for chamber 2. Default 0.
     pub external_leakage_2: f64,
+    /// Effect `heat_transfer`, charging/discharging form: the exponent of the air let into
+    /// a chamber (net inflow), between 1 and k (`heat_transfer.rs`). Default 0: the
+    /// chamber's exponent (`polytropic_exponent`, or k).
+    pub charging_exponent: f64,
+    /// The same for the air let out (net outflow). Default 0.
+    pub discharging_exponent: f64,
 }
 
 impl AxisParams {
@@ -204,6 +210,8 @@ impl AxisParams {
             stiction_pressure_coefficient: 0.0,
             external_leakage_1: 0.0,
             external_leakage_2: 0.0,
+            charging_exponent: 0.0,
+            discharging_exponent: 0.0,
         }
     }
 }
@@ -357,14 +365,22 @@ impl AxisParams {
     /// least ..."). `Err` names the parameter.
     fn check_effects(&self, prefix: &str, k: f64) -> Result<(), String> {
         let n = self.polytropic_exponent;
-        if n != 0.0 && !(1.0..=k).contains(&n) {
-            return Err(format!(
-                "{prefix}.polytropic_exponent ({n}) must be 0 (adiabatic, the paper) or between 1 (isothermal) and heat_capacity_ratio ({k})"
-            ));
+        for (name, n) in [
+            ("polytropic_exponent", n),
+            ("charging_exponent", self.charging_exponent),
+            ("discharging_exponent", self.discharging_exponent),
+        ] {
+            if n != 0.0 && !(1.0..=k).contains(&n) {
+                return Err(format!(
+                    "{prefix}.{name} ({n}) must be 0 (adiabatic, the paper) or between 1 (isothermal) and heat_capacity_ratio ({k})"
+                ));
+            }
         }
-        if self.wall_heat_conductance > 0.0 && n != 0.0 {
+        let directional = self.charging_exponent != 0.0 || self.discharging_exponent != 0.0;
+        if self.wall_heat_conductance > 0.0 && (n != 0.0 || directional) {
             return Err(format!(
-                "{prefix}.wall_heat_conductance and {prefix}.polytropic_exponent are two forms of heat_transfer: give one"
+                "{prefix}.wall_heat_conductance and {prefix}.{} are two forms of heat_transfer: give one",
+                if n != 0.0 { "polytropic_exponent" } else { "charging_exponent" }
             ));
         }
         for (name, tau) in [

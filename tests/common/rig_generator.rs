@@ -18,6 +18,8 @@
 //! | second-order sensor (40 Hz, damping 0.8) | `sensor_lag`: first-order |
 //! | gravity on a 15 degree tilt plus a 300 N/m hose spring | `constant_load`: a constant force |
 //! | Coulomb ~ gauge^0.8 and stiction ~ gauge, per chamber | `pressure_dependent_friction`: Coulomb linear in the gauge sum |
+//! | exponents 1.3 for each flow in, 1.1 for each flow out, their mean for the volume work | `heat_transfer`: one polytropic n, or charging/discharging exponents on the net flow with a free volume-work exponent |
+//! | an orifice (eq. 8) from chamber 1 to the atmosphere | `external_leakage` `chamber_1`: laminar |
 //!
 //! Every case also has the baseline parameters off the paper's defaults (Coulomb +12 %,
 //! stiction -10 %, viscous +25 %), position noise 2 um and pressure noise 500 Pa (seeded),

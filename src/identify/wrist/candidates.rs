@@ -75,7 +75,7 @@ pub struct Free {
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
 /// companions are typical values (the line's and the supply's second parameter), which a
 /// later joint fit may free.
-pub const LIBRARY: [Candidate; 12] = [
+pub const LIBRARY: [Candidate; 13] = [
     Candidate {
         effect: "supply_dynamics",
         form: "refill_orifice",
@@ -159,6 +159,29 @@ pub const LIBRARY: [Candidate; 12] = [
         scale: Scale::Linear,
         fixed: &[],
         free: &[],
+    },
+    Candidate {
+        effect: "heat_transfer",
+        form: "charging_discharging",
+        // Richer & Hurmuzlu's coefficients (`heat_transfer.rs`): the air let out at its own
+        // exponent (the strength, off at k), the air let in and the volume work at theirs.
+        parameter: "discharging_exponent",
+        per_axis: true,
+        range: (1.0, 1.4),
+        scale: Scale::Linear,
+        fixed: &[],
+        free: &[
+            Free {
+                name: "charging_exponent",
+                start: 1.4,
+                range: (1.0, 1.4),
+            },
+            Free {
+                name: "polytropic_exponent",
+                start: 1.4,
+                range: (1.0, 1.4),
+            },
+        ],
     },
     Candidate {
         effect: "tube_dynamics",

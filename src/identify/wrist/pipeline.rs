@@ -80,19 +80,34 @@ pub const CALIBRATED: [&str; 3] = ["coulomb_friction", "stiction_friction", "vis
 /// as an effect (`Identification::settings`).
 pub const DEFAULT_UNCERTAINTY: [(&str, f64); 1] = [("orifice_area", 0.10)];
 
-/// How far beyond its declared uncertainty a setting may be calibrated, in units of the
-/// uncertainty: a uniform prior over three of them, so that a setting that is off is
-/// found and reported rather than left to an effect to stand in for.
+/// How far beyond its declared uncertainty a setting may be calibrated to explain a record
+/// no effect explains better, in units of the uncertainty. The baseline and every
+/// candidate calibrate the settings within their uncertainty (a setting free over a wider
+/// range stands in for the effects that act on the same flows: an orifice area at 0.8
+/// of declared took a line's restriction and most of a leak); when the baseline leaves a
+/// setting at the edge of its uncertainty, the settings are calibrated again within this
+/// many uncertainties, and that model (no effect, settings off) is a rival every effect
+/// must beat significantly (`settings_rival`).
 pub const SETTING_REACH: f64 = 3.0;
 
 /// The settings calibrated on the measured `axes`: the per-axis defaults of
-/// [`DEFAULT_UNCERTAINTY`] and every declared one, by FMU name, with their relative
-/// uncertainties (a declared one replaces the default; 0 takes a default out).
-fn uncertain_settings(declared: &[(String, f64)], axes: &[usize]) -> Vec<(String, f64)> {
+/// [`DEFAULT_UNCERTAINTY`] (with pressures measured) and every declared one, by FMU name,
+/// with their relative uncertainties (a declared one replaces the default; 0 takes a
+/// default out). From the position alone the defaults are left out: there the orifice
+/// area shapes the motion only through the chamber pressures, as every leak, line and
+/// heat exchange does, and calibrated within +-10 % it took a third of an internal leak's
+/// gain on a one-axis record (tests/identify_wrist_data.rs); a declared uncertainty is
+/// calibrated all the same.
+fn uncertain_settings(
+    declared: &[(String, f64)],
+    axes: &[usize],
+    pressures: bool,
+) -> Vec<(String, f64)> {
+    let defaults: &[(&str, f64)] = if pressures { &DEFAULT_UNCERTAINTY } else { &[] };
     let mut out: Vec<(String, f64)> = axes
         .iter()
         .flat_map(|&i| {
-            DEFAULT_UNCERTAINTY
+            defaults
                 .iter()
                 .map(move |(p, u)| (format!("{}.{p}", AXIS_NAMES[i]), *u))
         })
@@ -107,6 +122,20 @@ fn uncertain_settings(declared: &[(String, f64)], axes: &[usize]) -> Vec<(String
         }
     }
     out
+}
+
+/// The bounds of the uncertain `settings` (name, relative uncertainty): `reach` times the
+/// uncertainty either side of the rig's value.
+fn setting_bounds<'s>(
+    rig: &'s WristParams,
+    settings: &'s [(String, f64)],
+    reach: f64,
+) -> impl Iterator<Item = (String, f64, f64)> + 's {
+    settings.iter().map(move |(n, u)| {
+        let v = value_of(rig, n);
+        let r = reach * u;
+        (n.clone(), v * (1.0 - r).max(0.05), v * (1.0 + r))
+    })
 }
 
 /// The calibrated baseline parameters stay within these factors of the rig's values: Fig. 4
@@ -258,6 +287,8 @@ struct Problem<'a> {
     bounds: Vec<(String, f64, f64)>,
     /// Whether every measured axis has its pressures.
     pressures: bool,
+    /// The rig settings calibrated as uncertain, with their declared values.
+    declared: Vec<(String, f64)>,
 }
 
 impl Problem<'_> {
@@ -821,6 +852,7 @@ pub fn identify_records(
         noise: Vec::new(),
         bounds: Vec::new(),
         pressures,
+        declared: Vec::new(),
     };
     let at_rig = problem
         .predict(rig, false)
@@ -911,24 +943,24 @@ pub fn identify_records(
         .iter()
         .flat_map(|&i| CALIBRATED.map(|p| format!("{}.{p}", AXIS_NAMES[i])))
         .collect();
-    let settings = uncertain_settings(&options.uncertainty, &axes);
+    let settings = uncertain_settings(&options.uncertainty, &axes, pressures);
     let names: Vec<String> = friction
         .iter()
         .cloned()
         .chain(settings.iter().map(|s| s.0.clone()))
         .collect();
     let nominal: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+    problem.declared = settings
+        .iter()
+        .map(|(n, _)| (n.clone(), value_of(rig, n)))
+        .collect();
     problem.bounds = friction
         .iter()
         .map(|n| {
             let v = value_of(rig, n);
             (n.clone(), BOUND_LOW * v, BOUND_HIGH * v)
         })
-        .chain(settings.iter().map(|(n, u)| {
-            let v = value_of(rig, n);
-            let reach = SETTING_REACH * u;
-            (n.clone(), v * (1.0 - reach).max(0.05), v * (1.0 + reach))
-        }))
+        .chain(setting_bounds(rig, &settings, 1.0))
         .collect();
     let second = if pressures {
         mean_start(problem.parts.iter().filter_map(|part| {
@@ -948,8 +980,7 @@ pub fn identify_records(
     let (calibrated, values) = problem.calibrate(rig, &names, &[nominal.clone(), second], 12);
     method.push(format!(
         "baseline calibrated on the fit window (friction within {BOUND_LOW}-{BOUND_HIGH} x \
-         the rig values; each setting declared uncertain within {SETTING_REACH} times its \
-         uncertainty): {}",
+         the rig values; each setting declared uncertain within its uncertainty): {}",
         names
             .iter()
             .zip(nominal.iter().zip(&values))
@@ -1033,7 +1064,7 @@ pub fn identify_records(
         ));
     }
     let rule = criteria_for(&options.criteria, pressures).rule;
-    let selection = select(
+    let mut selection = select(
         &problem,
         &axes,
         Current {
@@ -1047,6 +1078,40 @@ pub fn identify_records(
         &rule,
     );
     method.extend(selection.notes.iter().cloned());
+    let settings_at_bound = settings.iter().any(|(n, _)| at_bound.contains(&n));
+    if settings_at_bound {
+        let wide = settings_rival(&mut problem, rig, &names, &values, &settings);
+        if let Some(wide) = wide {
+            let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
+            let (wins, against) = match selection.steps.first() {
+                Some(first) => (
+                    !Evidence::between(&blocks(&first.scored), &blocks(&wide))
+                        .significantly_higher(&rule),
+                    format!("{} ({})", first.candidate.effect, first.candidate.form),
+                ),
+                None => (
+                    Evidence::between(&blocks(&baseline), &blocks(&wide))
+                        .verdict(&rule)
+                        .is_ok(),
+                    "the baseline".to_string(),
+                ),
+            };
+            method.push(format!(
+                "a setting calibrated at the edge of its uncertainty: the settings calibrated \
+                 again within {SETTING_REACH} uncertainties, as a rival without effect: {}",
+                if wins {
+                    format!("it explains the record as well as {against}: no effect named, the settings reported")
+                } else {
+                    format!("{against} validates significantly better")
+                }
+            ));
+            if wins {
+                selection.steps.clear();
+                selection.not_distinguishable.clear();
+                baseline = wide;
+            }
+        }
+    }
     let fitted = selection.first_round;
     let fitted_ranks: Vec<usize> = fitted
         .iter()
@@ -1143,6 +1208,41 @@ pub fn criteria_for(criteria: &Criteria, pressures: bool) -> Criteria {
         out.rule.min_gain = out.rule.min_gain.max(0.30);
     }
     out
+}
+
+/// The calibrated baseline with its uncertain `settings` (name, relative uncertainty) free
+/// within [`SETTING_REACH`] uncertainties instead of one, from the baseline's `values` of
+/// `names`: the explanation "no effect, a setting is off" that an effect must beat.
+fn settings_rival(
+    problem: &mut Problem,
+    rig: &WristParams,
+    names: &[String],
+    values: &[f64],
+    settings: &[(String, f64)],
+) -> Option<Scored> {
+    let narrow = problem.bounds.clone();
+    let wide: Vec<(String, f64, f64)> = setting_bounds(rig, settings, SETTING_REACH).collect();
+    problem.bounds = narrow
+        .iter()
+        .map(|b| wide.iter().find(|w| w.0 == b.0).unwrap_or(b).clone())
+        .collect();
+    let (params, theta) = problem.calibrate(rig, names, &[values.to_vec()], 12);
+    let scored = problem
+        .score(
+            params,
+            names.iter().cloned().zip(theta.iter().copied()).collect(),
+        )
+        .map(|mut scored| {
+            scored.fitted_count = names.len();
+            let scales: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+            scored.standard_errors =
+                problem.standard_errors(rig, names, &theta, &scales, &|t: &[f64]| {
+                    problem.bounded(names, t)
+                });
+            scored
+        });
+    problem.bounds = narrow;
+    scored
 }
 
 /// Most effects one record is asked to carry: beyond three the fits of a 4 s record have
@@ -1612,37 +1712,77 @@ fn fit_candidate(
     // every axis): on a position-only line record the joint fit from the companion's
     // start alone stopped with the time constant at its floor and the line's error above
     // the baseline's.
-    let at = |v: f64, combo: &[f64]| -> WristParams {
+    //
+    // The grid runs from the current model and from the current model with the uncertain
+    // settings back at their declared values: a setting the calibration moved to stand in
+    // for the effect (an orifice area at 0.81 of declared on a record whose chambers
+    // exchange heat) leaves the effect nothing to gain from the current model alone.
+    let declared_values: Vec<f64> = names
+        .iter()
+        .zip(values)
+        .map(|(n, &v)| {
+            problem
+                .declared
+                .iter()
+                .find(|d| d.0 == *n)
+                .map_or(v, |d| d.1)
+        })
+        .collect();
+    let declared_base = with_values(calibrated, names, &declared_values);
+    let bases: Vec<(&WristParams, &[f64])> = if declared_values.as_slice() == values {
+        vec![(calibrated, values)]
+    } else {
+        vec![(calibrated, values), (&declared_base, &declared_values)]
+    };
+    let at = |v: f64, combo: &[f64], base: &WristParams| -> WristParams {
         let per_axis: Vec<f64> = combo
             .iter()
             .flat_map(|&u| std::iter::repeat_n(u, prefixes.len()))
             .collect();
         with_values(
-            &with_fixed(c, calibrated, &cnames, v),
+            &with_fixed(c, base, &cnames, v),
             &companion_names,
             &per_axis,
         )
     };
-    let (best, best_combo) = companion_grid(c.free)
+    let mut points = Vec::new();
+    for combo in companion_grid(c.free) {
+        for b in 0..bases.len() {
+            points.extend(grid.iter().map(|&v| (v, combo.clone(), b)));
+        }
+    }
+    let (best, best_combo, base) = points
         .into_iter()
-        .flat_map(|combo| grid.iter().map(move |&v| (v, combo.clone())))
-        .map(|(v, combo)| {
-            let ss = problem.sum_of_squares(&at(v, &combo));
-            (v, combo, ss)
+        .map(|(v, combo, b)| {
+            let ss = problem.sum_of_squares(&at(v, &combo, bases[b].0));
+            (v, combo, b, ss)
         })
-        .min_by(|a, b| a.2.total_cmp(&b.2))
-        .map(|(v, combo, _)| (v, combo))?;
-    let start_params = at(best, &best_combo);
+        .min_by(|a, b| a.3.total_cmp(&b.3))
+        .map(|(v, combo, b, _)| (v, combo, b))?;
+    let (base_params, base_values) = bases[base];
+    let start_params = at(best, &best_combo, base_params);
+    // A strength or companion at the upper end of its range (the polytropic exponent at
+    // k, "off") starts a little inside it: the forward difference there lands beyond the
+    // range, where the clamped residual does not change, and Levenberg-Marquardt would
+    // never move it.
+    let below_top = |v: f64, (lo, hi): (f64, f64)| {
+        if hi.is_finite() {
+            v.min(hi - 0.05 * (hi - lo))
+        } else {
+            v
+        }
+    };
     let mut all_names: Vec<String> = cnames.clone();
     all_names.extend(companions.iter().map(|c| c.0.clone()));
     all_names.extend(names.iter().cloned());
-    let mut start = vec![best; cnames.len()];
+    let mut start = vec![below_top(best, (lo, hi)); cnames.len()];
     start.extend(
         best_combo
             .iter()
-            .flat_map(|&u| std::iter::repeat_n(u, prefixes.len())),
+            .zip(c.free)
+            .flat_map(|(&u, f)| std::iter::repeat_n(below_top(u, f.range), prefixes.len())),
     );
-    start.extend_from_slice(values);
+    start.extend_from_slice(base_values);
     // The candidate's strength and its free companions stay in their plausible ranges (a
     // line volume beyond the dead volume has no meaning, and the model would not run; a
     // line time constant near the solver's floor makes it crawl).
@@ -1763,7 +1903,11 @@ fn companion_grid(free: &[Free]) -> Vec<Vec<f64>> {
         let (lo, hi) = f.range;
         let mut values = vec![f.start];
         if lo > 0.0 && hi.is_finite() {
-            values.extend([lo, (lo * hi).sqrt(), hi]);
+            for v in [lo, (lo * hi).sqrt(), hi] {
+                if !values.contains(&v) {
+                    values.push(v);
+                }
+            }
         }
         combos = combos
             .iter()
