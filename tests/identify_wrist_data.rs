@@ -256,6 +256,16 @@ fn ramped_valve_from_position_only_is_not_named_sensor_lag() {
     );
 }
 
+/// `case` run twice as long (8 s): from one position alone a 4 s record has seven
+/// validation blocks of 60 samples, too few for the blocked rule (a leak lower in 6 of 7
+/// blocks, 42 % lower in all, is not significant at p < 0.01: t = -1.2, one block far off
+/// where the observer's pressures were).
+fn eight_seconds(mut case: Case) -> Case {
+    case.duration = 2.0 * case.duration + 0.002;
+    case.name = format!("{}-8s", case.name);
+    case
+}
+
 /// A turbulent leak through an orifice across the piston (the candidate is laminar), one
 /// axis, position only: the pressures are the model's own estimate (`shooting.rs`), so the
 /// leak shows only through the motion. Named, with the x validation error at least 30 %
@@ -266,8 +276,12 @@ fn ramped_valve_from_position_only_is_not_named_sensor_lag() {
 /// kg/(s Pa).
 #[test]
 fn orifice_leak_is_named_as_internal_leakage_from_one_position_only_with_the_leak_conductance() {
-    let case = Case::new(Some(TrueEffect::OrificeInternalLeak), 1, false, 101);
-    let report = assert_found(&case);
+    let report = assert_found(&eight_seconds(Case::new(
+        Some(TrueEffect::OrificeInternalLeak),
+        1,
+        false,
+        101,
+    )));
     let leak = report["after"]["parameters"]["x.internal_leakage"]
         .as_f64()
         .unwrap();
@@ -278,12 +292,12 @@ fn orifice_leak_is_named_as_internal_leakage_from_one_position_only_with_the_lea
 /// laminar), one axis, position only: named, x validation error at least 30 % lower.
 #[test]
 fn orifice_leak_to_atmosphere_is_named_as_external_leakage_from_one_position_only() {
-    assert_found(&Case::new(
+    assert_found(&eight_seconds(Case::new(
         Some(TrueEffect::OrificeExternalLeak),
         1,
         false,
         102,
-    ));
+    )));
 }
 
 /// A line of four volumes and four resistances (the candidate is one lumped line, its
@@ -293,7 +307,12 @@ fn orifice_leak_to_atmosphere_is_named_as_external_leakage_from_one_position_onl
 /// the line's fit was worse than the baseline's and the record was named internal_leakage.
 #[test]
 fn segmented_line_is_named_as_tube_dynamics_from_one_position_only() {
-    assert_found(&Case::new(Some(TrueEffect::SegmentedLine), 1, false, 104));
+    assert_found(&eight_seconds(Case::new(
+        Some(TrueEffect::SegmentedLine),
+        1,
+        false,
+        104,
+    )));
 }
 
 #[test]

@@ -254,7 +254,21 @@ pub const LIBRARY: [Candidate; 13] = [
     },
 ];
 
+/// Forms tried only where the chamber pressures are measured. The charging/discharging
+/// form has three exponents per axis that act on the chamber pressures alone; from the
+/// position, which sees the pressures only through the motion they drive, it fitted the
+/// shape of every other chamber effect (a leak across the piston 77 % lower against the
+/// leak's own 83 %, a line 49 % against 81 %, tests/identify_wrist_data.rs), so no chamber
+/// effect could be told apart from it there.
+pub const NEEDS_PRESSURES: [&str; 1] = ["charging_discharging"];
+
 impl Candidate {
+    /// Whether this candidate is tried on a record with (`pressures`) or without measured
+    /// chamber pressures ([`NEEDS_PRESSURES`]).
+    pub fn tried(&self, pressures: bool) -> bool {
+        pressures || !NEEDS_PRESSURES.contains(&self.form)
+    }
+
     /// `params` with this candidate at `value` (and its fixed companions), through the
     /// variable table, on every axis.
     pub fn apply(&self, params: &WristParams, value: f64) -> WristParams {

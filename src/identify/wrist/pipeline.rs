@@ -1319,7 +1319,7 @@ fn residual_scores(
     LIBRARY
         .par_iter()
         .map(|c| {
-            if skip.contains(&c.effect) {
+            if skip.contains(&c.effect) || !c.tried(problem.pressures) {
                 return 0.0;
             }
             let cnames = candidate_names(c, axes);
@@ -1375,6 +1375,7 @@ fn select(
             )
         };
         let mut chosen: Vec<usize> = (0..LIBRARY.len())
+            .filter(|&i| LIBRARY[i].tried(problem.pressures))
             .filter(|&i| !current.effects.contains(&LIBRARY[i].effect))
             .collect();
         if !steps.is_empty() {
