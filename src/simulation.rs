@@ -217,6 +217,14 @@ impl Simulation {
         self.rhs_evaluations
     }
 
+    /// Leaves the axes marked `true` out of the event solver's integration, their states
+    /// held, where the axes are independent (no `supply_dynamics`; coupled they are
+    /// integrated together all the same). For a caller that reads one axis only, such as
+    /// an identification fitting one axis's parameters: half the work on two axes.
+    pub fn skip_axes(&mut self, skipped: [bool; AXES]) {
+        self.event.skip_axes(skipped);
+    }
+
     /// The event solver's integrator (event and Zeno-guard counts).
     pub fn event_integrator(&self) -> &EventIntegrator {
         &self.event

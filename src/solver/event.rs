@@ -422,6 +422,9 @@ pub struct EventIntegrator {
     rtol: f64,
     integration: Option<Integration>,
     reported: Option<Report>,
+    /// Axes left out of a split integration (`Simulation::skip_axes`).
+    #[serde(default)]
+    skipped: [bool; AXES],
 }
 
 impl Default for EventIntegrator {
@@ -437,7 +440,13 @@ impl EventIntegrator {
             rtol: crate::solver::DEFAULT_TOLERANCE,
             integration: None,
             reported: None,
+            skipped: [false; AXES],
         }
+    }
+
+    /// Leaves the axes marked `true` out of a split integration: their states are held.
+    pub fn skip_axes(&mut self, skipped: [bool; AXES]) {
+        self.skipped = skipped;
     }
 
     /// The sum of `f` over the integrations.
@@ -505,6 +514,9 @@ impl EventIntegrator {
             }
             Integration::Split(cores) => {
                 for (i, core) in cores.iter_mut().enumerate() {
+                    if self.skipped[i] {
+                        continue;
+                    }
                     let model = AxisOf { wrist, i };
                     core.advance_to(&model, inputs, rtol, t_end);
                     let y = (&mut state.y[i * AXIS_STATES..(i + 1) * AXIS_STATES])

@@ -37,6 +37,7 @@
 //! second start for the candidate fits, and the check that a named effect is the only one
 //! the position supports.
 
+pub mod axis_cache;
 pub mod candidates;
 pub mod equation_error;
 pub mod estimate;

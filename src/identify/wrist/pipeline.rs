@@ -31,10 +31,11 @@
 
 use rayon::prelude::*;
 
+use super::axis_cache::AxisCache;
 use super::candidates::{Candidate, Free, Scale, LIBRARY};
 use super::equation_error::{piston_forces, AxisSignals, Settings as EquationSettings};
 use super::records::Part;
-use super::shooting::{predict, Prediction, Settings};
+use super::shooting::{predict, Observed, Prediction, Settings};
 use crate::identify::fit::{self, least_squares_with, Parameter};
 use crate::identify::report::{self, Criteria, Score, Values};
 use crate::identify::residual;
@@ -206,6 +207,10 @@ pub fn noise_level(values: &[f64]) -> f64 {
 struct Problem<'a> {
     /// The records fitted together, each with its windows (`records.rs`).
     parts: Vec<Part<'a>>,
+    /// Each record's observations, prepared once (`shooting.rs`).
+    observed: Vec<Observed>,
+    /// Recent one-axis fit-window predictions (`axis_cache.rs`).
+    cache: AxisCache,
     options: &'a Options,
     noise: Vec<f64>,
     n_fit: usize,
@@ -257,24 +262,42 @@ impl Problem<'_> {
     }
 
     /// The joined prediction of every record on its fit window (`validation` false) or its
-    /// validation window, each record with its own settings.
+    /// validation window, each record with its own settings. On the fit window, with the
+    /// axes independent (no shared supply volume), each axis's prediction comes from the
+    /// cache of recent ones where its parameters were tried already.
     fn predict(&self, params: &WristParams, validation: bool) -> Option<Prediction> {
         let parts: Option<Vec<(Prediction, usize)>> = self
             .parts
             .iter()
-            .map(|part| {
+            .zip(&self.observed)
+            .enumerate()
+            .map(|(k, (part, observed))| {
                 let window = if validation {
                     part.validation.clone()
                 } else {
                     part.fit.clone()
                 };
-                let p = predict(
-                    part.record,
-                    &part.params(params),
-                    crate::solver::SolverSettings::default(),
-                    &self.options.shooting,
-                    window,
-                )?;
+                let own = part.params(params);
+                let run = |only: Option<usize>| {
+                    observed.predict(
+                        part.record,
+                        &own,
+                        crate::solver::SolverSettings::default(),
+                        &self.options.shooting,
+                        window.clone(),
+                        only,
+                    )
+                };
+                let p = if validation || own.supply_volume > 0.0 {
+                    run(None)?
+                } else {
+                    let per_axis: Option<Vec<Prediction>> = observed
+                        .axes()
+                        .into_iter()
+                        .map(|i| self.cache.get_or(k, i, &own, || run(Some(i))))
+                        .collect();
+                    super::axis_cache::merge(per_axis?)?
+                };
                 Some((p, part.offset))
             })
             .collect();
@@ -735,8 +758,14 @@ pub fn identify_records(
     let parts = parts(records, &rigs, options, pressures)?;
     let all: Vec<&Record> = records.iter().map(|r| r.0).collect();
     let times = super::records::joined_times(&all);
+    let observed = parts
+        .iter()
+        .map(|p| Observed::new(p.record, &p.params(rig), &options.shooting))
+        .collect();
     let mut problem = Problem {
         parts,
+        observed,
+        cache: AxisCache::default(),
         options,
         n_fit: 0,
         noise: Vec::new(),

@@ -92,6 +92,7 @@ impl PredictionError {
     }
 }
 
+#[derive(Clone)]
 struct Axis {
     index: usize,
     signals: AxisSignals,
@@ -105,6 +106,8 @@ struct Axis {
     /// where it has none; empty with measured pressures.
     lines: Vec<[f64; 2]>,
     valves: ValveTrack,
+    /// What `valves` were reconstructed for.
+    control: Control,
 }
 
 /// The short predictions of a multiple-shooting run, per measured column.
@@ -181,6 +184,131 @@ fn axis_signals(record: &Record, i: usize) -> Option<(AxisSignals, bool)> {
     Some((signals, false))
 }
 
+/// What multiple shooting needs from a record before any parameter is tried: every
+/// measured axis's signals, their local quadratic fits (the restart states) and the valve
+/// reconstruction, and the input table. Built once per record: a fit evaluates hundreds of
+/// parameter sets on the same record, and this part was a third of each evaluation
+/// (smoothing 15 %, valves 9 %). The valve reconstruction depends on the controller, the
+/// carrier and the valve delays: a parameter set that changes them (a user who declares a
+/// delay uncertain) gets its own reconstruction.
+pub struct Observed {
+    axes: Vec<Axis>,
+    inputs: crate::simulation::InputTable,
+}
+
+impl Observed {
+    /// The observations of `record` with the valves reconstructed for `params`.
+    pub fn new(record: &Record, params: &WristParams, s: &Settings) -> Self {
+        let times = &record.times;
+        let h = s.half_window;
+        let axes = (0..2)
+            .filter_map(|i| {
+                let (signals, pressures) = axis_signals(record, i)?;
+                let valves = reconstruct(
+                    times,
+                    &signals.reference,
+                    &signals.position,
+                    params.axis(i),
+                    s.comparator_grid,
+                );
+                Some(Axis {
+                    index: i,
+                    pressures,
+                    x: local_quadratic(times, &signals.position, h),
+                    p1: local_quadratic(times, &signals.p1, h),
+                    p2: local_quadratic(times, &signals.p2, h),
+                    lines: Vec::new(),
+                    control: Control::of(params.axis(i)),
+                    signals,
+                    valves,
+                })
+            })
+            .collect();
+        Self {
+            axes,
+            inputs: record.input_table(),
+        }
+    }
+
+    /// The measured axes' indices.
+    pub fn axes(&self) -> Vec<usize> {
+        self.axes.iter().map(|a| a.index).collect()
+    }
+
+    /// [`predict`] on these observations; `only`: score the axis of that index alone (the
+    /// other is not integrated where the axes are independent, see
+    /// [`Simulation::skip_axes`]), on the restart grid of all measured axes.
+    pub fn predict(
+        &self,
+        record: &Record,
+        params: &WristParams,
+        solver: SolverSettings,
+        s: &Settings,
+        window: std::ops::Range<usize>,
+        only: Option<usize>,
+    ) -> Option<Prediction> {
+        let horizon = s.horizon_for(self.axes.iter().all(|a| a.pressures));
+        let chosen = self
+            .axes
+            .iter()
+            .filter(|a| only.is_none_or(|i| a.index == i));
+        let needs_own = |a: &Axis| !a.pressures || a.control != Control::of(params.axis(a.index));
+        let mut axes: Vec<std::borrow::Cow<Axis>> = chosen
+            .map(|a| {
+                if needs_own(a) {
+                    let mut own = a.clone();
+                    if own.control != Control::of(params.axis(a.index)) {
+                        own.valves = reconstruct(
+                            &record.times,
+                            &own.signals.reference,
+                            &own.signals.position,
+                            params.axis(a.index),
+                            s.comparator_grid,
+                        );
+                        own.control = Control::of(params.axis(a.index));
+                    }
+                    std::borrow::Cow::Owned(own)
+                } else {
+                    std::borrow::Cow::Borrowed(a)
+                }
+            })
+            .collect();
+        let skipped: [bool; crate::model::wrist::AXES] =
+            std::array::from_fn(|i| !axes.iter().any(|a| a.index == i));
+        predict_axes(
+            record,
+            &self.inputs,
+            params,
+            solver,
+            s,
+            window,
+            horizon,
+            &mut axes,
+            skipped,
+        )
+    }
+}
+
+/// What the valve reconstruction of an axis depends on: the PI controller, the carrier and
+/// the valve delays.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Control([f64; 8]);
+
+impl Control {
+    fn of(a: &crate::model::AxisParams) -> Self {
+        Self([
+            a.kp,
+            a.ki,
+            a.tau_i,
+            a.sensor_gain,
+            a.carrier_amplitude,
+            a.carrier_frequency,
+            a.valve_delay_on,
+            a.valve_delay_off,
+        ])
+    }
+}
+
 /// Multiple shooting over the samples `window` of `record`: restarts every `horizon`
 /// samples from the measured state and predicts until the next restart. Axes with
 /// pressures restart from them; on a position-only axis x and v restart from the smoothed
@@ -188,7 +316,8 @@ fn axis_signals(record: &Record, i: usize) -> Option<(AxisSignals, bool)> {
 /// previous prediction, from the rig's initial pressures at the first: the model is the
 /// observer of what the rig does not measure. The predictions run from the record's start
 /// (on the window's restart grid), only the window's samples are scored. `None` when no
-/// axis has its position or the window is shorter than one horizon.
+/// axis has its position or the window is shorter than one horizon. A fit that predicts
+/// the same record many times builds its [`Observed`] once.
 pub fn predict(
     record: &Record,
     params: &WristParams,
@@ -196,42 +325,35 @@ pub fn predict(
     s: &Settings,
     window: std::ops::Range<usize>,
 ) -> Option<Prediction> {
+    Observed::new(record, params, s).predict(record, params, solver, s, window, None)
+}
+
+/// [`predict`] of the measured `axes` (the others, `skipped`, not integrated), restarting
+/// every `horizon` samples.
+#[allow(clippy::too_many_arguments)]
+fn predict_axes(
+    record: &Record,
+    inputs: &crate::simulation::InputTable,
+    params: &WristParams,
+    solver: SolverSettings,
+    s: &Settings,
+    window: std::ops::Range<usize>,
+    horizon: usize,
+    axes: &mut [std::borrow::Cow<Axis>],
+    skipped: [bool; crate::model::wrist::AXES],
+) -> Option<Prediction> {
     let times = &record.times;
     let h = s.half_window;
-    let axes: Vec<Axis> = (0..2)
-        .filter_map(|i| {
-            let (signals, pressures) = axis_signals(record, i)?;
-            let valves = reconstruct(
-                times,
-                &signals.reference,
-                &signals.position,
-                params.axis(i),
-                s.comparator_grid,
-            );
-            Some(Axis {
-                index: i,
-                pressures,
-                x: local_quadratic(times, &signals.position, h),
-                p1: local_quadratic(times, &signals.p1, h),
-                p2: local_quadratic(times, &signals.p2, h),
-                lines: Vec::new(),
-                signals,
-                valves,
-            })
-        })
-        .collect();
     let first = window.start.max(h);
     let last = window.end.min(times.len().saturating_sub(h));
-    let horizon = s.horizon_for(axes.iter().all(|a| a.pressures));
     if axes.is_empty() || last < first + horizon + 1 {
         return None;
     }
-    let mut axes = axes;
     if axes.iter().any(|a| !a.pressures) {
-        observe_pressures(record, params, solver, &mut axes, h, last);
+        observe_pressures(record, params, solver, axes, h, last, skipped);
     }
     let mut columns = Vec::new();
-    for axis in &axes {
+    for axis in axes.iter() {
         let prefix = crate::variables::AXIS_NAMES[axis.index];
         columns.push(format!("{prefix}.position"));
         if axis.pressures {
@@ -246,7 +368,7 @@ pub fn predict(
         samples: Vec::new(),
         segment_starts: Vec::new(),
     };
-    let inputs = record.input_table();
+    let axes: &[std::borrow::Cow<Axis>] = axes;
     let mut carried: Option<Vec<f64>> = None;
     // The predictions run from the record's start, so that the states no rig measures
     // (the supply pressure, the chamber temperatures) reach the window carried over from
@@ -260,11 +382,12 @@ pub fn predict(
         let t0 = times[start];
         let begin = |offsets: &[f64]| {
             let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
+            sim.skip_axes(skipped);
             if let Some(y) = &carried {
                 sim.state.y.copy_from_slice(y);
             } else {
                 let ts = params.gas.supply_temperature;
-                for axis in &axes {
+                for axis in axes {
                     let o = axis.index * AXIS_STATES;
                     (sim.state.y[o + T1], sim.state.y[o + T2]) = (ts, ts);
                 }
@@ -275,8 +398,8 @@ pub fn predict(
             sim
         };
         let offsets = velocity_offsets(
-            &axes,
-            &inputs,
+            axes,
+            inputs,
             times,
             start,
             s.velocity_correction.min(horizon),
@@ -291,7 +414,7 @@ pub fn predict(
             .take(start + horizon + 1)
             .skip(start + 1)
         {
-            sim.advance_to(t, &inputs);
+            sim.advance_to(t, inputs);
             if k < first {
                 continue;
             }
@@ -302,7 +425,7 @@ pub fn predict(
             let o = sim.outputs(&inputs.at(t));
             out.samples.push(k);
             let mut c = 0;
-            for axis in &axes {
+            for axis in axes {
                 let a = o.axes[axis.index];
                 let mut push = |predicted: f64, measured: f64| {
                     out.predicted[c].push(predicted);
@@ -338,7 +461,7 @@ pub fn predict(
 /// the validation error of every position-only record tried (null record 13.2 -> 12.2 um,
 /// tests/identify_wrist_data.rs survey).
 fn velocity_offsets(
-    axes: &[Axis],
+    axes: &[std::borrow::Cow<Axis>],
     inputs: &crate::simulation::InputTable,
     times: &[f64],
     start: usize,
@@ -394,14 +517,16 @@ fn observe_pressures(
     record: &Record,
     params: &WristParams,
     solver: SolverSettings,
-    axes: &mut [Axis],
+    axes: &mut [std::borrow::Cow<Axis>],
     from: usize,
     to: usize,
+    skipped: [bool; crate::model::wrist::AXES],
 ) {
     let times = &record.times;
     let inputs = record.input_table();
     let t0 = times[from];
     let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
+    sim.skip_axes(skipped);
     let mut estimates = vec![(Vec::new(), Vec::new(), Vec::new()); axes.len()];
     for (k, &t) in times.iter().enumerate().take(to).skip(from) {
         let at = inputs.at(t);
@@ -422,6 +547,7 @@ fn observe_pressures(
         if axis.pressures {
             continue;
         }
+        let axis = axis.to_mut();
         axis.lines = vec![[f64::NAN; 2]; times.len()];
         for (j, k) in (from..to).enumerate() {
             axis.p1[k].value = p1[j];
