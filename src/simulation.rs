@@ -44,7 +44,9 @@ pub struct InputTable {
     /// The sample interval when the samples are evenly spaced (a logger's fixed rate, to
     /// 1e-9 of it): the row of a time is then computed, not searched for. An identification
     /// asks for the inputs at every solver step, and the search was a sixth of its time.
-    uniform_step: Option<f64>,
+    /// Kept as its reciprocal: a product where a quotient was (the step's stages ask for
+    /// the inputs seven times).
+    inverse_step: Option<f64>,
 }
 
 impl InputTable {
@@ -54,23 +56,24 @@ impl InputTable {
         assert_eq!(times.len(), values.len(), "one input row per time");
         assert!(!times.is_empty(), "an input table needs a row");
         let kinks = kinks(&times, &values);
-        let uniform_step = uniform_step(&times);
+        let inverse_step = uniform_step(&times).map(|h| 1.0 / h);
         Self {
             times,
             values,
             kinks,
-            uniform_step,
+            inverse_step,
         }
     }
 
     /// The number of samples at or before `t`.
     fn rows_up_to(&self, t: f64) -> usize {
         let n = self.times.len();
-        if let Some(step) = self.uniform_step {
-            let guess = ((t - self.times[0]) / step).floor();
-            if guess.is_finite() && guess >= 0.0 && guess < (n - 1) as f64 {
+        if let Some(inverse) = self.inverse_step {
+            let guess = (t - self.times[0]) * inverse;
+            // (NaN fails both comparisons.)
+            if guess >= 0.0 && guess < (n - 1) as f64 {
                 // Rounding can put the guess one row off either way; the rows around it
-                // decide.
+                // decide. (Truncation is the floor of a non-negative number.)
                 let mut i = guess as usize + 1;
                 while i > 0 && self.times[i - 1] > t {
                     i -= 1;
@@ -399,7 +402,7 @@ mod tests {
         let times: Vec<f64> = (0..400).map(|k| 0.1 + k as f64 * 0.003).collect();
         let values: Vec<Inputs> = (0..400).map(|k| inputs((k as f64 * 0.7).sin())).collect();
         let table = InputTable::new(times.clone(), values.clone());
-        assert!(table.uniform_step.is_some());
+        assert!(table.inverse_step.is_some());
         for k in 0..4000 {
             let t = 0.05 + k as f64 * 0.000_31;
             let i = times.partition_point(|&ti| ti <= t);
@@ -411,6 +414,6 @@ mod tests {
         // Uneven samples are searched.
         let mut uneven = times;
         uneven[7] += 0.001;
-        assert!(InputTable::new(uneven, values).uniform_step.is_none());
+        assert!(InputTable::new(uneven, values).inverse_step.is_none());
     }
 }
