@@ -103,21 +103,39 @@ mod tests {
     use crate::model::{AxisInput, Inputs};
     use crate::solver::SolverSettings;
 
-    /// One second of both axes stepping to 1 mm and -0.5 mm, sampled at 3 ms.
+    /// One second of the Fig. 7 rig with both axes holding 1 mm and -0.5 mm, sampled at
+    /// 3 ms: the sensor positions, and the chamber pressures if `pressures`.
     fn record(pressures: bool) -> crate::io::data::Record {
-        let times: Vec<f64> = (0..=333).map(|k| k as f64 * 3e-3).collect();
-        let inputs: Vec<Inputs> = times
-            .iter()
-            .map(|_| Inputs {
-                axes: [1e-3, -0.5e-3].map(|reference| AxisInput {
-                    reference,
-                    load: 0.0,
-                }),
-            })
-            .collect();
-        let rig = WristParams::default();
-        super::super::experiment::simulated_record(&rig, &times, &inputs, &[0, 1], pressures)
-            .expect("simulates")
+        let inputs = Inputs {
+            axes: [1e-3, -0.5e-3].map(|reference| AxisInput {
+                reference,
+                load: 0.0,
+            }),
+        };
+        let trajectory = crate::simulation::simulate(
+            WristParams::default(),
+            SolverSettings::default(),
+            &inputs,
+            1.0,
+            3e-3,
+        );
+        let mut measured = Vec::new();
+        for (i, prefix) in crate::variables::AXIS_NAMES.iter().enumerate() {
+            measured.push((
+                format!("{prefix}.position"),
+                trajectory.signal(i, |o| o.sensor_position),
+            ));
+            if pressures {
+                measured.push((format!("{prefix}.p1"), trajectory.signal(i, |o| o.p1)));
+                measured.push((format!("{prefix}.p2"), trajectory.signal(i, |o| o.p2)));
+            }
+        }
+        crate::io::data::Record {
+            inputs: vec![inputs; trajectory.times.len()],
+            times: trajectory.times,
+            measured,
+            notices: Vec::new(),
+        }
     }
 
     /// The fact the cache rests on: each axis predicted alone gives the numbers of both
