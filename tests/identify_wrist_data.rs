@@ -315,9 +315,34 @@ fn segmented_line_is_named_as_tube_dynamics_from_one_position_only() {
     )));
 }
 
+/// A tilt and a hose spring, both axes, position only. The one-chamber leak out of the
+/// chamber the load pushes against lowers the validation error as much as the load does
+/// (91 % against 93 %, also on 8 s). From the motion alone a force on the piston and a
+/// pressure lost from one chamber look the same: the PI controller shifts the duty for
+/// both. So no effect is named, the two are reported as rivals, and the experiment that
+/// tells them apart is suggested. With the pressures measured, the load is named
+/// (`tilt_and_spring_are_named_as_a_constant_load_with_pressures_on_two_axes`).
 #[test]
-fn tilt_and_spring_are_named_as_a_constant_load_from_two_positions_only() {
-    assert_found(&Case::new(Some(TrueEffect::TiltAndSpring), 2, false, 503));
+fn tilt_and_spring_from_two_positions_only_are_a_load_not_told_apart_from_a_one_chamber_leak() {
+    let (report, _, _) = assert_none(&Case::new(Some(TrueEffect::TiltAndSpring), 2, false, 503));
+    let open = &report["confidence"]["not_distinguishable"];
+    assert_eq!(open[0], "constant_load", "{open}");
+    assert!(
+        open.as_array()
+            .unwrap()
+            .contains(&serde_json::json!("external_leakage")),
+        "{open}"
+    );
+    let suggestion = &report["suggested_experiment"];
+    assert_eq!(
+        suggestion["between"],
+        serde_json::json!(["constant_load", "external_leakage"]),
+        "{suggestion}"
+    );
+    assert!(
+        suggestion["separation"].as_f64().unwrap() > suggestion["separation_now"].as_f64().unwrap(),
+        "{suggestion}"
+    );
 }
 
 /// Records of the generator in forms other than the candidates': a chamber whose air
