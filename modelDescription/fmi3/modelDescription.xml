@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{ac449cc6-3c3d-5b6e-83a0-73d9766d36f0}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{7549947c-c191-566b-9d60-29ce0f1a5958}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -167,6 +167,10 @@
     <Float64 name="x.external_leakage_2" valueReference="97" description="effect external_leakage, one-chamber form: laminar conductance of chamber 2 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact" unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
     <Float64 name="y.external_leakage_1" valueReference="98" description="effect external_leakage, one-chamber form: laminar conductance of chamber 1 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact" unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
     <Float64 name="y.external_leakage_2" valueReference="99" description="effect external_leakage, one-chamber form: laminar conductance of chamber 2 alone to the atmosphere (0: sealed)" causality="parameter" variability="fixed" initial="exact" unit="kg/(s.Pa)" min="0" max="1e-8" start="0"/>
+    <Float64 name="x.charging_exponent" valueReference="100" description="effect heat_transfer, charging/discharging form: exponent of the air let in, 1 to k (0: polytropic_exponent or k)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
+    <Float64 name="x.discharging_exponent" valueReference="101" description="effect heat_transfer, charging/discharging form: exponent of the air let out, 1 to k (0: polytropic_exponent or k)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
+    <Float64 name="y.charging_exponent" valueReference="102" description="effect heat_transfer, charging/discharging form: exponent of the air let in, 1 to k (0: polytropic_exponent or k)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
+    <Float64 name="y.discharging_exponent" valueReference="103" description="effect heat_transfer, charging/discharging form: exponent of the air let out, 1 to k (0: polytropic_exponent or k)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4"/>
