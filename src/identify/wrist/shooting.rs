@@ -107,7 +107,7 @@ struct Axis {
     lines: Vec<[f64; 2]>,
     valves: ValveTrack,
     /// What `valves` were reconstructed for.
-    control: Control,
+    control: Option<Control>,
 }
 
 /// The short predictions of a multiple-shooting run, per measured column.
@@ -204,24 +204,19 @@ impl Observed {
         let axes = (0..2)
             .filter_map(|i| {
                 let (signals, pressures) = axis_signals(record, i)?;
-                let valves = reconstruct(
-                    times,
-                    &signals.reference,
-                    &signals.position,
-                    params.axis(i),
-                    s.comparator_grid,
-                );
-                Some(Axis {
+                let mut axis = Axis {
                     index: i,
                     pressures,
                     x: local_quadratic(times, &signals.position, h),
                     p1: local_quadratic(times, &signals.p1, h),
                     p2: local_quadratic(times, &signals.p2, h),
                     lines: Vec::new(),
-                    control: Control::of(params.axis(i)),
+                    control: None,
                     signals,
-                    valves,
-                })
+                    valves: ValveTrack::default(),
+                };
+                axis.reconstruct_valves(times, params, s.comparator_grid);
+                Some(axis)
             })
             .collect();
         Self {
@@ -252,25 +247,19 @@ impl Observed {
             .axes
             .iter()
             .filter(|a| only.is_none_or(|i| a.index == i));
-        let needs_own = |a: &Axis| !a.pressures || a.control != Control::of(params.axis(a.index));
+        // A position-only axis gets its own copy (the observer writes its pressures), and so
+        // does one whose valves were reconstructed for another controller.
         let mut axes: Vec<std::borrow::Cow<Axis>> = chosen
             .map(|a| {
-                if needs_own(a) {
-                    let mut own = a.clone();
-                    if own.control != Control::of(params.axis(a.index)) {
-                        own.valves = reconstruct(
-                            &record.times,
-                            &own.signals.reference,
-                            &own.signals.position,
-                            params.axis(a.index),
-                            s.comparator_grid,
-                        );
-                        own.control = Control::of(params.axis(a.index));
-                    }
-                    std::borrow::Cow::Owned(own)
-                } else {
-                    std::borrow::Cow::Borrowed(a)
+                let same_valves = a.control == Some(Control::of(params.axis(a.index)));
+                if a.pressures && same_valves {
+                    return std::borrow::Cow::Borrowed(a);
                 }
+                let mut own = a.clone();
+                if !same_valves {
+                    own.reconstruct_valves(&record.times, params, s.comparator_grid);
+                }
+                std::borrow::Cow::Owned(own)
             })
             .collect();
         let skipped: [bool; crate::model::wrist::AXES] =
@@ -286,6 +275,22 @@ impl Observed {
             &mut axes,
             skipped,
         )
+    }
+}
+
+impl Axis {
+    /// The valve states of this axis reconstructed for the controller, carrier and valve
+    /// delays of `params`.
+    fn reconstruct_valves(&mut self, times: &[f64], params: &WristParams, grid: f64) {
+        let a = params.axis(self.index);
+        self.valves = reconstruct(
+            times,
+            &self.signals.reference,
+            &self.signals.position,
+            a,
+            grid,
+        );
+        self.control = Some(Control::of(a));
     }
 }
 
@@ -350,7 +355,7 @@ fn predict_axes(
         return None;
     }
     if axes.iter().any(|a| !a.pressures) {
-        observe_pressures(record, params, solver, axes, h, last, skipped);
+        observe_pressures(record, inputs, params, solver, axes, h, last, skipped);
     }
     let mut columns = Vec::new();
     for axis in axes.iter() {
@@ -513,8 +518,10 @@ fn velocity_offsets(
 /// the volume changes of the measured motion (eq. 7 driven by measurement, a stable
 /// system that forgets its start within a few chamber time constants). The estimates at
 /// every sample replace the missing pressure columns for the restarts.
+#[allow(clippy::too_many_arguments)]
 fn observe_pressures(
     record: &Record,
+    inputs: &crate::simulation::InputTable,
     params: &WristParams,
     solver: SolverSettings,
     axes: &mut [std::borrow::Cow<Axis>],
@@ -523,7 +530,6 @@ fn observe_pressures(
     skipped: [bool; crate::model::wrist::AXES],
 ) {
     let times = &record.times;
-    let inputs = record.input_table();
     let t0 = times[from];
     let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
     sim.skip_axes(skipped);
@@ -531,7 +537,7 @@ fn observe_pressures(
     for (k, &t) in times.iter().enumerate().take(to).skip(from) {
         let at = inputs.at(t);
         if k > from {
-            sim.advance_to(t, &inputs);
+            sim.advance_to(t, inputs);
         }
         for (axis, e) in axes.iter().zip(estimates.iter_mut()) {
             if !axis.pressures {
