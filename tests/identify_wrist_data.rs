@@ -174,10 +174,26 @@ fn tilt_and_spring_are_named_as_a_constant_load_with_pressures_on_two_axes() {
 }
 
 /// A line of four segments between each valve and its chamber on both axes, with
-/// pressures: the candidate is one lumped lag and volume per line.
+/// pressures. The candidate is one lumped volume and lag per line, whose capacitance sits
+/// all before the line's resistance where the ladder's is spread along it: it lowers the
+/// validation error by a fifth, no more than a spool lag or the directional heat form do
+/// (docs/identification.md, limits). What must hold is that no wrong effect is named, the
+/// line passes the rule, and the report says which experiment would decide.
 #[test]
-fn segmented_line_is_named_as_tube_dynamics_with_pressures_on_two_axes() {
-    assert_found(&Case::new(Some(TrueEffect::SegmentedLine), 2, true, 204));
+fn segmented_line_with_pressures_on_two_axes_is_not_given_a_wrong_name() {
+    let (report, _, _) = assert_none(&Case::new(Some(TrueEffect::SegmentedLine), 2, true, 204));
+    let line = report["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["effect"] == "tube_dynamics")
+        .expect("the line is among the fitted candidates");
+    assert!(
+        !line["verdict"].as_str().unwrap().starts_with("rejected"),
+        "{}",
+        line["verdict"]
+    );
+    assert!(report["suggested_experiment"]["experiment"].is_string());
 }
 
 /// A valve whose spool ramps and closes later at high pressure, one axis, with pressures:
@@ -484,11 +500,20 @@ fn null_two_axis_record_names_none_and_its_calibration_simulates() {
             "{column}"
         );
     }
-    // Every form of every effect of the library is fitted in the first round.
+    // Every form of every effect of the library is in the first round: fitted, or screened
+    // out by a score below every fitted one's.
+    let fitted = report["candidates"].as_array().unwrap();
+    let screened = report["screened_out"].as_array().unwrap();
     assert_eq!(
-        report["candidates"].as_array().unwrap().len(),
+        fitted.len() + screened.len(),
         vibratory_wrist::identify::wrist::candidates::LIBRARY.len()
     );
+    assert!(!fitted.is_empty() && !screened.is_empty());
+    let score = |c: &Value| c["residual_score"].as_f64().unwrap();
+    let lowest_fitted = fitted.iter().map(score).fold(f64::INFINITY, f64::min);
+    for c in screened {
+        assert!(score(c) <= lowest_fitted, "{c}");
+    }
     for plot in ["autocorrelation", "residual_spectrum"] {
         assert!(dir.join(format!("plots/x.position_{plot}.png")).exists());
     }

@@ -155,20 +155,24 @@ pub fn least_squares<R>(residual: &R, n_residuals: usize, parameters: &[Paramete
 where
     R: Fn(&[f64], &mut [f64]),
 {
-    least_squares_with(residual, n_residuals, parameters, 1e-7, 40)
+    least_squares_with(residual, n_residuals, parameters, 1e-7, 40, None)
 }
 
-/// [`least_squares`] with a chosen forward-difference `step` (scaled coordinates) and
-/// `patience` (the evaluation budget is `patience * (parameters + 1)`). A residual that
-/// comes from a simulation with discrete events (PWM switches, stick/slip) is piecewise
-/// smooth on a fine scale: a step of a per cent of each parameter's magnitude sees its
-/// trend instead of its steps.
+/// [`least_squares`] with a chosen forward-difference `step` (scaled coordinates),
+/// `patience` (the evaluation budget is `patience * (parameters + 1)`) and `tolerance`
+/// (`None`: the crate's, a few machine epsilons). A residual that comes from a simulation
+/// with discrete events (PWM switches, stick/slip) is piecewise smooth on a fine scale: a
+/// step of a per cent of each parameter's magnitude sees its trend instead of its steps,
+/// and a relative reduction of the sum of squares (`ftol`) or a relative parameter change
+/// (`xtol`) below `tolerance` ends the fit, where the crate's default would spend the whole
+/// budget on digits the simulation does not have.
 pub fn least_squares_with<R>(
     residual: &R,
     n_residuals: usize,
     parameters: &[Parameter],
     step: f64,
     patience: usize,
+    tolerance: Option<f64>,
 ) -> Fit
 where
     R: Fn(&[f64], &mut [f64]),
@@ -184,9 +188,11 @@ where
         z: z0,
         step,
     };
-    let (problem, report) = LevenbergMarquardt::new()
-        .with_patience(patience)
-        .minimize(problem);
+    let mut lm = LevenbergMarquardt::new().with_patience(patience);
+    if let Some(tolerance) = tolerance {
+        lm = lm.with_ftol(tolerance).with_xtol(tolerance);
+    }
+    let (problem, report) = lm.minimize(problem);
     let params = problem.physical(&problem.z);
     let sum_of_squares = problem
         .evaluate(&problem.z)

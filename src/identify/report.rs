@@ -99,6 +99,17 @@ pub struct Candidate {
     pub evidence: Option<Evidence>,
 }
 
+/// A candidate of the first round that the score test ranked below the ones fitted: its
+/// effect and form, the share of the baseline residual it explains (linearised) and its
+/// rank.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ScreenedOut {
+    pub effect: String,
+    pub form: String,
+    pub residual_score: f64,
+    pub rank: usize,
+}
+
 /// A rig setting declared with an uncertainty and calibrated: a setting that is off is
 /// reported here, not as an effect.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -235,6 +246,9 @@ pub struct Report {
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub residual_spectrum: BTreeMap<String, Vec<SpectralLine>>,
     pub candidates: Vec<Candidate>,
+    /// Candidates the first round's score test did not fit (wrist records).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub screened_out: Vec<ScreenedOut>,
     pub criteria: Criteria,
     /// The first effect of `effects`, or `null` when none earns its place.
     pub effect: Option<String>,

@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 
 use super::pipeline::{rmse, whiteness, Identification, Scored};
 use crate::identify::report::{
-    Candidate, Confidence, DataSource, EffectStep, ModelSummary, Report, Setting, SpectralLine,
-    Values, Window,
+    Candidate, Confidence, DataSource, EffectStep, ModelSummary, Report, ScreenedOut, Setting,
+    SpectralLine, Values, Window,
 };
 use crate::identify::residual;
 use crate::io::{FileError, Location};
@@ -111,6 +111,16 @@ impl Identification {
             residual_correlations: correlations(self),
             residual_spectrum: spectrum(self),
             candidates,
+            screened_out: self
+                .screened_out
+                .iter()
+                .map(|&(c, residual_score, rank)| ScreenedOut {
+                    effect: c.effect.to_string(),
+                    form: c.form.to_string(),
+                    residual_score,
+                    rank,
+                })
+                .collect(),
             criteria: super::pipeline::criteria_for(
                 &crate::identify::report::Criteria {
                     whiteness_lags: lags,

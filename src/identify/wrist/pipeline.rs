@@ -50,6 +50,13 @@ use crate::variables::{self, AXIS_NAMES};
 pub struct Options {
     /// Share of the record (in time, from its start) used for fitting; the rest validates.
     pub fit_fraction: f64,
+    /// Longest fit window of one record, s (after the observer's warm-up): a longer record
+    /// gives its extra length to the validation window. The fit's cost grows with its
+    /// window, every prediction of every fit; the decision's evidence grows with the
+    /// validation window, whose prediction is made once per model scored. So a record
+    /// recorded longer costs little more and gives a firmer verdict, where fitting 70 % of
+    /// it made a 16 s record cost 4.5 times a 4 s one.
+    pub max_fit_seconds: f64,
     pub shooting: Settings,
     pub criteria: Criteria,
     /// Relative uncertainties of rig settings declared in the rig TOML, by FMU name
@@ -61,6 +68,7 @@ impl Default for Options {
     fn default() -> Self {
         Self {
             fit_fraction: 0.7,
+            max_fit_seconds: 3.0,
             shooting: Settings::default(),
             criteria: Criteria::default(),
             uncertainty: Vec::new(),
@@ -170,6 +178,13 @@ const STEP: f64 = 0.02;
 /// effect had put it. Position only: 3, as the prediction there also runs the pressure
 /// observer over the whole record (`shooting.rs`), several times the cost.
 const PATIENCE: usize = 6;
+
+/// Relative change of the sum of squares, and of the parameters, that ends a fit: the
+/// residuals are noise-normalised, so their sum of squares is about their count (thousands)
+/// and 1e-4 of it is below one unit of chi-square, far under what the decision rule can
+/// tell apart; the parameters' standard errors are per cents. The crate's default (a few
+/// machine epsilons) spent every fit's whole budget.
+const TOLERANCE: f64 = 1e-4;
 const PATIENCE_POSITION_ONLY: usize = 3;
 
 /// One scored model: its parameters and predictions on both windows.
@@ -221,8 +236,11 @@ pub struct Identification {
     pub windows: Vec<[[f64; 2]; 2]>,
     pub pressures: bool,
     pub baseline: Scored,
-    /// The first round of the selection: every candidate fitted on the baseline.
+    /// The first round of the selection: the candidates fitted on the baseline.
     pub candidates: Vec<FittedCandidate>,
+    /// The first round's candidates the score test left unfitted: each with its score and
+    /// rank.
+    pub screened_out: Vec<(Candidate, f64, usize)>,
     /// The effects accepted, in order; the last one's model is the one recommended.
     pub steps: Vec<Step>,
     /// The settings calibrated as uncertain: FMU name, declared value, relative
@@ -482,7 +500,14 @@ impl Problem<'_> {
                         }
                     })
                     .collect();
-                least_squares_with(&residual, self.n_fit, &parameters, STEP, patience)
+                least_squares_with(
+                    &residual,
+                    self.n_fit,
+                    &parameters,
+                    STEP,
+                    patience,
+                    Some(TOLERANCE),
+                )
             })
             .collect();
         let best = fits
@@ -553,7 +578,8 @@ fn equation_error_start(
 
 /// Each record's part of the identification (`records.rs`): its settings beyond the first
 /// record's (none of them a parameter the identification fits), its fit window (its first
-/// `fit_fraction`, less the first [`OBSERVER_WARM_UP`]) and validation window (the rest),
+/// `fit_fraction`, at most [`Options::max_fit_seconds`], less the first [`OBSERVER_WARM_UP`])
+/// and validation window (the rest),
 /// each long enough for one prediction. `rigs`: the records' settings with their initial
 /// pressures.
 fn parts<'a>(
@@ -576,7 +602,11 @@ fn parts<'a>(
         }
         let times = &record.times;
         let (t0, t1) = (times[0], times[times.len() - 1]);
-        let split = index_at(times, t0 + options.fit_fraction * (t1 - t0));
+        let split = index_at(
+            times,
+            (t0 + options.fit_fraction * (t1 - t0))
+                .min(t0 + OBSERVER_WARM_UP + options.max_fit_seconds),
+        );
         let warm_up = index_at(times, t0 + OBSERVER_WARM_UP).min(split);
         let part = Part {
             record,
@@ -913,7 +943,8 @@ pub fn identify_records(
     if records.len() > 1 {
         method.push(format!(
             "{} records identified together (records.rs): shared model parameters, each \
-             record with its own settings ({}), fit on its first {:.0} %, validated on the rest",
+             record with its own settings ({}), fit on its first {:.0} % (at most {} s after \
+             the warm-up), validated on the rest",
             records.len(),
             problem
                 .parts
@@ -934,7 +965,8 @@ pub fn identify_records(
                 ))
                 .collect::<Vec<_>>()
                 .join("; "),
-            100.0 * options.fit_fraction
+            100.0 * options.fit_fraction,
+            options.max_fit_seconds
         ));
     }
 
@@ -1113,15 +1145,7 @@ pub fn identify_records(
         }
     }
     let fitted = selection.first_round;
-    let fitted_ranks: Vec<usize> = fitted
-        .iter()
-        .map(|f| {
-            ranks[LIBRARY
-                .iter()
-                .position(|c| c.effect == f.candidate.effect && c.form == f.candidate.form)
-                .expect("from the library")]
-        })
-        .collect();
+
     let first = selection.steps.first().map(|s| s.candidate);
     let accepted = first.and_then(|c| {
         fitted
@@ -1147,6 +1171,18 @@ pub fn identify_records(
         )
         .collect();
     let not_distinguishable = selection.not_distinguishable;
+    let rank_of = |c: &Candidate| {
+        ranks[LIBRARY
+            .iter()
+            .position(|l| l.effect == c.effect && l.form == c.form)
+            .expect("from the library")]
+    };
+    let screened_out = selection
+        .screened_out
+        .iter()
+        .map(|&(c, score)| (c, score, rank_of(&c)))
+        .collect();
+    let fitted_ranks: Vec<usize> = fitted.iter().map(|f| rank_of(&f.candidate)).collect();
     let suggested_experiment = suggestion(&problem, &fitted, &not_distinguishable);
     method.push(format!(
         "decision: forward selection, each step the candidate with the lowest validation error \
@@ -1178,6 +1214,7 @@ pub fn identify_records(
         pressures,
         baseline,
         candidates: fitted,
+        screened_out,
         steps: selection.steps,
         suggested_experiment,
         settings: settings
@@ -1263,6 +1300,8 @@ struct Current {
 struct Selection {
     steps: Vec<Step>,
     first_round: Vec<FittedCandidate>,
+    /// The candidates the first round's score test left unfitted, with their scores.
+    screened_out: Vec<(Candidate, f64)>,
     /// The best candidate of a round and the rivals of other effects it was not
     /// significantly better than, when that stopped the selection in its first round.
     not_distinguishable: Vec<&'static str>,
@@ -1331,10 +1370,15 @@ fn residual_scores(
         .collect()
 }
 
-/// Candidates fitted in each round after the first: the best of the score test at the
-/// current model. The first round fits every candidate (the report lists them all against
-/// the baseline); a later round asks what the current model still lacks, and the score
-/// test ranks that for one simulation per candidate where a fit costs hundreds.
+/// Candidates fitted in the first round: the best of the score test at the calibrated
+/// baseline. The score test costs one simulation per candidate where a fit costs hundreds;
+/// on the generator's records of tests/identify_wrist_data.rs the effect that was named
+/// ranked first and every candidate that came near it within the first six of thirteen.
+/// The others are reported as screened out, with their scores.
+const FIRST_SCREENED: usize = 6;
+
+/// Candidates fitted in each round after the first: a later round asks what the current
+/// model still lacks, and only the effects it does not have yet compete.
 const SCREENED: usize = 3;
 
 /// Forward selection over the library: each round fits every candidate whose effect the
@@ -1360,6 +1404,7 @@ fn select(
     let mut first_round = Vec::new();
     let mut not_distinguishable = Vec::new();
     let mut notes = Vec::new();
+    let mut screened_out = Vec::new();
     while steps.len() < MAX_EFFECTS {
         let reference = blocks(&current.scored);
         let round_scores = if steps.is_empty() {
@@ -1378,22 +1423,32 @@ fn select(
             .filter(|&i| LIBRARY[i].tried(problem.pressures))
             .filter(|&i| !current.effects.contains(&LIBRARY[i].effect))
             .collect();
-        if !steps.is_empty() {
-            chosen.sort_by(|&a, &b| round_scores[b].total_cmp(&round_scores[a]));
-            chosen.truncate(SCREENED);
-            notes.push(format!(
-                "step {}: screened by the score test at the current model: {}",
-                steps.len() + 1,
-                chosen
-                    .iter()
-                    .map(|&i| format!(
-                        "{} ({}) {:.3}",
-                        LIBRARY[i].effect, LIBRARY[i].form, round_scores[i]
-                    ))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ));
+        chosen.sort_by(|&a, &b| round_scores[b].total_cmp(&round_scores[a]));
+        let kept = if steps.is_empty() {
+            FIRST_SCREENED
+        } else {
+            SCREENED
+        };
+        if steps.is_empty() {
+            screened_out = chosen
+                .iter()
+                .skip(kept)
+                .map(|&i| (LIBRARY[i], round_scores[i]))
+                .collect();
         }
+        chosen.truncate(kept);
+        notes.push(format!(
+            "step {}: screened by the score test at the current model, fitted: {}",
+            steps.len() + 1,
+            chosen
+                .iter()
+                .map(|&i| format!(
+                    "{} ({}) {:.3}",
+                    LIBRARY[i].effect, LIBRARY[i].form, round_scores[i]
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
         let fitted: Vec<FittedCandidate> = chosen
             .par_iter()
             .map(|&i| (&LIBRARY[i], round_scores[i]))
@@ -1510,6 +1565,7 @@ fn select(
     Selection {
         steps,
         first_round,
+        screened_out,
         not_distinguishable,
         notes,
     }
@@ -1857,7 +1913,14 @@ fn fit_candidate(
             };
             (
                 k,
-                least_squares_with(&residual, problem.n_fit, &parameters, STEP, patience),
+                least_squares_with(
+                    &residual,
+                    problem.n_fit,
+                    &parameters,
+                    STEP,
+                    patience,
+                    Some(TOLERANCE),
+                ),
             )
         })
         .min_by(|a, b| a.1.sum_of_squares.total_cmp(&b.1.sum_of_squares))
@@ -1895,31 +1958,27 @@ fn fit_candidate(
     Some((scored, note))
 }
 
-/// The companion values the grid of a candidate tries, one entry per combination of its
-/// free companions (in order): each companion's start and, over a bounded positive range,
-/// its ends and their geometric middle.
+/// The companion values the grid of a candidate tries, one entry per combination (in the
+/// order of its free companions): every companion at its start, then each companion alone
+/// at the ends of a bounded positive range and their geometric middle, the others at their
+/// starts. One at a time, not every combination: the three exponents of
+/// `charging_discharging` would make nine combinations of seven strengths each, more
+/// simulations than the fit that follows; Levenberg-Marquardt moves them together.
 fn companion_grid(free: &[Free]) -> Vec<Vec<f64>> {
-    let mut combos = vec![Vec::new()];
-    for f in free {
+    let starts: Vec<f64> = free.iter().map(|f| f.start).collect();
+    let mut combos = vec![starts.clone()];
+    for (i, f) in free.iter().enumerate() {
         let (lo, hi) = f.range;
-        let mut values = vec![f.start];
-        if lo > 0.0 && hi.is_finite() {
-            for v in [lo, (lo * hi).sqrt(), hi] {
-                if !values.contains(&v) {
-                    values.push(v);
-                }
+        if !(lo > 0.0 && hi.is_finite()) {
+            continue;
+        }
+        for v in [lo, (lo * hi).sqrt(), hi] {
+            if v != f.start {
+                let mut next = starts.clone();
+                next[i] = v;
+                combos.push(next);
             }
         }
-        combos = combos
-            .iter()
-            .flat_map(|combo| {
-                values.iter().map(move |&v| {
-                    let mut next = combo.clone();
-                    next.push(v);
-                    next
-                })
-            })
-            .collect();
     }
     combos
 }
