@@ -551,22 +551,7 @@ fn build() -> Vec<Variable> {
             Access::Parameter { get, set },
         );
     }
-    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
-        for p in axis_parameters() {
-            push(
-                format!("{prefix}.{}", p.name),
-                Variability::Fixed,
-                p.unit,
-                p.description,
-                (p.min, p.max),
-                Access::AxisParameter {
-                    axis,
-                    get: p.get,
-                    set: p.set,
-                },
-            );
-        }
-    }
+    push_axis_group(&mut push, axis_parameters);
     append_effects(&mut push);
     // Per-axis groups added later, each after every earlier variable (both axes of one
     // group before the next) so that no value reference moves.
@@ -576,22 +561,7 @@ fn build() -> Vec<Variable> {
         heat_axis_parameters,
     ];
     for group in later {
-        for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
-            for p in group() {
-                push(
-                    format!("{prefix}.{}", p.name),
-                    Variability::Fixed,
-                    p.unit,
-                    p.description,
-                    (p.min, p.max),
-                    Access::AxisParameter {
-                        axis,
-                        get: p.get,
-                        set: p.set,
-                    },
-                );
-            }
-        }
+        push_axis_group(&mut push, group);
     }
     table
 }
@@ -773,6 +743,29 @@ fn effect_axis_outputs() -> Vec<AxisSignal> {
 
 /// Appends the variables of the optional effects: outputs, wrist-wide parameters, per-axis
 /// parameters.
+/// Pushes the parameters of `group` for each axis in turn (`x.` then `y.`).
+fn push_axis_group(
+    push: &mut impl FnMut(String, Variability, &'static str, &'static str, (f64, f64), Access),
+    group: fn() -> Vec<AxisParameter>,
+) {
+    for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
+        for p in group() {
+            push(
+                format!("{prefix}.{}", p.name),
+                Variability::Fixed,
+                p.unit,
+                p.description,
+                (p.min, p.max),
+                Access::AxisParameter {
+                    axis,
+                    get: p.get,
+                    set: p.set,
+                },
+            );
+        }
+    }
+}
+
 fn append_effects(
     push: &mut impl FnMut(String, Variability, &'static str, &'static str, (f64, f64), Access),
 ) {

@@ -112,30 +112,15 @@ mod tests {
                 load: 0.0,
             }),
         };
-        let trajectory = crate::simulation::simulate(
-            WristParams::default(),
-            SolverSettings::default(),
-            &inputs,
-            1.0,
-            3e-3,
-        );
-        let mut measured = Vec::new();
-        for (i, prefix) in crate::variables::AXIS_NAMES.iter().enumerate() {
-            measured.push((
-                format!("{prefix}.position"),
-                trajectory.signal(i, |o| o.sensor_position),
-            ));
-            if pressures {
-                measured.push((format!("{prefix}.p1"), trajectory.signal(i, |o| o.p1)));
-                measured.push((format!("{prefix}.p2"), trajectory.signal(i, |o| o.p2)));
-            }
-        }
-        crate::io::data::Record {
-            inputs: vec![inputs; trajectory.times.len()],
-            times: trajectory.times,
-            measured,
-            notices: Vec::new(),
-        }
+        let times: Vec<f64> = (0..=333).map(|k| k as f64 * 3e-3).collect();
+        super::super::experiment::simulated_record(
+            &WristParams::default(),
+            &times,
+            &vec![inputs; times.len()],
+            &[0, 1],
+            pressures,
+        )
+        .expect("the Fig. 7 rig simulates")
     }
 
     /// The fact the cache rests on: each axis predicted alone gives the numbers of both

@@ -46,13 +46,7 @@ pub fn suggest(
     position_noise: f64,
     pressures: bool,
 ) -> Option<Suggestion> {
-    let axes: Vec<usize> = (0..2)
-        .filter(|&i| {
-            record
-                .column(&format!("{}.position", AXIS_NAMES[i]))
-                .is_some()
-        })
-        .collect();
+    let (axes, _) = super::pipeline::measured_axes(record);
     let keep = |_: &mut WristParams| {};
     let same = |_: &mut Inputs| {};
     let alternatives = [

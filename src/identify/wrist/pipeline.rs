@@ -525,7 +525,7 @@ fn index_at(times: &[f64], t: f64) -> usize {
 }
 
 /// The axes of `record` with a measured position, and whether all have pressures.
-fn measured_axes(record: &Record) -> (Vec<usize>, bool) {
+pub(super) fn measured_axes(record: &Record) -> (Vec<usize>, bool) {
     let axes: Vec<usize> = (0..2)
         .filter(|&i| {
             record
