@@ -19,9 +19,10 @@ use crate::identify::report::{Criteria, Report};
 
 /// Identify the effect the model lacks from measured data, with evidence.
 ///
-/// Fits the baseline model, analyses its residual, fits each candidate effect, scores all on
-/// data the fits never saw and accepts the best only when it clearly earns its place
-/// (`"effect": null` otherwise). Writes a JSON report and prints a before/after table.
+/// Fits the baseline model, ranks the candidate effects by how much of its residual each
+/// explains, fits the best-ranked, scores them on data the fits never saw and adds the best
+/// only when it clearly earns its place, effect after effect (`"effect": null` when none
+/// does). Writes a JSON report and prints a before/after table.
 #[derive(Debug, clap::Args)]
 #[command(group(clap::ArgGroup::new("kind").required(true).args(["data", "friction_rig"])))]
 pub struct Args {
