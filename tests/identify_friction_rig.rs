@@ -400,12 +400,7 @@ fn friction_growing_with_pressure_and_an_area_offset_are_both_traced() {
         fig4(v, 2.0 + 2.5 * bar.powf(0.6), 1.0 + 0.8 * bar.powf(0.6)) + 1e-5 * p
     });
     let report = identify_synthetic(&dir, &files);
-    let names: Vec<&str> = report["effects"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| e["effect"].as_str().unwrap())
-        .collect();
+    let names = common::effect_names(&report);
     let mut sorted = names.clone();
     sorted.sort();
     assert_eq!(

@@ -441,12 +441,7 @@ fn a_seal_leak_and_a_tilt_together_are_both_named() {
     case.second = Some(TrueEffect::TiltAndSpring);
     case.name = "leak-and-tilt-xy-pressures".into();
     let (report, _, _) = identify(&case);
-    let names: Vec<&str> = report["effects"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|e| e["effect"].as_str().unwrap())
-        .collect();
+    let names = common::effect_names(&report);
     assert!(
         names.contains(&"internal_leakage") && names.contains(&"constant_load"),
         "{names:?}: {}",

@@ -20,6 +20,16 @@ pub fn scratch(kind: &str, name: &str) -> PathBuf {
     dir
 }
 
+/// The names of the effects a report's `effects` list holds, in order.
+pub fn effect_names(report: &serde_json::Value) -> Vec<&str> {
+    report["effects"]
+        .as_array()
+        .expect("an effects list")
+        .iter()
+        .map(|e| e["effect"].as_str().expect("an effect name"))
+        .collect()
+}
+
 /// Runs the built `wrist` command with `args`.
 pub fn wrist(args: &[&std::ffi::OsStr]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_wrist"))
