@@ -38,6 +38,7 @@
 //! the position supports.
 
 pub mod axis_cache;
+pub mod candidate_fit;
 pub mod candidates;
 pub mod equation_error;
 pub mod estimate;

@@ -32,7 +32,7 @@
 use rayon::prelude::*;
 
 use super::axis_cache::AxisCache;
-use super::candidates::{Candidate, Free, Scale, LIBRARY};
+use super::candidates::{Candidate, Scale, LIBRARY};
 use super::equation_error::{piston_forces, AxisSignals, Settings as EquationSettings};
 use super::records::Part;
 use super::shooting::{predict, Observed, Prediction, Settings};
@@ -170,22 +170,22 @@ const BOUND_HIGH: f64 = 2.0;
 pub const OBSERVER_WARM_UP: f64 = 0.3;
 
 /// Forward-difference step of the fits, in units of each parameter's magnitude.
-const STEP: f64 = 0.02;
+pub(super) const STEP: f64 = 0.02;
 
 /// Evaluation budget of a candidate's Levenberg-Marquardt fit, in units of (parameters + 1):
 /// about this many Jacobians. 3 stopped the joint fits of a leak or a line with the baseline
 /// before the baseline friction had moved back from where the calibration without the
 /// effect had put it. Position only: 3, as the prediction there also runs the pressure
 /// observer over the whole record (`shooting.rs`), several times the cost.
-const PATIENCE: usize = 6;
+pub(super) const PATIENCE: usize = 6;
 
 /// Relative change of the sum of squares, and of the parameters, that ends a fit: the
 /// residuals are noise-normalised, so their sum of squares is about their count (thousands)
 /// and 1e-4 of it is below one unit of chi-square, far under what the decision rule can
 /// tell apart; the parameters' standard errors are per cents. The crate's default (a few
 /// machine epsilons) spent every fit's whole budget.
-const TOLERANCE: f64 = 1e-4;
-const PATIENCE_POSITION_ONLY: usize = 3;
+pub(super) const TOLERANCE: f64 = 1e-4;
+pub(super) const PATIENCE_POSITION_ONLY: usize = 3;
 
 /// One scored model: its parameters and predictions on both windows.
 #[derive(Debug, Clone)]
@@ -291,7 +291,7 @@ pub fn noise_level(values: &[f64]) -> f64 {
     super::noise::level(values)
 }
 
-struct Problem<'a> {
+pub(super) struct Problem<'a> {
     /// The records fitted together, each with its windows (`records.rs`).
     parts: Vec<Part<'a>>,
     /// Each record's observations, prepared once (`shooting.rs`).
@@ -300,19 +300,19 @@ struct Problem<'a> {
     cache: AxisCache,
     options: &'a Options,
     noise: Vec<f64>,
-    n_fit: usize,
+    pub(super) n_fit: usize,
     /// Bounds of the calibrated baseline parameters, by name.
     bounds: Vec<(String, f64, f64)>,
     /// Whether every measured axis has its pressures.
-    pressures: bool,
+    pub(super) pressures: bool,
     /// The rig settings calibrated as uncertain, with their declared values.
-    declared: Vec<(String, f64)>,
+    pub(super) declared: Vec<(String, f64)>,
 }
 
 impl Problem<'_> {
     /// `theta` (values of `names`) with every calibrated baseline parameter inside its
     /// bounds.
-    fn bounded(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
+    pub(super) fn bounded(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
         self.clamped(names, theta, 1.0)
     }
 
@@ -339,7 +339,7 @@ impl Problem<'_> {
     /// `sensor_lag` take a ramped valve (49 %, the wrong effect, where main misses it);
     /// position-only identification is separate work (its state estimate), so there the
     /// starts stay as they were.
-    fn interior(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
+    pub(super) fn interior(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
         // A non-negative parameter's step of STEP in its scaled square root moves it by
         // about 2 STEP; twice that as margin.
         let margin = if self.pressures {
@@ -395,7 +395,7 @@ impl Problem<'_> {
 
     /// Normalised fit-window residuals of `params` into `out` (large where the simulation
     /// fails, so the fit backs off).
-    fn residuals(&self, params: &WristParams, out: &mut [f64]) {
+    pub(super) fn residuals(&self, params: &WristParams, out: &mut [f64]) {
         match self.predict(params, false) {
             Some(p) => {
                 let mut k = 0;
@@ -413,13 +413,13 @@ impl Problem<'_> {
         }
     }
 
-    fn sum_of_squares(&self, params: &WristParams) -> f64 {
+    pub(super) fn sum_of_squares(&self, params: &WristParams) -> f64 {
         let mut out = vec![0.0; self.n_fit];
         self.residuals(params, &mut out);
         out.iter().map(|e| e * e).sum()
     }
 
-    fn score(&self, params: WristParams, values: Values) -> Option<Scored> {
+    pub(super) fn score(&self, params: WristParams, values: Values) -> Option<Scored> {
         let finite = |p: &Prediction| p.residuals.iter().flatten().all(|e| e.is_finite());
         let fit = self.predict(&params, false).filter(finite)?;
         let validation = self.predict(&params, true).filter(finite)?;
@@ -437,7 +437,7 @@ impl Problem<'_> {
     /// Standard errors of the fitted `theta` (values of `names` on `base`, kept in bounds
     /// by `clamp`), by name: the fit's own Jacobian (forward differences of [`STEP`] times
     /// each value, or of `scales` where a value is near 0; downwards at an upper bound).
-    fn standard_errors(
+    pub(super) fn standard_errors(
         &self,
         base: &WristParams,
         names: &[String],
@@ -813,7 +813,7 @@ fn candidate_starts(
 }
 
 /// The names of `candidate`'s strength parameter on the measured axes.
-fn candidate_names(candidate: &Candidate, axes: &[usize]) -> Vec<String> {
+pub(super) fn candidate_names(candidate: &Candidate, axes: &[usize]) -> Vec<String> {
     if candidate.per_axis {
         axes.iter()
             .map(|&i| format!("{}.{}", AXIS_NAMES[i], candidate.parameter))
@@ -1453,7 +1453,7 @@ fn select(
             .par_iter()
             .map(|&i| (&LIBRARY[i], round_scores[i]))
             .filter_map(|(c, score)| {
-                let (scored, fit_note) = fit_candidate(
+                let (scored, fit_note) = super::candidate_fit::fit_candidate(
                     problem,
                     c,
                     axes,
@@ -1692,7 +1692,7 @@ fn backward_check(
 
 /// The range a fitted parameter stays in: a candidate's strength or companion range, by
 /// its name without the axis prefix; `None` for the baseline's (bounded by the problem).
-fn range_of(name: &str) -> Option<(f64, f64)> {
+pub(super) fn range_of(name: &str) -> Option<(f64, f64)> {
     let base = name.split_once('.').map_or(name, |(_, b)| b);
     LIBRARY.iter().find_map(|c| {
         if c.parameter == base {
@@ -1705,7 +1705,12 @@ fn range_of(name: &str) -> Option<(f64, f64)> {
 
 /// `params` with candidate `c` at `value` on `names` (and its fixed companions); an axis
 /// without a measured position keeps its strength as it was.
-fn with_fixed(c: &Candidate, params: &WristParams, names: &[String], value: f64) -> WristParams {
+pub(super) fn with_fixed(
+    c: &Candidate,
+    params: &WristParams,
+    names: &[String],
+    value: f64,
+) -> WristParams {
     let mut out = c.apply(params, value);
     if c.per_axis {
         for prefix in AXIS_NAMES {
@@ -1720,267 +1725,6 @@ fn with_fixed(c: &Candidate, params: &WristParams, names: &[String], value: f64)
         }
     }
     out
-}
-
-/// Candidate `c`: a grid over its strength with the baseline held, then Levenberg-Marquardt
-/// on its strength and the baseline parameters together, from the best grid point and, if
-/// given, from the equation-error start `from` (values by name; the others as at the grid
-/// point), in parallel; the lower fit-window error is kept. `baseline`: the calibrated
-/// parameters, the names of the calibrated ones and their values.
-fn fit_candidate(
-    problem: &Problem,
-    c: &Candidate,
-    axes: &[usize],
-    baseline: (&WristParams, &[String], &[f64]),
-    from: Option<&Values>,
-) -> Option<(Scored, String)> {
-    let (calibrated, names, values) = baseline;
-    let cnames = candidate_names(c, axes);
-    let (lo, hi) = c.range;
-    let points = 7;
-    let grid: Vec<f64> = (0..points)
-        .map(|k| {
-            let u = k as f64 / (points - 1) as f64;
-            match c.scale {
-                Scale::Logarithmic => (lo.ln() + u * (hi.ln() - lo.ln())).exp(),
-                Scale::Linear => lo + u * (hi - lo),
-            }
-        })
-        .collect();
-    // A companion is per axis when the candidate is, else wrist-wide (the supply's volume).
-    let prefixes: Vec<String> = if c.per_axis {
-        axes.iter()
-            .map(|&i| format!("{}.", AXIS_NAMES[i]))
-            .collect()
-    } else {
-        vec![String::new()]
-    };
-    let companions: Vec<(String, f64, (f64, f64))> = c
-        .free
-        .iter()
-        .flat_map(|f| {
-            prefixes
-                .iter()
-                .map(move |p| (format!("{p}{}", f.name), f.start, f.range))
-        })
-        .collect();
-    let companion_names: Vec<String> = companions.iter().map(|c| c.0.clone()).collect();
-    // The grid runs over the strength and over every bounded companion (same value on
-    // every axis): on a position-only line record the joint fit from the companion's
-    // start alone stopped with the time constant at its floor and the line's error above
-    // the baseline's.
-    //
-    // The grid runs from the current model and from the current model with the uncertain
-    // settings back at their declared values: a setting the calibration moved to stand in
-    // for the effect (an orifice area at 0.81 of declared on a record whose chambers
-    // exchange heat) leaves the effect nothing to gain from the current model alone.
-    let declared_values: Vec<f64> = names
-        .iter()
-        .zip(values)
-        .map(|(n, &v)| {
-            problem
-                .declared
-                .iter()
-                .find(|d| d.0 == *n)
-                .map_or(v, |d| d.1)
-        })
-        .collect();
-    let declared_base = with_values(calibrated, names, &declared_values);
-    let bases: Vec<(&WristParams, &[f64])> = if declared_values.as_slice() == values {
-        vec![(calibrated, values)]
-    } else {
-        vec![(calibrated, values), (&declared_base, &declared_values)]
-    };
-    let at = |v: f64, combo: &[f64], base: &WristParams| -> WristParams {
-        let per_axis: Vec<f64> = combo
-            .iter()
-            .flat_map(|&u| std::iter::repeat_n(u, prefixes.len()))
-            .collect();
-        with_values(
-            &with_fixed(c, base, &cnames, v),
-            &companion_names,
-            &per_axis,
-        )
-    };
-    let mut points = Vec::new();
-    for combo in companion_grid(c.free) {
-        for b in 0..bases.len() {
-            points.extend(grid.iter().map(|&v| (v, combo.clone(), b)));
-        }
-    }
-    let (best, best_combo, base) = points
-        .into_iter()
-        .map(|(v, combo, b)| {
-            let ss = problem.sum_of_squares(&at(v, &combo, bases[b].0));
-            (v, combo, b, ss)
-        })
-        .min_by(|a, b| a.3.total_cmp(&b.3))
-        .map(|(v, combo, b, _)| (v, combo, b))?;
-    let (base_params, base_values) = bases[base];
-    let start_params = at(best, &best_combo, base_params);
-    // A strength or companion at the upper end of its range (the polytropic exponent at
-    // k, "off") starts a little inside it: the forward difference there lands beyond the
-    // range, where the clamped residual does not change, and Levenberg-Marquardt would
-    // never move it.
-    let below_top = |v: f64, (lo, hi): (f64, f64)| {
-        if hi.is_finite() {
-            v.min(hi - 0.05 * (hi - lo))
-        } else {
-            v
-        }
-    };
-    let mut all_names: Vec<String> = cnames.clone();
-    all_names.extend(companions.iter().map(|c| c.0.clone()));
-    all_names.extend(names.iter().cloned());
-    let mut start = vec![below_top(best, (lo, hi)); cnames.len()];
-    start.extend(
-        best_combo
-            .iter()
-            .zip(c.free)
-            .flat_map(|(&u, f)| std::iter::repeat_n(below_top(u, f.range), prefixes.len())),
-    );
-    start.extend_from_slice(base_values);
-    // The candidate's strength and its free companions stay in their plausible ranges (a
-    // line volume beyond the dead volume has no meaning, and the model would not run; a
-    // line time constant near the solver's floor makes it crawl).
-    // The effects accepted before keep theirs.
-    let ranges: Vec<Option<(f64, f64)>> = std::iter::repeat_n(Some((lo, hi)), cnames.len())
-        .chain(companions.iter().map(|c| Some(c.2)))
-        .chain(names.iter().map(|n| range_of(n)))
-        .collect();
-    let clamp = |theta: &[f64]| -> Vec<f64> {
-        let bounded = problem.bounded(&all_names, theta);
-        bounded
-            .iter()
-            .zip(&ranges)
-            .map(|(&v, r)| r.map_or(v, |r| v.clamp(r.0, r.1)))
-            .collect()
-    };
-    let residual = |theta: &[f64], out: &mut [f64]| {
-        problem.residuals(&with_values(&start_params, &all_names, &clamp(theta)), out);
-    };
-    let typical = match c.scale {
-        Scale::Logarithmic => best,
-        Scale::Linear => 0.1 * (hi - lo),
-    };
-    let parameters: Vec<Parameter> = all_names
-        .iter()
-        .zip(&start)
-        .enumerate()
-        .map(|(j, (n, &s))| {
-            if j < cnames.len() && c.scale == Scale::Linear {
-                Parameter::free(n, s, typical)
-            } else if j < cnames.len() {
-                Parameter::non_negative(n, s, typical)
-            } else if ranges[j].is_some_and(|r| r.0 < 0.0) {
-                // An accepted effect of either sign (a constant load).
-                Parameter::free(n, s, s.abs().max(1.0))
-            } else {
-                Parameter::non_negative(n, s, s.abs().max(1e-12))
-            }
-        })
-        .collect();
-    let mut starts = vec![start.clone()];
-    if let Some(from) = from {
-        starts.push(
-            all_names
-                .iter()
-                .zip(&start)
-                .map(|(n, &s)| from.get(n).copied().unwrap_or(s))
-                .collect(),
-        );
-    }
-    let starts: Vec<Vec<f64>> = starts
-        .iter()
-        .map(|s| problem.interior(&all_names, s))
-        .collect();
-    let (which, fit) = starts
-        .par_iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let parameters: Vec<Parameter> = parameters
-                .iter()
-                .zip(s)
-                .map(|(p, &v)| Parameter {
-                    start: v,
-                    ..p.clone()
-                })
-                .collect();
-            let patience = if problem.pressures {
-                PATIENCE
-            } else {
-                PATIENCE_POSITION_ONLY
-            };
-            (
-                k,
-                least_squares_with(
-                    &residual,
-                    problem.n_fit,
-                    &parameters,
-                    STEP,
-                    patience,
-                    Some(TOLERANCE),
-                ),
-            )
-        })
-        .min_by(|a, b| a.1.sum_of_squares.total_cmp(&b.1.sum_of_squares))
-        .expect("a start");
-    let note = format!(
-        "{} fit: {} parameters, from the {} start, {} evaluations, {}",
-        c.effect,
-        all_names.len(),
-        if which == 0 {
-            "calibrated-baseline"
-        } else {
-            "equation-error"
-        },
-        fit.evaluations,
-        if fit.termination == "LostPatience" {
-            "stopped at the evaluation budget".to_string()
-        } else {
-            format!("stopped: {}", fit.termination)
-        }
-    );
-    let theta = clamp(&fit.params);
-    let theta_for_errors = theta.clone();
-    let params = with_values(&start_params, &all_names, &theta);
-    let values: Values = all_names.iter().cloned().zip(theta).collect();
-    let mut scored = problem.score(params, values)?;
-    scored.fitted_count = all_names.len();
-    let scales: Vec<f64> = parameters.iter().map(|p| p.scale).collect();
-    scored.standard_errors = problem.standard_errors(
-        &start_params,
-        &all_names,
-        &theta_for_errors,
-        &scales,
-        &clamp,
-    );
-    Some((scored, note))
-}
-
-/// The companion values the grid of a candidate tries, one entry per combination (in the
-/// order of its free companions): every companion at its start, then each companion alone
-/// at the ends of a bounded positive range and their geometric middle, the others at their
-/// starts. One at a time, not every combination: the three exponents of
-/// `charging_discharging` would make nine combinations of seven strengths each, more
-/// simulations than the fit that follows; Levenberg-Marquardt moves them together.
-fn companion_grid(free: &[Free]) -> Vec<Vec<f64>> {
-    let starts: Vec<f64> = free.iter().map(|f| f.start).collect();
-    let mut combos = vec![starts.clone()];
-    for (i, f) in free.iter().enumerate() {
-        let (lo, hi) = f.range;
-        if !(lo > 0.0 && hi.is_finite()) {
-            continue;
-        }
-        for v in [lo, (lo * hi).sqrt(), hi] {
-            if v != f.start {
-                let mut next = starts.clone();
-                next[i] = v;
-                combos.push(next);
-            }
-        }
-    }
-    combos
 }
 
 /// Per-column RMSE of a prediction, SI.
