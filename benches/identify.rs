@@ -7,12 +7,9 @@
 //! not criterion's repeated sampling; compare the ratios of one run, not runs of different
 //! days. `cargo bench --bench identify [-- 4 16 42]` (lengths in seconds, default 4 and 16).
 
-#[path = "../tests/common/rig_generator.rs"]
-mod rig_generator;
-
 use std::time::Instant;
 
-use rig_generator::{Case, TrueEffect};
+use build_tools::rig_generator::{self, Case, TrueEffect};
 use vibratory_wrist::identify::wrist::pipeline::{identify, Options};
 
 fn main() {

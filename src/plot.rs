@@ -144,3 +144,68 @@ pub fn time_responses(path: &Path, trajectory: &Trajectory) -> Result<(), FileEr
     .map_err(|e| plot_error(path, e))?;
     root.present().map_err(|e| plot_error(path, e))
 }
+
+/// A table of counts as a heat map (e.g. a confusion matrix: rows the truth, columns the
+/// answer), each cell shaded by its share of its row and labelled with its count.
+pub fn count_table(
+    path: &Path,
+    title: &str,
+    rows: &[&str],
+    columns: &[&str],
+    counts: &[Vec<usize>],
+) -> Result<(), FileError> {
+    let cell = 70i32;
+    let (left, top) = (230i32, 200i32);
+    let width = left + cell * columns.len() as i32 + 20;
+    let height = top + cell * rows.len() as i32 + 20;
+    let root = BitMapBackend::new(path, (width as u32, height as u32)).into_drawing_area();
+    draw_count_table(&root, title, rows, columns, counts, (left, top, cell))
+        .map_err(|e| plot_error(path, e))?;
+    root.present().map_err(|e| plot_error(path, e))
+}
+
+fn draw_count_table<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    rows: &[&str],
+    columns: &[&str],
+    counts: &[Vec<usize>],
+    (left, top, cell): (i32, i32, i32),
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    area.fill(&WHITE)?;
+    let font = ("sans-serif", 16).into_font();
+    area.draw(&Text::new(title, (10, 10), ("sans-serif", 22).into_font()))?;
+    for (j, label) in columns.iter().enumerate() {
+        let x = left + cell * j as i32 + cell / 2;
+        let style = font.clone().transform(FontTransform::Rotate270);
+        area.draw(&Text::new(*label, (x - 8, top - 8), style))?;
+    }
+    for (i, label) in rows.iter().enumerate() {
+        let y = top + cell * i as i32;
+        area.draw(&Text::new(*label, (10, y + cell / 2 - 8), font.clone()))?;
+        let total: usize = counts[i].iter().sum();
+        for (j, &n) in counts[i].iter().enumerate() {
+            let x = left + cell * j as i32;
+            let share = if total == 0 {
+                0.0
+            } else {
+                n as f64 / total as f64
+            };
+            let shade = (255.0 * (1.0 - 0.8 * share)) as u8;
+            area.draw(&Rectangle::new(
+                [(x, y), (x + cell, y + cell)],
+                RGBColor(shade, shade, 255).filled(),
+            ))?;
+            area.draw(&Rectangle::new([(x, y), (x + cell, y + cell)], BLACK))?;
+            if n > 0 {
+                let text = n.to_string();
+                area.draw(&Text::new(
+                    text,
+                    (x + cell / 2 - 8, y + cell / 2 - 8),
+                    font.clone(),
+                ))?;
+            }
+        }
+    }
+    Ok(())
+}

@@ -555,10 +555,11 @@ fn build() -> Vec<Variable> {
     append_effects(&mut push);
     // Per-axis groups added later, each after every earlier variable (both axes of one
     // group before the next) so that no value reference moves.
-    let later: [fn() -> Vec<AxisParameter>; 3] = [
+    let later: [fn() -> Vec<AxisParameter>; 4] = [
         later_axis_parameters,
         leak_axis_parameters,
         heat_axis_parameters,
+        load_axis_parameters,
     ];
     for group in later {
         push_axis_group(&mut push, group);
@@ -575,6 +576,18 @@ fn later_axis_parameters() -> Vec<AxisParameter> {
         0.0,
         1e-4,
         "effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)"
+    )]
+}
+
+/// Per-axis parameters of the spring form of the undeclared load, appended after every
+/// earlier variable so that no value reference moves.
+fn load_axis_parameters() -> Vec<AxisParameter> {
+    vec![axis_parameter!(
+        load_stiffness,
+        "N/m",
+        -1e5,
+        1e5,
+        "effect constant_load, spring form: stiffness of an undeclared pull towards the stroke's centre (0: none)"
     )]
 }
 

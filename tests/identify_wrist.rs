@@ -1,9 +1,9 @@
 //! Equation-error identification (`src/identify/wrist/`) on the synthetic rig data of
-//! `tests/common/rig_generator.rs`.
+//! `build-tools/src/rig_generator.rs`.
 
 mod common;
 
-use common::rig_generator::{
+use build_tools::rig_generator::{
     generate_csv, simulate_truth, standard_cases, true_baseline, truth, Case, TrueEffect,
 };
 use vibratory_wrist::identify::wrist::equation_error::{
@@ -268,7 +268,7 @@ fn valve_states_reconstructed_from_the_position_match_the_simulated_valves() {
     // The model's own run, sampled at 3 ms: the reconstruction from position and reference
     // alone (eqs. 1-3 and the delays) must give the spool states the model had.
     let case = Case::new(None, 1, false, 1);
-    let (times, inputs) = common::rig_generator::sampled_inputs(&case);
+    let (times, inputs) = build_tools::rig_generator::sampled_inputs(&case);
     let table = vibratory_wrist::simulation::InputTable::new(times.clone(), inputs.clone());
     let params = WristParams::default();
     let run = simulate(

@@ -1,4 +1,4 @@
-//! `wrist identify --data` on synthetic rig records (tests/common/rig_generator.rs: a wrist
+//! `wrist identify --data` on synthetic rig records (build-tools/src/rig_generator.rs: a wrist
 //! of higher fidelity than the model, with one undeclared effect, baseline friction and
 //! viscous coefficients off the paper's, 2 um / 500 Pa noise, 3 ms sampling), through the
 //! built binary, starting from the paper's (nominal) parameters.
@@ -13,7 +13,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use common::rig_generator::{write_case, Case, TrueEffect};
+use build_tools::rig_generator::{write_case, Case, TrueEffect};
 use common::wrist;
 use serde_json::Value;
 
@@ -220,16 +220,40 @@ fn ramped_valve_is_named_as_valve_dynamics_with_pressures_on_one_axis() {
     assert!(valve.abs() > 0.3, "x.p1 residual vs x.valve1: {valve}");
 }
 
-/// The orifice leak on both axes, position only: named, with the x validation error at
-/// least 30 % below the calibrated baseline's.
+/// A leak and a directional heat exchange, seen from the position alone, are told apart
+/// by no record: the charging/discharging heat form (fitted as a rival there, never named)
+/// fits a leak's shape, and a directional heat exchange was named a seal leak before it
+/// stood as a rival. The leak's candidate lowers the x validation error by at least 30 %,
+/// no effect is named, the two are reported not distinguishable and an experiment that
+/// would separate them is suggested.
+fn assert_leak_not_told_apart_from_heat(case: &Case, leak: &str) {
+    let (report, _, _) = assert_none(case);
+    assert_eq!(
+        report["confidence"]["not_distinguishable"],
+        serde_json::json!([leak, "heat_transfer"]),
+        "{}",
+        report["confidence"]
+    );
+    let before = validation(&report["baseline"], "x.position");
+    let fitted = report["candidates"].as_array().unwrap();
+    let best = fitted
+        .iter()
+        .filter(|c| c["effect"] == leak)
+        .map(|c| validation(c, "x.position"))
+        .fold(f64::INFINITY, f64::min);
+    assert!(best <= 0.7 * before, "{before:.3e} -> {best:.3e}");
+    assert_eq!(
+        report["suggested_experiment"]["between"],
+        serde_json::json!([leak, "heat_transfer"])
+    );
+}
+
+/// The orifice leak across the piston on both axes, position only (4 s): the leak lowers
+/// the validation error by 83 %, the directional heat form by 78 %, over 7 blocks.
 #[test]
-fn orifice_leak_is_named_as_internal_leakage_from_two_positions_only() {
-    assert_found(&Case::new(
-        Some(TrueEffect::OrificeInternalLeak),
-        2,
-        false,
-        500,
-    ));
+fn orifice_leak_from_two_positions_only_is_not_told_apart_from_directional_heat() {
+    let case = Case::new(Some(TrueEffect::OrificeInternalLeak), 2, false, 500);
+    assert_leak_not_told_apart_from_heat(&case, "internal_leakage");
 }
 
 /// A second-order sensor, one axis, position only: the sensor_lag candidate lowers the x
@@ -305,15 +329,17 @@ fn orifice_leak_is_named_as_internal_leakage_from_one_position_only_with_the_lea
 }
 
 /// An external leak (turbulent, through an orifice to the atmosphere; the candidate is
-/// laminar), one axis, position only: named, x validation error at least 30 % lower.
+/// laminar), one axis, position only (8 s): the leak lowers the validation error by 59 %,
+/// the directional heat form by 57 %, over 27 blocks: not told apart.
 #[test]
-fn orifice_leak_to_atmosphere_is_named_as_external_leakage_from_one_position_only() {
-    assert_found(&eight_seconds(Case::new(
+fn orifice_leak_to_atmosphere_from_one_position_only_is_not_told_apart_from_directional_heat() {
+    let case = eight_seconds(Case::new(
         Some(TrueEffect::OrificeExternalLeak),
         1,
         false,
         102,
-    )));
+    ));
+    assert_leak_not_told_apart_from_heat(&case, "external_leakage");
 }
 
 /// A line of four volumes and four resistances (the candidate is one lumped line, its
@@ -432,14 +458,21 @@ fn a_leak_out_of_one_chamber_is_named_external_leakage_from_one_position_only() 
     );
 }
 
-/// A seal leak across the piston and a tilt with a hose spring at once, two axes with
-/// pressures: both are named, in the `effects` list, each step significant against the
-/// model before it.
+/// A seal leak across the piston and a tilt with a stiffening hose spring at once, two axes
+/// with pressures, 8 s: both are named, in the `effects` list, each step significant
+/// against the model before it. (Of the first 4 s alone: the constant load, then its spring
+/// form, then the leak validates best but not significantly better than a wall heat
+/// exchange over 14 blocks, and the selection stops.)
 #[test]
 fn a_seal_leak_and_a_tilt_together_are_both_named() {
-    let mut case = Case::new(Some(TrueEffect::OrificeInternalLeak), 2, true, 413);
+    let mut case = eight_seconds(Case::new(
+        Some(TrueEffect::OrificeInternalLeak),
+        2,
+        true,
+        413,
+    ));
     case.second = Some(TrueEffect::TiltAndSpring);
-    case.name = "leak-and-tilt-xy-pressures".into();
+    case.name = "leak-and-tilt-xy-pressures-8s".into();
     let (report, _, _) = identify(&case);
     let names = common::effect_names(&report);
     assert!(
@@ -495,19 +528,23 @@ fn null_two_axis_record_names_none_and_its_calibration_simulates() {
             "{column}"
         );
     }
-    // Every form of every effect of the library is in the first round: fitted, or screened
-    // out by a score below every fitted one's.
+    // Every form of the library that may open an effect is in the first round: fitted, or
+    // screened out by a score below every fitted one's.
     let fitted = report["candidates"].as_array().unwrap();
     let screened = report["screened_out"].as_array().unwrap();
+    let library = vibratory_wrist::identify::wrist::candidates::LIBRARY;
     assert_eq!(
         fitted.len() + screened.len(),
-        vibratory_wrist::identify::wrist::candidates::LIBRARY.len()
+        library.iter().filter(|c| c.opens()).count()
     );
     assert!(!fitted.is_empty() && !screened.is_empty());
+    // Screened out: a form with at least six fitted forms scoring as high, one of them of
+    // its own effect (the first round fits the six best and every effect's best form).
     let score = |c: &Value| c["residual_score"].as_f64().unwrap();
-    let lowest_fitted = fitted.iter().map(score).fold(f64::INFINITY, f64::min);
     for c in screened {
-        assert!(score(c) <= lowest_fitted, "{c}");
+        let higher: Vec<&Value> = fitted.iter().filter(|f| score(f) >= score(c)).collect();
+        assert!(higher.len() >= 6, "{c}");
+        assert!(higher.iter().any(|f| f["effect"] == c["effect"]), "{c}");
     }
     for plot in ["autocorrelation", "residual_spectrum"] {
         assert!(dir.join(format!("plots/x.position_{plot}.png")).exists());
@@ -604,64 +641,29 @@ fn bad_data_gives_an_error_naming_the_line_or_key_and_no_report() {
     }
 }
 
-/// Not a check: the survey behind the README table (every standard case, with its
-/// outcome and time). Run with `cargo test --release --test identify_wrist_data survey --
-/// --ignored --nocapture` (`WRIST_SURVEY=position` for the cases whose name contains it).
+/// The survey's fixed subset (`cargo run --release -p build-tools -- survey`,
+/// docs/identification.md): records 0-5 of seed 2026, drawn at random over the effect (none,
+/// one, two), its strength, an orifice set otherwise than declared, the carrier, the axes,
+/// the pressures and the length, in the generator's forms, not the candidates'. Not one of
+/// them may be given a wrong name; each leaves its report, and the survey its tables.
 #[test]
-#[ignore = "a survey of all 30 cases (about 8 minutes), not a check"]
-fn survey_every_standard_case() {
-    let mut lines = String::new();
-    let only = std::env::var("WRIST_SURVEY").unwrap_or_default();
-    let mut cases = Vec::new();
-    for (k, effect) in [
-        Some(TrueEffect::OrificeInternalLeak),
-        Some(TrueEffect::SecondOrderSensor),
-        Some(TrueEffect::RampedValve),
-        Some(TrueEffect::TiltAndSpring),
-        None,
-    ]
-    .into_iter()
-    .enumerate()
-    {
-        cases.push(Case::new(effect, 1, true, 400 + k as u64));
-        cases.push(Case::new(effect, 2, false, 500 + k as u64));
+fn survey_subset_gives_no_wrong_name() {
+    use build_tools::survey::{self, Verdict};
+    let dir = scratch("survey");
+    let outcomes = survey::run(2026, 0, 6, &dir).unwrap();
+    let wrong: Vec<String> = outcomes
+        .iter()
+        .filter(|o| o.verdict == Verdict::Wrong)
+        .map(survey::line)
+        .collect();
+    assert!(wrong.is_empty(), "wrong names:\n{}", wrong.join("\n"));
+    let csv = std::fs::read_to_string(dir.join("survey.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + outcomes.len(), "{csv}");
+    for o in &outcomes {
+        assert!(dir
+            .join("records")
+            .join(format!("{}.json", o.case.name))
+            .is_file());
     }
-    cases.extend(common::rig_generator::standard_cases());
-    for case in cases {
-        if !only.split(',').any(|o| case.name.contains(o)) {
-            continue;
-        }
-        let (report, elapsed, _) = identify(&case);
-        let want = case.effect.map_or("null", TrueEffect::candidate);
-        let got = report["effect"].as_str().unwrap_or("null").to_string();
-        let before = validation(&report["baseline"], "x.position");
-        let after = validation(&report["after"], "x.position");
-        // Best candidate's drop of x.position whether accepted or not, the y axis's, and
-        // the tool's own score (noise-normalised validation RMSE over all columns).
-        let best = report["candidates"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .filter(|c| c["effect"] == want)
-            .map(|c| validation(c, "x.position"))
-            .next()
-            .unwrap_or(f64::NAN);
-        let y = report["baseline"]["validation_rmse"]["y.position"]
-            .as_f64()
-            .map_or("-".to_string(), |b| {
-                let a = validation(&report["after"], "y.position");
-                format!("{:.0} %", 100.0 * (1.0 - a / b))
-            });
-        lines.push_str(&format!(
-            "| {} | {want} | {got} | {:.2} | {:.2} | {:.0} % | {y} | {:.0} % | {:.0} % | {elapsed:.0} s |\n",
-            case.name,
-            before * 1e6,
-            after * 1e6,
-            100.0 * (1.0 - after / before),
-            100.0 * report["confidence"]["best_improvement"].as_f64().unwrap_or(f64::NAN),
-            100.0 * (1.0 - best / before),
-        ));
-        eprintln!("{lines}");
-    }
-    eprintln!("| case | true | named | baseline x.position valid. RMSE (um) | extended (um) | drop | y drop | tool's drop (all columns) | true candidate's x drop | time |\n|---|---|---|---|---|---|---|---|---|---|\n{lines}");
+    assert!(dir.join("confusion.png").metadata().unwrap().len() > 1000);
 }

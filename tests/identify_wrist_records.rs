@@ -13,7 +13,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::rig_generator::{generate_csv_with, true_baseline, truth, Case, TrueEffect};
+use build_tools::rig_generator::{generate_csv_with, true_baseline, truth, Case, TrueEffect};
 use common::wrist;
 use serde_json::Value;
 
@@ -227,41 +227,4 @@ fn records_that_cannot_be_fitted_together_are_an_error_naming_the_file() {
         err.contains(&short.display().to_string()) && err.contains("same columns"),
         "{err}"
     );
-}
-
-/// Survey of other record sets (not a check): `cargo test --release --test
-/// identify_wrist_records survey -- --ignored --nocapture`.
-#[test]
-#[ignore]
-fn survey_record_sets() {
-    // `WRIST_SURVEY=name,name`: only the sets whose `effect-axes-pressures` contains one.
-    let only = std::env::var("WRIST_SURVEY").unwrap_or_default();
-    for (effect, axes, pressures) in [
-        (Some(TrueEffect::NonlinearPressureFriction), 1, false),
-        (Some(TrueEffect::NonlinearPressureFriction), 2, true),
-        (Some(TrueEffect::RegulatorSupply), 1, true),
-        (Some(TrueEffect::RegulatorSupply), 2, true),
-        (Some(TrueEffect::RegulatorSupply), 1, false),
-    ] {
-        let name = format!(
-            "{}-{axes}-{pressures}",
-            effect.map_or("null", TrueEffect::candidate)
-        );
-        if !only.split(',').any(|o| name.contains(o)) {
-            continue;
-        }
-        let dir = scratch(&format!("survey-{name}"));
-        let report = identify(&dir, &runs(&dir, effect, axes, pressures, &[3.0, 4.5, 6.0]));
-        let before = validation(&report["baseline"], "x.position");
-        let after = validation(&report["after"], "x.position");
-        eprintln!(
-            "SURVEY | {} | {axes} | {pressures} | {} | {:.2} | {:.2} | {:.0} % | {:?}",
-            effect.map_or("null", TrueEffect::candidate),
-            report["effect"],
-            before * 1e6,
-            after * 1e6,
-            100.0 * (1.0 - after / before),
-            report["confidence"]["statement"].as_str()
-        );
-    }
 }

@@ -1,10 +1,10 @@
-//! The synthetic rig-data generator of `tests/common/rig_generator.rs`: its files are valid
+//! The synthetic rig-data generator of `build-tools/src/rig_generator.rs`: its files are valid
 //! measured data, its baseline is the paper's model, its noise is what it claims, and each
 //! true effect leaves a mark in the data larger than the noise.
 
 mod common;
 
-use common::rig_generator::{
+use build_tools::rig_generator::{
     generate_csv, sampled_inputs, simulate_truth, standard_cases, true_baseline, write_case, Case,
     TrueEffect,
 };

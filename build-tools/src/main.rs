@@ -10,6 +10,8 @@
 //!   [--out DIR]`: the FMUs and the SSP package of the wrist on an arm (system.rs).
 //! - `cargo run --release -p build-tools -- memcheck`: the FMUs' C-API walks and the fuzzer
 //!   under valgrind memcheck (CI runs it after the tests).
+//! - `cargo run --release -p build-tools -- survey [--cases N] [--seed S] [--out DIR]`:
+//!   `wrist identify` on randomly drawn generator records, scored per class (survey.rs).
 //! - `cargo run --release -p build-tools -- cross-check [--out DIR]`: the FMI cross-check
 //!   package only (default `out/cross-check`).
 
@@ -79,6 +81,24 @@ enum Task {
         #[arg(long, value_name = "DIR", default_value = "out/cross-check")]
         out: PathBuf,
     },
+    /// `wrist identify` on generator records drawn at random (effect, strength, a setting
+    /// off, carrier, axes, pressures, length), scored right / partial / missed / wrong per
+    /// class: prints the table per class, writes `survey.csv` and `confusion.png` into --out
+    /// (docs/identification.md).
+    Survey {
+        /// Number of records.
+        #[arg(long, default_value_t = 200)]
+        cases: usize,
+        /// Seed of the draws: record k of a seed is the same whatever --cases.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Index of the first record (to redo one record of a survey: --first K --cases 1).
+        #[arg(long, default_value_t = 0)]
+        first: usize,
+        /// Folder for the records, their reports and the results.
+        #[arg(long, value_name = "DIR", default_value = "out/survey")]
+        out: PathBuf,
+    },
 }
 
 fn main() -> std::process::ExitCode {
@@ -96,6 +116,12 @@ fn main() -> std::process::ExitCode {
             &cwd.join(out),
         )
         .map(|_| ()),
+        Task::Survey {
+            cases,
+            seed,
+            first,
+            out,
+        } => build_tools::survey::run(seed, first, cases, &cwd.join(out)).map(|_| ()),
         Task::CrossCheck { out } => fmu::build(&root, None, &root.join("target/fmu"))
             .and_then(|fmus| cross_check::write(&fmus, &cwd.join(out)))
             .map(|_| ()),

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{7549947c-c191-566b-9d60-29ce0f1a5958}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{a6d0e769-e955-58df-a8c5-617c70750295}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -55,6 +55,9 @@
     </Unit>
     <Unit name="W/K">
       <BaseUnit kg="1" m="2" s="-3" K="-1"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -171,6 +174,8 @@
     <Float64 name="x.discharging_exponent" valueReference="101" description="effect heat_transfer, charging/discharging form: exponent of the air let out, 1 to k (0: polytropic_exponent or k)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
     <Float64 name="y.charging_exponent" valueReference="102" description="effect heat_transfer, charging/discharging form: exponent of the air let in, 1 to k (0: polytropic_exponent or k)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
     <Float64 name="y.discharging_exponent" valueReference="103" description="effect heat_transfer, charging/discharging form: exponent of the air let out, 1 to k (0: polytropic_exponent or k)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
+    <Float64 name="x.load_stiffness" valueReference="104" description="effect constant_load, spring form: stiffness of an undeclared pull towards the stroke's centre (0: none)" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="-1e5" max="1e5" start="0"/>
+    <Float64 name="y.load_stiffness" valueReference="105" description="effect constant_load, spring form: stiffness of an undeclared pull towards the stroke's centre (0: none)" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="-1e5" max="1e5" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4"/>

@@ -208,7 +208,8 @@ impl AxisModel {
     /// Driving force `A (P1 - P2) + Fl` of eq. (9), N (with `constant_load` in Fl).
     #[inline]
     pub fn drive(&self, y: &AxisState, input: AxisInput) -> f64 {
-        let load = load::total(input.load, self.effects.constant_load);
+        let e = &self.effects;
+        let load = load::total(input.load, e.constant_load, e.load_stiffness, y[X]);
         self.piston.drive(y[P1], y[P2], load)
     }
 

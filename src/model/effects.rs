@@ -26,6 +26,8 @@ pub struct AxisEffects {
     pub sensor_time_constant: f64,
     /// F_c, N (`load.rs`).
     pub constant_load: f64,
+    /// k_l, N/m (`load.rs`, spring form).
+    pub load_stiffness: f64,
     /// c_p, N/Pa (`friction.rs`).
     pub friction_pressure_coefficient: f64,
     /// c_s, N/Pa (`friction.rs`).
@@ -58,6 +60,7 @@ impl AxisEffects {
             valve_time_constant: p.valve_time_constant,
             sensor_time_constant: p.sensor_time_constant,
             constant_load: p.constant_load,
+            load_stiffness: p.load_stiffness,
             friction_pressure_coefficient: p.friction_pressure_coefficient,
             stiction_pressure_coefficient: p.stiction_pressure_coefficient,
             wall_heat_conductance: p.wall_heat_conductance,
@@ -69,6 +72,7 @@ impl AxisEffects {
             && effects.valve_time_constant == 0.0
             && effects.sensor_time_constant == 0.0
             && effects.constant_load == 0.0
+            && effects.load_stiffness == 0.0
             && effects.friction_pressure_coefficient == 0.0
             && effects.stiction_pressure_coefficient == 0.0
             && effects.wall_heat_conductance == 0.0

@@ -114,6 +114,10 @@ pub struct AxisParams {
     /// Effect `constant_load`: undeclared constant force F_c added to the load F_l of
     /// eq. (9), N, positive pushes towards + (`load.rs`). Default 0.
     pub constant_load: f64,
+    /// Effect `constant_load`, spring form: stiffness k_l of an undeclared pull back towards
+    /// the stroke's centre (a hose or cable bending with the stroke), N/m (`load.rs`).
+    /// Default 0.
+    pub load_stiffness: f64,
     /// Effect `pressure_dependent_friction`: growth c_p of the Coulomb friction with the sum
     /// of the chambers' gauge pressures, N/Pa (`friction.rs`). Default 0: Fig. 4 as is.
     pub friction_pressure_coefficient: f64,
@@ -205,6 +209,7 @@ impl AxisParams {
             valve_time_constant: 0.0,
             sensor_time_constant: 0.0,
             constant_load: 0.0,
+            load_stiffness: 0.0,
             friction_pressure_coefficient: 0.0,
             wall_heat_conductance: 0.0,
             stiction_pressure_coefficient: 0.0,

@@ -6,7 +6,6 @@
 
 pub mod fmi2;
 pub mod fmi3;
-pub mod rig_generator;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

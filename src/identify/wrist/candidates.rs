@@ -75,7 +75,7 @@ pub struct Free {
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
 /// companions are typical values (the line's and the supply's second parameter), which a
 /// later joint fit may free.
-pub const LIBRARY: [Candidate; 13] = [
+pub const LIBRARY: [Candidate; 15] = [
     Candidate {
         effect: "supply_dynamics",
         form: "refill_orifice",
@@ -216,6 +216,25 @@ pub const LIBRARY: [Candidate; 13] = [
         free: &[],
     },
     Candidate {
+        effect: "valve_dynamics",
+        form: "delays",
+        // Valve delays other than the declared (Table 1's 5 ms on, 10 ms off): a spool whose
+        // return spring works against the chamber air closes later than its data sheet
+        // says, a worn coil opens later. Both delays per axis, from 2 to 30 ms off and 1 to
+        // 20 ms on (the model's time events, eqs. 2-3, `valve.rs`); "off" is the declared
+        // value, where the forward selection starts.
+        parameter: "valve_delay_off",
+        per_axis: true,
+        range: (2e-3, 3e-2),
+        scale: Scale::Linear,
+        fixed: &[],
+        free: &[Free {
+            name: "valve_delay_on",
+            start: 5e-3,
+            range: (1e-3, 2e-2),
+        }],
+    },
+    Candidate {
         effect: "sensor_lag",
         form: "first_order",
         parameter: "sensor_time_constant",
@@ -231,6 +250,18 @@ pub const LIBRARY: [Candidate; 13] = [
         parameter: "constant_load",
         per_axis: true,
         range: (-20.0, 20.0),
+        scale: Scale::Linear,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
+        effect: "constant_load",
+        form: "spring",
+        // A hose or cable that pulls back with the displacement (`load.rs`): up to some
+        // 3 kN/m either way (a 4 mm hose bent over the stroke is some 0.1-1 kN/m).
+        parameter: "load_stiffness",
+        per_axis: true,
+        range: (-3000.0, 3000.0),
         scale: Scale::Linear,
         fixed: &[],
         free: &[],
@@ -254,18 +285,37 @@ pub const LIBRARY: [Candidate; 13] = [
     },
 ];
 
-/// Forms tried only where the chamber pressures are measured. The charging/discharging
+/// Forms named only where the chamber pressures are measured. The charging/discharging
 /// form has three exponents per axis that act on the chamber pressures alone; from the
 /// position, which sees the pressures only through the motion they drive, it fitted the
 /// shape of every other chamber effect (a leak across the piston 77 % lower against the
-/// leak's own 83 %, a line 49 % against 81 %, tests/identify_wrist_data.rs), so no chamber
-/// effect could be told apart from it there.
+/// leak's own 83 %, a line 49 % against 81 %, tests/identify_wrist_data.rs). It is fitted
+/// there all the same, as a rival that cannot be named: directional heat exchange seen
+/// from the position alone looked like a seal leak (-54 %) to every form that may be named
+/// (the single polytropic exponent gained nothing), and only this form could object.
 pub const NEEDS_PRESSURES: [&str; 1] = ["charging_discharging"];
 
+/// Forms tried only as a refinement of their effect once it is named (`pipeline.rs`,
+/// `select`), never to open one: valve delays other than the declared ones move the
+/// paper's own switching times, which on their own mimic whatever lags the pressures. As
+/// a first-round candidate the delays took two heat-exchange records of the survey from
+/// the position alone and rivalled the wall conductance with pressures; as a refinement
+/// they explain what a first-order spool leaves of a ramped valve, where the heat exchange
+/// had been added on top.
+pub const REFINEMENTS_ONLY: [&str; 1] = ["delays"];
+
 impl Candidate {
-    /// Whether this candidate is tried on a record with (`pressures`) or without measured
-    /// chamber pressures ([`NEEDS_PRESSURES`]).
-    pub fn tried(&self, pressures: bool) -> bool {
+    /// Whether this candidate may open its effect (a first form of it in the model), not
+    /// only refine it ([`REFINEMENTS_ONLY`]).
+    pub fn opens(&self) -> bool {
+        !REFINEMENTS_ONLY.contains(&self.form)
+    }
+
+    /// Whether this candidate may be named on a record with (`pressures`) or without
+    /// measured chamber pressures ([`NEEDS_PRESSURES`]). A form that may not is still
+    /// fitted, as a rival: if it explains the record as well as the best, the record
+    /// cannot tell them apart.
+    pub fn named(&self, pressures: bool) -> bool {
         pressures || !NEEDS_PRESSURES.contains(&self.form)
     }
 

@@ -99,19 +99,25 @@ pub const DEFAULT_UNCERTAINTY: [(&str, f64); 1] = [("orifice_area", 0.10)];
 pub const SETTING_REACH: f64 = 3.0;
 
 /// The settings calibrated on the measured `axes`: the per-axis defaults of
-/// [`DEFAULT_UNCERTAINTY`] (with pressures measured) and every declared one, by FMU name,
-/// with their relative uncertainties (a declared one replaces the default; 0 takes a
-/// default out). From the position alone the defaults are left out: there the orifice
-/// area shapes the motion only through the chamber pressures, as every leak, line and
-/// heat exchange does, and calibrated within +-10 % it took a third of an internal leak's
-/// gain on a one-axis record (tests/identify_wrist_data.rs); a declared uncertainty is
-/// calibrated all the same.
+/// [`DEFAULT_UNCERTAINTY`] (with `defaults`) and every declared one, by FMU name, with
+/// their relative uncertainties (a declared one replaces the default; 0 takes a default
+/// out).
+///
+/// From the position alone the defaults are not calibrated with the baseline but make a
+/// rival: the orifice area shapes the motion only through the chamber pressures, as every
+/// leak, line and heat exchange does. Calibrated within +-10 % in the baseline it took half
+/// of a seal leak's gain on the 8 s one-axis record (-26 % instead of -47 %,
+/// tests/identify_wrist_data.rs); held at its declared value with no rival, an orifice at
+/// 0.8 of declared was named a line (tube_dynamics) on null and leak records of the survey.
+/// So the baseline holds it, and the model "no effect, the orifice off" (within
+/// [`SETTING_REACH`] uncertainties, `settings_rival`) is a rival every effect named from
+/// the position must beat significantly.
 fn uncertain_settings(
     declared: &[(String, f64)],
     axes: &[usize],
-    pressures: bool,
+    defaults: bool,
 ) -> Vec<(String, f64)> {
-    let defaults: &[(&str, f64)] = if pressures { &DEFAULT_UNCERTAINTY } else { &[] };
+    let defaults: &[(&str, f64)] = if defaults { &DEFAULT_UNCERTAINTY } else { &[] };
     let mut out: Vec<(String, f64)> = axes
         .iter()
         .flat_map(|&i| {
@@ -975,7 +981,8 @@ pub fn identify_records(
         .iter()
         .flat_map(|&i| CALIBRATED.map(|p| format!("{}.{p}", AXIS_NAMES[i])))
         .collect();
-    let settings = uncertain_settings(&options.uncertainty, &axes, pressures);
+    let mut settings = uncertain_settings(&options.uncertainty, &axes, pressures);
+    let rival_settings = uncertain_settings(&options.uncertainty, &axes, true);
     let names: Vec<String> = friction
         .iter()
         .cloned()
@@ -1104,6 +1111,7 @@ pub fn identify_records(
             names: names.clone(),
             values: values.clone(),
             effects: Vec::new(),
+            forms: Vec::new(),
         },
         &starts,
         &scores,
@@ -1111,8 +1119,9 @@ pub fn identify_records(
     );
     method.extend(selection.notes.iter().cloned());
     let settings_at_bound = settings.iter().any(|(n, _)| at_bound.contains(&n));
-    if settings_at_bound {
-        let wide = settings_rival(&mut problem, rig, &names, &values, &settings);
+    let held = rival_settings.len() > settings.len();
+    if settings_at_bound || held {
+        let wide = settings_rival(&mut problem, rig, &names, &values, &rival_settings);
         if let Some(wide) = wide {
             let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
             let (wins, against) = match selection.steps.first() {
@@ -1129,8 +1138,13 @@ pub fn identify_records(
                 ),
             };
             method.push(format!(
-                "a setting calibrated at the edge of its uncertainty: the settings calibrated \
-                 again within {SETTING_REACH} uncertainties, as a rival without effect: {}",
+                "{}: the settings calibrated within {SETTING_REACH} uncertainties, as a rival \
+                 without effect: {}",
+                if settings_at_bound {
+                    "a setting calibrated at the edge of its uncertainty"
+                } else {
+                    "position only, the orifice areas held at their declared values"
+                },
                 if wins {
                     format!("it explains the record as well as {against}: no effect named, the settings reported")
                 } else {
@@ -1141,6 +1155,7 @@ pub fn identify_records(
                 selection.steps.clear();
                 selection.not_distinguishable.clear();
                 baseline = wide;
+                settings = rival_settings;
             }
         }
     }
@@ -1263,7 +1278,17 @@ fn settings_rival(
         .iter()
         .map(|b| wide.iter().find(|w| w.0 == b.0).unwrap_or(b).clone())
         .collect();
-    let (params, theta) = problem.calibrate(rig, names, &[values.to_vec()], 12);
+    // A setting the baseline held at its declared value joins the calibration from there.
+    let (mut names, mut values) = (names.to_vec(), values.to_vec());
+    for w in &wide {
+        if !names.contains(&w.0) {
+            names.push(w.0.clone());
+            values.push(value_of(rig, &w.0));
+            problem.bounds.push(w.clone());
+        }
+    }
+    let names = names.as_slice();
+    let (params, theta) = problem.calibrate(rig, names, &[values], 12);
     let scored = problem
         .score(
             params,
@@ -1294,6 +1319,22 @@ struct Current {
     names: Vec<String>,
     values: Vec<f64>,
     effects: Vec<&'static str>,
+    /// The forms of the effects, in the order added.
+    forms: Vec<&'static str>,
+}
+
+impl Current {
+    /// Whether `c` is another form of an effect the model has, fitted on top of it (a
+    /// refinement): it must be a form the model does not have and share no parameter
+    /// with it.
+    fn refined_by(&self, c: &Candidate) -> bool {
+        self.effects.contains(&c.effect)
+            && !self.forms.contains(&c.form)
+            && own_names(c, &self.names).is_empty()
+            && c.apply(&self.scored.params, probe(c))
+                .check_consistency()
+                .is_ok()
+    }
 }
 
 /// What the forward selection found.
@@ -1330,7 +1371,7 @@ pub fn validation_blocks(p: &Prediction, noise: &[f64]) -> Vec<f64> {
 /// The score test of every library candidate at the model `params` (fitted `names` =
 /// `values`): the share of the fit-window residual its sensitivity explains beyond the
 /// fitted parameters' own sensitivities (linearised, one simulation per candidate and per
-/// parameter). Candidates of the effects in `skip` score 0 without a simulation.
+/// parameter). Candidates of the forms in `skip` score 0 without a simulation.
 fn residual_scores(
     problem: &Problem,
     axes: &[usize],
@@ -1358,7 +1399,7 @@ fn residual_scores(
     LIBRARY
         .par_iter()
         .map(|c| {
-            if skip.contains(&c.effect) || !c.tried(problem.pressures) {
+            if skip.contains(&c.form) {
                 return 0.0;
             }
             let cnames = candidate_names(c, axes);
@@ -1371,9 +1412,9 @@ fn residual_scores(
 }
 
 /// Candidates fitted in the first round: the best of the score test at the calibrated
-/// baseline. The score test costs one simulation per candidate where a fit costs hundreds;
+/// baseline, and the best form of every other effect. The score test costs one simulation per candidate where a fit costs hundreds;
 /// on the generator's records of tests/identify_wrist_data.rs the effect that was named
-/// ranked first and every candidate that came near it within the first six of thirteen.
+/// ranked first and every candidate that came near it within the first six (of thirteen forms then).
 /// The others are reported as screened out, with their scores.
 const FIRST_SCREENED: usize = 6;
 
@@ -1416,12 +1457,27 @@ fn select(
                 &current.scored.params,
                 &current.names,
                 &current.values,
-                &current.effects,
+                &current.forms,
             )
         };
         let mut chosen: Vec<usize> = (0..LIBRARY.len())
-            .filter(|&i| LIBRARY[i].tried(problem.pressures))
+            .filter(|&i| LIBRARY[i].opens())
             .filter(|&i| !current.effects.contains(&LIBRARY[i].effect))
+            .collect();
+        // The best-scoring refinement of each effect the model has competes with the new
+        // effects: a new effect must explain what another form of one already named
+        // cannot (a ramped valve fitted as a first-order spool left a residual that the
+        // charging/discharging heat exchange took, 22 % lower and significant, on a
+        // survey record with no heat exchange at all).
+        let refinements: Vec<usize> = current
+            .effects
+            .iter()
+            .filter_map(|&effect| {
+                (0..LIBRARY.len())
+                    .filter(|&i| LIBRARY[i].effect == effect && LIBRARY[i].named(problem.pressures))
+                    .filter(|&i| current.refined_by(&LIBRARY[i]) && round_scores[i] > 0.0)
+                    .max_by(|&a, &b| round_scores[a].total_cmp(&round_scores[b]))
+            })
             .collect();
         chosen.sort_by(|&a, &b| round_scores[b].total_cmp(&round_scores[a]));
         let kept = if steps.is_empty() {
@@ -1429,14 +1485,26 @@ fn select(
         } else {
             SCREENED
         };
+        // The first round fits every effect's best-ranked form besides the best-ranked
+        // forms: an effect no form of which is fitted cannot stand as a rival, and the
+        // score test, linearised at one probe, ranks some effects low that fit well (a
+        // wall heat exchange seen from the position alone ranked below every leak form
+        // and the record was named a seal leak).
+        let mut fits: Vec<usize> = chosen.iter().copied().take(kept).collect();
         if steps.is_empty() {
+            for &i in &chosen {
+                if !fits.iter().any(|&j| LIBRARY[j].effect == LIBRARY[i].effect) {
+                    fits.push(i);
+                }
+            }
             screened_out = chosen
                 .iter()
-                .skip(kept)
+                .filter(|i| !fits.contains(i))
                 .map(|&i| (LIBRARY[i], round_scores[i]))
                 .collect();
         }
-        chosen.truncate(kept);
+        let mut chosen = fits;
+        chosen.extend(refinements);
         notes.push(format!(
             "step {}: screened by the score test at the current model, fitted: {}",
             steps.len() + 1,
@@ -1489,6 +1557,7 @@ fn select(
         let Some(best) = passing
             .iter()
             .copied()
+            .filter(|f| f.candidate.named(problem.pressures))
             .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
         else {
             break;
@@ -1553,7 +1622,12 @@ fn select(
             scored: best.scored.clone(),
             names,
             values,
-            effects: [current.effects.as_slice(), &[best.candidate.effect]].concat(),
+            effects: if current.effects.contains(&best.candidate.effect) {
+                current.effects.clone()
+            } else {
+                [current.effects.as_slice(), &[best.candidate.effect]].concat()
+            },
+            forms: [current.forms.as_slice(), &[best.candidate.form]].concat(),
         };
         steps.push(Step {
             candidate: best.candidate,
@@ -1625,7 +1699,8 @@ fn backward_check(
     let noise = &problem.noise;
     let blocks = |s: &Scored| validation_blocks(&s.validation, noise);
     let last = steps.last().expect("steps").scored.clone();
-    let off = WristParams::default();
+    // "Off" is the baseline's value: a strength's off value, a delay's declared one.
+    let off = baseline.scored.params;
     let redundant: Vec<usize> = (0..steps.len())
         .filter(|&k| {
             let c = &steps[k].candidate;

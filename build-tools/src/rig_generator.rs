@@ -16,7 +16,7 @@
 //! | line of four volumes and four resistances (an RC ladder) | `tube_dynamics`: one lumped line |
 //! | linear spool ramp, closing delay growing with chamber pressure | `valve_dynamics`: first-order spool |
 //! | second-order sensor (40 Hz, damping 0.8) | `sensor_lag`: first-order |
-//! | gravity on a 15 degree tilt plus a 300 N/m hose spring | `constant_load`: a constant force |
+//! | gravity on a 15 degree tilt plus a hose spring of 300 N/m stiffening with the displacement, k x (1 + (x / 1.5 mm)^2) | `constant_load`: a constant force, or a linear spring |
 //! | Coulomb ~ gauge^0.8 and stiction ~ gauge, per chamber | `pressure_dependent_friction`: Coulomb linear in the gauge sum |
 //! | exponents 1.3 for each flow in, 1.1 for each flow out, their mean for the volume work | `heat_transfer`: one polytropic n, or charging/discharging exponents on the net flow with a free volume-work exponent |
 //! | an orifice (eq. 8) from chamber 1 to the atmosphere | `external_leakage` `chamber_1`: laminar |
@@ -80,6 +80,21 @@ impl TrueEffect {
         TrueEffect::NonlinearPressureFriction,
     ];
 
+    /// Every effect the generator has: the survey's (`survey.rs`).
+    pub const SURVEYED: [TrueEffect; 11] = [
+        TrueEffect::RegulatorSupply,
+        TrueEffect::OrificeInternalLeak,
+        TrueEffect::OrificeExternalLeak,
+        TrueEffect::WallHeatTransfer,
+        TrueEffect::SegmentedLine,
+        TrueEffect::RampedValve,
+        TrueEffect::SecondOrderSensor,
+        TrueEffect::TiltAndSpring,
+        TrueEffect::NonlinearPressureFriction,
+        TrueEffect::DirectionalPolytropic,
+        TrueEffect::OneChamberOrificeLeak,
+    ];
+
     /// The name of the library candidate that should explain it (`docs/formats.md` section 3).
     pub fn candidate(self) -> &'static str {
         match self {
@@ -126,6 +141,8 @@ pub mod truth {
     /// Tilt, rad, and hose spring, N/m.
     pub const TILT: f64 = 15.0 * std::f64::consts::PI / 180.0;
     pub const HOSE_SPRING: f64 = 300.0;
+    /// The displacement over which the hose's stiffness doubles, m.
+    pub const HOSE_STIFFENING: f64 = 1.5e-3;
     /// Friction: Coulomb growth a gauge^0.8 (N/Pa^0.8) and stiction growth b gauge (N/Pa),
     /// per chamber.
     pub const FRICTION_COULOMB_GROWTH: f64 = 2.5e-5;
@@ -163,6 +180,15 @@ pub struct Case {
     /// The rig's true flow-control orifice over the declared one (a needle valve set
     /// otherwise than the experimenter wrote down): a setting that is off, not an effect.
     pub orifice_scale: f64,
+    /// The true effects' strength over the nominal of [`truth`]: leak areas, wall
+    /// conductance, line time constant, valve ramp and closing delay, tilt and spring and the
+    /// friction growth scale with it; the sensor's bandwidth and the regulator's area with
+    /// its inverse; the heat exponents' departures from k with it (down to 1). From about
+    /// 0.25 (barely visible) to 2 (clearly).
+    pub strength: f64,
+    /// The carrier frequency of both axes, Hz, as run and as declared in the rig TOML
+    /// (`None`: the paper's, undeclared).
+    pub carrier_frequency: Option<f64>,
 }
 
 impl Case {
@@ -184,6 +210,8 @@ impl Case {
             friction_drift: if effect.is_none() { 0.03 } else { 0.0 },
             second: None,
             orifice_scale: 1.0,
+            strength: 1.0,
+            carrier_frequency: None,
         }
     }
 
@@ -195,7 +223,28 @@ impl Case {
     /// The rig settings the experimenter declares (TOML of `docs/formats.md` section 2): the
     /// paper's settings, which is all the experimenter knows; the truth differs from them.
     pub fn rig_toml(&self) -> String {
-        "# Synthetic rig (tests/common/rig_generator.rs): the paper's Fig. 7 settings.\n[parameters]\n\"x.kp\" = 1.54\n\"y.kp\" = 1.54\n".to_string()
+        let mut text = "# Synthetic rig (build-tools/src/rig_generator.rs): the paper's Fig. 7 \
+             settings.\n[parameters]\n\"x.kp\" = 1.54\n\"y.kp\" = 1.54\n"
+            .to_string();
+        if let Some(f) = self.carrier_frequency {
+            let _ = writeln!(
+                text,
+                "\"x.carrier_frequency\" = {f}\n\"y.carrier_frequency\" = {f}"
+            );
+        }
+        text
+    }
+
+    /// The case's true parameters: `baseline` with the carrier it runs and the flow-control
+    /// orifice it really has.
+    fn true_params(&self, mut params: WristParams) -> WristParams {
+        for a in [&mut params.x, &mut params.y] {
+            a.orifice_area *= self.orifice_scale;
+            if let Some(f) = self.carrier_frequency {
+                a.carrier_frequency = f;
+            }
+        }
+        params
     }
 }
 
@@ -319,11 +368,21 @@ struct TrueWrist {
     /// Relative Coulomb friction growth over `duration`.
     drift: f64,
     duration: f64,
+    /// [`Case::strength`].
+    strength: f64,
 }
 
 impl TrueWrist {
     fn axis(&self, i: usize) -> &AxisParams {
         self.params.axis(i)
+    }
+
+    /// The filling and exhaust exponents of [`TrueEffect::DirectionalPolytropic`]: their
+    /// departures from k scaled by the strength, never below 1 (isothermal).
+    fn directional_exponents(&self) -> (f64, f64) {
+        let k = self.params.gas.heat_capacity_ratio;
+        let n = |nominal: f64| (k - self.strength * (k - nominal)).max(1.0);
+        (n(truth::FILLING_EXPONENT), n(truth::EXHAUST_EXPONENT))
     }
 
     fn is(&self, effect: TrueEffect) -> bool {
@@ -356,8 +415,9 @@ impl TrueWrist {
         if self.is(TrueEffect::NonlinearPressureFriction) {
             for p in [y[o + P1], y[o + P2]] {
                 let gauge = (p - self.params.atmospheric_pressure).max(0.0);
-                friction.coulomb += truth::FRICTION_COULOMB_GROWTH * gauge.powf(0.8);
-                friction.stiction += truth::FRICTION_STICTION_GROWTH * gauge;
+                friction.coulomb +=
+                    self.strength * truth::FRICTION_COULOMB_GROWTH * gauge.powf(0.8);
+                friction.stiction += self.strength * truth::FRICTION_STICTION_GROWTH * gauge;
             }
         }
         Piston {
@@ -374,7 +434,9 @@ impl TrueWrist {
         let mut load = input.load;
         if self.is(TrueEffect::TiltAndSpring) {
             let x = y[i * PER_AXIS + X];
-            load += -self.axis(i).mass * 9.80665 * truth::TILT.sin() - truth::HOSE_SPRING * x;
+            let s = self.strength;
+            let hose = s * truth::HOSE_SPRING * x * (1.0 + (x / truth::HOSE_STIFFENING).powi(2));
+            load += -self.axis(i).mass * 9.80665 * (s * truth::TILT).sin() - hose;
         }
         load
     }
@@ -461,7 +523,7 @@ impl TrueWrist {
         let ae = self.axis(i).orifice_area;
         let patm = self.params.atmospheric_pressure;
         if self.is(TrueEffect::RampedValve) {
-            let xi = spool.opening(t, Some(truth::VALVE_RAMP));
+            let xi = spool.opening(t, Some(self.strength * truth::VALVE_RAMP));
             let from_supply = self.orifice.mass_flow(xi * ae, supply, port);
             let vent = self.orifice.mass_flow((1.0 - xi) * ae, patm, port);
             return (from_supply + vent, from_supply);
@@ -526,6 +588,7 @@ impl TrueWrist {
                     / (g.heat_capacity_ratio
                         * g.gas_constant
                         * g.supply_temperature
+                        * self.strength
                         * truth::LINE_TIME_CONSTANT);
                 let segment_volume = truth::LINE_VOLUME / SEG as f64;
                 let mut inflow = valve;
@@ -548,23 +611,28 @@ impl TrueWrist {
             }
         }
         if self.is(TrueEffect::OrificeInternalLeak) {
-            let m = self
-                .orifice
-                .mass_flow(truth::INTERNAL_LEAK_AREA, y[o + P1], y[o + P2]);
+            let m = self.orifice.mass_flow(
+                self.strength * truth::INTERNAL_LEAK_AREA,
+                y[o + P1],
+                y[o + P2],
+            );
             flows[0][1] = -m;
             flows[1][1] = m;
         }
         if self.is(TrueEffect::OneChamberOrificeLeak) {
-            flows[0][2] = -self
-                .orifice
-                .mass_flow(truth::ONE_CHAMBER_LEAK_AREA, y[o + P1], patm);
+            flows[0][2] = -self.orifice.mass_flow(
+                self.strength * truth::ONE_CHAMBER_LEAK_AREA,
+                y[o + P1],
+                patm,
+            );
         }
         if self.is(TrueEffect::OrificeExternalLeak) {
             for side in 0..2 {
-                flows[side][2] =
-                    -self
-                        .orifice
-                        .mass_flow(truth::EXTERNAL_LEAK_AREA, y[o + P1 + side], patm);
+                flows[side][2] = -self.orifice.mass_flow(
+                    self.strength * truth::EXTERNAL_LEAK_AREA,
+                    y[o + P1 + side],
+                    patm,
+                );
             }
         }
         let dead = a.dead_volume - if lined { truth::LINE_VOLUME } else { 0.0 };
@@ -581,15 +649,12 @@ impl TrueWrist {
             } else if self.is(TrueEffect::DirectionalPolytropic) {
                 // Each flow with its own exponent; the volume work with their mean.
                 let r_ts = g.gas_constant * g.supply_temperature;
-                let n_work = 0.5 * (truth::FILLING_EXPONENT + truth::EXHAUST_EXPONENT);
+                let (n_in, n_out) = self.directional_exponents();
+                let n_work = 0.5 * (n_in + n_out);
                 let mass_term: f64 = flows[side]
                     .iter()
                     .map(|&m| {
-                        let n = if m > 0.0 {
-                            truth::FILLING_EXPONENT
-                        } else {
-                            truth::EXHAUST_EXPONENT
-                        };
+                        let n = if m > 0.0 { n_in } else { n_out };
                         n * r_ts * m
                     })
                     .sum();
@@ -608,7 +673,7 @@ impl TrueWrist {
             .controller(i)
             .integral_rate(input.reference, self.sensed(i, y));
         if self.is(TrueEffect::SecondOrderSensor) {
-            let (w, z) = (truth::SENSOR_OMEGA, truth::SENSOR_DAMPING);
+            let (w, z) = (truth::SENSOR_OMEGA / self.strength, truth::SENSOR_DAMPING);
             dy[o + SENSOR] = y[o + SENSOR_RATE];
             dy[o + SENSOR_RATE] = w * w * (x - y[o + SENSOR]) - 2.0 * z * w * y[o + SENSOR_RATE];
         } else {
@@ -636,7 +701,7 @@ impl TrueWrist {
             mass_rate += m;
         }
         let stirring: f64 = flows.iter().map(|m| m.abs()).sum::<f64>() / truth::WALL_FLOW_REFERENCE;
-        let heat = truth::WALL_CONDUCTANCE * (1.0 + stirring) * (ts - temperature);
+        let heat = self.strength * truth::WALL_CONDUCTANCE * (1.0 + stirring) * (ts - temperature);
         let dp = (k * r * enthalpy + (k - 1.0) * heat - k * p * volume_rate) / volume;
         let mass = p * volume / (r * temperature);
         let dt = temperature * (dp / p + volume_rate / volume - mass_rate / mass);
@@ -650,7 +715,7 @@ impl TrueWrist {
         }
         dy[SUPPLY] = if self.is(TrueEffect::RegulatorSupply) {
             let error = (self.params.supply_pressure - y[SUPPLY]) / truth::REGULATOR_BAND;
-            let area = truth::REGULATOR_AREA * error.clamp(0.0, 1.0);
+            let area = truth::REGULATOR_AREA / self.strength * error.clamp(0.0, 1.0);
             let refill = self
                 .orifice
                 .mass_flow(area, truth::REGULATOR_UPSTREAM, y[SUPPLY]);
@@ -666,7 +731,7 @@ impl TrueWrist {
             let a = self.axis(i);
             let ramp = self
                 .is(TrueEffect::RampedValve)
-                .then_some(truth::VALVE_RAMP);
+                .then_some(self.strength * truth::VALVE_RAMP);
             for spool in d[i].spools.iter_mut() {
                 let from = spool.opening(t, ramp);
                 if spool.valve.advance(t) {
@@ -692,7 +757,9 @@ impl TrueWrist {
                         let p = y[i * PER_AXIS + P1 + side];
                         let gauge = (p - self.params.atmospheric_pressure)
                             / (self.params.supply_pressure - self.params.atmospheric_pressure);
-                        tau_off += truth::VALVE_CLOSING_PRESSURE_DELAY * gauge.clamp(0.0, 1.0);
+                        tau_off += self.strength
+                            * truth::VALVE_CLOSING_PRESSURE_DELAY
+                            * gauge.clamp(0.0, 1.0);
                     }
                     d[i].spools[side]
                         .valve
@@ -749,12 +816,11 @@ pub struct Truth {
 pub fn simulate_truth(case: &Case, mut params: WristParams, drift: bool) -> Truth {
     let (times, inputs) = sampled_inputs(case);
     let table = InputTable::new(times.clone(), inputs.clone());
-    for a in [&mut params.x, &mut params.y] {
-        a.orifice_area *= case.orifice_scale;
-    }
+    params = case.true_params(params);
     let wrist = TrueWrist {
         orifice: OrificeLaw::new(&params.gas),
         params,
+        strength: case.strength,
         effects: case.effects(),
         drift: if drift { case.friction_drift } else { 0.0 },
         duration: case.duration,

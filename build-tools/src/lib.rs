@@ -1,0 +1,10 @@
+//! The library half of build-tools: what the tests, the benchmarks and the `survey` task
+//! share.
+//!
+//! - [`rig_generator`]: synthetic rig records from a wrist of higher fidelity than the
+//!   model, with undeclared effects in forms other than the identification's candidates.
+//! - [`survey`]: `wrist identify` on randomly drawn generator records, scored right /
+//!   partial / missed / wrong per class.
+
+pub mod rig_generator;
+pub mod survey;
