@@ -80,20 +80,18 @@ impl TrueEffect {
         TrueEffect::NonlinearPressureFriction,
     ];
 
-    /// Every effect the generator has: the survey's (`survey.rs`).
-    pub const SURVEYED: [TrueEffect; 11] = [
-        TrueEffect::RegulatorSupply,
-        TrueEffect::OrificeInternalLeak,
-        TrueEffect::OrificeExternalLeak,
-        TrueEffect::WallHeatTransfer,
-        TrueEffect::SegmentedLine,
-        TrueEffect::RampedValve,
-        TrueEffect::SecondOrderSensor,
-        TrueEffect::TiltAndSpring,
-        TrueEffect::NonlinearPressureFriction,
-        TrueEffect::DirectionalPolytropic,
-        TrueEffect::OneChamberOrificeLeak,
-    ];
+    /// Every effect the generator has: the survey's (`survey.rs`): [`TrueEffect::ALL`] and
+    /// the two forms added after it.
+    pub const SURVEYED: [TrueEffect; 11] = {
+        let mut every = [TrueEffect::DirectionalPolytropic; 11];
+        let mut k = 0;
+        while k < TrueEffect::ALL.len() {
+            every[k] = TrueEffect::ALL[k];
+            k += 1;
+        }
+        every[10] = TrueEffect::OneChamberOrificeLeak;
+        every
+    };
 
     /// The name of the library candidate that should explain it (`docs/formats.md` section 3).
     pub fn candidate(self) -> &'static str {
