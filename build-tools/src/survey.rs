@@ -21,7 +21,7 @@ use rand::{Rng, SeedableRng};
 
 use crate::rig_generator::{write_case, Case, TrueEffect};
 use vibratory_wrist::identify::report::Report;
-use vibratory_wrist::identify::wrist::pipeline::{identify, Options};
+use vibratory_wrist::identify::wrist::pipeline::{identify, Options, DEFAULT_UNCERTAINTY};
 
 /// How the records are drawn.
 pub mod draws {
@@ -163,10 +163,12 @@ impl Outcome {
         format!("{truth}, {measured}")
     }
 
-    /// Whether the record's orifice is off by more than the default +-10 % the
-    /// identification calibrates it within (where pressures are measured).
+    /// Whether the record's orifice is off by more than the default uncertainty the
+    /// identification calibrates it within (`DEFAULT_UNCERTAINTY`, +-10 %).
     pub fn setting_off(&self) -> bool {
-        (self.case.orifice_scale - 1.0).abs() > 0.10
+        let (name, uncertainty) = DEFAULT_UNCERTAINTY[0];
+        debug_assert_eq!(name, "orifice_area");
+        (self.case.orifice_scale - 1.0).abs() > uncertainty
     }
 }
 
