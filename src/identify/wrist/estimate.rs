@@ -41,13 +41,16 @@ pub fn rig_starts(
     LIBRARY.iter().map(|c| (c.effect, values.clone())).collect()
 }
 
-/// Pairs of candidates that the position alone does not tell apart: a first-order spool
+/// Pairs of candidates that the position alone may not tell apart: a first-order spool
 /// (`valve_dynamics`) and a first-order sensor (`sensor_lag`) each add one lag inside the
-/// position loop, one in the forward path, one in the feedback path, and the recorded
-/// position sees both through the same closed loop. On the synthetic records a
-/// second-order sensor gave sensor_lag 90 % and valve_dynamics 31 % lower validation
-/// errors, a ramped valve sensor_lag 52 % and valve_dynamics 14 %: from the position alone
-/// the ranking of the two says nothing about which the rig has, so when one is best and
-/// its partner lowers the validation error at all, the record names neither
-/// (`pipeline.rs`, `select`).
+/// position loop, one in the forward path, one in the feedback path, and linearised the
+/// closed loop from the reference to the recorded position is the same with either. Only
+/// the loop's nonlinear parts (the PWM switching, the friction) tell them apart. On the
+/// synthetic records a ramped valve gave sensor_lag 52 % and the first-order spool 14 %
+/// lower validation errors: the ranking of one form of each says little. So from the
+/// position alone, when one is best and a form of its partner lowers the validation error
+/// at all, every form of the partner is fitted (refinements included), and the partner
+/// stays a rival unless its best form validates significantly worse (`pipeline.rs`,
+/// `select`, `untried_forms`). A second-order sensor: sensor_lag 91.2 %, the valve's
+/// delays form 91.3 %.
 pub const POSITION_ALIASES: [(&str, &str); 1] = [("sensor_lag", "valve_dynamics")];

@@ -95,7 +95,9 @@ pub const DEFAULT_UNCERTAINTY: [(&str, f64); 1] = [("orifice_area", 0.10)];
 /// of declared took a line's restriction and most of a leak); when the baseline leaves a
 /// setting at the edge of its uncertainty, the settings are calibrated again within this
 /// many uncertainties, and that model (no effect, settings off) is a rival every effect
-/// must beat significantly (`settings_rival`).
+/// must beat significantly (`settings_rival`). When the rival explains the record as well
+/// as the first effect named, the selection runs again with the rival as its baseline, so
+/// that a setting that is off and an effect can both be found.
 pub const SETTING_REACH: f64 = 3.0;
 
 /// The settings calibrated on the measured `axes`: the per-axis defaults of
@@ -297,6 +299,9 @@ pub fn noise_level(values: &[f64]) -> f64 {
     super::noise::level(values)
 }
 
+/// Bounds of parameters by name: (name, lowest, highest).
+type Bounds = Vec<(String, f64, f64)>;
+
 pub(super) struct Problem<'a> {
     /// The records fitted together, each with its windows (`records.rs`).
     parts: Vec<Part<'a>>,
@@ -308,7 +313,7 @@ pub(super) struct Problem<'a> {
     noise: Vec<f64>,
     pub(super) n_fit: usize,
     /// Bounds of the calibrated baseline parameters, by name.
-    bounds: Vec<(String, f64, f64)>,
+    bounds: Bounds,
     /// Whether every measured axis has its pressures.
     pub(super) pressures: bool,
     /// The rig settings calibrated as uncertain, with their declared values.
@@ -1041,12 +1046,7 @@ pub fn identify_records(
     // Step 3: rank by the share of the residual each candidate's sensitivity explains
     // beyond the baseline parameters' own sensitivities (score test, linearised).
     let scores = residual_scores(&problem, &axes, &calibrated, &names, &values, &[]);
-    let mut order: Vec<usize> = (0..LIBRARY.len()).collect();
-    order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
-    let mut ranks = vec![0; LIBRARY.len()];
-    for (r, &i) in order.iter().enumerate() {
-        ranks[i] = r + 1;
-    }
+    let mut ranks = ranks_of(&scores);
 
     // Step 4: each candidate, with the baseline's parameters, from the calibrated baseline
     // and, where equation error sees its terms, from the equation-error estimate.
@@ -1122,7 +1122,7 @@ pub fn identify_records(
     let held = rival_settings.len() > settings.len();
     if settings_at_bound || held {
         let wide = settings_rival(&mut problem, rig, &names, &values, &rival_settings);
-        if let Some(wide) = wide {
+        if let Some((wide, wide_bounds)) = wide {
             let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
             let (wins, against) = match selection.steps.first() {
                 Some(first) => (
@@ -1146,14 +1146,46 @@ pub fn identify_records(
                     "position only, the orifice areas held at their declared values"
                 },
                 if wins {
-                    format!("it explains the record as well as {against}: no effect named, the settings reported")
+                    format!(
+                        "it explains the record as well as {against}: the settings reported, \
+                         and the selection run again with it as the baseline"
+                    )
                 } else {
                     format!("{against} validates significantly better")
                 }
             ));
             if wins {
-                selection.steps.clear();
-                selection.not_distinguishable.clear();
+                // A setting that is off and an effect may both be there: every effect must
+                // now explain what the settings calibrated within their reach cannot.
+                problem.bounds = wide_bounds;
+                problem.declared = rival_settings
+                    .iter()
+                    .map(|(n, _)| (n.clone(), value_of(rig, n)))
+                    .collect();
+                let (names, values): (Vec<String>, Vec<f64>) =
+                    wide.values.iter().map(|(n, v)| (n.clone(), *v)).unzip();
+                let scores = residual_scores(&problem, &axes, &wide.params, &names, &values, &[]);
+                ranks = ranks_of(&scores);
+                selection = select(
+                    &problem,
+                    &axes,
+                    Current {
+                        scored: wide.clone(),
+                        names,
+                        values,
+                        effects: Vec::new(),
+                        forms: Vec::new(),
+                    },
+                    &starts,
+                    &scores,
+                    &rule,
+                );
+                method.extend(
+                    selection
+                        .notes
+                        .iter()
+                        .map(|n| format!("from the settings' rival: {n}")),
+                );
                 baseline = wide;
                 settings = rival_settings;
             }
@@ -1264,14 +1296,15 @@ pub fn criteria_for(criteria: &Criteria, pressures: bool) -> Criteria {
 
 /// The calibrated baseline with its uncertain `settings` (name, relative uncertainty) free
 /// within [`SETTING_REACH`] uncertainties instead of one, from the baseline's `values` of
-/// `names`: the explanation "no effect, a setting is off" that an effect must beat.
+/// `names`: the explanation "no effect, a setting is off" that an effect must beat. Also
+/// the wide bounds, for a selection from it; the problem keeps its own.
 fn settings_rival(
     problem: &mut Problem,
     rig: &WristParams,
     names: &[String],
     values: &[f64],
     settings: &[(String, f64)],
-) -> Option<Scored> {
+) -> Option<(Scored, Bounds)> {
     let narrow = problem.bounds.clone();
     let wide: Vec<(String, f64, f64)> = setting_bounds(rig, settings, SETTING_REACH).collect();
     problem.bounds = narrow
@@ -1303,8 +1336,19 @@ fn settings_rival(
                 });
             scored
         });
-    problem.bounds = narrow;
-    scored
+    let wide = std::mem::replace(&mut problem.bounds, narrow);
+    scored.map(|s| (s, wide))
+}
+
+/// Each library candidate's rank (1 = the highest residual score).
+fn ranks_of(scores: &[f64]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..scores.len()).collect();
+    order.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
+    let mut ranks = vec![0; scores.len()];
+    for (r, &i) in order.iter().enumerate() {
+        ranks[i] = r + 1;
+    }
+    ranks
 }
 
 /// Most effects one record is asked to carry: beyond three the fits of a 4 s record have
@@ -1335,6 +1379,61 @@ impl Current {
                 .check_consistency()
                 .is_ok()
     }
+}
+
+/// The best passing candidate of `fitted` that may be named: from the position alone not
+/// a form that needs the pressures, and a form that only refines ([`Candidate::opens`])
+/// only where the model has its effect (`current`); both still stand as rivals.
+fn best_of<'f>(
+    fitted: &'f [FittedCandidate],
+    current: &[&str],
+    rule: &Rule,
+    pressures: bool,
+) -> Option<&'f FittedCandidate> {
+    fitted
+        .iter()
+        .filter(|f| f.evidence.verdict(rule).is_ok() && f.candidate.named(pressures))
+        .filter(|f| f.candidate.opens() || current.contains(&f.candidate.effect))
+        .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
+}
+
+/// The library forms not in `fitted` of the effects that contend with the best of it: every
+/// other effect with a form that passes the rule and, from the position alone, the lag the
+/// best one's may be confused with (`estimate.rs`) if a form of it lowers the validation
+/// error at all. Effects the model has already are left to the refinements.
+fn untried_forms(
+    fitted: &[FittedCandidate],
+    current: &[&str],
+    rule: &Rule,
+    pressures: bool,
+) -> Vec<usize> {
+    let Some(best) = best_of(fitted, current, rule, pressures) else {
+        return Vec::new();
+    };
+    let e = best.candidate.effect;
+    let partner = |f: &FittedCandidate| {
+        !pressures
+            && f.evidence.gain > 0.0
+            && super::estimate::POSITION_ALIASES.iter().any(|&(a, b)| {
+                (a, b) == (e, f.candidate.effect) || (b, a) == (e, f.candidate.effect)
+            })
+    };
+    let contenders: Vec<&str> = fitted
+        .iter()
+        .filter(|f| f.candidate.effect != e)
+        .filter(|f| f.evidence.verdict(rule).is_ok() || partner(f))
+        .map(|f| f.candidate.effect)
+        .collect();
+    (0..LIBRARY.len())
+        .filter(|&i| {
+            contenders.contains(&LIBRARY[i].effect) && !current.contains(&LIBRARY[i].effect)
+        })
+        .filter(|&i| {
+            !fitted.iter().any(|f| {
+                f.candidate.effect == LIBRARY[i].effect && f.candidate.form == LIBRARY[i].form
+            })
+        })
+        .collect()
 }
 
 /// What the forward selection found.
@@ -1517,27 +1616,50 @@ fn select(
                 .collect::<Vec<_>>()
                 .join(", ")
         ));
-        let fitted: Vec<FittedCandidate> = chosen
-            .par_iter()
-            .map(|&i| (&LIBRARY[i], round_scores[i]))
-            .filter_map(|(c, score)| {
-                let (scored, fit_note) = super::candidate_fit::fit_candidate(
-                    problem,
-                    c,
-                    axes,
-                    (&current.scored.params, &current.names, &current.values),
-                    starts.get(c.effect),
-                )?;
-                let evidence = Evidence::between(&reference, &blocks(&scored));
-                Some(FittedCandidate {
-                    candidate: *c,
-                    scored,
-                    fit_note,
-                    residual_score: score,
-                    evidence,
+        let fit_all = |indices: &[usize]| -> Vec<FittedCandidate> {
+            indices
+                .par_iter()
+                .map(|&i| (&LIBRARY[i], round_scores[i]))
+                .filter_map(|(c, score)| {
+                    let (scored, fit_note) = super::candidate_fit::fit_candidate(
+                        problem,
+                        c,
+                        axes,
+                        (&current.scored.params, &current.names, &current.values),
+                        starts.get(c.effect),
+                    )?;
+                    let evidence = Evidence::between(&reference, &blocks(&scored));
+                    Some(FittedCandidate {
+                        candidate: *c,
+                        scored,
+                        fit_note,
+                        residual_score: score,
+                        evidence,
+                    })
                 })
-            })
-            .collect();
+                .collect()
+        };
+        let mut fitted = fit_all(&chosen);
+        // An effect is ruled out as a rival of the best only by its best form: the forms
+        // of every contending effect not fitted yet are fitted before the decision (on a
+        // survey record a tilt with a stiffening spring, fitted in its constant form only,
+        // lost to a one-chamber leak, 72.6 % against 75.3 %, and the leak was named).
+        loop {
+            let missing = untried_forms(&fitted, &current.effects, rule, problem.pressures);
+            if missing.is_empty() {
+                break;
+            }
+            notes.push(format!(
+                "step {}: the other forms of the contending effects fitted: {}",
+                steps.len() + 1,
+                missing
+                    .iter()
+                    .map(|&i| format!("{} ({})", LIBRARY[i].effect, LIBRARY[i].form))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+            fitted.extend(fit_all(&missing));
+        }
         notes.extend(fitted.iter().map(|f| {
             format!(
                 "step {}: {} ({}) {}",
@@ -1554,12 +1676,7 @@ fn select(
             .iter()
             .filter(|f| f.evidence.verdict(rule).is_ok())
             .collect();
-        let Some(best) = passing
-            .iter()
-            .copied()
-            .filter(|f| f.candidate.named(problem.pressures))
-            .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
-        else {
+        let Some(best) = best_of(&fitted, &current.effects, rule, problem.pressures) else {
             break;
         };
         let mut rivals: Vec<&'static str> = passing
@@ -1571,7 +1688,9 @@ fn select(
             })
             .map(|f| f.candidate.effect)
             .collect();
-        // Position only, a lag in the loop is a lag in the loop (`estimate.rs`).
+        // Position only, a lag in the loop is a rival of the other lag whenever its best
+        // form lowers the validation error and is not significantly worse, whether or not
+        // it clears the effect-size floor (`estimate.rs`).
         if !problem.pressures {
             let partners = super::estimate::POSITION_ALIASES
                 .iter()
@@ -1580,10 +1699,13 @@ fn select(
                     (e == a).then_some(b).or((e == b).then_some(a))
                 });
             for partner in partners {
-                let lowers = fitted
-                    .iter()
-                    .any(|f| f.candidate.effect == partner && f.evidence.gain > 0.0);
-                if lowers && !rivals.contains(&partner) {
+                let open = fitted.iter().any(|f| {
+                    f.candidate.effect == partner
+                        && f.evidence.gain > 0.0
+                        && !Evidence::between(&blocks(&best.scored), &blocks(&f.scored))
+                            .significantly_higher(rule)
+                });
+                if open && !rivals.contains(&partner) {
                     rivals.push(partner);
                 }
             }
