@@ -264,7 +264,15 @@ fn memcheck(root: &Path) -> Result<(), String> {
     let start = std::time::Instant::now();
     let fmus = root.join("target/fmu-memcheck");
     fmu::build(root, None, &fmus)?;
-    let mut args = vec!["test", "--release", "--no-run", "--message-format=json"];
+    // The test command's package selection (`--workspace`): with another one cargo unifies
+    // other features and builds the library and these tests again.
+    let mut args = vec![
+        "test",
+        "--release",
+        "--workspace",
+        "--no-run",
+        "--message-format=json",
+    ];
     for (test, _) in MEMCHECK_TESTS {
         args.extend(["--test", test]);
     }

@@ -49,8 +49,9 @@ pub fn rig_starts(
 /// synthetic records a ramped valve gave sensor_lag 52 % and the first-order spool 14 %
 /// lower validation errors: the ranking of one form of each says little. So from the
 /// position alone, when one is best and a form of its partner lowers the validation error
-/// at all, every form of the partner is fitted (refinements included), and the partner
-/// stays a rival unless its best form validates significantly worse (`pipeline.rs`,
-/// `select`, `untried_forms`). A second-order sensor: sensor_lag 91.2 %, the valve's
-/// delays form 91.3 %.
+/// at all, the record names neither, and every form of the partner is fitted
+/// (refinements included) for the report (`pipeline.rs`, `select`, `untried_forms`). A
+/// second-order sensor: sensor_lag 91.2 %, the valve's delays form 91.3 %; a regulator's
+/// sag on a survey record: the first-order spool 36.8 %, sensor_lag 6.6 %, the true
+/// effect's refill-orifice form 21.1 % (held to "significantly worse", the spool was named).
 pub const POSITION_ALIASES: [(&str, &str); 1] = [("sensor_lag", "valve_dynamics")];

@@ -1688,9 +1688,8 @@ fn select(
             })
             .map(|f| f.candidate.effect)
             .collect();
-        // Position only, a lag in the loop is a rival of the other lag whenever its best
-        // form lowers the validation error and is not significantly worse, whether or not
-        // it clears the effect-size floor (`estimate.rs`).
+        // Position only, a lag in the loop is a lag in the loop: the other lag is a rival
+        // whenever a form of it lowers the validation error at all (`estimate.rs`).
         if !problem.pressures {
             let partners = super::estimate::POSITION_ALIASES
                 .iter()
@@ -1699,12 +1698,9 @@ fn select(
                     (e == a).then_some(b).or((e == b).then_some(a))
                 });
             for partner in partners {
-                let open = fitted.iter().any(|f| {
-                    f.candidate.effect == partner
-                        && f.evidence.gain > 0.0
-                        && !Evidence::between(&blocks(&best.scored), &blocks(&f.scored))
-                            .significantly_higher(rule)
-                });
+                let open = fitted
+                    .iter()
+                    .any(|f| f.candidate.effect == partner && f.evidence.gain > 0.0);
                 if open && !rivals.contains(&partner) {
                     rivals.push(partner);
                 }
