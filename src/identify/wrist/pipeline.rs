@@ -1381,6 +1381,14 @@ impl Current {
     }
 }
 
+/// The effects the position alone may confuse with `effect`
+/// ([`super::estimate::POSITION_ALIASES`]).
+fn lag_partners(effect: &str) -> impl Iterator<Item = &'static str> + '_ {
+    super::estimate::POSITION_ALIASES
+        .iter()
+        .filter_map(move |&(a, b)| (effect == a).then_some(b).or((effect == b).then_some(a)))
+}
+
 /// The best passing candidate of `fitted` that may be named: from the position alone not
 /// a form that needs the pressures, and a form that only refines ([`Candidate::opens`])
 /// only where the model has its effect (`current`); both still stand as rivals.
@@ -1412,11 +1420,7 @@ fn untried_forms(
     };
     let e = best.candidate.effect;
     let partner = |f: &FittedCandidate| {
-        !pressures
-            && f.evidence.gain > 0.0
-            && super::estimate::POSITION_ALIASES.iter().any(|&(a, b)| {
-                (a, b) == (e, f.candidate.effect) || (b, a) == (e, f.candidate.effect)
-            })
+        !pressures && f.evidence.gain > 0.0 && lag_partners(e).any(|p| p == f.candidate.effect)
     };
     let contenders: Vec<&str> = fitted
         .iter()
@@ -1691,13 +1695,7 @@ fn select(
         // Position only, a lag in the loop is a lag in the loop: the other lag is a rival
         // whenever a form of it lowers the validation error at all (`estimate.rs`).
         if !problem.pressures {
-            let partners = super::estimate::POSITION_ALIASES
-                .iter()
-                .filter_map(|&(a, b)| {
-                    let e = best.candidate.effect;
-                    (e == a).then_some(b).or((e == b).then_some(a))
-                });
-            for partner in partners {
+            for partner in lag_partners(best.candidate.effect) {
                 let open = fitted
                     .iter()
                     .any(|f| f.candidate.effect == partner && f.evidence.gain > 0.0);
