@@ -1,0 +1,92 @@
+//! The backward check after the forward selection: each effect named must still earn its
+//! place against the final model refitted without it.
+
+use super::decide::validation_blocks;
+use super::names::{own_names, value_of, with_values};
+use super::problem::{Problem, Scored, PATIENCE};
+use super::select::{Current, Step};
+use crate::identify::evidence::{Evidence, Rule};
+use crate::identify::report::Values;
+use crate::identify::wrist::candidates::Candidate;
+
+/// Drops from `steps` each effect the model without it explains as well: the final
+/// model's parameters less the effect's (back at their "off" defaults), refitted, must
+/// fail the rule against the final model for the effect to be dropped, else it is kept.
+pub(super) fn backward_check(
+    problem: &Problem,
+    baseline: &Current,
+    steps: &mut Vec<Step>,
+    notes: &mut Vec<String>,
+    rule: &Rule,
+) {
+    if steps.len() < 2 {
+        return;
+    }
+    let noise = &problem.noise;
+    let blocks = |s: &Scored| validation_blocks(&s.validation, noise);
+    let last = steps.last().expect("steps").scored.clone();
+    // "Off" is the baseline's value: a strength's off value, a delay's declared one.
+    let off = baseline.scored.params;
+    let redundant: Vec<usize> = (0..steps.len())
+        .filter(|&k| {
+            let c = &steps[k].candidate;
+            let all: Vec<String> = last.values.keys().cloned().collect();
+            let own = own_names(c, &all);
+            let kept: Vec<String> = all.iter().filter(|n| !own.contains(n)).cloned().collect();
+            let defaults: Vec<f64> = own.iter().map(|n| value_of(&off, n)).collect();
+            let without = with_values(&last.params, &own, &defaults);
+            let start: Vec<f64> = kept.iter().map(|n| last.values[n]).collect();
+            let (params, theta) = problem.calibrate(&without, &kept, &[start], PATIENCE);
+            let Some(refitted) = problem.score(params, kept.iter().cloned().zip(theta).collect())
+            else {
+                return false;
+            };
+            let evidence = Evidence::between(&blocks(&refitted), &blocks(&last));
+            match evidence.verdict(rule) {
+                Ok(_) => false,
+                Err(why) => {
+                    notes.push(format!(
+                        "backward check: {} dropped, the model refitted without it is as good ({why})",
+                        c.effect
+                    ));
+                    true
+                }
+            }
+        })
+        .collect();
+    if redundant.is_empty() {
+        return;
+    }
+    // The kept effects' last model carries the dropped one: rebuild the chain from the
+    // baseline with the dropped effects switched off in each step's model.
+    let mut previous = baseline.scored.clone();
+    let dropped: Vec<Candidate> = redundant.iter().map(|&k| steps[k].candidate).collect();
+    let mut kept_steps = Vec::new();
+    for (k, step) in steps.iter().enumerate() {
+        if redundant.contains(&k) {
+            continue;
+        }
+        let all: Vec<String> = step.scored.values.keys().cloned().collect();
+        let own: Vec<String> = dropped.iter().flat_map(|c| own_names(c, &all)).collect();
+        let defaults: Vec<f64> = own.iter().map(|n| value_of(&off, n)).collect();
+        let params = with_values(&step.scored.params, &own, &defaults);
+        let values: Values = step
+            .scored
+            .values
+            .iter()
+            .filter(|(n, _)| !own.contains(n))
+            .map(|(n, v)| (n.clone(), *v))
+            .collect();
+        let Some(scored) = problem.score(params, values) else {
+            continue;
+        };
+        let evidence = Evidence::between(&blocks(&previous), &blocks(&scored));
+        previous = scored.clone();
+        kept_steps.push(Step {
+            candidate: step.candidate,
+            scored,
+            evidence,
+        });
+    }
+    *steps = kept_steps;
+}

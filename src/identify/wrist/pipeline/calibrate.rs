@@ -1,0 +1,248 @@
+//! Step 1, calibrate: the paper's model fitted to the fit window with the uncertain
+//! friction of Fig. 4 and the rig settings declared uncertain, and the rival "no effect, a
+//! setting is off" that every effect must beat.
+
+use super::names::value_of;
+use super::problem::{Bounds, Problem, Scored};
+use super::starts::{equation_error_start, mean_start};
+use super::Options;
+use crate::identify::report::Values;
+use crate::model::WristParams;
+use crate::variables::AXIS_NAMES;
+
+/// The baseline parameters calibrated on each measured axis.
+pub const CALIBRATED: [&str; 3] = ["coulomb_friction", "stiction_friction", "viscous_friction"];
+
+/// Rig settings a rig may not match as declared, with the relative uncertainty each is
+/// taken to have unless the rig TOML's `[uncertainty]` table says otherwise: the flow
+/// control valve's effective orifice area (a needle valve set by hand and read off a scale;
+/// +-10 %). Table 1's valve delays, the sensor gain and the supply pressure are taken as
+/// declared by default: a user who doubts them declares an uncertainty and they are
+/// calibrated too. A setting calibrated outside its uncertainty is reported as such, never
+/// as an effect (`Identification::settings`).
+pub const DEFAULT_UNCERTAINTY: [(&str, f64); 1] = [("orifice_area", 0.10)];
+
+/// How far beyond its declared uncertainty a setting may be calibrated to explain a record
+/// no effect explains better, in units of the uncertainty. The baseline and every
+/// candidate calibrate the settings within their uncertainty (a setting free over a wider
+/// range stands in for the effects that act on the same flows: an orifice area at 0.8
+/// of declared took a line's restriction and most of a leak); when the baseline leaves a
+/// setting at the edge of its uncertainty, the settings are calibrated again within this
+/// many uncertainties, and that model (no effect, settings off) is a rival every effect
+/// must beat significantly (`settings_rival`). When the rival explains the record as well
+/// as the first effect named, the selection runs again with the rival as its baseline, so
+/// that a setting that is off and an effect can both be found.
+pub const SETTING_REACH: f64 = 3.0;
+
+/// The settings calibrated on the measured `axes`: the per-axis defaults of
+/// [`DEFAULT_UNCERTAINTY`] (with `defaults`) and every declared one, by FMU name, with
+/// their relative uncertainties (a declared one replaces the default; 0 takes a default
+/// out).
+///
+/// From the position alone the defaults are not calibrated with the baseline but make a
+/// rival: the orifice area shapes the motion only through the chamber pressures, as every
+/// leak, line and heat exchange does. Calibrated within +-10 % in the baseline it took half
+/// of a seal leak's gain on the 8 s one-axis record (-26 % instead of -47 %,
+/// tests/identify_wrist_data.rs); held at its declared value with no rival, an orifice at
+/// 0.8 of declared was named a line (tube_dynamics) on null and leak records of the survey.
+/// So the baseline holds it, and the model "no effect, the orifice off" (within
+/// [`SETTING_REACH`] uncertainties, `settings_rival`) is a rival every effect named from
+/// the position must beat significantly.
+pub(super) fn uncertain_settings(
+    declared: &[(String, f64)],
+    axes: &[usize],
+    defaults: bool,
+) -> Vec<(String, f64)> {
+    let defaults: &[(&str, f64)] = if defaults { &DEFAULT_UNCERTAINTY } else { &[] };
+    let mut out: Vec<(String, f64)> = axes
+        .iter()
+        .flat_map(|&i| {
+            defaults
+                .iter()
+                .map(move |(p, u)| (format!("{}.{p}", AXIS_NAMES[i]), *u))
+        })
+        .collect();
+    for (name, u) in declared {
+        out.retain(|(n, _)| n != name);
+        let axis_measured = name
+            .split_once('.')
+            .is_none_or(|(prefix, _)| axes.iter().any(|&i| AXIS_NAMES[i] == prefix));
+        if *u > 0.0 && axis_measured {
+            out.push((name.clone(), *u));
+        }
+    }
+    out
+}
+
+/// The bounds of the uncertain `settings` (name, relative uncertainty): `reach` times the
+/// uncertainty either side of the rig's value.
+pub(super) fn setting_bounds<'s>(
+    rig: &'s WristParams,
+    settings: &'s [(String, f64)],
+    reach: f64,
+) -> impl Iterator<Item = (String, f64, f64)> + 's {
+    settings.iter().map(move |(n, u)| {
+        let v = value_of(rig, n);
+        let r = reach * u;
+        (n.clone(), v * (1.0 - r).max(0.05), v * (1.0 + r))
+    })
+}
+
+/// The calibrated baseline parameters stay within these factors of the rig's values: Fig. 4
+/// measured the friction on this rig, so a factor 2 either way is generous for another
+/// unit, and unbounded the friction and viscous coefficients trade against an undeclared
+/// load or leak (a Coulomb level of 0 and a viscous one 8 times the paper's on a tilted
+/// record), which the candidate fits then cannot undo.
+pub(super) const BOUND_LOW: f64 = 0.5;
+pub(super) const BOUND_HIGH: f64 = 2.0;
+
+/// The calibrated baseline with its uncertain `settings` (name, relative uncertainty) free
+/// within [`SETTING_REACH`] uncertainties instead of one, from the baseline's `values` of
+/// `names`: the explanation "no effect, a setting is off" that an effect must beat. Also
+/// the wide bounds, for a selection from it; the problem keeps its own.
+pub(super) fn settings_rival(
+    problem: &mut Problem,
+    rig: &WristParams,
+    names: &[String],
+    values: &[f64],
+    settings: &[(String, f64)],
+) -> Option<(Scored, Bounds)> {
+    let narrow = problem.bounds.clone();
+    let wide: Vec<(String, f64, f64)> = setting_bounds(rig, settings, SETTING_REACH).collect();
+    problem.bounds = narrow
+        .iter()
+        .map(|b| wide.iter().find(|w| w.0 == b.0).unwrap_or(b).clone())
+        .collect();
+    // A setting the baseline held at its declared value joins the calibration from there.
+    let (mut names, mut values) = (names.to_vec(), values.to_vec());
+    for w in &wide {
+        if !names.contains(&w.0) {
+            names.push(w.0.clone());
+            values.push(value_of(rig, &w.0));
+            problem.bounds.push(w.clone());
+        }
+    }
+    let names = names.as_slice();
+    let (params, theta) = problem.calibrate(rig, names, &[values], 12);
+    let scored = problem
+        .score(
+            params,
+            names.iter().cloned().zip(theta.iter().copied()).collect(),
+        )
+        .map(|mut scored| {
+            scored.fitted_count = names.len();
+            let scales: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+            scored.standard_errors =
+                problem.standard_errors(rig, names, &theta, &scales, &|t: &[f64]| {
+                    problem.bounded(names, t)
+                });
+            scored
+        });
+    let wide = std::mem::replace(&mut problem.bounds, narrow);
+    scored.map(|s| (s, wide))
+}
+
+/// The calibrated baseline: the paper's model with the uncertain friction of each measured
+/// axis and the settings declared uncertain fitted to the fit window.
+pub(super) struct Baseline {
+    pub scored: Scored,
+    /// The parameters calibrated, by FMU name, and their values.
+    pub names: Vec<String>,
+    pub values: Vec<f64>,
+    /// Those of them that ended at a bound of the calibration.
+    pub at_bound: Vec<String>,
+    /// The settings calibrated as uncertain (name, relative uncertainty), and those the
+    /// settings' rival calibrates (from the position alone also the defaults the baseline
+    /// holds).
+    pub settings: Vec<(String, f64)>,
+    pub rival_settings: Vec<(String, f64)>,
+    /// The calibration's second start (with pressures the equation error of eq. 9), by
+    /// name.
+    pub second_start: Values,
+    /// What the calibration did, for the report's method.
+    pub note: String,
+}
+
+/// Calibrates the baseline on `axes` (Levenberg-Marquardt from the rig's values and a
+/// second start: with pressures the equation-error estimate of eq. 9, from the position
+/// alone the friction 20 % higher) and sets the problem's bounds and declared settings.
+pub(super) fn baseline(
+    problem: &mut Problem,
+    rig: &WristParams,
+    axes: &[usize],
+    options: &Options,
+) -> Result<Baseline, String> {
+    let pressures = problem.pressures;
+    let friction: Vec<String> = axes
+        .iter()
+        .flat_map(|&i| CALIBRATED.map(|p| format!("{}.{p}", AXIS_NAMES[i])))
+        .collect();
+    let settings = uncertain_settings(&options.uncertainty, axes, pressures);
+    let rival_settings = uncertain_settings(&options.uncertainty, axes, true);
+    let names: Vec<String> = friction
+        .iter()
+        .cloned()
+        .chain(settings.iter().map(|s| s.0.clone()))
+        .collect();
+    let nominal: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+    problem.declared = settings
+        .iter()
+        .map(|(n, _)| (n.clone(), value_of(rig, n)))
+        .collect();
+    problem.bounds = friction
+        .iter()
+        .map(|n| {
+            let v = value_of(rig, n);
+            (n.clone(), BOUND_LOW * v, BOUND_HIGH * v)
+        })
+        .chain(setting_bounds(rig, &settings, 1.0))
+        .collect();
+    let second = if pressures {
+        mean_start(problem.parts.iter().filter_map(|part| {
+            equation_error_start(part.record, part.fit.end, &part.params(rig), &names)
+        }))
+    } else {
+        None
+    }
+    .unwrap_or_else(|| {
+        names
+            .iter()
+            .zip(&nominal)
+            .map(|(n, v)| if friction.contains(n) { 1.2 * v } else { *v })
+            .collect()
+    });
+    let second_start: Values = names.iter().cloned().zip(second.clone()).collect();
+    let (calibrated, values) = problem.calibrate(rig, &names, &[nominal.clone(), second], 12);
+    let note = format!(
+        "baseline calibrated on the fit window (friction within {BOUND_LOW}-{BOUND_HIGH} x \
+         the rig values; each setting declared uncertain within its uncertainty): {}",
+        names
+            .iter()
+            .zip(nominal.iter().zip(&values))
+            .map(|(n, (a, b))| format!("{n} {a:.4e} -> {b:.4e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let mut scored = problem
+        .score(
+            calibrated,
+            names.iter().cloned().zip(values.clone()).collect(),
+        )
+        .ok_or("the calibrated baseline cannot be simulated")?;
+    scored.fitted_count = names.len();
+    scored.standard_errors =
+        problem.standard_errors(rig, &names, &values, &nominal, &|t: &[f64]| {
+            problem.bounded(&names, t)
+        });
+    let at_bound = problem.at_bound(&names, &values);
+    Ok(Baseline {
+        scored,
+        names,
+        values,
+        at_bound,
+        settings,
+        rival_settings,
+        second_start,
+        note,
+    })
+}

@@ -1,0 +1,134 @@
+//! Step 4, decide: the blocked test on the validation window (`evidence.rs`), which
+//! candidate of a round may be named, and which rivals must be fitted in all their forms
+//! before it is.
+
+use super::problem::{Problem, Scored};
+use super::select::FittedCandidate;
+use crate::identify::evidence::{Evidence, Rule};
+use crate::identify::report::Criteria;
+use crate::identify::wrist::candidates::LIBRARY;
+use crate::identify::wrist::shooting::Prediction;
+
+/// The acceptance rule for this record. Position only, the effect-size floor is 30 %: the
+/// pressures there are the model's own estimate, whose slack any leak-like candidate takes
+/// up a little of everywhere (on the null record of the synthetic rig,
+/// tests/identify_wrist_data.rs, `external_leakage` gained 23 %), while the effects that
+/// act on the motion gain 70-90 %.
+pub fn criteria_for(criteria: &Criteria, pressures: bool) -> Criteria {
+    let mut out = criteria.clone();
+    if !pressures {
+        out.rule.min_gain = out.rule.min_gain.max(0.30);
+    }
+    out
+}
+
+/// The effects the position alone may confuse with `effect`
+/// ([`crate::identify::wrist::estimate::POSITION_ALIASES`]).
+fn lag_partners(effect: &str) -> impl Iterator<Item = &'static str> + '_ {
+    crate::identify::wrist::estimate::POSITION_ALIASES
+        .iter()
+        .filter_map(move |&(a, b)| (effect == a).then_some(b).or((effect == b).then_some(a)))
+}
+
+/// The best passing candidate of `fitted` that may be named: from the position alone not
+/// a form that needs the pressures, and a form that only refines ([`Candidate::opens`])
+/// only where the model has its effect (`current`); both still stand as rivals.
+pub(super) fn best_of<'f>(
+    fitted: &'f [FittedCandidate],
+    current: &[&str],
+    rule: &Rule,
+    pressures: bool,
+) -> Option<&'f FittedCandidate> {
+    fitted
+        .iter()
+        .filter(|f| f.evidence.verdict(rule).is_ok() && f.candidate.named(pressures))
+        .filter(|f| f.candidate.opens() || current.contains(&f.candidate.effect))
+        .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
+}
+
+/// The library forms not in `fitted` of the effects that contend with the best of it: every
+/// other effect with a form that passes the rule and, from the position alone, the lag the
+/// best one's may be confused with (`estimate.rs`) if a form of it lowers the validation
+/// error at all. Effects the model has already are left to the refinements.
+pub(super) fn untried_forms(
+    fitted: &[FittedCandidate],
+    current: &[&str],
+    rule: &Rule,
+    pressures: bool,
+) -> Vec<usize> {
+    let Some(best) = best_of(fitted, current, rule, pressures) else {
+        return Vec::new();
+    };
+    let e = best.candidate.effect;
+    let partner = |f: &FittedCandidate| {
+        !pressures && f.evidence.gain > 0.0 && lag_partners(e).any(|p| p == f.candidate.effect)
+    };
+    let contenders: Vec<&str> = fitted
+        .iter()
+        .filter(|f| f.candidate.effect != e)
+        .filter(|f| f.evidence.verdict(rule).is_ok() || partner(f))
+        .map(|f| f.candidate.effect)
+        .collect();
+    (0..LIBRARY.len())
+        .filter(|&i| {
+            contenders.contains(&LIBRARY[i].effect) && !current.contains(&LIBRARY[i].effect)
+        })
+        .filter(|&i| {
+            !fitted.iter().any(|f| {
+                f.candidate.effect == LIBRARY[i].effect && f.candidate.form == LIBRARY[i].form
+            })
+        })
+        .collect()
+}
+
+/// Noise-normalised sum of squares of each multiple-shooting prediction of `p`: the
+/// blocks of the decision rule (`evidence.rs`). Each prediction restarts from the measured
+/// state, so its error is its own.
+pub fn validation_blocks(p: &Prediction, noise: &[f64]) -> Vec<f64> {
+    let mut ends: Vec<usize> = p.segment_starts.iter().skip(1).copied().collect();
+    ends.push(p.samples.len());
+    p.segment_starts
+        .iter()
+        .zip(ends)
+        .map(|(&a, b)| {
+            p.residuals
+                .iter()
+                .zip(noise)
+                .map(|(r, sigma)| r[a..b].iter().map(|e| (e / sigma).powi(2)).sum::<f64>())
+                .sum()
+        })
+        .collect()
+}
+
+/// The effects that stay rivals of `best` among `fitted`: every other effect with a form
+/// that passes the rule and does not validate significantly worse than `best`, and, from
+/// the position alone, the other lag whenever a form of it lowers the validation error at
+/// all: linearised, a lag in the loop is a lag in the loop (`estimate.rs`).
+pub(super) fn rivals_of(
+    best: &FittedCandidate,
+    fitted: &[FittedCandidate],
+    rule: &Rule,
+    problem: &Problem,
+) -> Vec<&'static str> {
+    let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
+    let mut rivals: Vec<&'static str> = fitted
+        .iter()
+        .filter(|f| f.evidence.verdict(rule).is_ok())
+        .filter(|f| f.candidate.effect != best.candidate.effect)
+        .filter(|f| {
+            !Evidence::between(&blocks(&best.scored), &blocks(&f.scored)).significantly_higher(rule)
+        })
+        .map(|f| f.candidate.effect)
+        .collect();
+    if !problem.pressures {
+        for partner in lag_partners(best.candidate.effect) {
+            let open = fitted
+                .iter()
+                .any(|f| f.candidate.effect == partner && f.evidence.gain > 0.0);
+            if open && !rivals.contains(&partner) {
+                rivals.push(partner);
+            }
+        }
+    }
+    rivals
+}

@@ -1,0 +1,272 @@
+//! The wrist-record identification: calibrate the paper's model on the fit window, rank
+//! the candidate effects by what the baseline residual says, select effects one at a time
+//! on top of the model, decide each round by a blocked test on the validation window the
+//! fits never saw, and explain the result. One file per step:
+//!
+//! - [`setup`]: the measured axes, each record's fit and validation windows;
+//! - [`problem`]: predictions, residuals, Levenberg-Marquardt and standard errors, shared
+//!   by every step;
+//! - [`calibrate`]: the baseline (friction of Fig. 4 and the settings declared uncertain)
+//!   and the settings' rival;
+//! - [`starts`]: equation-error starts of the fits;
+//! - [`rank`]: the score test that screens the candidates;
+//! - [`select`] and [`backward`]: the forward selection and its backward check;
+//! - [`decide`]: the decision rule of a round;
+//! - [`explain`]: the verdicts, the suggested experiment and the residual diagnostics.
+//!
+//! Every model is scored by multiple shooting ([`crate::identify::wrist::shooting::predict`]):
+//! restarted from the measured state every `horizon` samples (position, and the pressures
+//! where measured; on a position-only axis the model carries the pressures over as the
+//! observer), so the error stays a smooth function of the parameters although the PWM
+//! switch times depend on the state. Residuals of each column are divided by the column's
+//! noise level (estimated from second differences), so position and pressure weigh alike.
+//! docs/identification.md describes the method and the evidence behind each rule.
+
+mod backward;
+mod calibrate;
+mod decide;
+mod explain;
+mod names;
+mod problem;
+mod rank;
+mod select;
+mod setup;
+mod starts;
+
+pub use calibrate::{CALIBRATED, DEFAULT_UNCERTAINTY, SETTING_REACH};
+pub use decide::{criteria_for, validation_blocks};
+pub use explain::{rmse, whiteness};
+pub(crate) use names::{candidate_names, own_names, range_of, with_fixed, with_values};
+pub use problem::{noise_level, Scored};
+pub(crate) use problem::{Problem, PATIENCE, PATIENCE_POSITION_ONLY, STEP, TOLERANCE};
+pub use select::{FittedCandidate, Step, MAX_EFFECTS};
+pub(crate) use setup::measured_axes;
+pub use setup::OBSERVER_WARM_UP;
+
+use crate::identify::evidence::Evidence;
+use crate::identify::report::Criteria;
+use crate::identify::wrist::candidates::Candidate;
+use crate::identify::wrist::shooting::Settings;
+use crate::io::data::Record;
+use crate::model::WristParams;
+use calibrate::Baseline;
+use select::{Current, Selection};
+
+/// Settings of a wrist identification.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Share of the record (in time, from its start) used for fitting; the rest validates.
+    pub fit_fraction: f64,
+    /// Longest fit window of one record, s (after the observer's warm-up): a longer record
+    /// gives its extra length to the validation window. The fit's cost grows with its
+    /// window, every prediction of every fit; the decision's evidence grows with the
+    /// validation window, whose prediction is made once per model scored. So a record
+    /// recorded longer costs little more and gives a firmer verdict, where fitting 70 % of
+    /// it made a 16 s record cost 4.5 times a 4 s one.
+    pub max_fit_seconds: f64,
+    pub shooting: Settings,
+    pub criteria: Criteria,
+    /// Relative uncertainties of rig settings declared in the rig TOML, by FMU name
+    /// (added to, or replacing, [`DEFAULT_UNCERTAINTY`]).
+    pub uncertainty: Vec<(String, f64)>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            fit_fraction: 0.7,
+            max_fit_seconds: 3.0,
+            shooting: Settings::default(),
+            criteria: Criteria::default(),
+            uncertainty: Vec::new(),
+        }
+    }
+}
+
+/// The result of a wrist identification.
+#[derive(Debug, Clone)]
+pub struct Identification {
+    /// The sample times of the records joined (`records::joined_times`), s.
+    pub times: Vec<f64>,
+    pub columns: Vec<String>,
+    /// Noise level estimated per column (SI).
+    pub noise: Vec<f64>,
+    /// Every record's fit and validation windows, in its own time, s.
+    pub windows: Vec<[[f64; 2]; 2]>,
+    pub pressures: bool,
+    pub baseline: Scored,
+    /// The first round of the selection: the candidates fitted on the baseline.
+    pub candidates: Vec<FittedCandidate>,
+    /// The first round's candidates the score test left unfitted: each with its score and
+    /// rank.
+    pub screened_out: Vec<(Candidate, f64, usize)>,
+    /// The effects accepted, in order; the last one's model is the one recommended.
+    pub steps: Vec<Step>,
+    /// The settings calibrated as uncertain: FMU name, declared value, relative
+    /// uncertainty.
+    pub settings: Vec<(String, f64, f64)>,
+    /// When rivals stay: the experiment that would tell the first two apart.
+    pub suggested_experiment: Option<crate::identify::report::Suggestion>,
+    /// Index into `candidates` of the first accepted one.
+    pub accepted: Option<usize>,
+    pub verdicts: Vec<String>,
+    /// Position only: the effect that passed the decision rule and the others the record
+    /// does not tell apart from it (`estimate.rs`), when none is named for that reason.
+    pub not_distinguishable: Vec<&'static str>,
+    pub ranks: Vec<usize>,
+    pub method: Vec<String>,
+    /// The signals the residual is compared with, on the joined sample numbering
+    /// (`signals.rs`).
+    pub signals: Vec<(String, Vec<f64>)>,
+}
+
+/// Runs the identification on `record` from the rig parameters `rig`.
+pub fn identify(
+    record: &Record,
+    rig: &WristParams,
+    options: &Options,
+) -> Result<Identification, String> {
+    identify_records(&[(record, *rig)], options)
+}
+
+/// Runs the identification on several records of one rig together (`records.rs`), each
+/// with its rig settings; the model's shared parameters are the first record's settings.
+/// Errors about one record name it by its place (1-based).
+pub fn identify_records(
+    records: &[(&Record, WristParams)],
+    options: &Options,
+) -> Result<Identification, String> {
+    let first = records.first().ok_or("no record to identify")?.0;
+    let (axes, pressures) = measured_axes(first);
+    if axes.is_empty() {
+        return Err("no measured position column (x.position or y.position): \
+             identification compares the model's sensor position with it"
+            .to_string());
+    }
+    setup::same_columns(records)?;
+    // The initial pressures from the data where measured (`initial_pressures.rs`).
+    let rigs: Vec<(WristParams, Vec<String>)> = records
+        .iter()
+        .map(|(r, rig)| crate::identify::wrist::initial_pressures::from_record(r, rig))
+        .collect();
+    let rig = &rigs[0].0;
+    let mut problem = Problem::new(records, &rigs, options, pressures)?;
+    let mut method = explain::method_preamble(&problem, &rigs, options);
+
+    let base = calibrate::baseline(&mut problem, rig, &axes, options)?;
+    method.push(base.note.clone());
+    let current = Current {
+        scored: base.scored.clone(),
+        names: base.names.clone(),
+        values: base.values.clone(),
+        effects: Vec::new(),
+        forms: Vec::new(),
+    };
+    let scores = rank::residual_scores(&problem, &axes, &current, &[]);
+    let (starts, notes) = starts::for_candidates(&problem, rig, &base);
+    method.extend(notes);
+    let rule = criteria_for(&options.criteria, pressures).rule;
+    let mut selection = select::select(&problem, &axes, current, &starts, &scores, &rule);
+    method.extend(selection.notes.iter().cloned());
+    let mut baseline = base.scored.clone();
+    let mut settings = base.settings.clone();
+    let mut ranks = rank::ranks_of(&scores);
+    if let Some(retry) = from_settings_rival(
+        &mut problem,
+        rig,
+        &axes,
+        &base,
+        &selection,
+        &starts,
+        options,
+        &mut method,
+    ) {
+        (selection, baseline, ranks) = retry;
+        settings = base.rival_settings.clone();
+    }
+    Ok(explain::identification(
+        &problem, records, selection, baseline, &settings, &ranks, &rule, method, rig,
+    ))
+}
+
+/// The selection again from the settings' rival (`calibrate::settings_rival`), when the
+/// baseline left a setting at the edge of its uncertainty (or held one, from the position
+/// alone) and the rival explains the record as well as the first effect named (or better
+/// than the baseline, when none was): a setting that is off and an effect may both be
+/// there, and every effect must now explain what the settings calibrated within their
+/// reach cannot. The problem keeps the rival's bounds and settings; returns the selection,
+/// its baseline and the candidates' ranks there.
+#[allow(clippy::too_many_arguments)]
+fn from_settings_rival(
+    problem: &mut Problem,
+    rig: &WristParams,
+    axes: &[usize],
+    base: &Baseline,
+    selection: &Selection,
+    starts: &starts::Starts,
+    options: &Options,
+    method: &mut Vec<String>,
+) -> Option<(Selection, Scored, Vec<usize>)> {
+    let settings_at_bound = base.settings.iter().any(|(n, _)| base.at_bound.contains(n));
+    let held = base.rival_settings.len() > base.settings.len();
+    if !settings_at_bound && !held {
+        return None;
+    }
+    let (wide, wide_bounds) = calibrate::settings_rival(
+        problem,
+        rig,
+        &base.names,
+        &base.values,
+        &base.rival_settings,
+    )?;
+    let rule = criteria_for(&options.criteria, problem.pressures).rule;
+    let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
+    let (wins, against) = match selection.steps.first() {
+        Some(first) => (
+            !Evidence::between(&blocks(&first.scored), &blocks(&wide)).significantly_higher(&rule),
+            format!("{} ({})", first.candidate.effect, first.candidate.form),
+        ),
+        None => (
+            Evidence::between(&blocks(&base.scored), &blocks(&wide))
+                .verdict(&rule)
+                .is_ok(),
+            "the baseline".to_string(),
+        ),
+    };
+    method.push(format!(
+        "{}: the settings calibrated within {SETTING_REACH} uncertainties, as a rival \
+         without effect: {}",
+        if settings_at_bound {
+            "a setting calibrated at the edge of its uncertainty"
+        } else {
+            "position only, the orifice areas held at their declared values"
+        },
+        if wins {
+            format!(
+                "it explains the record as well as {against}: the settings reported, \
+                 and the selection run again with it as the baseline"
+            )
+        } else {
+            format!("{against} validates significantly better")
+        }
+    ));
+    if !wins {
+        return None;
+    }
+    problem.bounds = wide_bounds;
+    problem.declared = base
+        .rival_settings
+        .iter()
+        .map(|(n, _)| (n.clone(), names::value_of(rig, n)))
+        .collect();
+    let current = Current::of(wide.clone(), Vec::new(), Vec::new());
+    let scores = rank::residual_scores(problem, axes, &current, &[]);
+    let selection = select::select(problem, axes, current, starts, &scores, &rule);
+    method.extend(
+        selection
+            .notes
+            .iter()
+            .map(|n| format!("from the settings' rival: {n}")),
+    );
+    Some((selection, wide, rank::ranks_of(&scores)))
+}

@@ -1,0 +1,320 @@
+//! Step 3, select: forward selection over the candidate library, each round fitting the
+//! screened candidates on top of the current model and adding the one the decision rule
+//! (`decide.rs`) names.
+
+use rayon::prelude::*;
+
+use super::backward::backward_check;
+use super::decide::{best_of, rivals_of, untried_forms, validation_blocks};
+use super::names::{own_names, probe};
+use super::problem::{Problem, Scored};
+use super::rank::residual_scores;
+use super::starts::Starts;
+use crate::identify::evidence::{Evidence, Rule};
+use crate::identify::wrist::candidates::{Candidate, LIBRARY};
+
+/// A fitted candidate with its scores.
+#[derive(Debug, Clone)]
+pub struct FittedCandidate {
+    pub candidate: Candidate,
+    pub scored: Scored,
+    /// How its Levenberg-Marquardt fit went (start, evaluations, termination).
+    pub fit_note: String,
+    pub residual_score: f64,
+    /// Against the model it was added to, on the validation blocks.
+    pub evidence: Evidence,
+}
+
+/// One effect of the forward selection: the candidate added and the model after it.
+#[derive(Debug, Clone)]
+pub struct Step {
+    pub candidate: Candidate,
+    pub scored: Scored,
+    /// The model with it against the model before it.
+    pub evidence: Evidence,
+}
+
+/// Most effects one record is asked to carry: beyond three the fits of a 4 s record have
+/// more freedom than its validation window can check.
+pub const MAX_EFFECTS: usize = 3;
+
+/// The model the selection stands on: its scores, every fitted parameter (baseline and
+/// accepted effects) and the effects it has.
+#[derive(Clone)]
+pub(super) struct Current {
+    pub scored: Scored,
+    /// Its fitted parameters by FMU name, and their values (those of `scored.values`).
+    pub names: Vec<String>,
+    pub values: Vec<f64>,
+    pub effects: Vec<&'static str>,
+    /// The forms of the effects, in the order added.
+    pub forms: Vec<&'static str>,
+}
+
+impl Current {
+    /// The model `scored` with its `effects` in their `forms`.
+    pub(super) fn of(scored: Scored, effects: Vec<&'static str>, forms: Vec<&'static str>) -> Self {
+        let (names, values) = scored.values.iter().map(|(n, v)| (n.clone(), *v)).unzip();
+        Current {
+            scored,
+            names,
+            values,
+            effects,
+            forms,
+        }
+    }
+
+    /// This model with `step`'s candidate added.
+    fn with(&self, step: &Step) -> Self {
+        let c = step.candidate;
+        let mut effects = self.effects.clone();
+        if !effects.contains(&c.effect) {
+            effects.push(c.effect);
+        }
+        let forms = [self.forms.as_slice(), &[c.form]].concat();
+        Current::of(step.scored.clone(), effects, forms)
+    }
+
+    /// Whether `c` is another form of an effect the model has, fitted on top of it (a
+    /// refinement): it must be a form the model does not have and share no parameter
+    /// with it.
+    fn refined_by(&self, c: &Candidate) -> bool {
+        self.effects.contains(&c.effect)
+            && !self.forms.contains(&c.form)
+            && own_names(c, &self.names).is_empty()
+            && c.apply(&self.scored.params, probe(c))
+                .check_consistency()
+                .is_ok()
+    }
+}
+
+/// What the forward selection found.
+pub(super) struct Selection {
+    pub steps: Vec<Step>,
+    pub first_round: Vec<FittedCandidate>,
+    /// The candidates the first round's score test left unfitted, with their scores.
+    pub screened_out: Vec<(Candidate, f64)>,
+    /// The best candidate of a round and the rivals of other effects it was not
+    /// significantly better than, when that stopped the selection in its first round.
+    pub not_distinguishable: Vec<&'static str>,
+    pub notes: Vec<String>,
+}
+
+/// Candidates fitted in the first round: the best of the score test at the calibrated
+/// baseline, and the best form of every other effect. The score test costs one simulation
+/// per candidate where a fit costs hundreds; on the generator's records of
+/// tests/identify_wrist_data.rs the effect that was named ranked first and every candidate
+/// that came near it within the first six (of thirteen forms then). The others are
+/// reported as screened out, with their scores.
+const FIRST_SCREENED: usize = 6;
+
+/// Candidates fitted in each round after the first: a later round asks what the current
+/// model still lacks, and only the effects it does not have yet compete.
+const SCREENED: usize = 3;
+
+/// The library candidates a round fits on `current`, by the round's `scores`, and (first
+/// round) those the score test leaves out.
+///
+/// - The best-scoring forms of the effects the model does not have: [`FIRST_SCREENED`] in
+///   the first round, [`SCREENED`] after it.
+/// - The first round also fits every effect's best-ranked form: an effect no form of which
+///   is fitted cannot stand as a rival, and the score test, linearised at one probe, ranks
+///   some effects low that fit well (a wall heat exchange seen from the position alone
+///   ranked below every leak form and the record was named a seal leak).
+/// - The best-scoring refinement of each effect the model has: a new effect must explain
+///   what another form of one already named cannot (a ramped valve fitted as a first-order
+///   spool left a residual that the charging/discharging heat exchange took, 22 % lower
+///   and significant, on a survey record with no heat exchange at all).
+fn round_candidates(
+    current: &Current,
+    scores: &[f64],
+    first_round: bool,
+    pressures: bool,
+) -> (Vec<usize>, Vec<(Candidate, f64)>) {
+    let mut new: Vec<usize> = (0..LIBRARY.len())
+        .filter(|&i| LIBRARY[i].opens() && !current.effects.contains(&LIBRARY[i].effect))
+        .collect();
+    new.sort_by(|&a, &b| scores[b].total_cmp(&scores[a]));
+    let kept = if first_round {
+        FIRST_SCREENED
+    } else {
+        SCREENED
+    };
+    let mut fits: Vec<usize> = new.iter().copied().take(kept).collect();
+    let mut screened_out = Vec::new();
+    if first_round {
+        for &i in &new {
+            if !fits.iter().any(|&j| LIBRARY[j].effect == LIBRARY[i].effect) {
+                fits.push(i);
+            }
+        }
+        screened_out = new
+            .iter()
+            .filter(|i| !fits.contains(i))
+            .map(|&i| (LIBRARY[i], scores[i]))
+            .collect();
+    }
+    fits.extend(current.effects.iter().filter_map(|&effect| {
+        (0..LIBRARY.len())
+            .filter(|&i| LIBRARY[i].effect == effect && LIBRARY[i].named(pressures))
+            .filter(|&i| current.refined_by(&LIBRARY[i]) && scores[i] > 0.0)
+            .max_by(|&a, &b| scores[a].total_cmp(&scores[b]))
+    }));
+    (fits, screened_out)
+}
+
+/// The library candidates `indices` fitted on top of `current` (in parallel), each with
+/// its evidence against it.
+fn fit_candidates(
+    problem: &Problem,
+    axes: &[usize],
+    current: &Current,
+    starts: &Starts,
+    scores: &[f64],
+    indices: &[usize],
+) -> Vec<FittedCandidate> {
+    let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
+    let reference = blocks(&current.scored);
+    indices
+        .par_iter()
+        .filter_map(|&i| {
+            let c = &LIBRARY[i];
+            let (scored, fit_note) = crate::identify::wrist::candidate_fit::fit_candidate(
+                problem,
+                c,
+                axes,
+                (&current.scored.params, &current.names, &current.values),
+                starts.get(c.effect),
+            )?;
+            let evidence = Evidence::between(&reference, &blocks(&scored));
+            Some(FittedCandidate {
+                candidate: *c,
+                scored,
+                fit_note,
+                residual_score: scores[i],
+                evidence,
+            })
+        })
+        .collect()
+}
+
+/// Forward selection over the library: each round fits every candidate whose effect the
+/// model does not have yet on top of the current model (its strength, companions and every
+/// parameter fitted so far together), and adds the one with the lowest validation error
+/// among those the rule accepts against the current model, provided every passing
+/// candidate of another effect validates significantly worse than it; it stops when none
+/// passes, when rivals stay, or at [`MAX_EFFECTS`]. Forms of one effect compete inside
+/// the round; the best one is the form reported. A backward check then refits the model
+/// without each effect in turn and drops an effect the others made redundant.
+pub(super) fn select(
+    problem: &Problem,
+    axes: &[usize],
+    baseline: Current,
+    starts: &Starts,
+    scores: &[f64],
+    rule: &Rule,
+) -> Selection {
+    let mut current = baseline.clone();
+    let mut steps: Vec<Step> = Vec::new();
+    let mut first_round = Vec::new();
+    let mut not_distinguishable = Vec::new();
+    let mut notes = Vec::new();
+    let mut screened_out = Vec::new();
+    while steps.len() < MAX_EFFECTS {
+        let round = steps.len() + 1;
+        let round_scores = if steps.is_empty() {
+            scores.to_vec()
+        } else {
+            residual_scores(problem, axes, &current, &current.forms)
+        };
+        let (chosen, screened) =
+            round_candidates(&current, &round_scores, steps.is_empty(), problem.pressures);
+        if steps.is_empty() {
+            screened_out = screened;
+        }
+        notes.push(format!(
+            "step {round}: screened by the score test at the current model, fitted: {}",
+            chosen
+                .iter()
+                .map(|&i| format!(
+                    "{} ({}) {:.3}",
+                    LIBRARY[i].effect, LIBRARY[i].form, round_scores[i]
+                ))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        let fit = |indices: &[usize]| {
+            fit_candidates(problem, axes, &current, starts, &round_scores, indices)
+        };
+        let mut fitted = fit(&chosen);
+        // An effect is ruled out as a rival of the best only by its best form: the forms
+        // of every contending effect not fitted yet are fitted before the decision (on a
+        // survey record a tilt with a stiffening spring, fitted in its constant form only,
+        // lost to a one-chamber leak, 72.6 % against 75.3 %, and the leak was named).
+        loop {
+            let missing = untried_forms(&fitted, &current.effects, rule, problem.pressures);
+            if missing.is_empty() {
+                break;
+            }
+            notes.push(format!(
+                "step {round}: the other forms of the contending effects fitted: {}",
+                missing
+                    .iter()
+                    .map(|&i| format!("{} ({})", LIBRARY[i].effect, LIBRARY[i].form))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+            fitted.extend(fit(&missing));
+        }
+        notes.extend(fitted.iter().map(|f| {
+            format!(
+                "step {round}: {} ({}) {}",
+                f.candidate.effect, f.candidate.form, f.fit_note
+            )
+        }));
+        if first_round.is_empty() {
+            first_round = fitted.clone();
+        }
+        let Some(best) = best_of(&fitted, &current.effects, rule, problem.pressures) else {
+            break;
+        };
+        let rivals = rivals_of(best, &fitted, rule, problem);
+        if !rivals.is_empty() {
+            notes.push(format!(
+                "step {round}: {} validates best but not significantly better than {}: stopped",
+                best.candidate.effect,
+                rivals.join(", ")
+            ));
+            if steps.is_empty() {
+                not_distinguishable.push(best.candidate.effect);
+                for r in rivals {
+                    if !not_distinguishable.contains(&r) {
+                        not_distinguishable.push(r);
+                    }
+                }
+            }
+            break;
+        }
+        notes.push(format!(
+            "step {round}: {} ({}) added: {}",
+            best.candidate.effect,
+            best.candidate.form,
+            best.evidence.describe()
+        ));
+        let step = Step {
+            candidate: best.candidate,
+            scored: best.scored.clone(),
+            evidence: best.evidence,
+        };
+        current = current.with(&step);
+        steps.push(step);
+    }
+    backward_check(problem, &baseline, &mut steps, &mut notes, rule);
+    Selection {
+        steps,
+        first_round,
+        screened_out,
+        not_distinguishable,
+        notes,
+    }
+}
