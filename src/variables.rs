@@ -555,11 +555,12 @@ fn build() -> Vec<Variable> {
     append_effects(&mut push);
     // Per-axis groups added later, each after every earlier variable (both axes of one
     // group before the next) so that no value reference moves.
-    let later: [fn() -> Vec<AxisParameter>; 4] = [
+    let later: [fn() -> Vec<AxisParameter>; 5] = [
         later_axis_parameters,
         leak_axis_parameters,
         heat_axis_parameters,
         load_axis_parameters,
+        friction_axis_parameters,
     ];
     for group in later {
         push_axis_group(&mut push, group);
@@ -588,6 +589,18 @@ fn load_axis_parameters() -> Vec<AxisParameter> {
         -1e5,
         1e5,
         "effect constant_load, spring form: stiffness of an undeclared pull towards the stroke's centre (0: none)"
+    )]
+}
+
+/// Per-axis parameters of the power-law form of pressure-dependent friction, appended after
+/// every earlier variable so that no value reference moves.
+fn friction_axis_parameters() -> Vec<AxisParameter> {
+    vec![axis_parameter!(
+        friction_pressure_exponent,
+        "1",
+        0.2,
+        3.0,
+        "effect pressure_dependent_friction, power-law form: exponent m of each chamber's gauge pressure, c (g1^m + g2^m) (1 bar)^(1-m) (1: linear in the gauge sum)"
     )]
 }
 

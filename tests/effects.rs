@@ -95,6 +95,10 @@ fn effect_off_but_touched(effect: &str, p: &mut WristParams) {
             p.y.tube_time_constant = 0.3;
         }
         "supply_dynamics" => p.supply_orifice_area = 3e-7,
+        "pressure_dependent_friction" => {
+            p.x.friction_pressure_exponent = 0.5;
+            p.y.friction_pressure_exponent = 1.7;
+        }
         _ => {}
     }
 }
@@ -527,6 +531,44 @@ fn pressure_dependent_friction_holds_a_load_the_paper_friction_cannot() {
     // c_p * gauge = 0.3 breakaway: the raised breakaway exceeds the load.
     let (held, _, _) = run(0.3 * breakaway / gauge);
     assert_eq!(held, 0.0, "pressure-loaded seals hold");
+}
+
+/// The power-law form: each chamber's gauge pressure g to the power m, in units of 1 bar
+/// (`friction_pressure_exponent`). Sealed at 4 bar gauge each, the seals are loaded by
+/// 2 * 4^m bar: 8 bar linear, 4 bar at m = 0.5, 16 bar at m = 1.5. The coefficient that
+/// raises the breakaway force by 0.3 of itself when linear (and holds a load of 1.2
+/// breakaways) raises it by 0.15 at m = 0.5, and the load moves the piston (some 50 um,
+/// until the sealed air stops it); at m = 1.5 by
+/// 0.6, and it holds.
+#[test]
+fn a_power_law_seal_loads_by_each_chambers_pressure_to_its_exponent() {
+    let run = |m: f64| {
+        let mut p = WristParams::default();
+        p.x.orifice_area = 0.0;
+        let sealed = p.atmospheric_pressure + 4e5;
+        (p.x.p1_initial, p.x.p2_initial) = (sealed, sealed);
+        let breakaway = p.x.coulomb_friction + p.x.stiction_friction;
+        p.x.friction_pressure_coefficient = 0.3 * breakaway / 8e5;
+        p.x.friction_pressure_exponent = m;
+        let load = Inputs {
+            axes: [
+                AxisInput {
+                    reference: 0.0,
+                    load: 1.2 * breakaway,
+                },
+                AxisInput::default(),
+            ],
+        };
+        let t = pressures(p, &constant(load), 0.2, 1e-3);
+        t.signal(0, |o| o.position).last().copied().unwrap()
+    };
+    assert_eq!(run(1.0), 0.0, "linear: held");
+    let moved = run(0.5);
+    assert!(
+        moved > 1e-6,
+        "m = 0.5: the load moves the piston: x = {moved}"
+    );
+    assert_eq!(run(1.5), 0.0, "m = 1.5: held");
 }
 
 #[test]

@@ -160,7 +160,7 @@ fn regulator_sag_is_named_as_supply_dynamics_with_pressures_on_two_axes() {
 
 /// A 15 degree tilt plus a hose spring on both axes, with pressures: the calibration alone
 /// trades friction against the load; the candidate's fit from the equation-error estimate
-/// of eq. (9) with the load (`pipeline.rs`) undoes it on both axes.
+/// of eq. (9) with the load (`pipeline/starts.rs`) undoes it on both axes.
 #[test]
 fn tilt_and_spring_are_named_as_a_constant_load_with_pressures_on_two_axes() {
     let case = Case::new(Some(TrueEffect::TiltAndSpring), 2, true, 207);
@@ -358,32 +358,34 @@ fn segmented_line_is_named_as_tube_dynamics_from_one_position_only() {
 }
 
 /// A tilt and a hose spring, both axes, position only. The one-chamber leak out of the
-/// chamber the load pushes against lowers the validation error as much as the load does
-/// (91 % against 93 %, also on 8 s). From the motion alone a force on the piston and a
-/// pressure lost from one chamber look the same: the PI controller shifts the duty for
-/// both. So no effect is named, the two are reported as rivals, and the experiment that
-/// tells them apart is suggested. With the pressures measured, the load is named
+/// chamber the load pushes against lowers the validation error nearly as much as a
+/// constant load or a spring alone (91 % against 93 % on 8 s): from the motion alone a
+/// force on the piston and a pressure lost from one chamber both shift the PI
+/// controller's duty. Only the force with its pull-back (gravity on the tilt plus the
+/// hose, the preloaded-spring form) fits the position's excursions, and it is named;
+/// the leak is not. With the pressures measured the load is named too
 /// (`tilt_and_spring_are_named_as_a_constant_load_with_pressures_on_two_axes`).
 #[test]
-fn tilt_and_spring_from_two_positions_only_are_a_load_not_told_apart_from_a_one_chamber_leak() {
-    let (report, _, _) = assert_none(&Case::new(Some(TrueEffect::TiltAndSpring), 2, false, 503));
-    let open = &report["confidence"]["not_distinguishable"];
-    assert_eq!(open[0], "constant_load", "{open}");
+fn tilt_and_spring_from_two_positions_only_are_named_a_load_in_its_preloaded_spring_form() {
+    let case = Case::new(Some(TrueEffect::TiltAndSpring), 2, false, 503);
+    let report = assert_found(&case);
+    let first = &report["effects"][0];
+    assert_eq!(first["form"], "preloaded_spring", "{first}");
+    for axis in ["x", "y"] {
+        let k = first["parameters"][format!("{axis}.load_stiffness")]
+            .as_f64()
+            .unwrap();
+        // The generator's hose: 300 N/m at the centre, stiffening with the displacement.
+        assert!(k > 0.0, "{axis}: a pull-back, not a push: {first}");
+    }
     assert!(
-        open.as_array()
+        !report["effects"]
+            .as_array()
             .unwrap()
-            .contains(&serde_json::json!("external_leakage")),
-        "{open}"
-    );
-    let suggestion = &report["suggested_experiment"];
-    assert_eq!(
-        suggestion["between"],
-        serde_json::json!(["constant_load", "external_leakage"]),
-        "{suggestion}"
-    );
-    assert!(
-        suggestion["separation"].as_f64().unwrap() > suggestion["separation_now"].as_f64().unwrap(),
-        "{suggestion}"
+            .iter()
+            .any(|e| e["effect"] == "external_leakage"),
+        "{}",
+        report["effects"]
     );
 }
 

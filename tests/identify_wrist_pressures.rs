@@ -124,7 +124,7 @@ fn standard_errors_are_reported_and_the_start_pressures_come_from_the_data() {
 /// validation error of both positions at least 30 % below the calibrated baseline's
 /// (issue 4). With the positions weighted by their true noise level (`noise.rs`) the
 /// calibration put the Coulomb friction at twice the rig's; until the fit starts were kept
-/// inside the bounds (`pipeline.rs`) every candidate fit kept it there and the y position
+/// inside the bounds (`pipeline/problem.rs`, `interior`) every candidate fit kept it there and the y position
 /// gained 11 %.
 #[test]
 fn second_order_sensor_is_named_as_sensor_lag_on_both_axes_with_pressures() {

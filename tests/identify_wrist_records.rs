@@ -100,20 +100,26 @@ fn pressure_dependent_friction_is_named_across_three_supply_pressures() {
     // One window per record, in the records' order.
     assert_eq!(report["data"].as_array().unwrap().len(), 3);
     assert_eq!(report["validation_window"].as_array().unwrap().len(), 3);
-    // How much the friction grows per Pa of summed chamber gauge pressure: the generator's
+    // How much the friction grows per Pa of one chamber's gauge pressure: the generator's
     // law linearised at the records' mean chamber gauge g, a 0.8 g^-0.2 (Coulomb) + b
-    // (stiction), against the candidate's Coulomb and stiction coefficients together (the
-    // Stribeck curve at the wrist's sliding speeds does not split the two).
+    // (stiction), against the fitted law linearised there, (c_p + c_s) m (g / 1 bar)^(m-1)
+    // (m = 1 in the linear form; the Stribeck curve at the wrist's sliding speeds does not
+    // split the Coulomb and stiction coefficients).
     let g = mean_chamber_gauge(&data);
     let truth =
         truth::FRICTION_COULOMB_GROWTH * 0.8 * g.powf(-0.2) + truth::FRICTION_STICTION_GROWTH;
-    let fitted: f64 = [
+    let parameters = &report["after"]["parameters"];
+    let coefficients: f64 = [
         "x.friction_pressure_coefficient",
         "x.stiction_pressure_coefficient",
     ]
     .iter()
-    .map(|n| report["after"]["parameters"][n].as_f64().unwrap())
+    .map(|n| parameters[n].as_f64().unwrap())
     .sum();
+    let m = parameters["x.friction_pressure_exponent"]
+        .as_f64()
+        .unwrap_or(1.0);
+    let fitted = coefficients * m * (g / 1e5).powf(m - 1.0);
     assert!(
         (fitted / truth - 1.0).abs() < 0.3,
         "friction growth {fitted:.3e} N/Pa, generator's {truth:.3e} N/Pa at {g:.0} Pa gauge"

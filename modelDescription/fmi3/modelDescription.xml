@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{a6d0e769-e955-58df-a8c5-617c70750295}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{d0ba087d-3059-52c3-954d-784f17cb701c}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -176,6 +176,8 @@
     <Float64 name="y.discharging_exponent" valueReference="103" description="effect heat_transfer, charging/discharging form: exponent of the air let out, 1 to k (0: polytropic_exponent or k)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
     <Float64 name="x.load_stiffness" valueReference="104" description="effect constant_load, spring form: stiffness of an undeclared pull towards the stroke's centre (0: none)" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="-1e5" max="1e5" start="0"/>
     <Float64 name="y.load_stiffness" valueReference="105" description="effect constant_load, spring form: stiffness of an undeclared pull towards the stroke's centre (0: none)" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="-1e5" max="1e5" start="0"/>
+    <Float64 name="x.friction_pressure_exponent" valueReference="106" description="effect pressure_dependent_friction, power-law form: exponent m of each chamber's gauge pressure, c (g1^m + g2^m) (1 bar)^(1-m) (1: linear in the gauge sum)" causality="parameter" variability="fixed" initial="exact" min="0.2" max="3" start="1"/>
+    <Float64 name="y.friction_pressure_exponent" valueReference="107" description="effect pressure_dependent_friction, power-law form: exponent m of each chamber's gauge pressure, c (g1^m + g2^m) (1 bar)^(1-m) (1: linear in the gauge sum)" causality="parameter" variability="fixed" initial="exact" min="0.2" max="3" start="1"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4"/>

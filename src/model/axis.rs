@@ -12,7 +12,7 @@
 use super::chamber;
 use super::controller::PiController;
 use super::effects::AxisEffects;
-use super::friction::FrictionLaw;
+use super::friction::{self, FrictionLaw};
 use super::orifice::OrificeLaw;
 use super::params::{AxisParams, Gas};
 use super::piston::{Mode, Piston};
@@ -222,8 +222,11 @@ impl AxisModel {
         if c == 0.0 && s == 0.0 {
             return self.piston;
         }
-        let gauge = (y[P1] - self.atmospheric_pressure).max(0.0)
-            + (y[P2] - self.atmospheric_pressure).max(0.0);
+        let gauge = friction::gauge_load(
+            y[P1] - self.atmospheric_pressure,
+            y[P2] - self.atmospheric_pressure,
+            self.effects.friction_pressure_exponent,
+        );
         Piston {
             friction: self.piston.friction.pressure_loaded(c, s, gauge),
             ..self.piston

@@ -32,6 +32,8 @@ pub struct AxisEffects {
     pub friction_pressure_coefficient: f64,
     /// c_s, N/Pa (`friction.rs`).
     pub stiction_pressure_coefficient: f64,
+    /// m of the power-law form (`friction.rs`); 1: linear in the gauge sum.
+    pub friction_pressure_exponent: f64,
     /// h A, W/K; 0: no chamber temperature (`heat_transfer.rs`).
     pub wall_heat_conductance: f64,
     /// Whether the air let in and the air let out have exponents of their own
@@ -63,6 +65,7 @@ impl AxisEffects {
             load_stiffness: p.load_stiffness,
             friction_pressure_coefficient: p.friction_pressure_coefficient,
             stiction_pressure_coefficient: p.stiction_pressure_coefficient,
+            friction_pressure_exponent: p.friction_pressure_exponent,
             wall_heat_conductance: p.wall_heat_conductance,
             directional_heat: p.charging_exponent != 0.0 || p.discharging_exponent != 0.0,
             none: false,

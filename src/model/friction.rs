@@ -85,3 +85,17 @@ impl FrictionLaw {
         }
     }
 }
+
+/// The gauge pressure that loads the seals of a piston whose chambers stand at the gauge
+/// pressures `g1` and `g2`, Pa: their sum (each below the atmosphere counted as 0), or
+/// under the power-law form `(g1^m + g2^m) P_ref^(1-m)` with `P_ref` = 1 bar
+/// (`WristParams::friction_pressure_exponent`), equal to the sum at 1 bar each.
+#[inline]
+pub fn gauge_load(g1: f64, g2: f64, exponent: f64) -> f64 {
+    let (g1, g2) = (g1.max(0.0), g2.max(0.0));
+    if exponent == 1.0 {
+        return g1 + g2;
+    }
+    const P_REF: f64 = 1e5;
+    P_REF * ((g1 / P_REF).powf(exponent) + (g2 / P_REF).powf(exponent))
+}

@@ -131,6 +131,15 @@ pub struct AxisParams {
     /// is. The friction rig of `docs/formats.md` section 4 puts most of the pressure dependence
     /// of an O-ring here (c_s = 8.1e-6 against c_p = 0.9e-6 N/Pa).
     pub stiction_pressure_coefficient: f64,
+    /// Effect `pressure_dependent_friction`, power-law form: exponent m of each chamber's
+    /// gauge pressure in the friction's growth, `c (g1^m + g2^m) P_ref^(1-m)` in place of
+    /// `c (g1 + g2)` for both c_p and c_s (`friction.rs`). Default 1: the linear form.
+    /// Assumption (the paper has no pressure-dependent friction): each side of a seal is
+    /// loaded by its own chamber's gauge pressure, with a contact that stiffens or yields
+    /// (m above or below 1); P_ref = 1 bar keeps c in N/Pa at 1 bar gauge. With m = 1 the
+    /// sum of two chambers that fill as the other empties barely moves, and a friction
+    /// that grows with each chamber otherwise (m < 1) shows only through m.
+    pub friction_pressure_exponent: f64,
     /// Effect `external_leakage`, one-chamber form: conductance of chamber 1 alone to the
     /// atmosphere, kg/(s Pa), added to `external_leakage` there (`leakage.rs`): a worn
     /// fitting or a cracked port leaks out of one chamber, not both. Default 0.
@@ -213,6 +222,7 @@ impl AxisParams {
             friction_pressure_coefficient: 0.0,
             wall_heat_conductance: 0.0,
             stiction_pressure_coefficient: 0.0,
+            friction_pressure_exponent: 1.0,
             external_leakage_1: 0.0,
             external_leakage_2: 0.0,
             charging_exponent: 0.0,

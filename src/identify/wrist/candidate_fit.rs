@@ -1,5 +1,5 @@
 //! One candidate fitted on top of the current model (the forward selection's unit of
-//! work, `pipeline.rs`): a grid over its strength and companions for the start, then
+//! work, `pipeline/select.rs`): a grid over its strength and companions for the start, then
 //! Levenberg-Marquardt on its parameters and every parameter fitted so far together.
 
 use rayon::prelude::*;
@@ -164,6 +164,13 @@ pub(super) fn fit_candidate(
                 Parameter::free(n, s, typical)
             } else if j < cnames.len() {
                 Parameter::non_negative(n, s, typical)
+            } else if j < cnames.len() + companions.len() && companions[j - cnames.len()].2 .0 < 0.0
+            {
+                // A companion of either sign (a spring's stiffness) starts at 0: its scale
+                // from its range, as the strength's, or the difference step would be lost
+                // in the solver's tolerance.
+                let (lo, hi) = companions[j - cnames.len()].2;
+                Parameter::free(n, s, s.abs().max(0.1 * (hi - lo)))
             } else if ranges[j].is_some_and(|r| r.0 < 0.0) {
                 // An accepted effect of either sign (a constant load).
                 Parameter::free(n, s, s.abs().max(1.0))

@@ -57,7 +57,7 @@ pub struct Candidate {
     pub scale: Scale,
     /// Fixed companions: (name, per_axis, value).
     pub fixed: &'static [(&'static str, bool, f64)],
-    /// Companions freed in the joint fit of the pipeline (`pipeline.rs`), with their start
+    /// Companions freed in the joint fit of the pipeline (`candidate_fit.rs`), with their start
     /// values and ranges ([`Candidate::apply`] leaves them as they are); per axis like the
     /// candidate's own parameter, or wrist-wide when that is.
     pub free: &'static [Free],
@@ -75,7 +75,7 @@ pub struct Free {
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
 /// companions are typical values (the line's and the supply's second parameter), which a
 /// later joint fit may free.
-pub const LIBRARY: [Candidate; 15] = [
+pub const LIBRARY: [Candidate; 17] = [
     Candidate {
         effect: "supply_dynamics",
         form: "refill_orifice",
@@ -267,6 +267,25 @@ pub const LIBRARY: [Candidate; 15] = [
         free: &[],
     },
     Candidate {
+        effect: "constant_load",
+        form: "preloaded_spring",
+        // A force with a pull-back about it (`load.rs`): gravity on a tilted axis with a
+        // hose or cable bending with the stroke, or a spring that does not sit at rest at
+        // the centre. Neither the constant nor the spring alone fits it, and each lost to a
+        // one-chamber leak on records of the survey (a tilt with a stiffening hose, from
+        // the position alone: the leak lowered the error 84.5 %, the constant 82.5 %).
+        parameter: "constant_load",
+        per_axis: true,
+        range: (-20.0, 20.0),
+        scale: Scale::Linear,
+        fixed: &[],
+        free: &[Free {
+            name: "load_stiffness",
+            start: 0.0,
+            range: (-3000.0, 3000.0),
+        }],
+    },
+    Candidate {
         effect: "pressure_dependent_friction",
         form: "linear",
         parameter: "friction_pressure_coefficient",
@@ -283,6 +302,34 @@ pub const LIBRARY: [Candidate; 15] = [
             range: (0.0, f64::INFINITY),
         }],
     },
+    Candidate {
+        effect: "pressure_dependent_friction",
+        form: "power_law",
+        // Each chamber's gauge pressure to a power of its own (`friction.rs`,
+        // `gauge_load`): with the linear form the sum of two chambers that fill as the
+        // other empties barely moves, so a seal that loads less than in proportion
+        // (m < 1) is seen only through m. m from 0.3 to 2.
+        parameter: "friction_pressure_coefficient",
+        per_axis: true,
+        range: (1e-8, 1e-4),
+        scale: Scale::Logarithmic,
+        // The exponent is set off 1 for the score test's probe and the grid (at 1 the form
+        // is the linear one, whose growth the baseline's Coulomb level absorbs), and freed
+        // in the joint fit.
+        fixed: &[("friction_pressure_exponent", true, 0.7)],
+        free: &[
+            Free {
+                name: "stiction_pressure_coefficient",
+                start: 1e-6,
+                range: (0.0, f64::INFINITY),
+            },
+            Free {
+                name: "friction_pressure_exponent",
+                start: 0.7,
+                range: (0.3, 2.0),
+            },
+        ],
+    },
 ];
 
 /// Forms named only where the chamber pressures are measured. The charging/discharging
@@ -295,7 +342,7 @@ pub const LIBRARY: [Candidate; 15] = [
 /// (the single polytropic exponent gained nothing), and only this form could object.
 pub const NEEDS_PRESSURES: [&str; 1] = ["charging_discharging"];
 
-/// Forms tried only as a refinement of their effect once it is named (`pipeline.rs`,
+/// Forms tried only as a refinement of their effect once it is named (`pipeline/select.rs`,
 /// `select`), never to open one: valve delays other than the declared ones move the
 /// paper's own switching times, which on their own mimic whatever lags the pressures. As
 /// a first-round candidate the delays took two heat-exchange records of the survey from

@@ -50,7 +50,7 @@ pub fn rig_starts(
 /// lower validation errors: the ranking of one form of each says little. So from the
 /// position alone, when one is best and a form of its partner lowers the validation error
 /// at all, the record names neither, and every form of the partner is fitted
-/// (refinements included) for the report (`pipeline.rs`, `select`, `untried_forms`). A
+/// (refinements included) for the report (`pipeline/decide.rs`, `untried_forms`). A
 /// second-order sensor: sensor_lag 91.2 %, the valve's delays form 91.3 %; a regulator's
 /// sag on a survey record: the first-order spool 36.8 %, sensor_lag 6.6 %, the true
 /// effect's refill-orifice form 21.1 % (held to "significantly worse", the spool was named).

@@ -1,5 +1,5 @@
 //! The noise level of a measured column, which weighs every column of the multiple-shooting
-//! score (`pipeline.rs`: each residual is divided by it) and sets the floor the whiteness
+//! score (`pipeline/problem.rs`: each residual is divided by it) and sets the floor the whiteness
 //! test compares against.
 //!
 //! The m-th difference of white noise of standard deviation sigma has variance

@@ -7,7 +7,7 @@
 //! reference; a line in the residual's spectrum at the carrier frequency points at the
 //! switching, a low-frequency one at the slow dynamics (supply, heat). The report lists the
 //! correlations and the strongest spectral lines; the candidates are ranked by the score
-//! test of `pipeline.rs`, which asks the same question of each candidate's own sensitivity.
+//! test of `pipeline/rank.rs`, which asks the same question of each candidate's own sensitivity.
 
 use super::smoothing::local_quadratic;
 use super::valves::reconstruct;

@@ -120,6 +120,13 @@ pub(super) fn rivals_of(
         })
         .map(|f| f.candidate.effect)
         .collect();
+    // One entry per effect, however many of its forms stay.
+    let mut seen = Vec::new();
+    rivals.retain(|e| {
+        let first = !seen.contains(e);
+        seen.push(*e);
+        first
+    });
     if !problem.pressures {
         for partner in lag_partners(best.candidate.effect) {
             let open = fitted

@@ -273,6 +273,12 @@ pub(super) fn select(
             )
         }));
         if first_round.is_empty() {
+            // A form screened out but fitted as a contender is reported with the fits.
+            screened_out.retain(|(c, _): &(Candidate, f64)| {
+                !fitted
+                    .iter()
+                    .any(|f| f.candidate.effect == c.effect && f.candidate.form == c.form)
+            });
             first_round = fitted.clone();
         }
         let Some(best) = best_of(&fitted, &current.effects, rule, problem.pressures) else {
