@@ -538,8 +538,7 @@ fn pressure_dependent_friction_holds_a_load_the_paper_friction_cannot() {
 /// 2 * 4^m bar: 8 bar linear, 4 bar at m = 0.5, 16 bar at m = 1.5. The coefficient that
 /// raises the breakaway force by 0.3 of itself when linear (and holds a load of 1.2
 /// breakaways) raises it by 0.15 at m = 0.5, and the load moves the piston (some 50 um,
-/// until the sealed air stops it); at m = 1.5 by
-/// 0.6, and it holds.
+/// until the sealed air stops it); at m = 1.5 by 0.6, and it holds.
 #[test]
 fn a_power_law_seal_loads_by_each_chambers_pressure_to_its_exponent() {
     let run = |m: f64| {
