@@ -502,34 +502,41 @@ fn constant_load_shifts_the_mean_position_its_way_and_acts_as_a_load() {
     assert_eq!(a.signal(0, |o| o.position), b.signal(0, |o| o.position));
 }
 
+/// Where the x piston stands after 0.2 s with both chambers of `p` sealed at `chamber`
+/// (Pa absolute, no net pressure force) under a load of 1.2 times the paper's breakaway
+/// force, m: exactly 0 while the seals hold it.
+fn x_under_breakaway_load(mut p: WristParams, chamber: f64) -> f64 {
+    p.x.orifice_area = 0.0;
+    (p.x.p1_initial, p.x.p2_initial) = (chamber, chamber);
+    let load = Inputs {
+        axes: [
+            AxisInput {
+                reference: 0.0,
+                load: 1.2 * breakaway(&p),
+            },
+            AxisInput::default(),
+        ],
+    };
+    let t = pressures(p, &constant(load), 0.2, 1e-3);
+    t.signal(0, |o| o.position).last().copied().unwrap()
+}
+
+/// The paper's breakaway force of the x axis, Fcoul + Fstic (Fig. 4), N.
+fn breakaway(p: &WristParams) -> f64 {
+    p.x.coulomb_friction + p.x.stiction_friction
+}
+
 #[test]
 fn pressure_dependent_friction_holds_a_load_the_paper_friction_cannot() {
     // Sealed chambers at 5 bar each: no net pressure force; a load a little above the
     // paper's breakaway force moves the piston, unless friction grows with pressure.
-    let run = |c: f64| {
-        let mut p = WristParams::default();
-        p.x.orifice_area = 0.0;
-        (p.x.p1_initial, p.x.p2_initial) = (5e5, 5e5);
-        p.x.friction_pressure_coefficient = c;
-        let breakaway = p.x.coulomb_friction + p.x.stiction_friction;
-        let load = Inputs {
-            axes: [
-                AxisInput {
-                    reference: 0.0,
-                    load: 1.2 * breakaway,
-                },
-                AxisInput::default(),
-            ],
-        };
-        let t = pressures(p, &constant(load), 0.2, 1e-3);
-        let x = t.signal(0, |o| o.position);
-        let gauge = 2.0 * (5e5 - p.atmospheric_pressure);
-        (x.last().copied().unwrap(), breakaway, gauge)
-    };
-    let (moved, breakaway, gauge) = run(0.0);
+    let mut p = WristParams::default();
+    let moved = x_under_breakaway_load(p, 5e5);
     assert!(moved > 1e-4, "paper friction lets go: x = {moved}");
     // c_p * gauge = 0.3 breakaway: the raised breakaway exceeds the load.
-    let (held, _, _) = run(0.3 * breakaway / gauge);
+    let gauge = 2.0 * (5e5 - p.atmospheric_pressure);
+    p.x.friction_pressure_coefficient = 0.3 * breakaway(&p) / gauge;
+    let held = x_under_breakaway_load(p, 5e5);
     assert_eq!(held, 0.0, "pressure-loaded seals hold");
 }
 
@@ -543,23 +550,9 @@ fn pressure_dependent_friction_holds_a_load_the_paper_friction_cannot() {
 fn a_power_law_seal_loads_by_each_chambers_pressure_to_its_exponent() {
     let run = |m: f64| {
         let mut p = WristParams::default();
-        p.x.orifice_area = 0.0;
-        let sealed = p.atmospheric_pressure + 4e5;
-        (p.x.p1_initial, p.x.p2_initial) = (sealed, sealed);
-        let breakaway = p.x.coulomb_friction + p.x.stiction_friction;
-        p.x.friction_pressure_coefficient = 0.3 * breakaway / 8e5;
+        p.x.friction_pressure_coefficient = 0.3 * breakaway(&p) / 8e5;
         p.x.friction_pressure_exponent = m;
-        let load = Inputs {
-            axes: [
-                AxisInput {
-                    reference: 0.0,
-                    load: 1.2 * breakaway,
-                },
-                AxisInput::default(),
-            ],
-        };
-        let t = pressures(p, &constant(load), 0.2, 1e-3);
-        t.signal(0, |o| o.position).last().copied().unwrap()
+        x_under_breakaway_load(p, p.atmospheric_pressure + 4e5)
     };
     assert_eq!(run(1.0), 0.0, "linear: held");
     let moved = run(0.5);
