@@ -196,7 +196,7 @@ pub fn run(args: Args) -> Result<(), String> {
         args.error_radius * 1e3,
         args.duration
     );
-    plots::drawn_atomically(&args.heat_map, |file| {
+    crate::io::drawn_atomically(&args.heat_map, |file| {
         plots::design_heat_map(file, &candidates, best, &title)
     })
     .map_err(|e| e.to_string())?;

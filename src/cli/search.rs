@@ -362,7 +362,7 @@ fn plot(
         args.error_radius * 1e3,
         args.duration
     );
-    search::plots::drawn_atomically(&dir.join("trajectory.png"), |file| {
+    crate::io::drawn_atomically(&dir.join("trajectory.png"), |file| {
         search::plots::trajectory(
             file,
             path,
@@ -372,7 +372,7 @@ fn plot(
         )
     })
     .map_err(|e| e.to_string())?;
-    search::plots::drawn_atomically(&dir.join("coverage.png"), |file| {
+    crate::io::drawn_atomically(&dir.join("coverage.png"), |file| {
         search::plots::coverage(
             file,
             map,

@@ -15,26 +15,18 @@ use crate::plot::{padded_range, PALETTE};
 type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
-/// Draws `draw` into `path` (1000 x 600) via a temporary file.
+/// Draws `draw` into `path` (1000 x 600), written whole or not at all
+/// ([`crate::io::drawn_atomically`]).
 fn atomic_png(path: &Path, draw: impl FnOnce(&Area) -> DrawResult) -> Result<(), FileError> {
-    let fail = |e: String| FileError::new(path, Location::File, format!("cannot draw: {e}"));
-    let stem = path
-        .file_stem()
-        .map_or_else(|| "plot".into(), |s| s.to_string_lossy());
-    let temporary = path.with_file_name(format!(".{stem}.partial-{}.png", std::process::id()));
-    let result = (|| -> DrawResult {
-        {
-            let root = BitMapBackend::new(&temporary, (1000, 600)).into_drawing_area();
+    crate::io::drawn_atomically(path, |temporary| {
+        let drawn = (|| -> DrawResult {
+            let root = BitMapBackend::new(temporary, (1000, 600)).into_drawing_area();
             draw(&root)?;
             root.present()?;
-        }
-        std::fs::rename(&temporary, path)?;
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result.map_err(|e| fail(e.to_string()))
+            Ok(())
+        })();
+        drawn.map_err(|e| FileError::new(path, Location::File, format!("cannot draw: {e}")))
+    })
 }
 
 /// Every `step`-th used sample (keeps the scatter plots readable and small).

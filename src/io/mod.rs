@@ -183,27 +183,53 @@ pub fn write_atomically(
 ) -> Result<(), FileError> {
     let fail =
         |e: std::io::Error| FileError::new(path, Location::File, format!("cannot write: {e}"));
-    let file_name = path
-        .file_name()
-        .ok_or_else(|| FileError::new(path, Location::File, "not a file name"))?;
-    let mut temporary = path.to_path_buf();
-    temporary.set_file_name(format!(
-        ".{}.partial-{}",
-        file_name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = (|| {
-        let file = std::fs::File::create(&temporary)?;
-        let mut buffered = std::io::BufWriter::new(file);
+    let mut temporary = temporary_beside(path, ".partial").map_err(fail)?;
+    let written = (|| {
+        let mut buffered = std::io::BufWriter::new(temporary.as_file_mut());
         write(&mut buffered)?;
-        let file = buffered.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        std::fs::rename(&temporary, path)
+        buffered
+            .into_inner()
+            .map_err(|e| e.into_error())?
+            .sync_all()
     })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result.map_err(fail)
+    written.map_err(fail)?;
+    temporary.persist(path).map_err(|e| fail(e.error))?;
+    Ok(())
+}
+
+/// Runs `draw` on a temporary PNG beside `file` (plotters takes the format from the
+/// extension) and moves it to `file` only when drawing succeeded: a failed plot leaves
+/// neither a partial `file` nor the temporary behind.
+pub fn drawn_atomically(
+    file: &Path,
+    draw: impl FnOnce(&Path) -> Result<(), FileError>,
+) -> Result<(), FileError> {
+    let fail =
+        |e: std::io::Error| FileError::new(file, Location::File, format!("cannot write: {e}"));
+    let temporary = temporary_beside(file, ".partial.png").map_err(fail)?;
+    draw(temporary.path()).map_err(|e| FileError {
+        path: file.to_path_buf(),
+        ..e
+    })?;
+    temporary.persist(file).map_err(|e| fail(e.error))?;
+    Ok(())
+}
+
+/// A temporary file in `path`'s folder, named after it with `suffix`; removed when dropped
+/// unless persisted (`tempfile`).
+fn temporary_beside(path: &Path, suffix: &str) -> std::io::Result<tempfile::NamedTempFile> {
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let name = path.file_name().map_or_else(
+        || "output".to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    );
+    tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(suffix)
+        .tempfile_in(folder)
 }
 
 #[cfg(test)]

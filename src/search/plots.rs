@@ -332,36 +332,6 @@ pub fn design_heat_map(
     draw().map_err(|e| plot_error(file, e))
 }
 
-/// Runs `draw` on a temporary PNG beside `file` and renames it to `file` only when drawing
-/// succeeded: a failed plot leaves neither a partial `file` nor the temporary behind.
-pub fn drawn_atomically(
-    file: &Path,
-    draw: impl FnOnce(&Path) -> Result<(), FileError>,
-) -> Result<(), FileError> {
-    let name = file
-        .file_name()
-        .ok_or_else(|| FileError::new(file, Location::File, "not a file name"))?;
-    // plotters picks the format from the extension, so the temporary keeps ".png".
-    let temporary = file.with_file_name(format!(
-        ".{}.partial-{}.png",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    let result = draw(&temporary)
-        .map_err(|e| FileError {
-            path: file.to_path_buf(),
-            ..e
-        })
-        .and_then(|()| {
-            std::fs::rename(&temporary, file)
-                .map_err(|e| FileError::new(file, Location::File, format!("cannot write: {e}")))
-        });
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result
-}
-
 #[cfg(test)]
 mod tests {
     use super::coverage_scale;
