@@ -1,66 +1,68 @@
 //! Linear least squares with standard errors that survive correlated residuals.
 //!
 //! The problems here are tiny (a handful of regressors), so the normal equations are solved
-//! directly, with the columns scaled to unit norm first; a general linear-algebra crate
-//! would add a dependency for a few lines. The standard errors are the Newey-West
+//! directly (LU with partial pivoting, nalgebra), with the columns scaled to unit norm
+//! first. The standard errors are the Newey-West
 //! heteroskedasticity- and autocorrelation-consistent (HAC) ones (W. K. Newey, K. D. West,
 //! Econometrica 55(3), 1987) with a Bartlett kernel: the smoothing filter makes residuals of
 //! neighbouring samples correlated, and ordinary least-squares standard errors would then
 //! be too small.
 
-/// Solves `m c = b` by Gaussian elimination with partial pivoting. `None` when singular.
-pub fn solve<const K: usize>(m: &mut [[f64; K]; K], b: &mut [f64; K]) -> Option<[f64; K]> {
-    let mut rows: Vec<Vec<f64>> = m.iter().map(|r| r.to_vec()).collect();
-    let mut rhs = b.to_vec();
-    let c = solve_dense(&mut rows, &mut rhs)?;
-    c.try_into().ok()
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+
+/// A pivot of the LU factors below this share of the matrix's largest entry makes it
+/// singular here: the columns are scaled to unit norm, so that is collinearity to
+/// rounding.
+const SINGULAR: f64 = 1e-13;
+
+/// Whether the LU factors' `pivots` (the diagonal of U) of a matrix whose largest entry is
+/// `scale` in magnitude are all usable.
+fn regular(mut pivots: impl Iterator<Item = f64>, scale: f64) -> bool {
+    pivots.all(|p| p.is_finite() && p.abs() > SINGULAR * scale)
+}
+
+/// The largest magnitude among `entries`.
+fn largest<'a>(entries: impl Iterator<Item = &'a f64>) -> f64 {
+    entries.fold(0.0f64, |a, v| a.max(v.abs()))
+}
+
+/// Solves the 3 x 3 system `m c = b` (a local quadratic fit, `smoothing.rs`); `None` when
+/// singular.
+pub fn solve3(m: &[[f64; 3]; 3], b: &[f64; 3]) -> Option<[f64; 3]> {
+    let lu = Matrix3::from_fn(|i, j| m[i][j]).lu();
+    if !regular(
+        lu.u().diagonal().iter().copied(),
+        largest(m.iter().flatten()),
+    ) {
+        return None;
+    }
+    let c = lu.solve(&Vector3::from_column_slice(b))?;
+    Some([c[0], c[1], c[2]])
+}
+
+/// The square matrix given as rows, and its LU factors when it is regular.
+fn factors(m: &[Vec<f64>]) -> Option<nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>> {
+    let k = m.len();
+    let lu = DMatrix::from_fn(k, k, |i, j| m[i][j]).lu();
+    regular(
+        lu.u().diagonal().iter().copied(),
+        largest(m.iter().flatten()),
+    )
+    .then_some(lu)
 }
 
 /// Solves a square system given as rows; `None` when singular.
-pub fn solve_dense(m: &mut [Vec<f64>], b: &mut [f64]) -> Option<Vec<f64>> {
-    let k = b.len();
-    let scale = m
-        .iter()
-        .flat_map(|r| r.iter())
-        .fold(0.0f64, |a, v| a.max(v.abs()));
-    for col in 0..k {
-        let pivot = (col..k).max_by(|&i, &j| m[i][col].abs().total_cmp(&m[j][col].abs()))?;
-        if m[pivot][col].abs() <= 1e-13 * scale || !m[pivot][col].is_finite() {
-            return None;
-        }
-        m.swap(col, pivot);
-        b.swap(col, pivot);
-        let (upper, lower) = m.split_at_mut(col + 1);
-        let pivot_row = &upper[col];
-        for (offset, row) in lower.iter_mut().enumerate() {
-            let f = row[col] / pivot_row[col];
-            for (value, above) in row[col..k].iter_mut().zip(&pivot_row[col..k]) {
-                *value -= f * above;
-            }
-            b[col + 1 + offset] -= f * b[col];
-        }
-    }
-    let mut x = vec![0.0; k];
-    for row in (0..k).rev() {
-        let s: f64 = (row + 1..k).map(|c| m[row][c] * x[c]).sum();
-        x[row] = (b[row] - s) / m[row][row];
-    }
-    Some(x)
+pub fn solve_dense(m: &[Vec<f64>], b: &[f64]) -> Option<Vec<f64>> {
+    let c = factors(m)?.solve(&DVector::from_column_slice(b))?;
+    Some(c.iter().copied().collect())
 }
 
-/// The inverse of a small symmetric positive definite matrix, column by column.
+/// The inverse of a small square matrix, as rows; `None` when singular.
 fn inverse(m: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
-    let k = m.len();
-    let mut columns = Vec::with_capacity(k);
-    for j in 0..k {
-        let mut a = m.to_vec();
-        let mut e = vec![0.0; k];
-        e[j] = 1.0;
-        columns.push(solve_dense(&mut a, &mut e)?);
-    }
+    let inverse = factors(m)?.try_inverse()?;
     Some(
-        (0..k)
-            .map(|i| (0..k).map(|j| columns[j][i]).collect())
+        (0..m.len())
+            .map(|i| inverse.row(i).iter().copied().collect())
             .collect(),
     )
 }
@@ -110,8 +112,8 @@ pub fn least_squares(x: &[Vec<f64>], y: &[f64], lags: usize) -> Option<Fit> {
     let gram: Vec<Vec<f64>> = (0..k)
         .map(|i| (0..k).map(|j| dot(&z[i], &z[j])).collect())
         .collect();
-    let mut rhs: Vec<f64> = (0..k).map(|i| dot(&z[i], y)).collect();
-    let scaled = solve_dense(&mut gram.clone(), &mut rhs)?;
+    let rhs: Vec<f64> = (0..k).map(|i| dot(&z[i], y)).collect();
+    let scaled = solve_dense(&gram, &rhs)?;
     let residual: Vec<f64> = (0..n)
         .map(|r| y[r] - (0..k).map(|j| z[j][r] * scaled[j]).sum::<f64>())
         .collect();

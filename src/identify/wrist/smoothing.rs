@@ -47,8 +47,7 @@ fn fit(times: &[f64], values: &[f64], t0: f64) -> Local {
             b[r] += basis[r] * v;
         }
     }
-    let c =
-        super::regression::solve(&mut m, &mut b).unwrap_or([values[values.len() / 2], 0.0, 0.0]);
+    let c = super::regression::solve3(&m, &b).unwrap_or([values[values.len() / 2], 0.0, 0.0]);
     Local {
         value: c[0],
         rate: c[1] / span,
