@@ -181,20 +181,17 @@ pub fn write_atomically(
     path: &Path,
     write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
 ) -> Result<(), FileError> {
-    let fail =
-        |e: std::io::Error| FileError::new(path, Location::File, format!("cannot write: {e}"));
-    let mut temporary = temporary_beside(path, ".partial").map_err(fail)?;
-    let written = (|| {
-        let mut buffered = std::io::BufWriter::new(temporary.as_file_mut());
-        write(&mut buffered)?;
-        buffered
-            .into_inner()
-            .map_err(|e| e.into_error())?
-            .sync_all()
-    })();
-    written.map_err(fail)?;
-    temporary.persist(path).map_err(|e| fail(e.error))?;
-    Ok(())
+    filled_beside(path, ".partial", |temporary| {
+        let written = (|| {
+            let mut buffered = std::io::BufWriter::new(temporary.as_file_mut());
+            write(&mut buffered)?;
+            buffered
+                .into_inner()
+                .map_err(|e| e.into_error())?
+                .sync_all()
+        })();
+        written.map_err(|e| cannot_write(path, e))
+    })
 }
 
 /// Runs `draw` on a temporary PNG beside `file` (plotters takes the format from the
@@ -204,15 +201,32 @@ pub fn drawn_atomically(
     file: &Path,
     draw: impl FnOnce(&Path) -> Result<(), FileError>,
 ) -> Result<(), FileError> {
-    let fail =
-        |e: std::io::Error| FileError::new(file, Location::File, format!("cannot write: {e}"));
-    let temporary = temporary_beside(file, ".partial.png").map_err(fail)?;
-    draw(temporary.path()).map_err(|e| FileError {
-        path: file.to_path_buf(),
-        ..e
-    })?;
-    temporary.persist(file).map_err(|e| fail(e.error))?;
+    filled_beside(file, ".partial.png", |temporary| {
+        draw(temporary.path()).map_err(|e| FileError {
+            path: file.to_path_buf(),
+            ..e
+        })
+    })
+}
+
+/// `fill` on a temporary file beside `path` (named after it with `suffix`), persisted as
+/// `path` when `fill` succeeds; removed otherwise (`tempfile` drops it).
+fn filled_beside(
+    path: &Path,
+    suffix: &str,
+    fill: impl FnOnce(&mut tempfile::NamedTempFile) -> Result<(), FileError>,
+) -> Result<(), FileError> {
+    let mut temporary = temporary_beside(path, suffix).map_err(|e| cannot_write(path, e))?;
+    fill(&mut temporary)?;
+    temporary
+        .persist(path)
+        .map_err(|e| cannot_write(path, e.error))?;
     Ok(())
+}
+
+/// The error of a write to `path` that failed with `e`.
+fn cannot_write(path: &Path, e: std::io::Error) -> FileError {
+    FileError::new(path, Location::File, format!("cannot write: {e}"))
 }
 
 /// A temporary file in `path`'s folder, named after it with `suffix`; removed when dropped
