@@ -541,16 +541,7 @@ fn build() -> Vec<Variable> {
             );
         }
     }
-    for (name, unit, min, max, description, get, set) in global_parameters() {
-        push(
-            name.to_string(),
-            Variability::Fixed,
-            unit,
-            description,
-            (min, max),
-            Access::Parameter { get, set },
-        );
-    }
+    push_global_group(&mut push, global_parameters);
     push_axis_group(&mut push, axis_parameters);
     append_effects(&mut push);
     // Per-axis groups added later, each after every earlier variable (both axes of one
@@ -565,7 +556,22 @@ fn build() -> Vec<Variable> {
     for group in later {
         push_axis_group(&mut push, group);
     }
+    push_global_group(&mut push, regulator_global_parameters);
     table
+}
+
+/// Wrist-wide parameters of the pressure-regulator form of the supply, appended after every
+/// earlier variable so that no value reference moves.
+fn regulator_global_parameters() -> Vec<GlobalParameter> {
+    vec![(
+        "supply_regulator_conductance",
+        "kg/(s.Pa)",
+        0.0,
+        crate::model::params::MAX_SUPPLY_REGULATOR_CONDUCTANCE,
+        "effect supply_dynamics, pressure-regulator form: delivery per Pa of the supply volume's droop below Ps (0: none; with supply_orifice_area 0)",
+        |c| c.params.supply_regulator_conductance,
+        |c, v| c.params.supply_regulator_conductance = v,
+    )]
 }
 
 /// Per-axis parameters added after the effects, appended after every earlier variable so
@@ -792,6 +798,22 @@ fn push_axis_group(
     }
 }
 
+fn push_global_group(
+    push: &mut impl FnMut(String, Variability, &'static str, &'static str, (f64, f64), Access),
+    group: fn() -> Vec<GlobalParameter>,
+) {
+    for (name, unit, min, max, description, get, set) in group() {
+        push(
+            name.to_string(),
+            Variability::Fixed,
+            unit,
+            description,
+            (min, max),
+            Access::Parameter { get, set },
+        );
+    }
+}
+
 fn append_effects(
     push: &mut impl FnMut(String, Variability, &'static str, &'static str, (f64, f64), Access),
 ) {
@@ -808,17 +830,7 @@ fn append_effects(
             );
         }
     }
-    for (name, unit, min, max, description, get, set) in effect_global_parameters() {
-        let access = Access::Parameter { get, set };
-        push(
-            name.to_string(),
-            Variability::Fixed,
-            unit,
-            description,
-            (min, max),
-            access,
-        );
-    }
+    push_global_group(push, effect_global_parameters);
     for (axis, prefix) in AXIS_NAMES.iter().enumerate() {
         for p in effect_axis_parameters() {
             let access = Access::AxisParameter {

@@ -588,6 +588,36 @@ fn supply_pressure_sags_while_valves_draw_and_more_through_a_smaller_regulator()
     assert!(wide > 0.0 && wide < 0.5 * narrow, "{wide} vs {narrow}");
 }
 
+/// The pressure-regulator form: a delivery G_r (Ps - P_sup) in place of the orifice. At the
+/// steady mean the delivery equals the valves' mean demand, which hardly depends on a sag of
+/// a few per cent of Ps, so the mean sag goes as 1 / G_r: doubling the conductance halves it
+/// (an orifice's sag goes as 1 / A_r^2 near equal pressures instead).
+#[test]
+fn a_proportional_regulator_sags_in_inverse_proportion_to_its_conductance() {
+    let sag = |conductance: f64| {
+        let p = WristParams {
+            supply_volume: 2e-5,
+            supply_orifice_area: 0.0,
+            supply_regulator_conductance: conductance,
+            ..WristParams::default()
+        };
+        let t = pressures(p, &constant(rest()), 1.0, 1e-3);
+        let tail = &t.signal(0, |o| o.p_supply)[500..];
+        p.supply_pressure - tail.iter().sum::<f64>() / tail.len() as f64
+    };
+    let (soft, stiff) = (sag(4e-9), sag(8e-9));
+    eprintln!("regulator: mean sag {soft} Pa (G_r 4e-9), {stiff} Pa (8e-9)");
+    assert!(
+        soft > 2e3 && soft < 0.1 * 5e5,
+        "a visible sag of a few per cent: {soft} Pa"
+    );
+    let ratio = soft / stiff;
+    assert!(
+        (ratio - 2.0).abs() < 0.2,
+        "sag ratio {ratio}, expected about 2"
+    );
+}
+
 // ---- extreme but legal parameters -----------------------------------------------------
 
 /// Every state physical at every step: no NaN, Patm/2 < P < 1.05 Ps, |x| <= stroke / 2.
@@ -701,6 +731,11 @@ fn extreme_legal_parameters_stay_physical() {
     add("smallest supply, widest regulator", &|p| {
         p.supply_volume = 1e-5;
         p.supply_orifice_area = max("supply_orifice_area");
+    });
+    add("smallest supply, stiffest proportional regulator", &|p| {
+        p.supply_volume = 1e-5;
+        p.supply_orifice_area = 0.0;
+        p.supply_regulator_conductance = max("supply_regulator_conductance");
     });
     add("supply without regulator", &|p| {
         p.supply_volume = 1e-5;

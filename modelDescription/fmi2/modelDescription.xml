@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{d0ba087d-3059-52c3-954d-784f17cb701c}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{a6ff44a2-5246-50b1-8162-cb02dbe7217b}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -392,6 +392,9 @@
     </ScalarVariable>
     <ScalarVariable name="y.friction_pressure_exponent" valueReference="107" description="effect pressure_dependent_friction, power-law form: exponent m of each chamber's gauge pressure, c (g1^m + g2^m) (1 bar)^(1-m) (1: linear in the gauge sum)" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.2" max="3" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="supply_regulator_conductance" valueReference="108" description="effect supply_dynamics, pressure-regulator form: delivery per Pa of the supply volume's droop below Ps (0: none; with supply_orifice_area 0)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/(s.Pa)" min="0" max="1e-7" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

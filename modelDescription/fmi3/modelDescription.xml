@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{d0ba087d-3059-52c3-954d-784f17cb701c}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{a6ff44a2-5246-50b1-8162-cb02dbe7217b}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -178,6 +178,7 @@
     <Float64 name="y.load_stiffness" valueReference="105" description="effect constant_load, spring form: stiffness of an undeclared pull towards the stroke's centre (0: none)" causality="parameter" variability="fixed" initial="exact" unit="N/m" min="-1e5" max="1e5" start="0"/>
     <Float64 name="x.friction_pressure_exponent" valueReference="106" description="effect pressure_dependent_friction, power-law form: exponent m of each chamber's gauge pressure, c (g1^m + g2^m) (1 bar)^(1-m) (1: linear in the gauge sum)" causality="parameter" variability="fixed" initial="exact" min="0.2" max="3" start="1"/>
     <Float64 name="y.friction_pressure_exponent" valueReference="107" description="effect pressure_dependent_friction, power-law form: exponent m of each chamber's gauge pressure, c (g1^m + g2^m) (1 bar)^(1-m) (1: linear in the gauge sum)" causality="parameter" variability="fixed" initial="exact" min="0.2" max="3" start="1"/>
+    <Float64 name="supply_regulator_conductance" valueReference="108" description="effect supply_dynamics, pressure-regulator form: delivery per Pa of the supply volume's droop below Ps (0: none; with supply_orifice_area 0)" causality="parameter" variability="fixed" initial="exact" unit="kg/(s.Pa)" min="0" max="1e-7" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4"/>

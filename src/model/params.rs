@@ -262,6 +262,12 @@ pub struct WristParams {
     /// refills V_s from Ps, m^2 (`supply.rs`). Used only when `supply_volume > 0`; default
     /// 1e-6 m^2 (about 20 times the flow control valves' Ae).
     pub supply_orifice_area: f64,
+    /// Effect `supply_dynamics`, pressure-regulator form: conductance G_r of a regulator
+    /// whose delivery grows in proportion to the droop of V_s below its set point Ps (and
+    /// relieves in proportion above it), kg/(s Pa) (`supply.rs`). It adds to the orifice's
+    /// refill; the form sets `supply_orifice_area` to 0. Used only when `supply_volume > 0`;
+    /// default 0. At most [`MAX_SUPPLY_REGULATOR_CONDUCTANCE`].
+    pub supply_regulator_conductance: f64,
 }
 
 /// Shortest time constant an effect may have (sensor, spool), s. The paper's RK4 step of
@@ -277,6 +283,11 @@ pub const MIN_TUBE_TIME_CONSTANT: f64 = 2.0 * MIN_EFFECT_TIME_CONSTANT;
 /// smaller one would refill faster than the 0.2 ms step can follow at the largest legal
 /// regulator orifice.
 pub const MIN_SUPPLY_VOLUME: f64 = 1e-5;
+/// Largest regulator conductance, kg/(s Pa): with [`MIN_SUPPLY_VOLUME`] the supply then
+/// recovers at a rate k R Ts G_r / V_s of about 1 200 /s, a quarter of what the 0.2 ms RK4
+/// step can follow; a regulator delivering 1e-7 kg/s per Pa of droop holds the supply
+/// within a few Pa of Ps at the valves' largest demand, i.e. it is the ideal supply.
+pub const MAX_SUPPLY_REGULATOR_CONDUCTANCE: f64 = 1e-7;
 
 impl Default for WristParams {
     /// The Fig. 7 configuration: Table 1 with x at 14 Hz, y at 16 Hz.
@@ -289,6 +300,7 @@ impl Default for WristParams {
             y: AxisParams::paper_y(),
             supply_volume: 0.0,
             supply_orifice_area: 1e-6,
+            supply_regulator_conductance: 0.0,
         }
     }
 }

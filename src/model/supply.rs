@@ -13,6 +13,14 @@
 //! ```
 //!
 //! The valves see P_sup instead of Ps. `supply_volume = 0` is the paper's ideal supply.
+//!
+//! The pressure-regulator form replaces the fixed orifice by a regulator's droop
+//! characteristic, a delivery proportional to the pressure error (a proportional
+//! regulator; a relieving one vents in proportion when P_sup exceeds its set point):
+//!
+//! ```text
+//! m_regulator = W(A_r, Ps, P_sup) + G_r (Ps - P_sup)           (A_r = 0 in this form)
+//! ```
 
 use super::orifice::OrificeLaw;
 
@@ -25,6 +33,8 @@ pub struct Supply {
     pub volume: f64,
     /// A_r, m^2.
     pub orifice_area: f64,
+    /// G_r, kg/(s Pa).
+    pub regulator_conductance: f64,
     /// `k R Ts / V_s` (0 when the supply is ideal).
     gain: f64,
     orifice: OrificeLaw,
@@ -35,6 +45,7 @@ impl Supply {
         regulated_pressure: f64,
         volume: f64,
         orifice_area: f64,
+        regulator_conductance: f64,
         k_r_ts: f64,
         orifice: OrificeLaw,
     ) -> Self {
@@ -42,6 +53,7 @@ impl Supply {
             regulated_pressure,
             volume,
             orifice_area,
+            regulator_conductance,
             gain: if volume > 0.0 { k_r_ts / volume } else { 0.0 },
             orifice,
         }
@@ -58,7 +70,8 @@ impl Supply {
     pub fn pressure_rate(&self, p: f64, drawn: f64) -> f64 {
         let refill = self
             .orifice
-            .mass_flow(self.orifice_area, self.regulated_pressure, p);
+            .mass_flow(self.orifice_area, self.regulated_pressure, p)
+            + self.regulator_conductance * (self.regulated_pressure - p);
         self.gain * (refill - drawn)
     }
 }

@@ -82,6 +82,7 @@ impl Wrist {
             params.supply_pressure,
             params.supply_volume,
             params.supply_orifice_area,
+            params.supply_regulator_conductance,
             gas.heat_capacity_ratio * gas.gas_constant * gas.supply_temperature,
             OrificeLaw::new(gas),
         );

@@ -75,7 +75,7 @@ pub struct Free {
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
 /// companions are typical values (the line's and the supply's second parameter), which a
 /// later joint fit may free.
-pub const LIBRARY: [Candidate; 17] = [
+pub const LIBRARY: [Candidate; 18] = [
     Candidate {
         effect: "supply_dynamics",
         form: "refill_orifice",
@@ -91,6 +91,29 @@ pub const LIBRARY: [Candidate; 17] = [
         // handed) within 10 cm^3 (`MIN_SUPPLY_VOLUME`) to 1 L: held at a guess, the sag's
         // time constant V / (area c) and its depth (area alone) cannot both be met, and an
         // external leak took the record.
+        free: &[Free {
+            name: "supply_volume",
+            start: 1e-4,
+            range: (crate::model::params::MIN_SUPPLY_VOLUME, 1e-3),
+        }],
+    },
+    Candidate {
+        effect: "supply_dynamics",
+        form: "pressure_regulator",
+        // A regulator's droop characteristic (`supply.rs`): its delivery grows in proportion
+        // to the supply's pressure error, where a fixed orifice's grows with its square
+        // root and saturates when choked. At the two axes' mean demand of some 1.2e-4
+        // kg/s (Table 1, vibrating at rest), from 1e-10 kg/(s Pa) (a sag beyond Ps: the
+        // supply gone) to 1e-7 (1.2 kPa, about twice the pressure sensors' noise).
+        parameter: "supply_regulator_conductance",
+        per_axis: false,
+        range: (1e-10, 1e-7),
+        scale: Scale::Logarithmic,
+        // The orifice of the other form is shut; the volume as in that form.
+        fixed: &[
+            ("supply_orifice_area", false, 0.0),
+            ("supply_volume", false, 1e-4),
+        ],
         free: &[Free {
             name: "supply_volume",
             start: 1e-4,

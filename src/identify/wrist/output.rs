@@ -182,7 +182,7 @@ fn summary(s: &Scored, lags: usize) -> ModelSummary {
 /// equations and sources).
 pub fn description(effect: &str) -> &'static str {
     match effect {
-        "supply_dynamics" => "supply volume Vs refilled through a regulator orifice from Ps (eq. 8): the supply sags under demand",
+        "supply_dynamics" => "supply volume Vs refilled from Ps through a regulator orifice (eq. 8) or a proportional regulator G_r (Ps - Psup): the supply sags under demand",
         "internal_leakage" => "laminar leak across the piston seal, m = C_i (P1 - P2)",
         "external_leakage" => "laminar leak of each chamber to the atmosphere, m = C_e (P - Patm)",
         "heat_transfer" => "wall heat flow h A (Ts - T) into each chamber's air (a temperature state per chamber)",
