@@ -14,6 +14,7 @@
 //!   [`ffi`]).
 
 pub mod cli;
+pub mod dft;
 pub mod ffi;
 pub mod fmi;
 pub mod fmi2;

@@ -145,28 +145,28 @@ pub fn cross_correlation(residual: &[&[f64]], signal: &[&[f64]], max_lag: usize)
     (-max..=max).map(|k| lag_sum(k) / norm).collect()
 }
 
-/// One-sided periodogram of a uniformly sampled signal (sample interval `dt`), by a direct
-/// DFT at `bins` frequencies from 0 to Nyquist: (frequency in Hz, power density in
-/// unit^2/Hz). Meant for finding a dominant line in a residual, not for precision
-/// spectral estimation; O(N bins).
+/// One-sided periodogram of a uniformly sampled signal (sample interval `dt`) at `bins`
+/// frequencies from 0 to Nyquist: (frequency in Hz, power density in unit^2/Hz), mean
+/// removed, no window (`dft.rs`). Meant for finding a dominant line in a residual, not for
+/// precision spectral estimation.
 pub fn periodogram(signal: &[f64], dt: f64, bins: usize) -> Vec<(f64, f64)> {
     let n = signal.len();
     if n < 2 || bins == 0 || dt <= 0.0 {
         return Vec::new();
     }
     let mean = signal.iter().sum::<f64>() / n as f64;
-    let nyquist = 0.5 / dt;
-    (0..bins)
-        .map(|b| {
-            let f = nyquist * b as f64 / (bins - 1).max(1) as f64;
-            let w = 2.0 * std::f64::consts::PI * f * dt;
-            let (mut re, mut im) = (0.0, 0.0);
-            for (i, x) in signal.iter().enumerate() {
-                let phase = w * i as f64;
-                re += (x - mean) * phase.cos();
-                im -= (x - mean) * phase.sin();
-            }
-            (f, 2.0 * dt * (re * re + im * im) / n as f64)
+    let centred: Vec<f64> = signal.iter().map(|x| x - mean).collect();
+    // Bin b at b / (period dt): from 0 to Nyquist in `bins` steps.
+    let period = 2 * (bins - 1).max(1);
+    crate::dft::on_grid(&centred, period)
+        .iter()
+        .take(bins)
+        .enumerate()
+        .map(|(b, x)| {
+            (
+                b as f64 / (period as f64 * dt),
+                2.0 * dt * x.norm_sqr() / n as f64,
+            )
         })
         .collect()
 }

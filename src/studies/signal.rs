@@ -26,37 +26,31 @@ pub fn peak_to_peak_per_period(times: &[f64], values: &[f64], from: f64, period:
     total / periods as f64
 }
 
-/// Amplitude spectrum |X(f)| of a uniformly sampled signal (interval `dt`) at frequency `f`,
-/// mean removed, Hann window: a direct DFT at one frequency, so any frequency grid works.
-pub fn amplitude_at(values: &[f64], dt: f64, f: f64) -> f64 {
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let (mut re, mut im, mut weight) = (0.0, 0.0, 0.0);
-    for (k, &v) in values.iter().enumerate() {
-        let w = 0.5 - 0.5 * (2.0 * std::f64::consts::PI * k as f64 / (n - 1.0)).cos();
-        let phase = 2.0 * std::f64::consts::PI * f * k as f64 * dt;
-        re += w * (v - mean) * phase.cos();
-        im -= w * (v - mean) * phase.sin();
-        weight += w;
-    }
-    2.0 * (re * re + im * im).sqrt() / weight
-}
-
-/// Frequency (Hz) of the largest spectral line between `f_min` and `f_max`, on a grid of
-/// `resolution` Hz.
+/// Frequency (Hz) of the largest line of the amplitude spectrum (mean removed, Hann window,
+/// `dft.rs`) of `values`, sampled every `dt`, between `f_min` and `f_max`, on the grid of
+/// `resolution` Hz from 0 (rounded to `1 / (L dt)` with a whole number `L` of points).
 pub fn dominant_frequency(values: &[f64], dt: f64, f_min: f64, f_max: f64, resolution: f64) -> f64 {
-    let steps = ((f_max - f_min) / resolution).round() as usize;
-    (0..=steps)
-        .map(|i| f_min + i as f64 * resolution)
-        .map(|f| (f, amplitude_at(values, dt, f)))
-        .fold((f_min, f64::NEG_INFINITY), |best, (f, a)| {
-            if a > best.1 {
-                (f, a)
-            } else {
-                best
-            }
+    let n = values.len();
+    if n < 2 {
+        return f_min;
+    }
+    let period = ((1.0 / (resolution * dt)).round() as usize).max(2);
+    let spacing = 1.0 / (period as f64 * dt);
+    let mean = values.iter().sum::<f64>() / n as f64;
+    let windowed: Vec<f64> = values
+        .iter()
+        .enumerate()
+        .map(|(k, &v)| {
+            let hann = 0.5 - 0.5 * (std::f64::consts::TAU * k as f64 / (n as f64 - 1.0)).cos();
+            hann * (v - mean)
         })
-        .0
+        .collect();
+    let spectrum = crate::dft::on_grid(&windowed, period);
+    let lowest = (f_min / spacing - 1e-9).ceil() as usize;
+    let highest = ((f_max / spacing + 1e-9).floor() as usize).min(spectrum.len() - 1);
+    (lowest..=highest)
+        .max_by(|&a, &b| spectrum[a].norm().total_cmp(&spectrum[b].norm()))
+        .map_or(f_min, |k| k as f64 * spacing)
 }
 
 /// Fraction of the cells of an `n` x `n` grid over the bounding box of the path that the
