@@ -9,11 +9,13 @@ use vibratory_wrist::io::{data, rig, Location};
 use vibratory_wrist::simulation::{Configuration, InputSignal};
 use vibratory_wrist::variables::{self, Causality};
 
+/// A new empty scratch directory, kept after the test.
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("wrist-files-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    tempfile::Builder::new()
+        .prefix(&format!("wrist-files-{name}-"))
+        .tempdir()
+        .expect("a scratch directory")
+        .keep()
 }
 
 fn parse_rig(text: &str) -> Result<Configuration, vibratory_wrist::io::FileError> {

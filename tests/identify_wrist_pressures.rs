@@ -20,11 +20,7 @@ fn identify(case: &Case) -> (Value, String) {
 
 /// [`identify`] on the record of `case` simulated with the true parameters `params`.
 fn identify_with(case: &Case, params: WristParams) -> (Value, String) {
-    let dir: PathBuf = std::env::temp_dir().join(format!(
-        "wrist-identify-pressures-{}-{}",
-        std::process::id(),
-        case.name
-    ));
+    let dir: PathBuf = common::scratch("wrist-identify-pressures", &case.name);
     let (csv, toml) = write_case(case, &dir).unwrap();
     std::fs::write(&csv, generate_csv_with(case, params)).unwrap();
     let report = dir.join("report.json");

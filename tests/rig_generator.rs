@@ -21,9 +21,9 @@ fn rms(a: &[f64], b: &[f64]) -> f64 {
 fn every_generated_file_is_valid_measured_data() {
     // `RIG_GENERATOR_OUT=DIR` keeps the files (CSV + rig TOML per case) in DIR.
     let keep = std::env::var_os("RIG_GENERATOR_OUT").map(std::path::PathBuf::from);
-    let dir = keep.clone().unwrap_or_else(|| {
-        std::env::temp_dir().join(format!("rig-generator-{}", std::process::id()))
-    });
+    let dir = keep
+        .clone()
+        .unwrap_or_else(|| common::scratch("rig-generator", "cases"));
     for case in standard_cases() {
         let (csv, toml) = write_case(&case, &dir).expect("written");
         let record = data::load(&csv).unwrap_or_else(|e| panic!("{}: {e}", case.name));

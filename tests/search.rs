@@ -1,7 +1,6 @@
 //! The search for a chamferless hole (issue 7): time-to-find, probability, coverage, against
 //! geometric facts, the paper's conclusion (2) and independent brute-force counts.
 
-use std::path::PathBuf;
 
 use clap::Parser;
 use vibratory_wrist::cli::{run, Cli};
@@ -43,25 +42,11 @@ fn steady_path(fx: f64, fy: f64, duration: f64) -> SampledPath {
 }
 
 /// A scratch directory, removed when dropped.
-struct TempDir(PathBuf);
-
-impl std::ops::Deref for TempDir {
-    type Target = std::path::Path;
-    fn deref(&self) -> &std::path::Path {
-        &self.0
-    }
-}
-
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
-
-fn temp_dir(name: &str) -> TempDir {
-    let dir = std::env::temp_dir().join(format!("wrist-search-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    TempDir(dir)
+fn temp_dir(name: &str) -> tempfile::TempDir {
+    tempfile::Builder::new()
+        .prefix(&format!("wrist-search-{name}-"))
+        .tempdir()
+        .expect("a scratch directory")
 }
 
 fn wrist(args: &[&str]) -> Result<(), String> {
@@ -83,7 +68,8 @@ fn zero_offset_is_found_at_time_zero() {
     let times = times_to_find(&path, &[[0.0, 0.0]], 5e-6);
     assert_eq!(times, vec![Some(0.0)]);
     // And through the command line: one offset at 0 gives probability 1 and times 0.
-    let dir = temp_dir("zero");
+    let scratch = temp_dir("zero");
+    let dir = scratch.path();
     let offsets = dir.join("offsets.csv");
     std::fs::write(&offsets, "dx,dy\n0,0\n").unwrap();
     let report = dir.join("report.json");
@@ -166,7 +152,8 @@ fn offset_beyond_reach_is_never_found_and_the_report_says_so() {
         .iter()
         .all(Option::is_none));
 
-    let dir = temp_dir("far");
+    let scratch = temp_dir("far");
+    let dir = scratch.path();
     let offsets = dir.join("offsets.csv");
     let mut text = String::from("dx,dy\n");
     for e in &ring {
@@ -478,7 +465,8 @@ fn monte_carlo_agrees_with_a_brute_force_count_on_a_grid() {
 
 #[test]
 fn search_command_writes_report_times_and_plots() {
-    let dir = temp_dir("cli");
+    let scratch = temp_dir("cli");
+    let dir = scratch.path();
     let report = dir.join("report.json");
     let times = dir.join("times.csv");
     let plots = dir.join("plots");
@@ -535,7 +523,8 @@ fn search_command_writes_report_times_and_plots() {
 
 #[test]
 fn bad_arguments_and_files_give_clear_errors() {
-    let dir = temp_dir("bad");
+    let scratch = temp_dir("bad");
+    let dir = scratch.path();
     let check = |args: &[&str], needle: &str| {
         let e = wrist(args).expect_err("must fail");
         assert!(e.contains(needle), "{e:?} lacks {needle:?}");
@@ -655,7 +644,8 @@ fn bad_arguments_and_files_give_clear_errors() {
 
 #[test]
 fn design_finds_differing_frequencies_and_writes_a_loadable_rig() {
-    let dir = temp_dir("design");
+    let scratch = temp_dir("design");
+    let dir = scratch.path();
     let best = dir.join("best.toml");
     let map = dir.join("map.png");
     let report = dir.join("design.json");

@@ -11,12 +11,14 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
-/// An empty scratch directory `<temp>/<kind>-<pid>-<name>` (one per test process and name).
+/// A new empty scratch directory `<temp>/<kind>-<name>-<random>`, kept after the test so
+/// that a failing test's files can be read.
 pub fn scratch(kind: &str, name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("{kind}-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    tempfile::Builder::new()
+        .prefix(&format!("{kind}-{name}-"))
+        .tempdir()
+        .expect("a scratch directory")
+        .keep()
 }
 
 /// The names of the effects a report's `effects` list holds, in order.
