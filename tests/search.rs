@@ -1,7 +1,6 @@
 //! The search for a chamferless hole (issue 7): time-to-find, probability, coverage, against
 //! geometric facts, the paper's conclusion (2) and independent brute-force counts.
 
-
 use clap::Parser;
 use vibratory_wrist::cli::{run, Cli};
 use vibratory_wrist::search::geometry::first_hit_brute_force;

@@ -19,7 +19,7 @@ pub const STATES: usize = AXES * AXIS_STATES + 1;
 pub const SUPPLY: usize = AXES * AXIS_STATES;
 
 /// Continuous state: axis x in `[0..AXIS_STATES]`, axis y in
-/// `[AXIS_STATES..2 AXIS_STATES]` (layout of `axis.rs`), then the supply pressure at
+/// `[AXIS_STATES..2 AXIS_STATES]` (layout of `axis/mod.rs`), then the supply pressure at
 /// [`SUPPLY`].
 pub type ContinuousState = [f64; STATES];
 

@@ -91,7 +91,7 @@ const CHEAP_FRACTION: f64 = 0.2;
 /// Zeno guard: this many events within `ZENO_WINDOW` seconds...
 pub const ZENO_EVENTS: u32 = 100;
 pub const ZENO_WINDOW: f64 = 1e-6;
-/// The paper's five states `[x, v, P1, P2, I]` lead the axis layout (`axis.rs`): with no
+/// The paper's five states `[x, v, P1, P2, I]` lead the axis layout (`axis/mod.rs`): with no
 /// effect that has states of its own, only they move (`AxisModel::moving_states`).
 const PAPER_STATES: usize = INTEGRAL + 1;
 
