@@ -235,7 +235,7 @@ fn parameter_table(model: &crate::identify::report::ModelSummary) -> String {
         let error = model.standard_errors.get(name).filter(|e| e.is_finite());
         let (value, error) = match error {
             Some(e) => (format!("{value:.4e}"), format!("+- {e:.2e}")),
-            // Friction-rig values at their bound are exactly 0 (`friction_rig.rs`).
+            // Friction-rig values at their bound are exactly 0 (`friction_rig/fitting.rs`).
             None if *value == 0.0 => ("0".to_string(), "(at bound)".to_string()),
             None => (format!("{value:.4e}"), "(not determined)".to_string()),
         };
