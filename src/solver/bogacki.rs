@@ -3,7 +3,7 @@
 //! (three new evaluations per step against six for Dormand-Prince 5(4)) and the cubic
 //! Hermite interpolant of the step as its dense output (3rd order, no extra evaluation).
 //!
-//! The event loop takes it for the steps an event limits (`event.rs`): they end short of
+//! The event loop takes it for the steps an event limits (`event/`): they end short of
 //! the step the error controller would allow, where the higher order of DP5 buys nothing.
 //! It writes into a [`dopri::Attempt`] (stages k1..k3 in `k[0..3]`, the FSAL derivative
 //! f(t0 + h, y1) in `k[6]`, where the event loop takes the next step's first stage), so

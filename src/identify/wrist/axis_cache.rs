@@ -6,7 +6,7 @@
 //! column one axis's prediction is that of the point the differences are taken at. Kept
 //! here, it is not simulated again: on a two-axis record a Jacobian costs half the
 //! simulation, the same numbers bit for bit (each axis is integrated on its own steps
-//! either way, `solver/event.rs`).
+//! either way, `solver/event/`).
 
 use std::collections::VecDeque;
 use std::sync::Mutex;
