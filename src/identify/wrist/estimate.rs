@@ -55,3 +55,13 @@ pub fn rig_starts(
 /// sag on a survey record: the first-order spool 36.8 %, sensor_lag 6.6 %, the true
 /// effect's refill-orifice form 21.1 % (held to "significantly worse", the spool was named).
 pub const POSITION_ALIASES: [(&str, &str); 1] = [("sensor_lag", "valve_dynamics")];
+
+/// The lags in the position loop: a line between valve and chamber (`tube_dynamics`) is a
+/// third, in the forward path where the spool's is. From the position alone, when one of
+/// them is best, every form of the others is fitted before the decision, so that each
+/// stands as a rival by its best form (on a survey record of a four-segment line and a
+/// tilt, from the position alone, `sensor_lag` was named beside the load in a round that
+/// never fitted the line). The line's lumped form is not fitted as poorly as the spool's
+/// and the sensor's forms are to each other's records, so it is held to the ordinary
+/// rival test ("not significantly worse"), not to [`POSITION_ALIASES`]' "lower at all".
+pub const POSITION_LAGS: [&str; 3] = ["sensor_lag", "valve_dynamics", "tube_dynamics"];

@@ -7,6 +7,7 @@ use super::select::FittedCandidate;
 use crate::identify::evidence::{Evidence, Rule};
 use crate::identify::report::Criteria;
 use crate::identify::wrist::candidates::LIBRARY;
+use crate::identify::wrist::estimate::POSITION_LAGS;
 use crate::identify::wrist::shooting::Prediction;
 
 /// The acceptance rule for this record. Position only, the effect-size floor is 30 %: the
@@ -47,9 +48,10 @@ pub(super) fn best_of<'f>(
 }
 
 /// The library forms not in `fitted` of the effects that contend with the best of it: every
-/// other effect with a form that passes the rule and, from the position alone, the lag the
-/// best one's may be confused with (`estimate.rs`) if a form of it lowers the validation
-/// error at all. Effects the model has already are left to the refinements.
+/// other effect with a form that passes the rule and, from the position alone, when the best
+/// is a lag in the loop, the other lags ([`POSITION_LAGS`]), fitted or not in this round: a
+/// lag left out by the round's score test could not stand as a rival. Effects the model has
+/// already are left to the refinements.
 pub(super) fn untried_forms(
     fitted: &[FittedCandidate],
     current: &[&str],
@@ -60,15 +62,14 @@ pub(super) fn untried_forms(
         return Vec::new();
     };
     let e = best.candidate.effect;
-    let partner = |f: &FittedCandidate| {
-        !pressures && f.evidence.gain > 0.0 && lag_partners(e).any(|p| p == f.candidate.effect)
-    };
-    let contenders: Vec<&str> = fitted
+    let mut contenders: Vec<&str> = fitted
         .iter()
-        .filter(|f| f.candidate.effect != e)
-        .filter(|f| f.evidence.verdict(rule).is_ok() || partner(f))
+        .filter(|f| f.candidate.effect != e && f.evidence.verdict(rule).is_ok())
         .map(|f| f.candidate.effect)
         .collect();
+    if !pressures && POSITION_LAGS.contains(&e) {
+        contenders.extend(POSITION_LAGS.iter().filter(|&&l| l != e));
+    }
     (0..LIBRARY.len())
         .filter(|&i| {
             contenders.contains(&LIBRARY[i].effect) && !current.contains(&LIBRARY[i].effect)

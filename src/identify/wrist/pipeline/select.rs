@@ -247,12 +247,16 @@ pub(super) fn select(
             fit_candidates(problem, axes, &current, starts, &round_scores, indices)
         };
         let mut fitted = fit(&chosen);
+        let mut tried = chosen.clone();
         // An effect is ruled out as a rival of the best only by its best form: the forms
         // of every contending effect not fitted yet are fitted before the decision (on a
         // survey record a tilt with a stiffening spring, fitted in its constant form only,
         // lost to a one-chamber leak, 72.6 % against 75.3 %, and the leak was named).
         loop {
-            let missing = untried_forms(&fitted, &current.effects, rule, problem.pressures);
+            let mut missing = untried_forms(&fitted, &current.effects, rule, problem.pressures);
+            // A form whose fit gave nothing is not asked for again.
+            missing.retain(|i| !tried.contains(i));
+            tried.extend(&missing);
             if missing.is_empty() {
                 break;
             }
