@@ -246,3 +246,81 @@ pub(super) fn baseline(
         note,
     })
 }
+
+/// How much lower the fit window's sum of squares must be for [`polished`] to replace the
+/// baseline: one per cent, far above the fits' own tolerance ([`super::problem::TOLERANCE`]).
+pub const POLISH_MARGIN: f64 = 0.01;
+
+/// The baseline calibrated again from the first round's fits, when one of them shows that
+/// the calibration stopped short: each candidate's fit refits the baseline's parameters
+/// too, and those values, with no effect, may fit the fit window better than the calibrated
+/// baseline (the friction levels stuck at a bound of the calibration from both its starts,
+/// on a survey record where every candidate, a leak fitted to nothing among them, gained
+/// about 30 % over it, and none could be told apart). Then Levenberg-Marquardt runs again
+/// from the best of those values, and the result replaces the baseline when its fit-window
+/// sum of squares is lower by [`POLISH_MARGIN`]; only the fit window decides.
+pub(super) fn polished(
+    problem: &Problem,
+    rig: &WristParams,
+    base: &Baseline,
+    fits: &[super::select::FittedCandidate],
+) -> Option<Baseline> {
+    use rayon::prelude::*;
+    let reference = base.scored.fit_sum_of_squares;
+    let starts: Vec<Vec<f64>> = fits
+        .iter()
+        .map(|f| {
+            base.names
+                .iter()
+                .zip(&base.values)
+                .map(|(n, &v)| f.scored.values.get(n).copied().unwrap_or(v))
+                .collect()
+        })
+        .collect();
+    let (start, ss) = starts
+        .par_iter()
+        .map(|s| {
+            let params = super::names::with_values(&base.scored.params, &base.names, s);
+            (s, problem.sum_of_squares(&params))
+        })
+        .filter(|(_, ss)| ss.is_finite())
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
+    if ss >= (1.0 - POLISH_MARGIN) * reference {
+        return None;
+    }
+    let (params, values) = problem.calibrate(rig, &base.names, std::slice::from_ref(start), 12);
+    let mut scored = problem.score(
+        params,
+        base.names.iter().cloned().zip(values.clone()).collect(),
+    )?;
+    if scored.fit_sum_of_squares >= (1.0 - POLISH_MARGIN) * reference {
+        return None;
+    }
+    scored.fitted_count = base.names.len();
+    let nominal: Vec<f64> = base.names.iter().map(|n| value_of(rig, n)).collect();
+    scored.standard_errors =
+        problem.standard_errors(rig, &base.names, &values, &nominal, &|t: &[f64]| {
+            problem.bounded(&base.names, t)
+        });
+    let note = format!(
+        "the baseline calibrated again from the first round's fits (its fit-window sum of \
+         squares {reference:.4e} -> {:.4e}): {}",
+        scored.fit_sum_of_squares,
+        base.names
+            .iter()
+            .zip(base.values.iter().zip(&values))
+            .map(|(n, (a, b))| format!("{n} {a:.4e} -> {b:.4e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Some(Baseline {
+        at_bound: problem.at_bound(&base.names, &values),
+        scored,
+        values,
+        names: base.names.clone(),
+        settings: base.settings.clone(),
+        rival_settings: base.rival_settings.clone(),
+        second_start: base.second_start.clone(),
+        note,
+    })
+}

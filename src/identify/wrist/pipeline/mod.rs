@@ -153,21 +153,24 @@ pub fn identify_records(
     let mut problem = Problem::new(records, &rigs, options, pressures)?;
     let mut method = explain::method_preamble(&problem, &rigs, options);
 
-    let base = calibrate::baseline(&mut problem, rig, &axes, options)?;
+    let mut base = calibrate::baseline(&mut problem, rig, &axes, options)?;
     method.push(base.note.clone());
-    let current = Current {
-        scored: base.scored.clone(),
-        names: base.names.clone(),
-        values: base.values.clone(),
-        effects: Vec::new(),
-        forms: Vec::new(),
-    };
-    let scores = rank::residual_scores(&problem, &axes, &current, &[]);
-    let (starts, notes) = starts::for_candidates(&problem, rig, &base);
-    method.extend(notes);
     let rule = criteria_for(&options.criteria, pressures).rule;
-    let mut selection = select::select(&problem, &axes, current, &starts, &scores, &rule);
-    method.extend(selection.notes.iter().cloned());
+    let (mut selection, mut scores, mut starts) =
+        select_from(&problem, rig, &axes, &base, &rule, &mut method, "");
+    if let Some(better) = calibrate::polished(&problem, rig, &base, &selection.first_round) {
+        method.push(better.note.clone());
+        base = better;
+        (selection, scores, starts) = select_from(
+            &problem,
+            rig,
+            &axes,
+            &base,
+            &rule,
+            &mut method,
+            "from the recalibrated baseline: ",
+        );
+    }
     let mut baseline = base.scored.clone();
     let mut settings = base.settings.clone();
     let mut ranks = rank::ranks_of(&scores);
@@ -187,6 +190,32 @@ pub fn identify_records(
     Ok(explain::identification(
         &problem, records, selection, baseline, &settings, &ranks, &rule, method, rig,
     ))
+}
+
+/// The candidates' ranks and starts at the calibrated baseline `base`, and the forward
+/// selection from it; its notes go to `method`, each after `prefix`.
+fn select_from(
+    problem: &Problem,
+    rig: &WristParams,
+    axes: &[usize],
+    base: &Baseline,
+    rule: &crate::identify::evidence::Rule,
+    method: &mut Vec<String>,
+    prefix: &str,
+) -> (Selection, Vec<f64>, starts::Starts) {
+    let current = Current {
+        scored: base.scored.clone(),
+        names: base.names.clone(),
+        values: base.values.clone(),
+        effects: Vec::new(),
+        forms: Vec::new(),
+    };
+    let scores = rank::residual_scores(problem, axes, &current, &[]);
+    let (starts, notes) = starts::for_candidates(problem, rig, base);
+    method.extend(notes.into_iter().map(|n| format!("{prefix}{n}")));
+    let selection = select::select(problem, axes, current, &starts, &scores, rule);
+    method.extend(selection.notes.iter().map(|n| format!("{prefix}{n}")));
+    (selection, scores, starts)
 }
 
 /// The selection again from the settings' rival (`calibrate::settings_rival`), when the
