@@ -205,7 +205,7 @@ pub(super) fn fit_candidate(
                     ..p.clone()
                 })
                 .collect();
-            let patience = if problem.pressures {
+            let patience = if problem.observation.pressures() {
                 PATIENCE
             } else {
                 PATIENCE_POSITION_ONLY

@@ -381,12 +381,11 @@ impl Candidate {
         !REFINEMENTS_ONLY.contains(&self.form)
     }
 
-    /// Whether this candidate may be named on a record with (`pressures`) or without
-    /// measured chamber pressures ([`NEEDS_PRESSURES`]). A form that may not is still
-    /// fitted, as a rival: if it explains the record as well as the best, the record
-    /// cannot tell them apart.
-    pub fn named(&self, pressures: bool) -> bool {
-        pressures || !NEEDS_PRESSURES.contains(&self.form)
+    /// Whether this candidate may be named on a record with or without measured chamber
+    /// pressures ([`NEEDS_PRESSURES`]). A form that may not is still fitted, as a rival:
+    /// if it explains the record as well as the best, the record cannot tell them apart.
+    pub fn named(&self, observation: super::Observation) -> bool {
+        observation.pressures() || !NEEDS_PRESSURES.contains(&self.form)
     }
 
     /// `params` with this candidate at `value` (and its fixed companions), through the

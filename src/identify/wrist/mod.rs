@@ -53,3 +53,22 @@ pub mod shooting;
 pub mod signals;
 pub mod smoothing;
 pub mod valves;
+
+/// What a record measures, which decides how much the position alone can tell: the
+/// decision rule's effect-size floor, the forms that may be named and the lags that are
+/// confused (`pipeline/decide.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Observation {
+    /// The position and both chamber pressures of every measured axis.
+    PositionAndPressures,
+    /// The position alone on at least one measured axis (the paper's rig): the model
+    /// carries the pressures between restarts.
+    PositionOnly,
+}
+
+impl Observation {
+    /// Whether the chamber pressures are measured.
+    pub fn pressures(self) -> bool {
+        self == Observation::PositionAndPressures
+    }
+}

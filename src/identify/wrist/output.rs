@@ -126,7 +126,7 @@ impl Identification {
                     whiteness_lags: lags,
                     ..Default::default()
                 },
-                self.pressures,
+                self.observation,
             ),
             effect: self.effect().map(str::to_string),
             effects: self
@@ -255,7 +255,7 @@ fn spectrum(id: &Identification) -> BTreeMap<String, Vec<SpectralLine>> {
 }
 
 fn confidence(id: &Identification, chosen: f64, runner_up: Option<&Candidate>) -> String {
-    let data = if id.pressures {
+    let data = if id.observation.pressures() {
         "position and pressures measured (restarts from the full state)"
     } else {
         "position only (pressures estimated by the model between restarts: an effect that \

@@ -172,7 +172,7 @@ pub(super) fn baseline(
     axes: &[usize],
     options: &Options,
 ) -> Result<Baseline, String> {
-    let pressures = problem.pressures;
+    let pressures = problem.observation.pressures();
     let friction: Vec<String> = axes
         .iter()
         .flat_map(|&i| CALIBRATED.map(|p| format!("{}.{p}", AXIS_NAMES[i])))

@@ -9,15 +9,16 @@ use crate::identify::report::Criteria;
 use crate::identify::wrist::candidates::LIBRARY;
 use crate::identify::wrist::estimate::POSITION_LAGS;
 use crate::identify::wrist::shooting::Prediction;
+use crate::identify::wrist::Observation;
 
 /// The acceptance rule for this record. Position only, the effect-size floor is 30 %: the
 /// pressures there are the model's own estimate, whose slack any leak-like candidate takes
 /// up a little of everywhere (on the null record of the synthetic rig,
 /// tests/identify_wrist_data.rs, `external_leakage` gained 23 %), while the effects that
 /// act on the motion gain 70-90 %.
-pub fn criteria_for(criteria: &Criteria, pressures: bool) -> Criteria {
+pub fn criteria_for(criteria: &Criteria, observation: Observation) -> Criteria {
     let mut out = criteria.clone();
-    if !pressures {
+    if observation == Observation::PositionOnly {
         out.rule.min_gain = out.rule.min_gain.max(0.30);
     }
     out
@@ -38,11 +39,11 @@ pub(super) fn best_of<'f>(
     fitted: &'f [FittedCandidate],
     current: &[&str],
     rule: &Rule,
-    pressures: bool,
+    observation: Observation,
 ) -> Option<&'f FittedCandidate> {
     fitted
         .iter()
-        .filter(|f| f.evidence.verdict(rule).is_ok() && f.candidate.named(pressures))
+        .filter(|f| f.evidence.verdict(rule).is_ok() && f.candidate.named(observation))
         .filter(|f| f.candidate.opens() || current.contains(&f.candidate.effect))
         .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
 }
@@ -56,9 +57,9 @@ pub(super) fn untried_forms(
     fitted: &[FittedCandidate],
     current: &[&str],
     rule: &Rule,
-    pressures: bool,
+    observation: Observation,
 ) -> Vec<usize> {
-    let Some(best) = best_of(fitted, current, rule, pressures) else {
+    let Some(best) = best_of(fitted, current, rule, observation) else {
         return Vec::new();
     };
     let e = best.candidate.effect;
@@ -67,7 +68,7 @@ pub(super) fn untried_forms(
         .filter(|f| f.candidate.effect != e && f.evidence.verdict(rule).is_ok())
         .map(|f| f.candidate.effect)
         .collect();
-    if !pressures && POSITION_LAGS.contains(&e) {
+    if observation == Observation::PositionOnly && POSITION_LAGS.contains(&e) {
         contenders.extend(POSITION_LAGS.iter().filter(|&&l| l != e));
     }
     (0..LIBRARY.len())
@@ -128,7 +129,7 @@ pub(super) fn rivals_of(
         seen.push(*e);
         first
     });
-    if !problem.pressures {
+    if problem.observation == Observation::PositionOnly {
         for partner in lag_partners(best.candidate.effect) {
             let open = fitted
                 .iter()

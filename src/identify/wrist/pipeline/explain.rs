@@ -37,7 +37,7 @@ fn suggestion(
         &part.params(&a.scored.params),
         &part.params(&b.scored.params),
         position_noise,
-        problem.pressures,
+        problem.observation.pressures(),
     )
 }
 
@@ -77,7 +77,7 @@ pub(super) fn method_preamble(
             "multiple shooting: restart from the measured state every {} samples, prediction \
              error per measured column; residuals divided by each column's noise level \
              (median absolute m-th difference / (0.6745 sqrt C(2m, m)), smallest over m = 2..=6): {}",
-            options.shooting.horizon_for(problem.pressures),
+            options.shooting.horizon_for(problem.observation.pressures()),
             problem
                 .columns
                 .iter()
@@ -86,7 +86,7 @@ pub(super) fn method_preamble(
                 .collect::<Vec<_>>()
                 .join(", ")
         ),
-        if problem.pressures {
+        if problem.observation.pressures() {
             format!(
                 "pressures measured: valves reconstructed from position, reference and \
                  carrier; baseline start from the equation error of eq. (9), then \
@@ -234,7 +234,7 @@ pub(super) fn identification(
         columns: problem.columns.clone(),
         noise: problem.noise.clone(),
         windows: windows(problem),
-        pressures: problem.pressures,
+        observation: problem.observation,
         baseline,
         verdicts: verdicts(&fitted, accepted, &not_distinguishable, rule),
         suggested_experiment: suggestion(problem, &fitted, &not_distinguishable),

@@ -47,6 +47,7 @@ use crate::identify::evidence::Evidence;
 use crate::identify::report::Criteria;
 use crate::identify::wrist::candidates::Candidate;
 use crate::identify::wrist::shooting::Settings;
+pub use crate::identify::wrist::Observation;
 use crate::io::data::Record;
 use crate::model::WristParams;
 use calibrate::Baseline;
@@ -93,7 +94,7 @@ pub struct Identification {
     pub noise: Vec<f64>,
     /// Every record's fit and validation windows, in its own time, s.
     pub windows: Vec<[[f64; 2]; 2]>,
-    pub pressures: bool,
+    pub observation: Observation,
     pub baseline: Scored,
     /// The first round of the selection: the candidates fitted on the baseline.
     pub candidates: Vec<FittedCandidate>,
@@ -137,7 +138,7 @@ pub fn identify_records(
     options: &Options,
 ) -> Result<Identification, String> {
     let first = records.first().ok_or("no record to identify")?.0;
-    let (axes, pressures) = measured_axes(first);
+    let (axes, observation) = measured_axes(first);
     if axes.is_empty() {
         return Err("no measured position column (x.position or y.position): \
              identification compares the model's sensor position with it"
@@ -150,12 +151,12 @@ pub fn identify_records(
         .map(|(r, rig)| crate::identify::wrist::initial_pressures::from_record(r, rig))
         .collect();
     let rig = &rigs[0].0;
-    let mut problem = Problem::new(records, &rigs, options, pressures)?;
+    let mut problem = Problem::new(records, &rigs, options, observation)?;
     let mut method = explain::method_preamble(&problem, &rigs, options);
 
     let mut base = calibrate::baseline(&mut problem, rig, &axes, options)?;
     method.push(base.note.clone());
-    let rule = criteria_for(&options.criteria, pressures).rule;
+    let rule = criteria_for(&options.criteria, observation).rule;
     let (mut selection, mut scores, mut starts) =
         select_from(&problem, rig, &axes, &base, &rule, &mut method, "");
     if let Some(better) = calibrate::polished(&problem, rig, &base, &selection.first_round) {
@@ -248,7 +249,7 @@ fn from_settings_rival(
         &base.values,
         &base.rival_settings,
     )?;
-    let rule = criteria_for(&options.criteria, problem.pressures).rule;
+    let rule = criteria_for(&options.criteria, problem.observation).rule;
     let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
     let (wins, against) = match selection.steps.first() {
         Some(first) => (

@@ -13,6 +13,7 @@ use crate::identify::report::Values;
 use crate::identify::wrist::axis_cache::AxisCache;
 use crate::identify::wrist::records::Part;
 use crate::identify::wrist::shooting::{Observed, Prediction};
+use crate::identify::wrist::Observation;
 use crate::io::data::Record;
 use crate::model::WristParams;
 
@@ -76,7 +77,7 @@ pub(crate) struct Problem<'a> {
     /// Bounds of the calibrated baseline parameters, by name.
     pub(super) bounds: Bounds,
     /// Whether every measured axis has its pressures.
-    pub(crate) pressures: bool,
+    pub(crate) observation: Observation,
     /// The rig settings calibrated as uncertain, with their declared values.
     pub(crate) declared: Vec<(String, f64)>,
 }
@@ -91,10 +92,10 @@ impl<'a> Problem<'a> {
         records: &[(&'a Record, WristParams)],
         rigs: &[(WristParams, Vec<String>)],
         options: &'a Options,
-        pressures: bool,
+        observation: Observation,
     ) -> Result<Self, String> {
         let rig = &rigs[0].0;
-        let parts = setup::parts(records, rigs, options, pressures)?;
+        let parts = setup::parts(records, rigs, options, observation)?;
         let observed = parts
             .iter()
             .map(|p| Observed::new(p.record, &p.params(rig), &options.shooting))
@@ -108,7 +109,7 @@ impl<'a> Problem<'a> {
             noise: Vec::new(),
             n_fit: 0,
             bounds: Vec::new(),
-            pressures,
+            observation,
             declared: Vec::new(),
         };
         let at_rig = problem
@@ -178,7 +179,7 @@ impl Problem<'_> {
     pub(crate) fn interior(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
         // A non-negative parameter's step of STEP in its scaled square root moves it by
         // about 2 STEP; twice that as margin.
-        let margin = if self.pressures {
+        let margin = if self.observation.pressures() {
             1.0 - 4.0 * STEP
         } else {
             1.0

@@ -12,6 +12,7 @@ use super::rank::residual_scores;
 use super::starts::Starts;
 use crate::identify::evidence::{Evidence, Rule};
 use crate::identify::wrist::candidates::{Candidate, LIBRARY};
+use crate::identify::wrist::Observation;
 
 /// A fitted candidate with its scores.
 #[derive(Debug, Clone)]
@@ -129,7 +130,7 @@ fn round_candidates(
     current: &Current,
     scores: &[f64],
     first_round: bool,
-    pressures: bool,
+    observation: Observation,
 ) -> (Vec<usize>, Vec<(Candidate, f64)>) {
     let mut new: Vec<usize> = (0..LIBRARY.len())
         .filter(|&i| LIBRARY[i].opens() && !current.effects.contains(&LIBRARY[i].effect))
@@ -156,7 +157,7 @@ fn round_candidates(
     }
     fits.extend(current.effects.iter().filter_map(|&effect| {
         (0..LIBRARY.len())
-            .filter(|&i| LIBRARY[i].effect == effect && LIBRARY[i].named(pressures))
+            .filter(|&i| LIBRARY[i].effect == effect && LIBRARY[i].named(observation))
             .filter(|&i| current.refined_by(&LIBRARY[i]) && scores[i] > 0.0)
             .max_by(|&a, &b| scores[a].total_cmp(&scores[b]))
     }));
@@ -227,8 +228,12 @@ pub(super) fn select(
         } else {
             residual_scores(problem, axes, &current, &current.forms)
         };
-        let (chosen, screened) =
-            round_candidates(&current, &round_scores, steps.is_empty(), problem.pressures);
+        let (chosen, screened) = round_candidates(
+            &current,
+            &round_scores,
+            steps.is_empty(),
+            problem.observation,
+        );
         if steps.is_empty() {
             screened_out = screened;
         }
@@ -253,7 +258,7 @@ pub(super) fn select(
         // survey record a tilt with a stiffening spring, fitted in its constant form only,
         // lost to a one-chamber leak, 72.6 % against 75.3 %, and the leak was named).
         loop {
-            let mut missing = untried_forms(&fitted, &current.effects, rule, problem.pressures);
+            let mut missing = untried_forms(&fitted, &current.effects, rule, problem.observation);
             // A form whose fit gave nothing is not asked for again.
             missing.retain(|i| !tried.contains(i));
             tried.extend(&missing);
@@ -285,7 +290,7 @@ pub(super) fn select(
             });
             first_round = fitted.clone();
         }
-        let Some(best) = best_of(&fitted, &current.effects, rule, problem.pressures) else {
+        let Some(best) = best_of(&fitted, &current.effects, rule, problem.observation) else {
             break;
         };
         let rivals = rivals_of(best, &fitted, rule, problem);

@@ -7,6 +7,7 @@ use crate::identify::wrist::candidates::LIBRARY;
 use crate::identify::wrist::equation_error::AxisSignals;
 use crate::identify::wrist::records::Part;
 use crate::identify::wrist::shooting::predict;
+use crate::identify::wrist::Observation;
 use crate::io::data::Record;
 use crate::model::WristParams;
 use crate::variables::AXIS_NAMES;
@@ -32,7 +33,7 @@ fn index_at(times: &[f64], t: f64) -> usize {
 }
 
 /// The axes of `record` with a measured position, and whether all have pressures.
-pub(crate) fn measured_axes(record: &Record) -> (Vec<usize>, bool) {
+pub(crate) fn measured_axes(record: &Record) -> (Vec<usize>, Observation) {
     let axes: Vec<usize> = (0..2)
         .filter(|&i| {
             record
@@ -40,10 +41,15 @@ pub(crate) fn measured_axes(record: &Record) -> (Vec<usize>, bool) {
                 .is_some()
         })
         .collect();
-    let pressures = axes
+    let observation = if axes
         .iter()
-        .all(|&i| AxisSignals::from_record(record, i).is_some());
-    (axes, pressures)
+        .all(|&i| AxisSignals::from_record(record, i).is_some())
+    {
+        Observation::PositionAndPressures
+    } else {
+        Observation::PositionOnly
+    };
+    (axes, observation)
 }
 
 /// Each record's part of the identification (`records.rs`): its settings beyond the first
@@ -56,7 +62,7 @@ pub(super) fn parts<'a>(
     records: &[(&'a Record, WristParams)],
     rigs: &[(WristParams, Vec<String>)],
     options: &Options,
-    pressures: bool,
+    observation: Observation,
 ) -> Result<Vec<Part<'a>>, String> {
     let rig = &rigs[0].0;
     let mut parts = Vec::new();
@@ -106,7 +112,9 @@ pub(super) fn parts<'a>(
                 },
                 times.len(),
                 100.0 * options.fit_fraction,
-                options.shooting.horizon_for(pressures) + 2 * options.shooting.half_window + 1
+                options.shooting.horizon_for(observation.pressures())
+                    + 2 * options.shooting.half_window
+                    + 1
             ));
         }
         offset += times.len();

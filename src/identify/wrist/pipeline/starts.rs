@@ -197,7 +197,7 @@ pub(super) fn for_candidates(
     rig: &WristParams,
     base: &Baseline,
 ) -> (Starts, Vec<String>) {
-    if !problem.pressures {
+    if !problem.observation.pressures() {
         let note = "candidate fits: Levenberg-Marquardt from the calibrated baseline and from \
                     the rig's friction (estimate.rs); best kept";
         return (
