@@ -6,6 +6,8 @@ mod common;
 use build_tools::rig_generator::{
     generate_csv, simulate_truth, standard_cases, true_baseline, truth, Case, TrueEffect,
 };
+use rayon::prelude::*;
+use vibratory_wrist::identify::wrist::candidates::{Candidate, Scale, LIBRARY};
 use vibratory_wrist::identify::wrist::equation_error::{
     chamber_flows, piston_forces, Analysis, AxisSignals, Settings,
 };
@@ -306,7 +308,6 @@ fn valve_states_reconstructed_from_the_position_match_the_simulated_valves() {
 
 #[test]
 fn fitted_candidates_name_every_true_effect_and_none_on_the_null_record() {
-    use vibratory_wrist::identify::wrist::candidates::fit_all;
     let mut lines = String::new();
     for case in standard_cases().into_iter().filter(|c| c.pressures) {
         let record = record(&case);
@@ -339,4 +340,125 @@ fn fitted_candidates_name_every_true_effect_and_none_on_the_null_record() {
         }
     }
     eprintln!("{lines}");
+}
+
+// ---- the one-dimensional grid fit of every candidate (a test instrument) --------------
+
+/// The search coordinate of a parameter value on `scale`.
+fn coordinate(scale: Scale, value: f64) -> f64 {
+    match scale {
+        Scale::Linear => value,
+        Scale::Logarithmic => value.ln(),
+    }
+}
+
+/// The parameter value of a search coordinate on `scale`.
+fn value_at(scale: Scale, u: f64) -> f64 {
+    match scale {
+        Scale::Linear => u,
+        Scale::Logarithmic => u.exp(),
+    }
+}
+
+/// A fitted candidate.
+#[derive(Debug, Clone, PartialEq)]
+struct Fitted {
+    pub effect: &'static str,
+    pub parameter: &'static str,
+    pub value: f64,
+    /// Prediction error relative to the baseline's (mean over measured columns).
+    pub score: f64,
+    pub error: PredictionError,
+}
+
+/// Mean over columns of `e / base`.
+fn relative(e: &PredictionError, base: &PredictionError) -> f64 {
+    let ratios: Vec<f64> = base
+        .rms
+        .iter()
+        .filter_map(|(c, b)| e.of(c).map(|v| v / b.max(f64::MIN_POSITIVE)))
+        .collect();
+    ratios.iter().sum::<f64>() / ratios.len().max(1) as f64
+}
+
+/// Fits every candidate of `LIBRARY` on `record` on top of `params`, best first. `None`
+/// when the record cannot be scored (no axis with position and pressures).
+fn fit_all(
+    record: &Record,
+    params: &WristParams,
+    settings: &ShootingSettings,
+) -> Option<(PredictionError, Vec<Fitted>)> {
+    let solver = SolverSettings::default();
+    let base = prediction_error(record, params, solver, settings)?;
+    let mut fitted: Vec<Fitted> = LIBRARY
+        .par_iter()
+        .map(|candidate| fit_one(record, params, settings, candidate, &base))
+        .collect();
+    fitted.sort_by(|a, b| a.score.total_cmp(&b.score));
+    Some((base, fitted))
+}
+
+/// Grid then golden section on one candidate.
+fn fit_one(
+    record: &Record,
+    params: &WristParams,
+    settings: &ShootingSettings,
+    candidate: &Candidate,
+    base: &PredictionError,
+) -> Fitted {
+    let solver = SolverSettings::default();
+    let (lo, hi) = candidate.range;
+    let scale = candidate.scale;
+    let to = |v: f64| coordinate(scale, v);
+    let from = |u: f64| value_at(scale, u);
+    let evaluate = |u: f64| {
+        let value = from(u);
+        let e = prediction_error(record, &candidate.apply(params, value), solver, settings)
+            .expect("scored once, scored always");
+        (relative(&e, base), e)
+    };
+    let (a, b) = (to(lo), to(hi));
+    let points = 7;
+    let grid: Vec<f64> = (0..points)
+        .map(|k| a + (b - a) * k as f64 / (points - 1) as f64)
+        .collect();
+    let scores: Vec<(f64, PredictionError)> = grid.iter().map(|&u| evaluate(u)).collect();
+    let best = (0..points)
+        .min_by(|&i, &j| scores[i].0.total_cmp(&scores[j].0))
+        .expect("a grid");
+    let (mut left, mut right) = (
+        grid[best.saturating_sub(1)],
+        grid[(best + 1).min(points - 1)],
+    );
+    let mut best_u = grid[best];
+    let (mut best_score, mut best_error) = scores[best].clone();
+    let ratio = 0.5 * (5f64.sqrt() - 1.0);
+    let mut x1 = right - ratio * (right - left);
+    let mut x2 = left + ratio * (right - left);
+    let (mut f1, mut f2) = (evaluate(x1), evaluate(x2));
+    for _ in 0..6 {
+        if f1.0 < f2.0 {
+            right = x2;
+            (x2, f2) = (x1, f1);
+            x1 = right - ratio * (right - left);
+            f1 = evaluate(x1);
+        } else {
+            left = x1;
+            (x1, f1) = (x2, f2);
+            x2 = left + ratio * (right - left);
+            f2 = evaluate(x2);
+        }
+    }
+    for (u, f) in [(x1, f1), (x2, f2)] {
+        if f.0 < best_score {
+            (best_u, best_score, best_error) = (u, f.0, f.1);
+        }
+    }
+    Fitted {
+        effect: candidate.effect,
+        parameter: candidate.parameter,
+        value: from(best_u),
+        score: best_score,
+        error: best_error,
+    }
 }

@@ -10,10 +10,6 @@
 //!
 //! [`shooting`]: super::shooting
 
-use rayon::prelude::*;
-
-use super::shooting::{prediction_error, PredictionError, Settings};
-use crate::io::data::Record;
 use crate::model::WristParams;
 use crate::solver::SolverSettings;
 
@@ -22,24 +18,6 @@ use crate::solver::SolverSettings;
 pub enum Scale {
     Linear,
     Logarithmic,
-}
-
-impl Scale {
-    /// The search coordinate of a parameter value.
-    fn coordinate(self, value: f64) -> f64 {
-        match self {
-            Scale::Linear => value,
-            Scale::Logarithmic => value.ln(),
-        }
-    }
-
-    /// The parameter value of a search coordinate.
-    fn value_at(self, u: f64) -> f64 {
-        match self {
-            Scale::Linear => u,
-            Scale::Logarithmic => u.exp(),
-        }
-    }
 }
 
 /// One candidate: its effect name, the parameter that sets its strength on both axes, the
@@ -83,7 +61,7 @@ pub const LIBRARY: [Candidate; 18] = [
         per_axis: false,
         range: (1e-9, 1e-6),
         scale: Scale::Logarithmic,
-        // The one-dimensional fit ([`fit_all`]) holds the volume at its start; the joint
+        // The one-dimensional grid fit (tests/identify_wrist.rs) holds the volume at its start; the joint
         // fit frees it.
         fixed: &[("supply_volume", false, 1e-4)],
         // The volume behind the regulator is freed from 0.1 L (a regulator outlet plus
@@ -213,7 +191,7 @@ pub const LIBRARY: [Candidate; 18] = [
         per_axis: true,
         // The line switches itself practically off through its time constant: at 0.3 ms,
         // a tenth of the sampling interval, it follows the chamber within a sample.
-        // (Down to 2 mm^3 here, the grid of the one-dimensional fit, `fit_all`, landed on
+        // (Down to 2 mm^3 here, the grid of the one-dimensional fit of tests/identify_wrist.rs landed on
         // a line of 0.17 cm^3 on the 4-segment record of 0.4 cm^3.)
         range: (2e-8, 6e-7),
         scale: Scale::Logarithmic,
@@ -414,108 +392,5 @@ impl Candidate {
         }
         set(self.parameter, self.per_axis, value);
         c.params
-    }
-}
-
-/// A fitted candidate.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Fitted {
-    pub effect: &'static str,
-    pub parameter: &'static str,
-    pub value: f64,
-    /// Prediction error relative to the baseline's (mean over measured columns).
-    pub score: f64,
-    pub error: PredictionError,
-}
-
-/// Mean over columns of `e / base`.
-pub fn relative(e: &PredictionError, base: &PredictionError) -> f64 {
-    let ratios: Vec<f64> = base
-        .rms
-        .iter()
-        .filter_map(|(c, b)| e.of(c).map(|v| v / b.max(f64::MIN_POSITIVE)))
-        .collect();
-    ratios.iter().sum::<f64>() / ratios.len().max(1) as f64
-}
-
-/// Fits every candidate of `LIBRARY` on `record` on top of `params`, best first. `None`
-/// when the record cannot be scored (no axis with position and pressures).
-pub fn fit_all(
-    record: &Record,
-    params: &WristParams,
-    settings: &Settings,
-) -> Option<(PredictionError, Vec<Fitted>)> {
-    let solver = SolverSettings::default();
-    let base = prediction_error(record, params, solver, settings)?;
-    let mut fitted: Vec<Fitted> = LIBRARY
-        .par_iter()
-        .map(|candidate| fit_one(record, params, settings, candidate, &base))
-        .collect();
-    fitted.sort_by(|a, b| a.score.total_cmp(&b.score));
-    Some((base, fitted))
-}
-
-/// Grid then golden section on one candidate.
-fn fit_one(
-    record: &Record,
-    params: &WristParams,
-    settings: &Settings,
-    candidate: &Candidate,
-    base: &PredictionError,
-) -> Fitted {
-    let solver = SolverSettings::default();
-    let (lo, hi) = candidate.range;
-    let scale = candidate.scale;
-    let to = |v: f64| scale.coordinate(v);
-    let from = |u: f64| scale.value_at(u);
-    let evaluate = |u: f64| {
-        let value = from(u);
-        let e = prediction_error(record, &candidate.apply(params, value), solver, settings)
-            .expect("scored once, scored always");
-        (relative(&e, base), e)
-    };
-    let (a, b) = (to(lo), to(hi));
-    let points = 7;
-    let grid: Vec<f64> = (0..points)
-        .map(|k| a + (b - a) * k as f64 / (points - 1) as f64)
-        .collect();
-    let scores: Vec<(f64, PredictionError)> = grid.iter().map(|&u| evaluate(u)).collect();
-    let best = (0..points)
-        .min_by(|&i, &j| scores[i].0.total_cmp(&scores[j].0))
-        .expect("a grid");
-    let (mut left, mut right) = (
-        grid[best.saturating_sub(1)],
-        grid[(best + 1).min(points - 1)],
-    );
-    let mut best_u = grid[best];
-    let (mut best_score, mut best_error) = scores[best].clone();
-    let ratio = 0.5 * (5f64.sqrt() - 1.0);
-    let mut x1 = right - ratio * (right - left);
-    let mut x2 = left + ratio * (right - left);
-    let (mut f1, mut f2) = (evaluate(x1), evaluate(x2));
-    for _ in 0..6 {
-        if f1.0 < f2.0 {
-            right = x2;
-            (x2, f2) = (x1, f1);
-            x1 = right - ratio * (right - left);
-            f1 = evaluate(x1);
-        } else {
-            left = x1;
-            (x1, f1) = (x2, f2);
-            x2 = left + ratio * (right - left);
-            f2 = evaluate(x2);
-        }
-    }
-    for (u, f) in [(x1, f1), (x2, f2)] {
-        if f.0 < best_score {
-            (best_u, best_score, best_error) = (u, f.0, f.1);
-        }
-    }
-    Fitted {
-        effect: candidate.effect,
-        parameter: candidate.parameter,
-        value: from(best_u),
-        score: best_score,
-        error: best_error,
     }
 }
