@@ -123,41 +123,40 @@ impl Evidence {
     }
 
     /// Whether the model earns its place over the reference: every part of the rule, or
-    /// the reasons it does not.
-    pub fn verdict(&self, rule: &Rule) -> Result<String, String> {
+    /// the parts it falls short of.
+    pub fn verdict(&self, rule: &Rule) -> Verdict {
         let mut failed = Vec::new();
         if self.blocks < rule.min_blocks {
-            failed.push(format!(
-                "{} validation blocks, needs {}",
-                self.blocks, rule.min_blocks
-            ));
+            failed.push(Shortfall::TooFewBlocks {
+                blocks: self.blocks,
+                needs: rule.min_blocks,
+            });
         }
         if self.gain < rule.min_gain {
-            failed.push(format!(
-                "validation RMSE {:.1} % lower, needs {:.0} %",
-                100.0 * self.gain,
-                100.0 * rule.min_gain
-            ));
+            failed.push(Shortfall::TooSmall {
+                gain: self.gain,
+                needs: rule.min_gain,
+            });
         }
         if !self.significantly_lower(rule) {
-            failed.push(format!(
-                "not significant over the blocks (t = {:.2}, p = {:.2e}, needs p < {})",
-                self.t, self.p_lower, rule.alpha
-            ));
+            failed.push(Shortfall::NotSignificant {
+                t: self.t,
+                p: self.p_lower,
+                alpha: rule.alpha,
+            });
         }
         let share = self.improved as f64 / self.blocks.max(1) as f64;
         if share + 1e-12 < rule.min_share_improved {
-            failed.push(format!(
-                "lower in {} of {} blocks, needs {:.0} %",
-                self.improved,
-                self.blocks,
-                100.0 * rule.min_share_improved
-            ));
+            failed.push(Shortfall::RarelyLower {
+                improved: self.improved,
+                blocks: self.blocks,
+                needs: rule.min_share_improved,
+            });
         }
         if failed.is_empty() {
-            Ok(self.describe())
+            Verdict::Passes
         } else {
-            Err(failed.join("; "))
+            Verdict::Fails(failed)
         }
     }
 
@@ -171,6 +170,81 @@ impl Evidence {
             self.t,
             self.p_lower
         )
+    }
+}
+
+/// A part of the [`Rule`] a model falls short of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shortfall {
+    /// Fewer validation blocks than [`Rule::min_blocks`].
+    TooFewBlocks { blocks: usize, needs: usize },
+    /// A pooled gain below [`Rule::min_gain`].
+    TooSmall { gain: f64, needs: f64 },
+    /// The blocked t test not significant at [`Rule::alpha`].
+    NotSignificant { t: f64, p: f64, alpha: f64 },
+    /// Lower in fewer than [`Rule::min_share_improved`] of the blocks.
+    RarelyLower {
+        improved: usize,
+        blocks: usize,
+        needs: f64,
+    },
+}
+
+impl std::fmt::Display for Shortfall {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Shortfall::TooFewBlocks { blocks, needs } => {
+                write!(f, "{blocks} validation blocks, needs {needs}")
+            }
+            Shortfall::TooSmall { gain, needs } => write!(
+                f,
+                "validation RMSE {:.1} % lower, needs {:.0} %",
+                100.0 * gain,
+                100.0 * needs
+            ),
+            Shortfall::NotSignificant { t, p, alpha } => write!(
+                f,
+                "not significant over the blocks (t = {t:.2}, p = {p:.2e}, needs p < {alpha})"
+            ),
+            Shortfall::RarelyLower {
+                improved,
+                blocks,
+                needs,
+            } => write!(
+                f,
+                "lower in {improved} of {blocks} blocks, needs {:.0} %",
+                100.0 * needs
+            ),
+        }
+    }
+}
+
+/// What the rule says of a model against its reference.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    /// Every part of the rule holds: the model earns its place.
+    Passes,
+    /// The parts it falls short of (at least one).
+    Fails(Vec<Shortfall>),
+}
+
+impl Verdict {
+    pub fn passes(&self) -> bool {
+        matches!(self, Verdict::Passes)
+    }
+
+    /// Why it fails, in words (`None` when it passes).
+    pub fn reasons(&self) -> Option<String> {
+        match self {
+            Verdict::Passes => None,
+            Verdict::Fails(failed) => Some(
+                failed
+                    .iter()
+                    .map(Shortfall::to_string)
+                    .collect::<Vec<_>>()
+                    .join("; "),
+            ),
+        }
     }
 }
 
@@ -234,7 +308,7 @@ mod tests {
             let b = blocks(12, 30, 1.0, 2 * seed + 1);
             let e = Evidence::between(&a, &b);
             significant += usize::from(e.significantly_lower(&rule));
-            accepted += usize::from(e.verdict(&rule).is_ok());
+            accepted += usize::from(e.verdict(&rule).passes());
         }
         let rate = significant as f64 / trials as f64;
         assert!(
@@ -250,8 +324,8 @@ mod tests {
         let rule = Rule::default();
         let short = Evidence::between(&blocks(8, 30, 1.3, 1), &blocks(8, 30, 1.0, 2));
         let long = Evidence::between(&blocks(32, 30, 1.3, 3), &blocks(32, 30, 1.0, 4));
-        assert!(short.verdict(&rule).is_ok(), "{short:?}");
-        assert!(long.verdict(&rule).is_ok(), "{long:?}");
+        assert!(short.verdict(&rule).passes(), "{short:?}");
+        assert!(long.verdict(&rule).passes(), "{long:?}");
         // Same effect size (RMSE ratio 1/1.3, gain 23 %), four times the blocks: a larger |t|.
         assert!((short.gain - 0.23).abs() < 0.05 && (long.gain - 0.23).abs() < 0.03);
         assert!(long.t < short.t, "short {short:?}, long {long:?}");
@@ -265,7 +339,7 @@ mod tests {
         (reference[0], model[0]) = (300.0, 1.0);
         let e = Evidence::between(&reference, &model);
         assert!(e.gain > 0.1, "{e:?}");
-        let why = e.verdict(&rule).unwrap_err();
+        let why = e.verdict(&rule).reasons().expect("fails");
         assert!(
             why.contains("not significant") && why.contains("1 of 12"),
             "{why}"

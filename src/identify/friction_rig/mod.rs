@@ -193,12 +193,13 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
         .map(|(i, (fitted, evidence))| {
             let e = Effect::ALL[i];
             let s = summary(fitted, &samples, lags);
-            let verdict = match (Some(e) == first, evidence.verdict(&rule)) {
-                (true, Ok(text)) => format!("accepted: {text}"),
-                (false, Ok(text)) => {
+            let text = evidence.describe();
+            let verdict = match (Some(e) == first, evidence.verdict(&rule).reasons()) {
+                (true, None) => format!("accepted: {text}"),
+                (false, None) => {
                     format!("passes the rule but another candidate validates better: {text}")
                 }
-                (_, Err(text)) => format!("rejected: {text}"),
+                (_, Some(why)) => format!("rejected: {why}"),
             };
             Candidate {
                 effect: e.name().to_string(),

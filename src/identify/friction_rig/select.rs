@@ -87,7 +87,7 @@ pub(super) fn select(samples: &[Sample], mid: f64, baseline: &Fitted, rule: &Rul
         }
         let best = fits
             .iter()
-            .filter(|(_, e)| e.verdict(rule).is_ok())
+            .filter(|(_, e)| e.verdict(rule).passes())
             .min_by(|a, b| a.1.gain.total_cmp(&b.1.gain).reverse());
         let Some(best) = best.cloned() else {
             break;
@@ -109,7 +109,7 @@ pub(super) fn select(samples: &[Sample], mid: f64, baseline: &Fitted, rule: &Rul
             without.remove(i);
             let m = fit_model(&without, samples, mid, Some(&params_without(full, i)));
             let evidence = Evidence::between(&blocks(&m), &blocks(full));
-            evidence.verdict(rule).err().map(|why| (*e, why))
+            evidence.verdict(rule).reasons().map(|why| (*e, why))
         });
         let Some((effect, why)) = redundant else {
             break;

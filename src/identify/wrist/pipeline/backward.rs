@@ -42,9 +42,9 @@ pub(super) fn backward_check(
                 return false;
             };
             let evidence = Evidence::between(&blocks(&refitted), &blocks(&last));
-            match evidence.verdict(rule) {
-                Ok(_) => false,
-                Err(why) => {
+            match evidence.verdict(rule).reasons() {
+                None => false,
+                Some(why) => {
                     notes.push(format!(
                         "backward check: {} dropped, the model refitted without it is as good ({why})",
                         c.effect

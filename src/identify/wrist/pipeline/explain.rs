@@ -154,18 +154,19 @@ fn verdicts(
     fitted
         .iter()
         .enumerate()
-        .map(
-            |(i, f)| match (Some(i) == accepted, f.evidence.verdict(rule)) {
-                (true, Ok(text)) => format!("accepted: {text}"),
-                (false, Ok(text)) if not_distinguishable.contains(&f.candidate.effect) => {
+        .map(|(i, f)| {
+            let text = f.evidence.describe();
+            match (Some(i) == accepted, f.evidence.verdict(rule).reasons()) {
+                (true, None) => format!("accepted: {text}"),
+                (false, None) if not_distinguishable.contains(&f.candidate.effect) => {
                     format!("not distinguishable from the best: {text}")
                 }
-                (false, Ok(text)) => {
+                (false, None) => {
                     format!("passes the rule but another candidate validates better: {text}")
                 }
-                (_, Err(text)) => format!("rejected: {text}"),
-            },
-        )
+                (_, Some(why)) => format!("rejected: {why}"),
+            }
+        })
         .collect()
 }
 

@@ -259,7 +259,7 @@ fn from_settings_rival(
         None => (
             Evidence::between(&blocks(&base.scored), &blocks(&wide))
                 .verdict(&rule)
-                .is_ok(),
+                .passes(),
             "the baseline".to_string(),
         ),
     };
