@@ -216,24 +216,10 @@ pub(super) fn baseline(
     let note = format!(
         "baseline calibrated on the fit window (friction within {BOUND_LOW}-{BOUND_HIGH} x \
          the rig values; each setting declared uncertain within its uncertainty): {}",
-        names
-            .iter()
-            .zip(nominal.iter().zip(&values))
-            .map(|(n, (a, b))| format!("{n} {a:.4e} -> {b:.4e}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        moved(&names, &nominal, &values)
     );
-    let mut scored = problem
-        .score(
-            calibrated,
-            names.iter().cloned().zip(values.clone()).collect(),
-        )
+    let scored = scored_with_errors(problem, rig, calibrated, &names, &values)
         .ok_or("the calibrated baseline cannot be simulated")?;
-    scored.fitted_count = names.len();
-    scored.standard_errors =
-        problem.standard_errors(rig, &names, &values, &nominal, &|t: &[f64]| {
-            problem.bounded(&names, t)
-        });
     let at_bound = problem.at_bound(&names, &values);
     Ok(Baseline {
         scored,
@@ -249,7 +235,7 @@ pub(super) fn baseline(
 
 /// How much lower the fit window's sum of squares must be for [`polished`] to replace the
 /// baseline: one per cent, far above the fits' own tolerance ([`super::problem::TOLERANCE`]).
-pub const POLISH_MARGIN: f64 = 0.01;
+pub(super) const POLISH_MARGIN: f64 = 0.01;
 
 /// The baseline calibrated again from the first round's fits, when one of them shows that
 /// the calibration stopped short: each candidate's fit refits the baseline's parameters
@@ -289,29 +275,15 @@ pub(super) fn polished(
         return None;
     }
     let (params, values) = problem.calibrate(rig, &base.names, std::slice::from_ref(start), 12);
-    let mut scored = problem.score(
-        params,
-        base.names.iter().cloned().zip(values.clone()).collect(),
-    )?;
+    let scored = scored_with_errors(problem, rig, params, &base.names, &values)?;
     if scored.fit_sum_of_squares >= (1.0 - POLISH_MARGIN) * reference {
         return None;
     }
-    scored.fitted_count = base.names.len();
-    let nominal: Vec<f64> = base.names.iter().map(|n| value_of(rig, n)).collect();
-    scored.standard_errors =
-        problem.standard_errors(rig, &base.names, &values, &nominal, &|t: &[f64]| {
-            problem.bounded(&base.names, t)
-        });
     let note = format!(
         "the baseline calibrated again from the first round's fits (its fit-window sum of \
          squares {reference:.4e} -> {:.4e}): {}",
         scored.fit_sum_of_squares,
-        base.names
-            .iter()
-            .zip(base.values.iter().zip(&values))
-            .map(|(n, (a, b))| format!("{n} {a:.4e} -> {b:.4e}"))
-            .collect::<Vec<_>>()
-            .join(", ")
+        moved(&base.names, &base.values, &values)
     );
     Some(Baseline {
         at_bound: problem.at_bound(&base.names, &values),
@@ -323,4 +295,34 @@ pub(super) fn polished(
         second_start: base.second_start.clone(),
         note,
     })
+}
+
+/// A calibrated baseline `params` (`values` of `names`) scored on both windows, with its
+/// standard errors (differences scaled by the rig's values); `None` when it cannot be
+/// simulated.
+fn scored_with_errors(
+    problem: &Problem,
+    rig: &WristParams,
+    params: WristParams,
+    names: &[String],
+    values: &[f64],
+) -> Option<Scored> {
+    let mut scored = problem.score(params, names.iter().cloned().zip(values.to_vec()).collect())?;
+    scored.fitted_count = names.len();
+    let nominal: Vec<f64> = names.iter().map(|n| value_of(rig, n)).collect();
+    scored.standard_errors =
+        problem.standard_errors(rig, names, values, &nominal, &|t: &[f64]| {
+            problem.bounded(names, t)
+        });
+    Some(scored)
+}
+
+/// `name from -> to` for each calibrated parameter, for the method's notes.
+fn moved(names: &[String], from: &[f64], to: &[f64]) -> String {
+    names
+        .iter()
+        .zip(from.iter().zip(to))
+        .map(|(n, (a, b))| format!("{n} {a:.4e} -> {b:.4e}"))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
