@@ -16,7 +16,9 @@ fn one_simulated_second(c: &mut Criterion) {
         ..SolverSettings::paper()
     };
     let mut probe = Simulation::new(WristParams::default(), solver, 0.0, &inputs);
-    probe.advance_to(1.0, &inputs);
+    probe
+        .advance_to(1.0, &inputs)
+        .expect("stays in the model's domain");
     println!(
         "rk4 0.2 ms: {} right-hand-side evaluations per simulated second",
         probe.rhs_evaluations()
@@ -24,7 +26,8 @@ fn one_simulated_second(c: &mut Criterion) {
     c.bench_function("two-axis wrist, rk4 0.2 ms, 1 simulated s", |b| {
         b.iter(|| {
             let mut sim = Simulation::new(WristParams::default(), solver, 0.0, &inputs);
-            sim.advance_to(1.0, &inputs);
+            sim.advance_to(1.0, &inputs)
+                .expect("stays in the model's domain");
             std::hint::black_box(sim.state.y[0])
         })
     });

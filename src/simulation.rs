@@ -4,7 +4,7 @@ use crate::model::axis::{AxisInput, INTEGRAL, P1, P2, V, X};
 use crate::model::wrist::{AXES, STATES};
 use crate::model::{Inputs, Wrist, WristParams, WristState};
 use crate::solver::event::EventIntegrator;
-use crate::solver::{rk4, SolverKind, SolverSettings};
+use crate::solver::{rk4, OutOfDomain, SolverKind, SolverSettings};
 
 /// Everything that configures a run: the model's parameters and the solver's settings.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -241,8 +241,9 @@ impl Simulation {
         self.event = event;
     }
 
-    /// Advances to `t_end` with the solver of `self.solver.kind`.
-    pub fn advance_to(&mut self, t_end: f64, inputs: &impl InputSignal) {
+    /// Advances to `t_end` with the solver of `self.solver.kind`. When the state leaves the
+    /// model's domain, time and state stay where they were.
+    pub fn advance_to(&mut self, t_end: f64, inputs: &impl InputSignal) -> Result<(), OutOfDomain> {
         match self.solver.kind {
             SolverKind::Rk4 => self.advance_rk4(t_end, inputs),
             SolverKind::Event => self.advance_event(t_end, inputs),
@@ -250,13 +251,13 @@ impl Simulation {
     }
 
     /// The event solver: `t_end` is an output point of one continuous integration.
-    fn advance_event(&mut self, t_end: f64, inputs: &impl InputSignal) {
+    fn advance_event(&mut self, t_end: f64, inputs: &impl InputSignal) -> Result<(), OutOfDomain> {
         if t_end <= self.time {
-            return;
+            return Ok(());
         }
         let before = self.event.evaluations();
         let tolerance = self.solver.tolerance;
-        self.event.advance(
+        let advanced = self.event.advance(
             &self.wrist,
             tolerance,
             self.time,
@@ -265,16 +266,20 @@ impl Simulation {
             t_end,
         );
         self.rhs_evaluations += self.event.evaluations() - before;
+        advanced?;
         self.time = t_end;
+        Ok(())
     }
 
     /// Advances to `t_end` with the paper's RK4: equal steps no longer than `step_size`
-    /// ending exactly at `t_end`; discrete updates at every grid point.
-    fn advance_rk4(&mut self, t_end: f64, inputs: &impl InputSignal) {
+    /// ending exactly at `t_end`; discrete updates at every grid point. A fixed step has no
+    /// error estimate to see the domain left: a state no longer finite at the end is.
+    fn advance_rk4(&mut self, t_end: f64, inputs: &impl InputSignal) -> Result<(), OutOfDomain> {
         let span = t_end - self.time;
         if span <= 0.0 {
-            return;
+            return Ok(());
         }
+        let before = self.state;
         let n = rk4::steps_for(span, self.solver.step_size);
         let h = span / n as f64;
         let t0 = self.time;
@@ -293,7 +298,17 @@ impl Simulation {
             wrist.settle_after_step(&y_before, &mut self.state, &inputs.at(t_next));
         }
         self.rhs_evaluations += 4 * n as u64;
+        if !self.state.y.iter().all(|v| v.is_finite()) {
+            let error = OutOfDomain {
+                time: self.time,
+                step: h,
+                state: before.y.to_vec(),
+            };
+            self.state = before;
+            return Err(error);
+        }
         self.time = t_end;
+        Ok(())
     }
 
     /// The outputs at the current time for the inputs at that time.
@@ -345,13 +360,13 @@ pub fn simulate(
     inputs: &impl InputSignal,
     duration: f64,
     interval: f64,
-) -> Trajectory {
+) -> Result<Trajectory, OutOfDomain> {
     simulate_with_progress(params, solver, inputs, duration, interval, |_| true)
-        .expect("never stopped")
+        .map(|run| run.expect("never stopped"))
 }
 
 /// Like [`simulate`], calling `progress` with the simulated time after every output sample;
-/// when it returns `false` the run stops and `None` is returned (nothing of it is kept).
+/// when it returns `false` the run stops and `Ok(None)` is returned (nothing of it is kept).
 pub fn simulate_with_progress(
     params: WristParams,
     solver: SolverSettings,
@@ -359,7 +374,7 @@ pub fn simulate_with_progress(
     duration: f64,
     interval: f64,
     mut progress: impl FnMut(f64) -> bool,
-) -> Option<Trajectory> {
+) -> Result<Option<Trajectory>, OutOfDomain> {
     let mut sim = Simulation::new(params, solver, 0.0, &inputs.at(0.0));
     let samples = rk4::steps_for(duration, interval);
     let mut trajectory = Trajectory {
@@ -376,13 +391,13 @@ pub fn simulate_with_progress(
     record(&mut trajectory, &sim, 0.0);
     for k in 1..=samples {
         let t = duration * k as f64 / samples as f64;
-        sim.advance_to(t, inputs);
+        sim.advance_to(t, inputs)?;
         record(&mut trajectory, &sim, t);
         if !progress(t) {
-            return None;
+            return Ok(None);
         }
     }
-    Some(trajectory)
+    Ok(Some(trajectory))
 }
 
 #[cfg(test)]

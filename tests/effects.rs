@@ -30,6 +30,7 @@ fn baseline_run(configuration: &Configuration) -> Trajectory {
         0.8,
         2e-3,
     )
+    .expect("stays in the model's domain")
 }
 
 fn baseline_configuration() -> Configuration {
@@ -207,6 +208,7 @@ fn rest() -> Inputs {
 /// Pressures of axis x every `interval` up to `duration`.
 fn pressures(p: WristParams, inputs: &InputTable, duration: f64, interval: f64) -> Trajectory {
     simulate(p, SolverSettings::default(), inputs, duration, interval)
+        .expect("stays in the model's domain")
 }
 
 fn constant(inputs: Inputs) -> InputTable {
@@ -325,7 +327,8 @@ fn wall_heat_flow_brings_a_sealed_compression_to_the_isothermal_state() {
         let mut sim = Simulation::new(p, SolverSettings::default(), 0.0, &load);
         let mut hottest: f64 = 0.0;
         for k in 1..=800 {
-            sim.advance_to(k as f64 * 1e-2, &load);
+            sim.advance_to(k as f64 * 1e-2, &load)
+                .expect("stays in the model's domain");
             hottest = hottest.max(sim.state.axis(0)[T1]);
         }
         (p, *sim.state.axis(0), hottest)
@@ -371,7 +374,8 @@ fn charge_time(p: WristParams, fraction: f64) -> f64 {
     let mut before = (t0, sim.state.axis(0)[P1]);
     for k in 1..=5000 {
         let t = t0 + k as f64 * interval;
-        sim.advance_to(t, &inputs);
+        sim.advance_to(t, &inputs)
+            .expect("stays in the model's domain");
         let now = sim.state.axis(0)[P1];
         if now >= target {
             // Linear interpolation between the samples around the crossing.
@@ -655,7 +659,8 @@ fn assert_physical(p: WristParams, label: &str, overload: bool) {
         high *= (v0 / (v0 - 0.5 * a * s)).powf(p.gas.heat_capacity_ratio);
     }
     for k in 1..=1200 {
-        sim.advance_to(k as f64 * 1e-3, &inputs);
+        sim.advance_to(k as f64 * 1e-3, &inputs)
+            .expect("stays in the model's domain");
         let y = &sim.state.y;
         assert!(
             y.iter().all(|v| v.is_finite()),

@@ -36,7 +36,8 @@ fn run(
     let mut trajectory = Trajectory::default();
     for k in 1..=n {
         let t = duration * k as f64 / n as f64;
-        sim.advance_to(t, inputs);
+        sim.advance_to(t, inputs)
+            .expect("stays in the model's domain");
         trajectory.times.push(t);
         trajectory.inputs.push(inputs.at(t));
         trajectory.outputs.push(sim.outputs(&inputs.at(t)));
@@ -108,7 +109,8 @@ fn comparator_crossings_and_valve_transitions_fall_where_eq2_and_the_delays_put_
     for n in 0..3 {
         let tc = n as f64 / f;
         for (crossing, closing) in [(tc + rising, true), (tc + falling, false)] {
-            sim.advance_to(crossing + 1e-4, &inputs);
+            sim.advance_to(crossing + 1e-4, &inputs)
+                .expect("stays in the model's domain");
             let v1 = &sim.state.discrete[0].valve1;
             let delay = if closing {
                 a.valve_delay_off
@@ -128,9 +130,11 @@ fn comparator_crossings_and_valve_transitions_fall_where_eq2_and_the_delays_put_
             );
             // The spool moves exactly then: not a nanosecond before, at once after.
             let moves = crossing + delay;
-            sim.advance_to(moves - 1e-9, &inputs);
+            sim.advance_to(moves - 1e-9, &inputs)
+                .expect("stays in the model's domain");
             assert_eq!(sim.state.discrete[0].valve1.open, closing);
-            sim.advance_to(moves + 1e-9, &inputs);
+            sim.advance_to(moves + 1e-9, &inputs)
+                .expect("stays in the model's domain");
             assert_eq!(sim.state.discrete[0].valve1.open, !closing);
             assert_eq!(sim.state.y[X], x0, "the held piston moved");
         }
@@ -151,11 +155,11 @@ fn fig6_magnitudes_agree_between_the_solvers_within_the_rk4_error() {
             for f in fig6::FREQUENCIES {
                 let mut c = fig6::configuration(&base, row, area, f);
                 c.solver = SolverSettings::default();
-                let with_event = fig6::magnitude(&c);
+                let with_event = fig6::magnitude(&c).expect("stays in the model's domain");
                 c.solver = rk4(0.2e-3);
-                let paper = fig6::magnitude(&c);
+                let paper = fig6::magnitude(&c).expect("stays in the model's domain");
                 c.solver = rk4(10e-6);
-                let converged = fig6::magnitude(&c);
+                let converged = fig6::magnitude(&c).expect("stays in the model's domain");
                 assert!(
                     (with_event - converged).abs() <= 0.05 * converged,
                     "{row:?} Ae {area:e} f {f}: event {with_event:e}, RK4 at 10 us {converged:e}, at 0.2 ms {paper:e}"
@@ -247,7 +251,8 @@ fn communication_points_do_not_restart_the_integration_but_input_changes_do() {
     let inputs = Inputs::default();
     let (stepped, sim_stepped) = run(p, SolverSettings::default(), &inputs, 1.0, 1e-3);
     let mut once = Simulation::new(p, SolverSettings::default(), 0.0, &inputs);
-    once.advance_to(1.0, &inputs);
+    once.advance_to(1.0, &inputs)
+        .expect("stays in the model's domain");
     let last = stepped.outputs.last().unwrap();
     for i in 0..2 {
         let d = (last.axes[i].position - once.outputs(&inputs).axes[i].position).abs();
@@ -267,7 +272,8 @@ fn communication_points_do_not_restart_the_integration_but_input_changes_do() {
     let mut t = 1.0;
     while !sim.state.discrete[0].s1 {
         t += 1e-3;
-        sim.advance_to(t, &inputs);
+        sim.advance_to(t, &inputs)
+            .expect("stays in the model's domain");
     }
     let pulled = Inputs {
         axes: [
@@ -278,7 +284,8 @@ fn communication_points_do_not_restart_the_integration_but_input_changes_do() {
             inputs.axes[1],
         ],
     };
-    sim.advance_to(t + 1e-3, &pulled);
+    sim.advance_to(t + 1e-3, &pulled)
+        .expect("stays in the model's domain");
     let tau_off = p.x.valve_delay_off;
     let close = sim.state.discrete[0]
         .valve1
@@ -367,4 +374,39 @@ fn the_axes_are_integrated_independently_unless_the_supply_couples_them() {
     let mut coupled_other = other;
     coupled_other.supply_volume = 1e-5;
     assert_ne!(x_of(coupled_other, &at(1e-3)), x_of(coupled, &at(0.0)));
+}
+
+/// A state on which the right-hand side is not finite (a chamber pressure that is not a
+/// number: what a trial parameter set of a fit once drove the pressure observer to, its
+/// pressures at 1e51 Pa and growing) is an error of either solver, not a panic, and leaves
+/// the simulation where it was: a fit can take such a trial as one that cannot be
+/// simulated, an FMU step can fail cleanly.
+#[test]
+fn a_state_outside_the_domain_is_an_error_that_leaves_the_simulation_as_it_was() {
+    use vibratory_wrist::model::axis::P1;
+    let inputs = Inputs::default();
+    for solver in [event(1e-6), rk4(0.2e-3)] {
+        let mut sim = Simulation::new(WristParams::default(), solver, 0.0, &inputs);
+        sim.advance_to(0.05, &inputs)
+            .expect("the paper's wrist stays in the model's domain");
+        sim.state.y[P1] = f64::NAN;
+        // NaN is not equal to itself: the states are compared as printed.
+        let before = format!("{:?}", sim.state);
+        let error = sim
+            .advance_to(0.1, &inputs)
+            .expect_err("no finite right-hand side");
+        assert!(
+            error
+                .to_string()
+                .contains("left the model's domain at t = 0.05 s"),
+            "{:?}: {error}",
+            solver.kind
+        );
+        assert_eq!(format!("{:?}", sim.state), before, "{:?}", solver.kind);
+        let mut fine = Simulation::new(WristParams::default(), solver, 0.0, &inputs);
+        fine.advance_to(0.05, &inputs).expect("in the domain");
+        sim.state = fine.state;
+        sim.advance_to(0.1, &inputs)
+            .expect("back in the domain, the simulation goes on from where it was");
+    }
 }

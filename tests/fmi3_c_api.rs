@@ -477,7 +477,8 @@ fn the_fmi3_and_fmi2_layers_step_the_same_model() {
     for (k, row) in outputs.iter().enumerate() {
         let t = k as f64 * 1e-3;
         let inputs = vibratory_wrist::model::Inputs::default();
-        sim.advance_to(t + 1e-3, &inputs);
+        sim.advance_to(t + 1e-3, &inputs)
+            .expect("stays in the model's domain");
         assert_eq!(
             row[index],
             sim.outputs(&inputs).axes[0].position,

@@ -68,7 +68,8 @@ fn native() -> Vec<[f64; 4]> {
         .map(|k| {
             let t = k as f64 * STEP;
             // The end of the step as a master computes it: current time plus step size.
-            sim.advance_to(t + STEP, &inputs_at(t));
+            sim.advance_to(t + STEP, &inputs_at(t))
+                .expect("stays in the model's domain");
             let o = sim.outputs(&inputs_at(t));
             [
                 o.axes[0].position,

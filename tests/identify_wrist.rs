@@ -279,7 +279,8 @@ fn valve_states_reconstructed_from_the_position_match_the_simulated_valves() {
         &table,
         case.duration,
         case.interval,
-    );
+    )
+    .expect("stays in the model's domain");
     let position = run.signal(0, |o| o.position);
     let reference: Vec<f64> = inputs.iter().map(|i| i.axes[0].reference).collect();
     let track = reconstruct(&times, &reference, &position, &params.x, 2e-4);

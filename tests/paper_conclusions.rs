@@ -21,7 +21,7 @@ fn paper() -> Configuration {
 }
 
 fn grid() -> Vec<Point> {
-    fig6::sweep(&paper(), &fig6::FREQUENCIES, || {})
+    fig6::sweep(&paper(), &fig6::FREQUENCIES, || {}).expect("stays in the model's domain")
 }
 
 fn magnitude(points: &[Point], row: FrictionRow, area: f64, f: f64) -> f64 {
@@ -89,7 +89,7 @@ fn fig6_magnitude_falls_with_the_mass_at_10_hz_and_above() {
 
 #[test]
 fn the_wrist_vibrates_at_the_carrier_frequency() {
-    let s = fig7::summarize(&fig7::run(&paper()));
+    let s = fig7::summarize(&fig7::run(&paper()).expect("stays in the model's domain"));
     assert!(
         (s.dominant_frequency[0] - 14.0).abs() <= 0.5,
         "x: {} Hz",
@@ -104,7 +104,7 @@ fn the_wrist_vibrates_at_the_carrier_frequency() {
     for f in [6.0, 9.0, 12.0] {
         let mut c = paper();
         c.params.x.carrier_frequency = f;
-        let s = fig7::summarize(&fig7::run(&c));
+        let s = fig7::summarize(&fig7::run(&c).expect("stays in the model's domain"));
         assert!(
             (s.dominant_frequency[0] - f).abs() <= 0.5,
             "carrier {f} Hz: line at {} Hz",
@@ -118,10 +118,11 @@ fn the_wrist_vibrates_at_the_carrier_frequency() {
 /// with equal carriers (14/14 Hz) it stays on a curve and visits far fewer.
 #[test]
 fn fig7_trajectory_covers_an_area_with_different_carriers() {
-    let different = fig7::summarize(&fig7::run(&paper())).coverage;
+    let different =
+        fig7::summarize(&fig7::run(&paper()).expect("stays in the model's domain")).coverage;
     let mut c = paper();
     c.params.y.carrier_frequency = 14.0;
-    let equal = fig7::summarize(&fig7::run(&c)).coverage;
+    let equal = fig7::summarize(&fig7::run(&c).expect("stays in the model's domain")).coverage;
     assert!(
         different >= 0.45,
         "14/16 Hz covers only {different} of its bounding box"
@@ -157,6 +158,7 @@ fn halving_the_rk4_step_changes_fig7_by_less_than_50_um() {
             2.0,
             1e-3,
         )
+        .expect("stays in the model's domain")
     };
     let (coarse, paper, fine) = (run(0.2e-3), run(0.1e-3), run(0.05e-3));
     let first = max_position_difference(&coarse, &paper);
@@ -193,7 +195,11 @@ fn assert_physical(trajectory: &Trajectory, params: &WristParams, case: &str) {
 #[test]
 fn states_stay_finite_and_physical_across_the_studies() {
     let c = paper();
-    assert_physical(&fig7::run(&c), &c.params, "Fig. 7");
+    assert_physical(
+        &fig7::run(&c).expect("stays in the model's domain"),
+        &c.params,
+        "Fig. 7",
+    );
     // 4 Hz with the largest orifice drives the piston into its end stops.
     for (f, area) in [
         (4.0, fig6::ORIFICE_AREAS[2]),
@@ -201,7 +207,8 @@ fn states_stay_finite_and_physical_across_the_studies() {
         (16.0, fig6::ORIFICE_AREAS[1]),
     ] {
         let c = fig6::configuration(&paper(), FrictionRow::X2150g, area, f);
-        let t = simulate(c.params, c.solver, &Inputs::default(), 2.0, 0.2e-3);
+        let t = simulate(c.params, c.solver, &Inputs::default(), 2.0, 0.2e-3)
+            .expect("stays in the model's domain");
         assert_physical(&t, &c.params, &format!("{f} Hz, Ae {area:e}"));
         if f == 4.0 {
             let reach = t

@@ -92,7 +92,8 @@ fn eq7_closed_chamber_keeps_p_v_to_the_k_constant() {
     p.x.coulomb_friction = 0.0;
     p.x.stiction_friction = 0.0;
     p.x.viscous_friction = 5.0;
-    let trajectory = simulate(p, SolverSettings::default(), &SineLoad, 1.0, 1e-3);
+    let trajectory = simulate(p, SolverSettings::default(), &SineLoad, 1.0, 1e-3)
+        .expect("stays in the model's domain");
     let (a, v0) = (p.x.piston_area, p.x.dead_volume);
     let invariant = |o: &vibratory_wrist::simulation::AxisOutputs| {
         [

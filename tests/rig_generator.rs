@@ -84,7 +84,8 @@ fn generator_without_effects_at_the_model_step_is_the_paper_model() {
     let (times, inputs) = sampled_inputs(&case);
     let table = InputTable::new(times, inputs);
     // The model on the paper's solver (RK4 at 0.2 ms = the generator's step).
-    let model = simulate(params, SolverSettings::paper(), &table, 1.5, 3e-3);
+    let model = simulate(params, SolverSettings::paper(), &table, 1.5, 3e-3)
+        .expect("stays in the model's domain");
     for axis in 0..2 {
         let x = model.signal(axis, |o| o.position);
         let p1 = model.signal(axis, |o| o.p1);

@@ -37,7 +37,8 @@ fn run(load: &Load) -> (Vec<f64>, usize) {
     );
     let (mut positions, mut changes, mut mode) = (Vec::new(), 0, sim.state.discrete[0].mode);
     for k in 1..=2000 {
-        sim.advance_to(k as f64 * 1e-3, load);
+        sim.advance_to(k as f64 * 1e-3, load)
+            .expect("stays in the model's domain");
         positions.push(sim.state.y[0]);
         if sim.state.discrete[0].mode != mode {
             changes += 1;
@@ -104,7 +105,8 @@ fn the_piston_sticks_when_the_velocity_passes_zero_under_a_small_force() {
     sim.advance_to(
         0.5,
         &Load(|t| if t < 0.05 { 3.0 * breakaway() } else { 0.0 }),
-    );
+    )
+    .expect("stays in the model's domain");
     assert_eq!(sim.state.discrete[0].mode, Mode::Stick);
     assert_eq!(sim.state.y[1], 0.0);
 }

@@ -183,13 +183,14 @@ fn reference_run(path: &Path) -> Result<Trajectory, String> {
     let record =
         data::parse(native_input(&text, path)?.as_bytes(), path).map_err(|e| e.to_string())?;
     let configuration = Configuration::default();
-    Ok(simulation::simulate(
+    simulation::simulate(
         configuration.params,
         configuration.solver,
         &record.input_table(),
         STOP_TIME,
         STEP_SIZE,
-    ))
+    )
+    .map_err(|e| format!("the reference run from {}: {e}", path.display()))
 }
 
 /// The cross-check input as the native reader takes it: a row at the time of the row before

@@ -122,7 +122,8 @@ fn calibrated_rig(root: &Path, dir: &Path) -> Result<PathBuf, String> {
         &table,
         RECORD_DURATION,
         RECORD_INTERVAL,
-    );
+    )
+    .expect("the record rig stays in the model's domain");
     let mut csv = String::from("time,x.ref,x.position\n");
     for (t, o) in trajectory.times.iter().zip(&trajectory.outputs) {
         let reference = table.at(*t).axes[0].reference;

@@ -57,7 +57,8 @@ pub fn rhs_cost(n: u64) -> f64 {
     let mut sim = Simulation::new(params, SolverSettings::default(), 0.0, &inputs);
     let mut states = Vec::with_capacity(64);
     for k in 1..=64 {
-        sim.advance_to(k as f64 * 2.0 / 64.0, &inputs);
+        sim.advance_to(k as f64 * 2.0 / 64.0, &inputs)
+            .expect("the paper's wrist stays in the model's domain");
         states.push(sim.state);
     }
     let wrist = &sim.wrist;
@@ -130,7 +131,8 @@ pub fn run_once(solver: SolverSettings, duration: f64, interval: f64) -> (Trajec
     trajectory.outputs.push(sim.outputs(&inputs));
     for k in 1..=n {
         let t = duration * k as f64 / n as f64;
-        sim.advance_to(t, &inputs);
+        sim.advance_to(t, &inputs)
+            .expect("the paper's wrist stays in the model's domain");
         trajectory.times.push(t);
         trajectory.inputs.push(inputs);
         trajectory.outputs.push(sim.outputs(&inputs));

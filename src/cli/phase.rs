@@ -35,7 +35,8 @@ pub fn run(args: Args) -> Result<(), String> {
     };
     std::fs::create_dir_all(&args.output_dir)
         .map_err(|e| format!("{}: cannot create: {e}", args.output_dir.display()))?;
-    let trajectory = fig7::run(&configuration);
+    let trajectory =
+        fig7::run(&configuration).map_err(|e| format!("{e}; check the rig settings"))?;
     let summary = fig7::summarize(&trajectory);
     let dir = &args.output_dir;
     output::write_csv(&dir.join("fig7.csv"), &trajectory).map_err(|e| e.to_string())?;

@@ -216,6 +216,7 @@ fn run_with(
             true
         },
     )
+    .map_err(|e| format!("{e}; check the rig settings"))?
     .expect("runs to the end");
     bar.finish_and_clear();
     Ok(trajectory)

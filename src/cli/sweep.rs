@@ -53,7 +53,7 @@ pub fn run(args: Args) -> Result<(), String> {
         ProgressStyle::with_template("Fig. 6 {bar:40} {pos}/{len} points ({eta})")
             .expect("valid template"),
     );
-    let mut points = fig6::sweep(&base, &args.frequencies, || bar.inc(1));
+    let mut points = fig6::sweep(&base, &args.frequencies, || bar.inc(1))?;
     bar.finish_and_clear();
     points.sort_by(|a, b| {
         (a.mass, a.orifice_area, a.carrier_frequency)

@@ -390,8 +390,9 @@ impl Instance {
             .simulation
             .as_mut()
             .ok_or("no simulation: exitInitializationMode was not called")?;
-        simulation.advance_to(end, &signal);
-        Ok(())
+        simulation
+            .advance_to(end, &signal)
+            .map_err(|e| e.to_string())
     }
 }
 

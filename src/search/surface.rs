@@ -99,14 +99,19 @@ pub fn search_path(
     let mut sim = Simulation::new(params, configuration.solver, 0.0, &inputs);
     let settle_steps = (settle / STEP).round() as usize;
     for k in 1..=settle_steps {
-        sim.advance_to(settle * k as f64 / settle_steps as f64, &inputs);
+        if sim
+            .advance_to(settle * k as f64 / settle_steps as f64, &inputs)
+            .is_err()
+        {
+            return SampledPath::default();
+        }
     }
     let steps = (duration / STEP).round().max(1.0) as usize;
     let mut path = SampledPath::default();
     for k in 0..=steps {
         let t = duration * k as f64 / steps as f64;
-        if k > 0 {
-            sim.advance_to(settle + t, &inputs);
+        if k > 0 && sim.advance_to(settle + t, &inputs).is_err() {
+            break;
         }
         let out = sim.outputs(&inputs);
         let position = [out.axes[0].position, out.axes[1].position];

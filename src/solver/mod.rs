@@ -11,6 +11,23 @@ pub mod dopri;
 pub mod event;
 pub mod rk4;
 
+/// The state left the model's domain (a pressure or a volume below zero, from parameters
+/// far from the rig's): the right-hand side is not finite even on the shortest step, so the
+/// integration cannot go on. The state is the last one inside the domain.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "the simulation left the model's domain at t = {time} s (no finite right-hand side on a \
+     {step:e} s step; last state {state:?})"
+)]
+pub struct OutOfDomain {
+    /// Simulated time of the last state inside the domain, s.
+    pub time: f64,
+    /// The shortest step tried from it, s.
+    pub step: f64,
+    /// The last state inside the domain.
+    pub state: Vec<f64>,
+}
+
 /// Which integrator advances the wrist.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolverKind {

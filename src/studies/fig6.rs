@@ -9,6 +9,7 @@ use crate::model::params::FrictionRow;
 use crate::model::units::CM2;
 use crate::model::{Inputs, WristParams};
 use crate::simulation::{simulate, Configuration};
+use crate::solver::OutOfDomain;
 
 /// The effective orifice areas of section 4, m^2 (2.666, 3.635, 5.089 x 1e-4 cm^2).
 pub const ORIFICE_AREAS: [f64; 3] = [2.666e-4 * CM2, 3.635e-4 * CM2, 5.089e-4 * CM2];
@@ -48,19 +49,24 @@ pub fn configuration(
 }
 
 /// Vibration magnitude of the x axis (mean peak-to-peak per carrier period), m.
-pub fn magnitude(c: &Configuration) -> f64 {
-    let trajectory = simulate(c.params, c.solver, &Inputs::default(), DURATION, 0.2e-3);
+pub fn magnitude(c: &Configuration) -> Result<f64, OutOfDomain> {
+    let trajectory = simulate(c.params, c.solver, &Inputs::default(), DURATION, 0.2e-3)?;
     let x = trajectory.signal(0, |o| o.position);
-    peak_to_peak_per_period(
+    Ok(peak_to_peak_per_period(
         &trajectory.times,
         &x,
         SETTLED_FROM,
         1.0 / c.params.x.carrier_frequency,
-    )
+    ))
 }
 
-/// The whole grid, in parallel; `progress` is called once per finished point.
-pub fn sweep(base: &Configuration, frequencies: &[f64], progress: impl Fn() + Sync) -> Vec<Point> {
+/// The whole grid, in parallel; `progress` is called once per finished point. A point whose
+/// simulation leaves the model's domain is an error that names it.
+pub fn sweep(
+    base: &Configuration,
+    frequencies: &[f64],
+    progress: impl Fn() + Sync,
+) -> Result<Vec<Point>, String> {
     let grid: Vec<(FrictionRow, f64, f64)> = MASSES
         .iter()
         .flat_map(|&row| {
@@ -72,14 +78,19 @@ pub fn sweep(base: &Configuration, frequencies: &[f64], progress: impl Fn() + Sy
     grid.par_iter()
         .map(|&(row, area, frequency)| {
             let c = configuration(base, row, area, frequency);
-            let point = Point {
+            let magnitude = magnitude(&c).map_err(|e| {
+                format!(
+                    "Fig. 6 point m = {} kg, orifice area = {area:e} m^2, carrier = {frequency} Hz: {e}",
+                    c.params.x.mass
+                )
+            })?;
+            progress();
+            Ok(Point {
                 mass: c.params.x.mass,
                 orifice_area: area,
                 carrier_frequency: frequency,
-                magnitude: magnitude(&c),
-            };
-            progress();
-            point
+                magnitude,
+            })
         })
         .collect()
 }

@@ -5,6 +5,7 @@
 use super::signal::{bounding_box_coverage, dominant_frequency};
 use crate::model::Inputs;
 use crate::simulation::{simulate, Configuration, Trajectory};
+use crate::solver::OutOfDomain;
 
 /// Simulated time, s (the span of Fig. 7).
 pub const DURATION: f64 = 2.0;
@@ -27,7 +28,7 @@ pub struct Summary {
 }
 
 /// Runs Fig. 7 for a configuration (the paper's by default).
-pub fn run(c: &Configuration) -> Trajectory {
+pub fn run(c: &Configuration) -> Result<Trajectory, OutOfDomain> {
     simulate(c.params, c.solver, &Inputs::default(), DURATION, INTERVAL)
 }
 

@@ -165,7 +165,8 @@ pub(super) fn simulated_record(
         &table,
         duration,
         duration / (times.len() - 1) as f64,
-    );
+    )
+    .ok()?;
     let mut measured = Vec::new();
     for &i in axes {
         let prefix = AXIS_NAMES[i];

@@ -321,7 +321,8 @@ impl Control {
 /// previous prediction, from the rig's initial pressures at the first: the model is the
 /// observer of what the rig does not measure. The predictions run from the record's start
 /// (on the window's restart grid), only the window's samples are scored. `None` when no
-/// axis has its position or the window is shorter than one horizon. A fit that predicts
+/// axis has its position, the window is shorter than one horizon, or `params` take the
+/// state out of the model's domain (a trial of a fit far from the rig). A fit that predicts
 /// the same record many times builds its [`Observed`] once.
 pub fn predict(
     record: &Record,
@@ -355,7 +356,7 @@ fn predict_axes(
         return None;
     }
     if axes.iter().any(|a| !a.pressures) {
-        observe_pressures(record, inputs, params, solver, axes, h, last, skipped);
+        observe_pressures(record, inputs, params, solver, axes, h, last, skipped)?;
     }
     let mut columns = Vec::new();
     for axis in axes.iter() {
@@ -410,7 +411,7 @@ fn predict_axes(
             s.velocity_correction.min(horizon),
             begin(&vec![0.0; axes.len()]),
             params,
-        );
+        )?;
         let mut sim = begin(&offsets);
         let mut scored = false;
         for (k, &t) in times
@@ -419,7 +420,7 @@ fn predict_axes(
             .take(start + horizon + 1)
             .skip(start + 1)
         {
-            sim.advance_to(t, inputs);
+            sim.advance_to(t, inputs).ok()?;
             if k < first {
                 continue;
             }
@@ -473,10 +474,10 @@ fn velocity_offsets(
     samples: usize,
     mut sim: Simulation,
     params: &WristParams,
-) -> Vec<f64> {
+) -> Option<Vec<f64>> {
     let mut sums = vec![(0.0, 0.0); axes.len()];
     if samples == 0 {
-        return vec![0.0; axes.len()];
+        return Some(vec![0.0; axes.len()]);
     }
     let sliding: Vec<bool> = axes
         .iter()
@@ -489,7 +490,7 @@ fn velocity_offsets(
         .take(start + samples + 1)
         .skip(start + 1)
     {
-        sim.advance_to(t, inputs);
+        sim.advance_to(t, inputs).ok()?;
         let o = sim.outputs(&inputs.at(t));
         for (axis, sum) in axes.iter().zip(sums.iter_mut()) {
             let a = params.axis(axis.index);
@@ -500,16 +501,14 @@ fn velocity_offsets(
             sum.1 += g * g;
         }
     }
-    sums.iter()
-        .zip(sliding)
-        .map(|(&(rt, tt), slip)| {
-            if slip && tt > 0.0 {
-                (-rt / tt).clamp(-MAX_VELOCITY_CORRECTION, MAX_VELOCITY_CORRECTION)
-            } else {
-                0.0
-            }
-        })
-        .collect()
+    let offsets = sums.iter().zip(sliding).map(|(&(rt, tt), slip)| {
+        if slip && tt > 0.0 {
+            (-rt / tt).clamp(-MAX_VELOCITY_CORRECTION, MAX_VELOCITY_CORRECTION)
+        } else {
+            0.0
+        }
+    });
+    Some(offsets.collect())
 }
 
 /// The state reconstruction of a position-only axis: the model run over the record from its
@@ -528,7 +527,7 @@ fn observe_pressures(
     from: usize,
     to: usize,
     skipped: [bool; crate::model::wrist::AXES],
-) {
+) -> Option<()> {
     let times = &record.times;
     let t0 = times[from];
     let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
@@ -537,7 +536,7 @@ fn observe_pressures(
     for (k, &t) in times.iter().enumerate().take(to).skip(from) {
         let at = inputs.at(t);
         if k > from {
-            sim.advance_to(t, inputs);
+            sim.advance_to(t, inputs).ok()?;
         }
         for (axis, e) in axes.iter().zip(estimates.iter_mut()) {
             if !axis.pressures {
@@ -561,6 +560,7 @@ fn observe_pressures(
             axis.lines[k] = lines[j];
         }
     }
+    Some(())
 }
 
 /// Puts the measured state of `axis` at sample `k` into the simulation, its velocity

@@ -138,10 +138,11 @@ impl<const N: usize, const A: usize> Core<N, A> {
         inputs: &impl InputSignal,
         rtol: f64,
         t_end: f64,
-    ) {
+    ) -> Result<(), OutOfDomain> {
         while self.t < t_end {
-            self.step(model, inputs, rtol);
+            self.step(model, inputs, rtol)?;
         }
+        Ok(())
     }
 
     /// Where the step should end, at most `h`: a little past the nearest crossing that
@@ -219,7 +220,7 @@ impl<const N: usize, const A: usize> Core<N, A> {
         model: &S,
         inputs: &impl InputSignal,
         rtol: f64,
-    ) {
+    ) -> Result<(), OutOfDomain> {
         let t = self.t;
         let active = model.active();
         let time_event = next_time_event(model, &self.state.discrete, inputs, t);
@@ -271,12 +272,16 @@ impl<const N: usize, const A: usize> Core<N, A> {
                     break;
                 }
                 // Only a state outside the model's domain (a negative pressure or volume)
-                // gives a non-finite error even on the shortest step.
-                assert!(
-                    h > MIN_STEP,
-                    "event solver: non-finite right-hand side at t = {t} s on a {h:e} s step (state {:?})",
-                    self.state.y
-                );
+                // gives a non-finite error even on the shortest step: the integration
+                // cannot go on, and the caller decides what that means (a trial parameter
+                // set of a fit is one that cannot be simulated, an FMU step an error).
+                if h <= MIN_STEP {
+                    return Err(OutOfDomain {
+                        time: t,
+                        step: h,
+                        state: self.state.y.to_vec(),
+                    });
+                }
                 h = self.controller.rejected(h, attempt.error).max(MIN_STEP);
                 shortened = false;
                 to_time_event = false;
@@ -387,6 +392,7 @@ impl<const N: usize, const A: usize> Core<N, A> {
                 self.k1 = attempt.k[6];
             }
         }
+        Ok(())
     }
 }
 

@@ -59,6 +59,7 @@
 
 use super::bogacki;
 use super::dopri::{self, Attempt, Controller, Dense};
+use super::OutOfDomain;
 use crate::model::axis::{self, AxisDiscrete, SlipHold, AXIS_INDICATORS, AXIS_STATES, INTEGRAL, X};
 use crate::model::wrist::{axis_slice, AXES, INDICATORS, STATES};
 use crate::model::{Inputs, Wrist, WristState};
@@ -196,7 +197,8 @@ impl EventIntegrator {
 
     /// Advances the caller's `(time, state)` to `t_end` with relative tolerance `rtol`:
     /// continues the integration when the caller's state is the one reported last,
-    /// restarts from it otherwise.
+    /// restarts from it otherwise. When the state leaves the model's domain, the caller's
+    /// state is left as it was and the integration in progress is dropped.
     pub fn advance(
         &mut self,
         wrist: &Wrist,
@@ -205,7 +207,7 @@ impl EventIntegrator {
         state: &mut WristState,
         inputs: &impl InputSignal,
         t_end: f64,
-    ) {
+    ) -> Result<(), OutOfDomain> {
         self.rtol = rtol;
         let continues = self
             .reported
@@ -215,26 +217,39 @@ impl EventIntegrator {
             self.restart(wrist, time, state, inputs);
         }
         let mut copied = [false; AXES];
-        match self.integration.as_mut().expect("restarted above") {
-            Integration::Coupled(core) => {
-                core.advance_to(wrist, inputs, rtol, t_end);
+        let advanced = match self.integration.as_mut().expect("restarted above") {
+            Integration::Coupled(core) => core.advance_to(wrist, inputs, rtol, t_end).map(|()| {
                 let (y, d) = (&mut state.y, &mut state.discrete);
                 core.write_state_at(wrist, t_end, y, d, &mut copied);
-            }
+            }),
             Integration::Split(cores) => {
-                for (i, core) in cores.iter_mut().enumerate() {
-                    if self.skipped[i] {
-                        continue;
+                // Every axis first, so that one leaving the domain leaves no axis written.
+                let skipped = self.skipped;
+                let advanced = cores.iter_mut().enumerate().try_for_each(|(i, core)| {
+                    if skipped[i] {
+                        return Ok(());
                     }
-                    let model = AxisOf { wrist, i };
-                    core.advance_to(&model, inputs, rtol, t_end);
-                    let y = (&mut state.y[i * AXIS_STATES..(i + 1) * AXIS_STATES])
-                        .try_into()
-                        .expect("axis slice has AXIS_STATES elements");
-                    let d = std::array::from_mut(&mut state.discrete[i]);
-                    core.write_state_at(&model, t_end, y, d, std::array::from_mut(&mut copied[i]));
-                }
+                    core.advance_to(&AxisOf { wrist, i }, inputs, rtol, t_end)
+                });
+                advanced.map(|()| {
+                    for (i, core) in cores.iter_mut().enumerate() {
+                        if skipped[i] {
+                            continue;
+                        }
+                        let model = AxisOf { wrist, i };
+                        let y = (&mut state.y[i * AXIS_STATES..(i + 1) * AXIS_STATES])
+                            .try_into()
+                            .expect("axis slice has AXIS_STATES elements");
+                        let d = std::array::from_mut(&mut state.discrete[i]);
+                        let copied = std::array::from_mut(&mut copied[i]);
+                        core.write_state_at(&model, t_end, y, d, copied);
+                    }
+                })
             }
+        };
+        if let Err(e) = advanced {
+            self.integration = None;
+            return Err(e);
         }
         let at = inputs.at(t_end);
         match &mut self.reported {
@@ -255,6 +270,7 @@ impl EventIntegrator {
                 })
             }
         }
+        Ok(())
     }
 
     /// Starts from `(t, state)`: an event (discrete updates at `t` for the inputs at `t`),
