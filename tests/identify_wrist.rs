@@ -463,3 +463,29 @@ fn fit_one(
         error: best_error,
     }
 }
+
+/// A trial parameter set the adaptive solver could only follow in steps of a fraction of a
+/// microsecond (a spool lag of 0.1 us, a thousandth of the candidate's floor: the paper's
+/// wrist then takes 1.8e7 evaluations per simulated second, against 2.2e4 at the floor and
+/// 2.1e3 without the lag) is one the multiple shooting does not simulate: the prediction is
+/// refused, not run for minutes. The same record with the spool lag at the floor of the
+/// candidate's range (0.1 ms) is predicted.
+#[test]
+fn a_trial_that_would_make_the_solver_crawl_is_not_predicted() {
+    let r = record(&case(None));
+    let predict = |tau: f64| {
+        let mut p = true_baseline();
+        p.x.valve_time_constant = tau;
+        prediction_error(
+            &r,
+            &p,
+            SolverSettings::default(),
+            &ShootingSettings::default(),
+        )
+    };
+    assert!(
+        predict(1e-4).is_some(),
+        "the candidate's floor is predicted"
+    );
+    assert!(predict(1e-7).is_none(), "a 0.1 us lag is refused");
+}

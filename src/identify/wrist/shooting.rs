@@ -78,6 +78,20 @@ impl Default for Settings {
 /// prediction is off for another reason than the restart state.
 const MAX_VELOCITY_CORRECTION: f64 = 2e-3;
 
+/// The most right-hand-side evaluations per simulated second a prediction may take before
+/// its parameter set is taken as one that cannot be simulated: 500 times the two-axis
+/// Fig. 7 wrist's (about 2 000 per second). Only a trial far from any rig gets there (a lag
+/// of microseconds, which the adaptive solver follows step by step); without the limit one
+/// such trial of a fit took minutes, where a whole identification takes seconds.
+const MAX_EVALUATIONS_PER_SECOND: f64 = 1e6;
+
+/// `Some` while `sim` has spent no more than [`MAX_EVALUATIONS_PER_SECOND`] on the
+/// `simulated` seconds since it started.
+fn within_budget(sim: &Simulation, simulated: f64) -> Option<()> {
+    let budget = MAX_EVALUATIONS_PER_SECOND * simulated;
+    (sim.rhs_evaluations() as f64 <= budget).then_some(())
+}
+
 /// Root-mean-square prediction error per measured column, SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PredictionError {
@@ -322,7 +336,8 @@ impl Control {
 /// observer of what the rig does not measure. The predictions run from the record's start
 /// (on the window's restart grid), only the window's samples are scored. `None` when no
 /// axis has its position, the window is shorter than one horizon, or `params` take the
-/// state out of the model's domain (a trial of a fit far from the rig). A fit that predicts
+/// state out of the model's domain or make the solver crawl (a trial of a fit far from the
+/// rig: [`MAX_EVALUATIONS_PER_SECOND`]). A fit that predicts
 /// the same record many times builds its [`Observed`] once.
 pub fn predict(
     record: &Record,
@@ -421,6 +436,7 @@ fn predict_axes(
             .skip(start + 1)
         {
             sim.advance_to(t, inputs).ok()?;
+            within_budget(&sim, t - t0)?;
             if k < first {
                 continue;
             }
@@ -491,6 +507,7 @@ fn velocity_offsets(
         .skip(start + 1)
     {
         sim.advance_to(t, inputs).ok()?;
+        within_budget(&sim, t - t0)?;
         let o = sim.outputs(&inputs.at(t));
         for (axis, sum) in axes.iter().zip(sums.iter_mut()) {
             let a = params.axis(axis.index);
@@ -537,6 +554,7 @@ fn observe_pressures(
         let at = inputs.at(t);
         if k > from {
             sim.advance_to(t, inputs).ok()?;
+            within_budget(&sim, t - t0)?;
         }
         for (axis, e) in axes.iter().zip(estimates.iter_mut()) {
             if !axis.pressures {

@@ -134,7 +134,11 @@ impl<'a> Problem<'a> {
 
 impl Problem<'_> {
     /// `theta` (values of `names`) with every calibrated baseline parameter inside its
-    /// bounds.
+    /// bounds and every effect's parameter inside its candidate's range. An accepted
+    /// effect refitted without its range (the backward check, the second calibration) once
+    /// took a spool lag to 1.5 us, a hundredth of its range's floor, where the adaptive
+    /// solver takes steps of the lag: predictions at 5e7 evaluations per simulated second,
+    /// a survey record of 3.3 s running for hours.
     pub(crate) fn bounded(&self, names: &[String], theta: &[f64]) -> Vec<f64> {
         self.clamped(names, theta, 1.0)
     }
@@ -158,11 +162,9 @@ impl Problem<'_> {
         names
             .iter()
             .zip(theta)
-            .map(|(n, &v)| {
-                self.bounds
-                    .iter()
-                    .find(|b| b.0 == *n)
-                    .map_or(v, |b| v.clamp(b.1, b.2 * upper))
+            .map(|(n, &v)| match self.bounds.iter().find(|b| b.0 == *n) {
+                Some(b) => v.clamp(b.1, b.2 * upper),
+                None => range_of(n).map_or(v, |r| v.clamp(r.0, r.1)),
             })
             .collect()
     }
