@@ -43,7 +43,7 @@ pub(super) fn best_of<'f>(
 ) -> Option<&'f FittedCandidate> {
     fitted
         .iter()
-        .filter(|f| f.evidence.verdict(rule).passes() && f.candidate.named(observation))
+        .filter(|f| f.passes(rule) && f.candidate.named(observation))
         .filter(|f| f.candidate.opens() || current.contains(&f.candidate.effect))
         .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
 }
@@ -65,7 +65,7 @@ pub(super) fn untried_forms(
     let e = best.candidate.effect;
     let mut contenders: Vec<&str> = fitted
         .iter()
-        .filter(|f| f.candidate.effect != e && f.evidence.verdict(rule).passes())
+        .filter(|f| f.candidate.effect != e && f.passes(rule))
         .map(|f| f.candidate.effect)
         .collect();
     if observation == Observation::PositionOnly && POSITION_LAGS.contains(&e) {
@@ -115,7 +115,7 @@ pub(super) fn rivals_of(
     let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
     let mut rivals: Vec<&'static str> = fitted
         .iter()
-        .filter(|f| f.evidence.verdict(rule).passes())
+        .filter(|f| f.passes(rule))
         .filter(|f| f.candidate.effect != best.candidate.effect)
         .filter(|f| {
             !Evidence::between(&blocks(&best.scored), &blocks(&f.scored)).significantly_higher(rule)

@@ -157,6 +157,9 @@ fn verdicts(
         .map(|(i, f)| {
             let text = f.evidence.describe();
             match (Some(i) == accepted, f.evidence.verdict(rule).reasons()) {
+                (_, None) if f.at_floor => {
+                    format!("rejected: fitted at the floor of its range ({text})")
+                }
                 (true, None) => format!("accepted: {text}"),
                 (false, None) if not_distinguishable.contains(&f.candidate.effect) => {
                     format!("not distinguishable from the best: {text}")

@@ -11,7 +11,7 @@ use super::problem::{Problem, Scored};
 use super::rank::residual_scores;
 use super::starts::Starts;
 use crate::identify::evidence::{Evidence, Rule};
-use crate::identify::wrist::candidates::{Candidate, LIBRARY};
+use crate::identify::wrist::candidates::{Candidate, Scale, LIBRARY};
 use crate::identify::wrist::Observation;
 
 /// A fitted candidate with its scores.
@@ -24,6 +24,38 @@ pub struct FittedCandidate {
     pub residual_score: f64,
     /// Against the model it was added to, on the validation blocks.
     pub evidence: Evidence,
+    /// Its strength fitted to the end of its range where the effect vanishes
+    /// ([`at_floor`]).
+    pub at_floor: bool,
+}
+
+impl FittedCandidate {
+    /// Whether it passes `rule` and was not fitted to its floor: a candidate the data ask
+    /// for less of than its range allows cannot be what lowered the error. Whatever it
+    /// gained came from the parameters refitted with it (a spool lag at its 0.1 ms floor
+    /// beside a sensor lag gained 11.6 % on a survey record with a second-order sensor).
+    pub fn passes(&self, rule: &Rule) -> bool {
+        !self.at_floor && self.evidence.verdict(rule).passes()
+    }
+}
+
+/// Whether every strength of `c` in `scored` sits at the lower end of a logarithmic range,
+/// the end where an effect of one parameter vanishes (a lag of 0.1 ms). A linear range (a
+/// load of either sign) vanishes inside it; a form with free companions does not vanish
+/// with its strength (a line of the smallest volume still lags by its own time constant:
+/// on a survey record of a segmented line, from the position alone, it lowered the error
+/// by 54 % with the volume at its floor).
+fn at_floor(c: &Candidate, scored: &Scored) -> bool {
+    let strengths: Vec<f64> = scored
+        .values
+        .iter()
+        .filter(|(n, _)| n.split_once('.').is_some_and(|(_, b)| b == c.parameter))
+        .map(|(_, &v)| v)
+        .collect();
+    c.scale == Scale::Logarithmic
+        && c.free.is_empty()
+        && !strengths.is_empty()
+        && strengths.iter().all(|&v| v <= c.range.0 * (1.0 + 1e-6))
 }
 
 /// One effect of the forward selection: the candidate added and the model after it.
@@ -190,6 +222,7 @@ fn fit_candidates(
             let evidence = Evidence::between(&reference, &blocks(&scored));
             Some(FittedCandidate {
                 candidate: *c,
+                at_floor: at_floor(c, &scored),
                 scored,
                 fit_note,
                 residual_score: scores[i],
