@@ -42,14 +42,18 @@ impl Default for Rule {
     /// 10 %: far above what a wrong candidate's extra parameters gain on data they did not
     /// see, small enough not to miss an effect of half the size of the 20-30 % cases the
     /// survey draws. 1 %: a named effect is a claim about the rig a user acts on. Two
-    /// thirds of the blocks: the gain is the rig's, not one stretch's. Four blocks: fewer
-    /// give a t statistic whose own spread is too wide to mean anything.
+    /// thirds of the blocks: the gain is the rig's, not one stretch's. Six blocks: with
+    /// fewer the t test has four degrees of freedom or less, its 1 % point rests on the
+    /// log ratios being normal, and those of a model that is not the rig's are not (on a
+    /// null survey record of 2.2 s from one position, four blocks gave t = -9.1 for a
+    /// preloaded spring that was not there; no record of the seed-3 survey with fewer than
+    /// six blocks had an effect named right).
     fn default() -> Self {
         Self {
             min_gain: 0.10,
             alpha: 0.01,
             min_share_improved: 2.0 / 3.0,
-            min_blocks: 4,
+            min_blocks: 6,
         }
     }
 }
