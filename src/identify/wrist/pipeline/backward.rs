@@ -12,6 +12,12 @@ use crate::identify::wrist::candidates::Candidate;
 /// Drops from `steps` each effect the model without it explains as well: the final
 /// model's parameters less the effect's (back at their "off" defaults), refitted, must
 /// fail the rule against the final model for the effect to be dropped, else it is kept.
+/// A form that a later step refines (delays on top of a first-order spool) is not dropped
+/// while the refinement stays: the refinement was fitted on top of it, and alone it is a
+/// form that may not open an effect. The chain is then rebuilt without the dropped
+/// effects, and a kept step that no longer passes the rule against the model before it is
+/// dropped too, until every step passes (a supply sag added at 13 % beside a spool that
+/// the backward check dropped stayed at 3.3 % against the baseline on a survey record).
 pub(super) fn backward_check(
     problem: &Problem,
     baseline: &Current,
@@ -27,7 +33,11 @@ pub(super) fn backward_check(
     let last = steps.last().expect("steps").scored.clone();
     // "Off" is the baseline's value: a strength's off value, a delay's declared one.
     let off = baseline.scored.params;
-    let redundant: Vec<usize> = (0..steps.len())
+    let refined_later = |k: usize| {
+        (k + 1..steps.len()).any(|j| steps[j].candidate.effect == steps[k].candidate.effect)
+    };
+    let mut redundant: Vec<usize> = (0..steps.len())
+        .filter(|&k| !refined_later(k))
         .filter(|&k| {
             let c = &steps[k].candidate;
             let all: Vec<String> = last.values.keys().cloned().collect();
@@ -57,13 +67,53 @@ pub(super) fn backward_check(
     if redundant.is_empty() {
         return;
     }
-    // The kept effects' last model carries the dropped one: rebuild the chain from the
-    // baseline with the dropped effects switched off in each step's model.
+    loop {
+        let kept = rebuilt(problem, baseline, steps, &redundant);
+        // A form that only refines stands only on a kept form of its effect before it.
+        let alone = |i: usize| {
+            let c = kept[i].1.candidate;
+            !c.opens()
+                && !kept[..i]
+                    .iter()
+                    .any(|(_, s)| s.candidate.effect == c.effect)
+        };
+        let failing =
+            (0..kept.len()).find(|&i| alone(i) || !kept[i].1.evidence.verdict(rule).passes());
+        match failing {
+            Some(i) => {
+                let (k, step) = &kept[i];
+                notes.push(format!(
+                    "backward check: {} ({}) dropped, it no longer passes the rule against the model before it ({})",
+                    step.candidate.effect,
+                    step.candidate.form,
+                    step.evidence.describe()
+                ));
+                redundant.push(*k);
+            }
+            None => {
+                *steps = kept.into_iter().map(|(_, step)| step).collect();
+                return;
+            }
+        }
+    }
+}
+
+/// The chain of `steps` rebuilt from the baseline without the steps `dropped` (their
+/// effects switched off in each kept step's model), each kept step with its index and its
+/// evidence against the kept step before it.
+fn rebuilt(
+    problem: &Problem,
+    baseline: &Current,
+    steps: &[Step],
+    dropped_steps: &[usize],
+) -> Vec<(usize, Step)> {
+    let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
+    let off = baseline.scored.params;
     let mut previous = baseline.scored.clone();
-    let dropped: Vec<Candidate> = redundant.iter().map(|&k| steps[k].candidate).collect();
+    let dropped: Vec<Candidate> = dropped_steps.iter().map(|&k| steps[k].candidate).collect();
     let mut kept_steps = Vec::new();
     for (k, step) in steps.iter().enumerate() {
-        if redundant.contains(&k) {
+        if dropped_steps.contains(&k) {
             continue;
         }
         let all: Vec<String> = step.scored.values.keys().cloned().collect();
@@ -82,11 +132,14 @@ pub(super) fn backward_check(
         };
         let evidence = Evidence::between(&blocks(&previous), &blocks(&scored));
         previous = scored.clone();
-        kept_steps.push(Step {
-            candidate: step.candidate,
-            scored,
-            evidence,
-        });
+        kept_steps.push((
+            k,
+            Step {
+                candidate: step.candidate,
+                scored,
+                evidence,
+            },
+        ));
     }
-    *steps = kept_steps;
+    kept_steps
 }
