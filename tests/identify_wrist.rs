@@ -1,5 +1,5 @@
 //! Equation-error identification (`src/identify/wrist/`) on the synthetic rig data of
-//! `build-tools/src/rig_generator.rs`.
+//! `build-tools/src/rig_generator/`.
 
 mod common;
 

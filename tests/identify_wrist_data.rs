@@ -1,4 +1,4 @@
-//! `wrist identify --data` on synthetic rig records (build-tools/src/rig_generator.rs: a wrist
+//! `wrist identify --data` on synthetic rig records (build-tools/src/rig_generator/: a wrist
 //! of higher fidelity than the model, with one undeclared effect, baseline friction and
 //! viscous coefficients off the paper's, 2 um / 500 Pa noise, 3 ms sampling), through the
 //! built binary, starting from the paper's (nominal) parameters.

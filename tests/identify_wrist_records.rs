@@ -1,6 +1,6 @@
 //! `wrist identify` on several records of one rig fitted together (src/identify/wrist/
 //! records.rs), through the built binary: runs of the synthetic rig (tests/common/
-//! rig_generator.rs) at several supply pressures, each declared in its own rig TOML.
+//! rig_generator/) at several supply pressures, each declared in its own rig TOML.
 //!
 //! Facts asserted (issue 4): a seal friction that grows with the chamber pressures (the
 //! generator's per-chamber gauge^0.8 law, not the candidate's linear one) cannot be told

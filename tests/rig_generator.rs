@@ -1,4 +1,4 @@
-//! The synthetic rig-data generator of `build-tools/src/rig_generator.rs`: its files are valid
+//! The synthetic rig-data generator of `build-tools/src/rig_generator/`: its files are valid
 //! measured data, its baseline is the paper's model, its noise is what it claims, and each
 //! true effect leaves a mark in the data larger than the noise.
 

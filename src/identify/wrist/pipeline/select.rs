@@ -46,16 +46,16 @@ impl FittedCandidate {
 /// on a survey record of a segmented line, from the position alone, it lowered the error
 /// by 54 % with the volume at its floor).
 fn at_floor(c: &Candidate, scored: &Scored) -> bool {
-    let strengths: Vec<f64> = scored
+    if c.scale != Scale::Logarithmic || !c.free.is_empty() {
+        return false;
+    }
+    let mut strengths = scored
         .values
         .iter()
         .filter(|(n, _)| n.split_once('.').is_some_and(|(_, b)| b == c.parameter))
         .map(|(_, &v)| v)
-        .collect();
-    c.scale == Scale::Logarithmic
-        && c.free.is_empty()
-        && !strengths.is_empty()
-        && strengths.iter().all(|&v| v <= c.range.0 * (1.0 + 1e-6))
+        .peekable();
+    strengths.peek().is_some() && strengths.all(|v| v <= c.range.0 * (1.0 + 1e-6))
 }
 
 /// One effect of the forward selection: the candidate added and the model after it.
