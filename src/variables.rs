@@ -354,6 +354,10 @@ static ROWS: &[Row] = &[
     // Effect external_leakage.
     axis_parameter!([75, 85], external_leakage, "kg/(s.Pa)", [0.0, 1e-8], "effect external_leakage: laminar conductance of each chamber to the atmosphere (0: sealed)"),
     axis_parameter!([96, 98], external_leakage_1, "kg/(s.Pa)", [0.0, 1e-8], "effect external_leakage, one-chamber form: laminar conductance of chamber 1 alone to the atmosphere (0: sealed)"),
+    axis_parameter!([109, 110], internal_leak_area, "m2", [0.0, 1e-7], "effect internal_leakage, orifice form: effective area of a leak across the piston, flowing as eq. 8 (0: sealed)"),
+    axis_parameter!([111, 112], external_leak_area, "m2", [0.0, 1e-7], "effect external_leakage, orifice form: effective area of the leak of each chamber to the atmosphere, flowing as eq. 8 (0: sealed)"),
+    axis_parameter!([113, 114], external_leak_area_1, "m2", [0.0, 1e-7], "effect external_leakage, one-chamber orifice form: effective area of a leak of chamber 1 alone to the atmosphere, flowing as eq. 8 (0: sealed)"),
+    axis_parameter!([115, 116], external_leak_area_2, "m2", [0.0, 1e-7], "effect external_leakage, one-chamber orifice form: effective area of a leak of chamber 2 alone to the atmosphere, flowing as eq. 8 (0: sealed)"),
     axis_parameter!([97, 99], external_leakage_2, "kg/(s.Pa)", [0.0, 1e-8], "effect external_leakage, one-chamber form: laminar conductance of chamber 2 alone to the atmosphere (0: sealed)"),
     // Effect heat_transfer.
     axis_parameter!([76, 86], polytropic_exponent, "1", [0.0, 2.0], "effect heat_transfer: polytropic exponent n in eq. 7, 1 (isothermal) to k (0: adiabatic k, the paper)"),
@@ -365,7 +369,9 @@ static ROWS: &[Row] = &[
     axis_parameter!([78, 88], tube_time_constant, "s", [0.0, 1.0], "effect tube_dynamics: time constant of each line against its resistance (used when tube_volume > 0)"),
     // Effect valve_dynamics.
     axis_parameter!([79, 89], valve_time_constant, "s", [0.0, 1.0], "effect valve_dynamics: first-order spool travel time constant after the delay (0: instantaneous)"),
+    axis_parameter!([117, 118], valve_closing_time_constant, "s", [0.0, 1.0], "effect valve_dynamics, opening/closing form: time constant of the spool's travel back to closed (0: valve_time_constant's)"),
     // Effect sensor_lag.
+    axis_parameter!([119, 120], sensor_filter_time_constant, "s", [0.0, 1.0], "effect sensor_lag, second-order form: time constant of a filter stage before the sensor's own lag (0: first order)"),
     axis_parameter!([80, 90], sensor_time_constant, "s", [0.0, 1.0], "effect sensor_lag: first-order time constant of the gap sensor (0: ideal sensor)"),
     // Effect constant_load.
     axis_parameter!([81, 91], constant_load, "N", [-1e3, 1e3], "effect constant_load: undeclared steady force added to the load, positive pushes towards +"),

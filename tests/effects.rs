@@ -255,11 +255,65 @@ fn external_leakage_empties_a_sealed_chamber_to_the_atmosphere() {
         for (p0, now) in [(5.0e5, o.axes[0].p1), (3.0e5, o.axes[0].p2)] {
             let expected = patm + (p0 - patm) * (-rate * t.times[k]).exp();
             assert!((now - expected).abs() < 1e-3 * (p0 - patm));
-            assert!(now >= patm, "never below the atmosphere");
+            // The flow goes as sqrt(P - Patm) at the atmosphere, a slope the steps cannot
+            // follow exactly: within the solver's relative tolerance (1e-4) of it.
+            assert!(
+                now >= patm * (1.0 - 1e-4),
+                "never below the atmosphere: {now}"
+            );
         }
     }
     let last = t.outputs.last().unwrap().axes[0];
     assert!(last.p1 - patm < 0.01 * (5.0e5 - patm));
+}
+
+/// The orifice form: a chamber leaking through an orifice of area A to the atmosphere is
+/// choked while P > Patm / 0.528 (eq. 8), its flow then `C A P / sqrt(Ts)`, so eq. 7 at
+/// fixed volume makes P itself decay exponentially, at the rate `k R Ts C A / (sqrt(Ts) V)`
+/// (where the laminar leak makes P - Patm decay), and below that it slows down to the
+/// atmosphere, never crossing it.
+#[test]
+fn an_orifice_leak_empties_a_sealed_chamber_exponentially_while_choked() {
+    let mut p = sealed_and_held();
+    (p.x.p1_initial, p.x.p2_initial) = (5.0e5, 3.0e5);
+    let area = 2e-8;
+    p.x.external_leak_area = area;
+    let t = pressures(p, &constant(rest()), 2.0, 1e-2);
+    let g = p.gas;
+    let law = vibratory_wrist::model::orifice::OrificeLaw::new(&g);
+    let rate = g.heat_capacity_ratio * g.gas_constant * g.supply_temperature * law.choked * area
+        / (g.supply_temperature.sqrt() * p.x.dead_volume);
+    let patm = p.atmospheric_pressure;
+    let mut checked = 0;
+    for (k, o) in t.outputs.iter().enumerate() {
+        for (p0, now) in [(5.0e5, o.axes[0].p1), (3.0e5, o.axes[0].p2)] {
+            let expected = p0 * (-rate * t.times[k]).exp();
+            if expected > 1.05 * patm / law.critical_ratio {
+                assert!(
+                    (now - expected).abs() < 1e-3 * p0,
+                    "t = {}: {now} against {expected}",
+                    t.times[k]
+                );
+                checked += 1;
+            }
+            // The flow goes as sqrt(P - Patm) at the atmosphere, a slope the steps cannot
+            // follow exactly: within the solver's relative tolerance (1e-4) of it.
+            assert!(
+                now >= patm * (1.0 - 1e-4),
+                "never below the atmosphere: {now}"
+            );
+        }
+    }
+    assert!(
+        checked > 20,
+        "the choked stretch is long enough to check ({checked})"
+    );
+    let last = t.outputs.last().unwrap().axes[0];
+    assert!(
+        last.p1 - patm < 0.05 * (5.0e5 - patm),
+        "emptied: {}",
+        last.p1
+    );
 }
 
 #[test]
@@ -458,6 +512,122 @@ fn sensor_lag_delays_what_the_controller_sees() {
     let lag = lag as f64 * interval;
     eprintln!("sensor: lag {lag} s for tau {tau} s, filter error {worst} m");
     assert!(lag > 0.3 * tau && lag < 1.5 * tau, "lag {lag} s");
+}
+
+#[test]
+fn a_second_order_sensor_is_a_first_order_lag_of_a_filtered_position() {
+    let mut p = WristParams::default();
+    let (tau, filter) = (3e-3, 2e-3);
+    (p.x.sensor_time_constant, p.x.sensor_filter_time_constant) = (tau, filter);
+    let interval = 1e-4;
+    let t = pressures(p, &constant(rest()), 0.6, interval);
+    let x = t.signal(0, |o| o.position);
+    let s = t.signal(0, |o| o.sensor_position);
+    // Two first-order stages in series (trapezoidal filters of the recorded position, an
+    // independent check of the two real poles).
+    let stage = |input: &[f64], tau: f64, start: f64| {
+        let a = interval / tau;
+        let mut out = vec![start];
+        for k in 1..input.len() {
+            let last = out[k - 1];
+            out.push(
+                (last * (1.0 - 0.5 * a) + 0.5 * a * (input[k] + input[k - 1])) / (1.0 + 0.5 * a),
+            );
+        }
+        out
+    };
+    let twice = stage(&stage(&x, filter, s[0]), tau, s[0]);
+    let amplitude = x.iter().cloned().fold(0.0, |m: f64, v| m.max(v.abs()));
+    let worst = twice
+        .iter()
+        .zip(&s)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let once = stage(&x, tau, s[0]);
+    let first_order = once
+        .iter()
+        .zip(&s)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    eprintln!("second-order sensor: error {worst} m, a first-order lag's {first_order} m");
+    assert!(
+        worst < 0.01 * amplitude,
+        "filter error {worst} of {amplitude}"
+    );
+    assert!(
+        first_order > 5.0 * worst,
+        "first-order {first_order}, second {worst}"
+    );
+    // The lag of two poles is the sum of their time constants at low frequency.
+    let lag = best_lag(&x[2000..], &s[2000..], 150) as f64 * interval;
+    assert!(
+        lag > 0.3 * (tau + filter) && lag < 1.5 * (tau + filter),
+        "lag {lag} s"
+    );
+}
+
+/// Chamber 1 vented from the supply, piston held: the time P1 needs to fall to
+/// `Patm + (1 - fraction) (Ps - Patm)`. The run starts three quarters of a carrier period in
+/// (E = -Em, so valve 1 starts open), then a huge negative control error commands it off
+/// for good.
+fn vent_time(p: WristParams, fraction: f64) -> f64 {
+    let mut p = p;
+    p.x.kp = 100.0;
+    p.x.coulomb_friction = 1e3;
+    (p.x.p1_initial, p.x.p2_initial) = (p.supply_pressure, p.supply_pressure);
+    let step = |r| Inputs {
+        axes: [
+            AxisInput {
+                reference: r,
+                load: 0.0,
+            },
+            AxisInput::default(),
+        ],
+    };
+    let t0 = 0.75 / p.x.carrier_frequency;
+    let inputs = InputTable::new(vec![t0, t0 + 1e-9], vec![step(0.0), step(-0.004)]);
+    let mut sim = Simulation::new(p, SolverSettings::default(), t0, &inputs.at(t0));
+    assert!(sim.state.discrete[0].valve1.open, "valve 1 starts open");
+    let target =
+        p.atmospheric_pressure + (1.0 - fraction) * (p.supply_pressure - p.atmospheric_pressure);
+    let interval = 2e-5;
+    let mut before = (t0, sim.state.axis(0)[P1]);
+    for k in 1..=5000 {
+        let t = t0 + k as f64 * interval;
+        sim.advance_to(t, &inputs)
+            .expect("stays in the model's domain");
+        let now = sim.state.axis(0)[P1];
+        if now <= target {
+            return before.0 + interval * (target - before.1) / (now - before.1);
+        }
+        before = (t, now);
+    }
+    panic!("P1 never fell to {target} Pa");
+}
+
+#[test]
+fn a_spool_opens_with_its_time_constant_and_closes_with_its_closing_one() {
+    let base = WristParams::default();
+    let (opening, closing) = (2e-3, 6e-3);
+    let mut spool = base;
+    (
+        spool.x.valve_time_constant,
+        spool.x.valve_closing_time_constant,
+    ) = (opening, closing);
+    // As in `spool_travel_delays_the_charge_by_its_time_constant`: the charge lags by about
+    // the opening's time constant, the venting (the exhaust path opening as the spool
+    // closes) by about the closing's.
+    let charge = charge_time(spool, 0.25) - charge_time(base, 0.25);
+    let vent = vent_time(spool, 0.25) - vent_time(base, 0.25);
+    eprintln!("spool: charge {charge} s for {opening} s, vent {vent} s for {closing} s");
+    assert!(
+        charge > 0.9 * opening && charge < 1.5 * opening,
+        "charge delay {charge} s for an opening of {opening} s"
+    );
+    assert!(
+        vent > 0.9 * closing && vent < 1.5 * closing,
+        "vent delay {vent} s for a closing of {closing} s"
+    );
 }
 
 /// The shift (in samples, 0..max) of `b` behind `a` that correlates them best.
@@ -766,6 +936,8 @@ fn illegal_effect_settings_are_errors_naming_the_parameter() {
         ("y.polytropic_exponent", "1.5"),
         ("x.sensor_time_constant", "1e-5"),
         ("y.valve_time_constant", "1e-6"),
+        ("x.sensor_filter_time_constant", "1e-3"),
+        ("y.valve_closing_time_constant", "1e-3"),
         (
             "x.wall_heat_conductance",
             "0.1\n\"x.polytropic_exponent\" = 1.2",

@@ -4,7 +4,7 @@
 mod common;
 
 use build_tools::rig_generator::{
-    generate_csv, simulate_truth, standard_cases, true_baseline, truth, Case, TrueEffect,
+    generate_csv, leak_flow, simulate_truth, standard_cases, true_baseline, truth, Case, TrueEffect,
 };
 use rayon::prelude::*;
 use vibratory_wrist::identify::wrist::candidates::{Candidate, Scale, LIBRARY};
@@ -55,7 +55,7 @@ fn case(effect: Option<TrueEffect>) -> Case {
 
 /// The least-squares projection of a true leak flow `flow(P_a, P_b)` onto the laminar
 /// candidate's regressor `P_a - P_b` over the noise-free record: the laminar conductance
-/// that best stands for the true orifice.
+/// that best stands for the true leak path (ISO 6358).
 fn equivalent_conductance(pairs: &[(f64, f64)], flow: impl Fn(f64, f64) -> f64) -> f64 {
     let num: f64 = pairs.iter().map(|&(a, b)| flow(a, b) * (a - b)).sum();
     let den: f64 = pairs.iter().map(|&(a, b)| (a - b) * (a - b)).sum();
@@ -63,20 +63,27 @@ fn equivalent_conductance(pairs: &[(f64, f64)], flow: impl Fn(f64, f64) -> f64) 
 }
 
 #[test]
-fn internal_leak_through_an_orifice_is_found_with_its_equivalent_conductance() {
+fn internal_leak_through_a_short_passage_is_found_with_its_equivalent_conductance() {
     let case = case(Some(TrueEffect::OrificeInternalLeak));
     let (flows, _) = analyse(&record(&case), 0);
     eprintln!("{}", show(&flows));
     let term = flows.term("internal_leakage").unwrap();
     let truth = simulate_truth(&case, true_baseline(), true);
-    let orifice = OrificeLaw::new(&WristParams::default().gas);
+    let gas = WristParams::default().gas;
+    let orifice = OrificeLaw::new(&gas);
     let pairs: Vec<(f64, f64)> = truth.p1[0]
         .iter()
         .copied()
         .zip(truth.p2[0].iter().copied())
         .collect();
     let expected = equivalent_conductance(&pairs, |a, b| {
-        orifice.mass_flow(truth::INTERNAL_LEAK_AREA, a, b)
+        leak_flow(
+            &orifice,
+            gas.supply_temperature,
+            truth::INTERNAL_LEAK_AREA,
+            a,
+            b,
+        )
     });
     eprintln!("internal: {} vs equivalent {expected}", term.coefficient);
     assert!(term.t() > 10.0, "significant");
@@ -86,7 +93,7 @@ fn internal_leak_through_an_orifice_is_found_with_its_equivalent_conductance() {
 }
 
 #[test]
-fn external_leak_through_an_orifice_is_found_with_its_equivalent_conductance() {
+fn external_leak_through_a_short_passage_is_found_with_its_equivalent_conductance() {
     let case = case(Some(TrueEffect::OrificeExternalLeak));
     let (flows, _) = analyse(&record(&case), 0);
     eprintln!("{}", show(&flows));
@@ -101,7 +108,13 @@ fn external_leak_through_an_orifice_is_found_with_its_equivalent_conductance() {
         .map(|&p| (p, patm))
         .collect();
     let expected = equivalent_conductance(&pairs, |a, b| {
-        orifice.mass_flow(truth::EXTERNAL_LEAK_AREA, a, b)
+        leak_flow(
+            &orifice,
+            params.gas.supply_temperature,
+            truth::EXTERNAL_LEAK_AREA,
+            a,
+            b,
+        )
     });
     eprintln!("external: {} vs equivalent {expected}", term.coefficient);
     assert!(term.t() > 10.0, "significant");

@@ -13,7 +13,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use build_tools::rig_generator::{write_case, Case, TrueEffect};
+use build_tools::rig_generator::{self, write_case, Case, TrueEffect};
 use common::wrist;
 use serde_json::Value;
 
@@ -322,10 +322,22 @@ fn orifice_leak_is_named_as_internal_leakage_from_one_position_only_with_the_lea
         false,
         101,
     )));
-    let leak = report["after"]["parameters"]["x.internal_leakage"]
-        .as_f64()
-        .unwrap();
-    assert!((2.5e-11..1.5e-10).contains(&leak), "{leak}");
+    // Either form stands for the generator's leak path (ISO 6358): the laminar one by its
+    // equivalent conductance, the orifice one (eq. 8, the same choked flow per area) by an
+    // area near the path's.
+    let after = &report["after"]["parameters"];
+    match report["effects"][0]["form"].as_str() {
+        Some("laminar") => {
+            let leak = after["x.internal_leakage"].as_f64().unwrap();
+            assert!((2.5e-11..1.5e-10).contains(&leak), "{leak}");
+        }
+        Some("orifice") => {
+            let area = after["x.internal_leak_area"].as_f64().unwrap();
+            let truth = rig_generator::truth::INTERNAL_LEAK_AREA;
+            assert!((0.5 * truth..2.0 * truth).contains(&area), "{area}");
+        }
+        other => panic!("internal_leakage in another form: {other:?}"),
+    }
 }
 
 /// An external leak (turbulent, through an orifice to the atmosphere; the candidate is
@@ -442,8 +454,9 @@ fn an_orifice_set_tighter_than_declared_is_a_setting_outside_its_uncertainty_not
     }
 }
 
-/// An orifice leak out of chamber 1 alone (a worn fitting), one axis, position only: the
-/// leak is named external_leakage, not the load its one-sidedness resembles. On the
+/// A leak out of chamber 1 alone (a worn fitting, ISO 6358), one axis, position only: the
+/// leak is named external_leakage in a form of chamber 1 alone (laminar or eq. 8), not the
+/// load its one-sidedness resembles. On the
 /// standard 4 s the two stay "not distinguishable" (both lower the validation error by
 /// more than 90 %, over 7 blocks their difference is not significant); the record here is
 /// the same experiment run three times as long, which the rule must then decide.
@@ -453,9 +466,10 @@ fn a_leak_out_of_one_chamber_is_named_external_leakage_from_one_position_only() 
     case.duration = 3.0 * case.duration + 0.002;
     case.name = "one-chamber-leak-x-position-12s".into();
     let report = assert_found(&case);
-    assert_eq!(
-        report["effects"][0]["form"], "chamber_1",
-        "{}",
+    let form = &report["effects"][0]["form"];
+    assert!(
+        form == "chamber_1" || form == "orifice_chamber_1",
+        "a leak of chamber 1 alone: {}",
         report["effects"]
     );
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{a6ff44a2-5246-50b1-8162-cb02dbe7217b}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{af9fc107-fc00-5241-89fd-090fc1fb6cd3}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -395,6 +395,42 @@
     </ScalarVariable>
     <ScalarVariable name="supply_regulator_conductance" valueReference="108" description="effect supply_dynamics, pressure-regulator form: delivery per Pa of the supply volume's droop below Ps (0: none; with supply_orifice_area 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/(s.Pa)" min="0" max="1e-7" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.internal_leak_area" valueReference="109" description="effect internal_leakage, orifice form: effective area of a leak across the piston, flowing as eq. 8 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-7" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.internal_leak_area" valueReference="110" description="effect internal_leakage, orifice form: effective area of a leak across the piston, flowing as eq. 8 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-7" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.external_leak_area" valueReference="111" description="effect external_leakage, orifice form: effective area of the leak of each chamber to the atmosphere, flowing as eq. 8 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-7" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.external_leak_area" valueReference="112" description="effect external_leakage, orifice form: effective area of the leak of each chamber to the atmosphere, flowing as eq. 8 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-7" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.external_leak_area_1" valueReference="113" description="effect external_leakage, one-chamber orifice form: effective area of a leak of chamber 1 alone to the atmosphere, flowing as eq. 8 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-7" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.external_leak_area_1" valueReference="114" description="effect external_leakage, one-chamber orifice form: effective area of a leak of chamber 1 alone to the atmosphere, flowing as eq. 8 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-7" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.external_leak_area_2" valueReference="115" description="effect external_leakage, one-chamber orifice form: effective area of a leak of chamber 2 alone to the atmosphere, flowing as eq. 8 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-7" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.external_leak_area_2" valueReference="116" description="effect external_leakage, one-chamber orifice form: effective area of a leak of chamber 2 alone to the atmosphere, flowing as eq. 8 (0: sealed)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" min="0" max="1e-7" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.valve_closing_time_constant" valueReference="117" description="effect valve_dynamics, opening/closing form: time constant of the spool's travel back to closed (0: valve_time_constant's)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.valve_closing_time_constant" valueReference="118" description="effect valve_dynamics, opening/closing form: time constant of the spool's travel back to closed (0: valve_time_constant's)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.sensor_filter_time_constant" valueReference="119" description="effect sensor_lag, second-order form: time constant of a filter stage before the sensor's own lag (0: first order)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.sensor_filter_time_constant" valueReference="120" description="effect sensor_lag, second-order form: time constant of a filter stage before the sensor's own lag (0: first order)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" min="0" max="1" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -16,14 +16,25 @@ pub struct AxisEffects {
     /// C_e of chamber 1 and of chamber 2, kg/(s Pa): the leak of both chambers plus each
     /// one's own (`leakage.rs`).
     pub external_leakage: [f64; 2],
-    /// Whether either leak is there.
+    /// Effective areas of the orifice-form leaks, m^2: across the piston, and of chamber 1
+    /// and of chamber 2 to the atmosphere (the leak of both plus each one's own,
+    /// `leakage.rs`).
+    pub internal_leak_area: f64,
+    pub external_leak_area: [f64; 2],
+    /// Whether any leak is there.
     pub leaks: bool,
     /// The valve-chamber lines (`tube.rs`), when modelled.
     pub line: Option<Line>,
-    /// tau_v, s; 0: instantaneous spool (`spool.rs`).
+    /// tau_v, s; 0: instantaneous spool (`spool.rs`). The opening's under the
+    /// opening/closing form.
     pub valve_time_constant: f64,
+    /// The closing's tau_v, s: `valve_time_constant` unless the opening/closing form
+    /// gives it its own.
+    pub valve_closing_time_constant: f64,
     /// tau_s, s; 0: ideal sensor (`sensor.rs`).
     pub sensor_time_constant: f64,
+    /// tau_f of the sensor's filter stage, s; 0: first order (`sensor.rs`).
+    pub sensor_filter_time_constant: f64,
     /// F_c, N (`load.rs`).
     pub constant_load: f64,
     /// k_l, N/m (`load.rs`, spring form).
@@ -53,14 +64,29 @@ impl AxisEffects {
                 p.external_leakage + p.external_leakage_1,
                 p.external_leakage + p.external_leakage_2,
             ],
+            internal_leak_area: p.internal_leak_area,
+            external_leak_area: [
+                p.external_leak_area + p.external_leak_area_1,
+                p.external_leak_area + p.external_leak_area_2,
+            ],
             leaks: p.internal_leakage != 0.0
                 || p.external_leakage != 0.0
                 || p.external_leakage_1 != 0.0
-                || p.external_leakage_2 != 0.0,
+                || p.external_leakage_2 != 0.0
+                || p.internal_leak_area != 0.0
+                || p.external_leak_area != 0.0
+                || p.external_leak_area_1 != 0.0
+                || p.external_leak_area_2 != 0.0,
             line: (p.tube_volume > 0.0)
                 .then(|| Line::new(p.tube_volume, p.tube_time_constant, n_r_ts)),
             valve_time_constant: p.valve_time_constant,
+            valve_closing_time_constant: if p.valve_closing_time_constant > 0.0 {
+                p.valve_closing_time_constant
+            } else {
+                p.valve_time_constant
+            },
             sensor_time_constant: p.sensor_time_constant,
+            sensor_filter_time_constant: p.sensor_filter_time_constant,
             constant_load: p.constant_load,
             load_stiffness: p.load_stiffness,
             friction_pressure_coefficient: p.friction_pressure_coefficient,

@@ -12,10 +12,29 @@
 //! m_external = C_e (P - Patm)         from a chamber to the atmosphere
 //! ```
 //!
-//! with the conductances C (kg/(s Pa)) as the parameters. This linear (laminar) leakage law is
-//! the usual one in servo-pneumatic models that include leakage (see e.g. P. Beater,
-//! *Pneumatic Drives*, Springer 2007). A coefficient of 0 is the paper's sealed
-//! chamber.
+//! with the conductances C (kg/(s Pa)) as the parameters. This linear (laminar) leakage law
+//! is the usual one in servo-pneumatic models that include leakage (see e.g. P. Beater,
+//! *Pneumatic Drives*, Springer 2007). A leak through a short passage instead (a scored
+//! seal, a loose fitting) flows as an orifice: eq. (8) with the leak's effective area
+//! ([`orifice_flow`], the orifice form of both effects). A coefficient or area of 0 is the
+//! paper's sealed chamber.
+
+use super::orifice::OrificeLaw;
+
+/// Orifice form. A leak through a short passage rather than a long thin gap (a scored
+/// seal, a cracked piston, a loose fitting) is not viscous: its flow is that of an orifice,
+/// eq. (8) with the leak's effective area, choked below the critical pressure ratio and
+/// growing with the upstream pressure rather than with the difference. Mass flow (kg/s)
+/// from `p_from` to `p_to` through such a leak of effective area `area` (m^2); zero, with no
+/// evaluation of eq. (8), for a leak that is not there.
+#[inline]
+pub fn orifice_flow(law: &OrificeLaw, area: f64, p_from: f64, p_to: f64) -> f64 {
+    if area > 0.0 {
+        law.mass_flow(area, p_from, p_to)
+    } else {
+        0.0
+    }
+}
 
 /// Mass flow (kg/s) through a laminar leak of conductance `conductance` (kg/(s Pa)) from the
 /// side at `p_from` to the side at `p_to`; negative when the flow goes the other way.

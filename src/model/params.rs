@@ -108,9 +108,18 @@ pub struct AxisParams {
     /// Effect `valve_dynamics`: time constant tau_v of the spool travel, s (`spool.rs`).
     /// Default 0: the paper's instantaneous switch after the delay.
     pub valve_time_constant: f64,
+    /// Effect `valve_dynamics`, opening/closing form: time constant of the spool's travel
+    /// back to closed, s (`spool.rs`), where `valve_time_constant` is then the opening's:
+    /// the solenoid pulls the spool open, the return spring against the chamber air
+    /// closes it, and the two take different times. Default 0: the opening's.
+    pub valve_closing_time_constant: f64,
     /// Effect `sensor_lag`: time constant tau_s of the gap sensor, s (`sensor.rs`).
     /// Default 0: the paper's ideal sensor.
     pub sensor_time_constant: f64,
+    /// Effect `sensor_lag`, second-order form: time constant tau_f of a filter stage before
+    /// the sensor's own lag (two real poles), s (`sensor.rs`). Used only with
+    /// `sensor_time_constant > 0`. Default 0: first order.
+    pub sensor_filter_time_constant: f64,
     /// Effect `constant_load`: undeclared constant force F_c added to the load F_l of
     /// eq. (9), N, positive pushes towards + (`load.rs`). Default 0.
     pub constant_load: f64,
@@ -146,6 +155,19 @@ pub struct AxisParams {
     pub external_leakage_1: f64,
     /// The same for chamber 2. Default 0.
     pub external_leakage_2: f64,
+    /// Effect `internal_leakage`, orifice form: effective area of a leak across the piston
+    /// through a short passage (a scored seal, a cracked piston), which flows as eq. (8)
+    /// does, m^2 (`leakage.rs`). Default 0.
+    pub internal_leak_area: f64,
+    /// Effect `external_leakage`, orifice form: effective area of the leak of each chamber
+    /// to the atmosphere through eq. (8), m^2 (`leakage.rs`). Default 0.
+    pub external_leak_area: f64,
+    /// Effect `external_leakage`, one-chamber orifice form: effective area of a leak of
+    /// chamber 1 alone to the atmosphere through eq. (8), m^2, added to
+    /// `external_leak_area` there (a worn fitting on one port). Default 0.
+    pub external_leak_area_1: f64,
+    /// The same for chamber 2. Default 0.
+    pub external_leak_area_2: f64,
     /// Effect `heat_transfer`, charging/discharging form: the exponent of the air let into
     /// a chamber (net inflow), between 1 and k (`heat_transfer.rs`). Default 0: the
     /// chamber's exponent (`polytropic_exponent`, or k).
@@ -216,7 +238,9 @@ impl AxisParams {
             tube_volume: 0.0,
             tube_time_constant: 1e-3,
             valve_time_constant: 0.0,
+            valve_closing_time_constant: 0.0,
             sensor_time_constant: 0.0,
+            sensor_filter_time_constant: 0.0,
             constant_load: 0.0,
             load_stiffness: 0.0,
             friction_pressure_coefficient: 0.0,
@@ -225,6 +249,10 @@ impl AxisParams {
             friction_pressure_exponent: 1.0,
             external_leakage_1: 0.0,
             external_leakage_2: 0.0,
+            internal_leak_area: 0.0,
+            external_leak_area: 0.0,
+            external_leak_area_1: 0.0,
+            external_leak_area_2: 0.0,
             charging_exponent: 0.0,
             discharging_exponent: 0.0,
         }
@@ -412,13 +440,31 @@ impl AxisParams {
         }
         for (name, tau) in [
             ("valve_time_constant", self.valve_time_constant),
+            (
+                "valve_closing_time_constant",
+                self.valve_closing_time_constant,
+            ),
             ("sensor_time_constant", self.sensor_time_constant),
+            (
+                "sensor_filter_time_constant",
+                self.sensor_filter_time_constant,
+            ),
         ] {
             if tau != 0.0 && tau < MIN_EFFECT_TIME_CONSTANT {
                 return Err(format!(
                     "{prefix}.{name} ({tau} s) must be 0 (off) or at least {MIN_EFFECT_TIME_CONSTANT} s"
                 ));
             }
+        }
+        if self.sensor_filter_time_constant != 0.0 && self.sensor_time_constant == 0.0 {
+            return Err(format!(
+                "{prefix}.sensor_filter_time_constant needs {prefix}.sensor_time_constant (the sensor's own lag): the sensor is ideal while that is 0"
+            ));
+        }
+        if self.valve_closing_time_constant != 0.0 && self.valve_time_constant == 0.0 {
+            return Err(format!(
+                "{prefix}.valve_closing_time_constant needs {prefix}.valve_time_constant (the opening's): the spool's travel is off while that is 0"
+            ));
         }
         if self.tube_volume > 0.0 {
             let chamber = self.dead_volume - 0.5 * self.stroke * self.piston_area;

@@ -11,6 +11,14 @@
 //!
 //! The PI controller (eq. 1) sees x_s, and a rig records x_s. `tau_s = 0` is the paper's
 //! ideal sensor (x_s = x, no state used).
+//!
+//! The second-order form puts a filter stage x_f before it (an inductive sensor's own lag
+//! and its conditioning's anti-alias filter, two real poles; an underdamped sensor has a
+//! complex pair, which this form does not):
+//!
+//! ```text
+//! dx_f/dt = (x - x_f) / tau_f        dx_s/dt = (x_f - x_s) / tau_s
+//! ```
 
 /// Rate of the sensor reading `reading` following the position `x` with time constant
 /// `time_constant` (> 0), m/s.

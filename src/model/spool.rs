@@ -14,9 +14,20 @@
 //!
 //! so the delays of Table 1 keep their meaning (dead time before the spool starts), and
 //! tau_v adds the travel. `tau_v = 0` is the paper's instantaneous switch.
+//!
+//! The opening/closing form gives the travel back to closed a time constant of its own:
+//! the solenoid's force opens the spool, its return spring closes it against the friction
+//! and the chamber air, and data sheets give different switching times for the two
+//! (tau_v while s = 1, tau_c while s = 0).
 
-/// Rate of the spool opening `opening` towards the delayed valve state `open`, 1/s.
+/// Rate of the spool opening `opening` towards the delayed valve state `open`, 1/s: with
+/// the opening's time constant `opening_time` while the valve is on, the closing's
+/// `closing_time` while it is off.
 #[inline]
-pub fn opening_rate(time_constant: f64, open: bool, opening: f64) -> f64 {
-    (f64::from(u8::from(open)) - opening) / time_constant
+pub fn opening_rate(opening_time: f64, closing_time: f64, open: bool, opening: f64) -> f64 {
+    if open {
+        (1.0 - opening) / opening_time
+    } else {
+        -opening / closing_time
+    }
 }

@@ -10,8 +10,8 @@
 //! | true physics here | library candidate |
 //! |---|---|
 //! | regulator valve opening with the pressure error, fed from an 8 bar line, into a supply volume | `supply_dynamics`: fixed regulator orifice from Ps |
-//! | turbulent leak through an orifice across the piston (eq. 8) | `internal_leakage`: laminar C_i (P1 - P2) |
-//! | turbulent leak through an orifice to the atmosphere (eq. 8) | `external_leakage`: laminar C_e (P - Patm) |
+//! | leak across the piston through a short passage, ISO 6358 (critical ratio 0.3) | `internal_leakage`: laminar C_i (P1 - P2), or an orifice by eq. 8 (critical ratio 0.528) |
+//! | leak to the atmosphere through a short passage, ISO 6358 (critical ratio 0.3) | `external_leakage`: laminar C_e (P - Patm), or an orifice by eq. 8 |
 //! | energy balance per flow (each inflow at its source's temperature, outflow at T), wall heat flow with a convection coefficient growing with the flow, h A (1 + |m| / m_ref) | `heat_transfer`: polytropic exponent, or constant h A with the net flow's temperature |
 //! | line of four volumes and four resistances (an RC ladder) | `tube_dynamics`: one lumped line |
 //! | linear spool ramp, closing delay growing with chamber pressure | `valve_dynamics`: first-order spool |
@@ -19,7 +19,7 @@
 //! | gravity on a 15 degree tilt plus a hose spring of 300 N/m stiffening with the displacement, k x (1 + (x / 1.5 mm)^2) | `constant_load`: a constant force, or a linear spring |
 //! | Coulomb ~ gauge^0.8 and stiction ~ gauge, per chamber | `pressure_dependent_friction`: Coulomb linear in the gauge sum |
 //! | exponents 1.3 for each flow in, 1.1 for each flow out, their mean for the volume work | `heat_transfer`: one polytropic n, or charging/discharging exponents on the net flow with a free volume-work exponent |
-//! | an orifice (eq. 8) from chamber 1 to the atmosphere | `external_leakage` `chamber_1`: laminar |
+//! | a leak by ISO 6358 from chamber 1 to the atmosphere | `external_leakage` `chamber_1`: laminar, or an orifice by eq. 8 |
 //!
 //! Every case also has the baseline parameters off the paper's defaults (Coulomb +12 %,
 //! stiction -10 %, viscous +25 %), position noise 2 um and pressure noise 500 Pa (seeded),
@@ -50,7 +50,7 @@ use vibratory_wrist::solver::rk4;
 
 mod true_wrist;
 
-pub use true_wrist::{simulate_truth, Truth};
+pub use true_wrist::{leak_flow, simulate_truth, Truth};
 
 /// The undeclared effect a case carries, as the true physics of this generator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,7 +67,7 @@ pub enum TrueEffect {
     /// Heat exchange as different polytropic exponents for filling and for exhausting
     /// (charging is near adiabatic, discharging nearer isothermal), applied per flow.
     DirectionalPolytropic,
-    /// An orifice (eq. 8) from chamber 1 alone to the atmosphere: a worn fitting.
+    /// A leak by ISO 6358 from chamber 1 alone to the atmosphere: a worn fitting.
     OneChamberOrificeLeak,
 }
 
@@ -123,9 +123,14 @@ pub mod truth {
     pub const REGULATOR_AREA: f64 = 6e-8;
     pub const REGULATOR_BAND: f64 = 0.5e5;
     pub const SUPPLY_VOLUME: f64 = 3e-5;
-    /// Leak orifices (effective areas), m^2.
+    /// Leak paths (effective areas: the sonic conductance of an eq. 8 orifice of that
+    /// area), m^2.
     pub const INTERNAL_LEAK_AREA: f64 = 4e-9;
     pub const EXTERNAL_LEAK_AREA: f64 = 3e-9;
+    /// Critical pressure ratio b of the leak paths' ISO 6358 law: data sheets of fittings
+    /// and short passages give 0.2-0.5; eq. 8's nozzle has 0.528, so the two laws differ
+    /// most in the subsonic range, where a chamber near the atmosphere leaks.
+    pub const LEAK_CRITICAL_RATIO: f64 = 0.3;
     /// Wall heat conductance h A of each chamber at rest, W/K, and the mass flow that
     /// doubles it (forced convection), kg/s.
     pub const WALL_CONDUCTANCE: f64 = 0.05;

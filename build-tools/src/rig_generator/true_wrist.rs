@@ -232,6 +232,17 @@ impl TrueWrist {
         }
     }
 
+    /// [`leak_flow`] with this wrist's gas.
+    fn leak_flow(&self, area: f64, p_a: f64, p_b: f64) -> f64 {
+        leak_flow(
+            &self.orifice,
+            self.params.gas.supply_temperature,
+            area,
+            p_a,
+            p_b,
+        )
+    }
+
     /// Pressure rate of a rigid volume `volume` receiving `m` at the supply temperature
     /// (eq. 7 with dV = 0).
     fn rigid_rate(&self, p: f64, volume: f64, m: f64) -> f64 {
@@ -307,7 +318,7 @@ impl TrueWrist {
             }
         }
         if self.is(TrueEffect::OrificeInternalLeak) {
-            let m = self.orifice.mass_flow(
+            let m = self.leak_flow(
                 self.strength * truth::INTERNAL_LEAK_AREA,
                 y[o + P1],
                 y[o + P2],
@@ -316,7 +327,7 @@ impl TrueWrist {
             flows[1][1] = m;
         }
         if self.is(TrueEffect::OneChamberOrificeLeak) {
-            flows[0][2] = -self.orifice.mass_flow(
+            flows[0][2] = -self.leak_flow(
                 self.strength * truth::ONE_CHAMBER_LEAK_AREA,
                 y[o + P1],
                 patm,
@@ -324,7 +335,7 @@ impl TrueWrist {
         }
         if self.is(TrueEffect::OrificeExternalLeak) {
             for side in 0..2 {
-                flows[side][2] = -self.orifice.mass_flow(
+                flows[side][2] = -self.leak_flow(
                     self.strength * truth::EXTERNAL_LEAK_AREA,
                     y[o + P1 + side],
                     patm,
@@ -509,6 +520,30 @@ pub struct Truth {
 
 /// Simulates the truth of `case` with parameters `params` (noise-free), sampled at the
 /// case's interval; with `drift`, the case's friction drift acts.
+/// Mass flow through a leak path of effective area `area` from `p_a` to `p_b` by ISO 6358
+/// (negative the other way): `C A pu / sqrt(Ts)`, choked below the critical ratio b
+/// ([`truth::LEAK_CRITICAL_RATIO`]), times `sqrt(1 - ((r - b) / (1 - b))^2)` above it, with
+/// eq. 8's choked coefficient C of `law` (the same flow as an orifice of that area when
+/// choked, not the same law).
+pub fn leak_flow(law: &OrificeLaw, ts: f64, area: f64, p_a: f64, p_b: f64) -> f64 {
+    let (pu, pd, sign) = if p_a >= p_b {
+        (p_a, p_b, 1.0)
+    } else {
+        (p_b, p_a, -1.0)
+    };
+    if pu <= 0.0 {
+        return 0.0;
+    }
+    let b = truth::LEAK_CRITICAL_RATIO;
+    let r = pd / pu;
+    let shape = if r <= b {
+        1.0
+    } else {
+        (1.0 - ((r - b) / (1.0 - b)).powi(2)).max(0.0).sqrt()
+    };
+    sign * law.choked * area * pu / ts.sqrt() * shape
+}
+
 pub fn simulate_truth(case: &Case, mut params: WristParams, drift: bool) -> Truth {
     let (times, inputs) = sampled_inputs(case);
     let table = InputTable::new(times.clone(), inputs.clone());

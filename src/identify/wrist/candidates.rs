@@ -53,7 +53,7 @@ pub struct Free {
 /// The library. Ranges are the physically plausible ones for the paper's rig; fixed
 /// companions are typical values (the line's and the supply's second parameter), which a
 /// later joint fit may free.
-pub const LIBRARY: [Candidate; 18] = [
+pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "supply_dynamics",
         form: "refill_orifice",
@@ -119,6 +119,30 @@ pub const LIBRARY: [Candidate; 18] = [
         free: &[],
     },
     Candidate {
+        effect: "internal_leakage",
+        form: "orifice",
+        // A short passage across the piston (a scored seal, a cracked piston): eq. (8) with
+        // the leak's effective area, choked at a large pressure difference. From a
+        // hundredth to some ten times the area of a 0.1 mm hole: 1e-10 to 3e-8 m^2.
+        parameter: "internal_leak_area",
+        per_axis: true,
+        range: (1e-10, 3e-8),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
+        effect: "external_leakage",
+        form: "orifice_both_chambers",
+        // A loose fitting or a worn rod seal on each side, flowing as eq. (8).
+        parameter: "external_leak_area",
+        per_axis: true,
+        range: (1e-10, 3e-8),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
         effect: "external_leakage",
         form: "chamber_1",
         // A worn fitting or a cracked port leaks out of one chamber only.
@@ -135,6 +159,28 @@ pub const LIBRARY: [Candidate; 18] = [
         parameter: "external_leakage_2",
         per_axis: true,
         range: (1e-13, 1e-9),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
+        effect: "external_leakage",
+        form: "orifice_chamber_1",
+        // A worn fitting on one port, flowing as eq. (8): choked, its flow grows with the
+        // chamber's absolute pressure, not with its gauge pressure as the laminar leak's.
+        parameter: "external_leak_area_1",
+        per_axis: true,
+        range: (1e-10, 3e-8),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
+        effect: "external_leakage",
+        form: "orifice_chamber_2",
+        parameter: "external_leak_area_2",
+        per_axis: true,
+        range: (1e-10, 3e-8),
         scale: Scale::Logarithmic,
         fixed: &[],
         free: &[],
@@ -218,6 +264,19 @@ pub const LIBRARY: [Candidate; 18] = [
     },
     Candidate {
         effect: "valve_dynamics",
+        form: "opening_closing",
+        // A spool whose return spring closes it in another time than the solenoid opens
+        // it (`spool.rs`): the closing's time constant beside the first-order spool's,
+        // which the model has when this form refines it.
+        parameter: "valve_closing_time_constant",
+        per_axis: true,
+        range: (1e-4, 2e-2),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
+        effect: "valve_dynamics",
         form: "delays",
         // Valve delays other than the declared (Table 1's 5 ms on, 10 ms off): a spool whose
         // return spring works against the chamber air closes later than its data sheet
@@ -239,6 +298,20 @@ pub const LIBRARY: [Candidate; 18] = [
         effect: "sensor_lag",
         form: "first_order",
         parameter: "sensor_time_constant",
+        per_axis: true,
+        range: (1e-4, 2e-2),
+        scale: Scale::Logarithmic,
+        fixed: &[],
+        free: &[],
+    },
+    Candidate {
+        effect: "sensor_lag",
+        form: "second_order",
+        // A sensor lag and a filter stage before it (its conditioning's anti-alias filter):
+        // two real poles (`sensor.rs`): the filter's time constant, in the first-order
+        // form's range, beside the sensor's own lag, which the model has when this form
+        // refines it.
+        parameter: "sensor_filter_time_constant",
         per_axis: true,
         range: (1e-4, 2e-2),
         scale: Scale::Logarithmic,
@@ -349,14 +422,26 @@ pub const NEEDS_PRESSURES: [&str; 1] = ["charging_discharging"];
 /// a first-round candidate the delays took two heat-exchange records of the survey from
 /// the position alone and rivalled the wall conductance with pressures; as a refinement
 /// they explain what a first-order spool leaves of a ramped valve, where the heat exchange
-/// had been added on top.
-pub const REFINEMENTS_ONLY: [&str; 1] = ["delays"];
+/// had been added on top. The spool's own closing time and the sensor's filter stage
+/// likewise only refine the first-order lag they extend: as openers they would be two more
+/// lags in the loop, which the position alone cannot tell from the others.
+pub const REFINEMENTS_ONLY: [&str; 3] = ["delays", "opening_closing", "second_order"];
 
 impl Candidate {
     /// Whether this candidate may open its effect (a first form of it in the model), not
     /// only refine it ([`REFINEMENTS_ONLY`]).
     pub fn opens(&self) -> bool {
         !REFINEMENTS_ONLY.contains(&self.form)
+    }
+
+    /// Whether this candidate is a model of its own on the paper's wrist, not only an
+    /// extension of another form of its effect (the sensor's filter stage needs the
+    /// sensor's lag, the spool's closing time its opening time): only such a form can stand
+    /// as a rival of another effect.
+    pub fn stands_alone(&self) -> bool {
+        self.apply(&WristParams::default(), self.range.1)
+            .check_consistency()
+            .is_ok()
     }
 
     /// Whether this candidate may be named on a record with or without measured chamber

@@ -20,7 +20,8 @@ use super::smoothing::local_quadratic;
 use super::valves::{reconstruct, ValveTrack};
 use crate::io::data::Record;
 use crate::model::axis::{
-    AXIS_STATES, INTEGRAL, LINE1, LINE2, P1, P2, SENSOR, SPOOL1, SPOOL2, T1, T2, V, X,
+    AXIS_STATES, INTEGRAL, LINE1, LINE2, P1, P2, SENSOR, SENSOR_FILTER, SPOOL1, SPOOL2, T1, T2, V,
+    X,
 };
 use crate::model::piston::Mode;
 use crate::model::WristParams;
@@ -591,10 +592,13 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     let y = &mut sim.state.y;
     let measured = axis.x[k];
     // The rig records the sensor reading; under a first-order sensor lag the piston runs
-    // ahead of it: x = x_s + tau dx_s/dt (and v likewise).
+    // ahead of it: x = x_s + tau dx_s/dt (and v likewise); under the second-order form
+    // x_f = x_s + tau dx_s/dt and x = x_s + (tau + tau_f) dx_s/dt + tau tau_f d2x_s/dt2.
     let tau = model.effects.sensor_time_constant;
-    let x = (measured.value + tau * measured.rate).clamp(-half_stroke, half_stroke);
-    let v = measured.rate + tau * measured.curvature + dv;
+    let filter = model.effects.sensor_filter_time_constant;
+    let x = (measured.value + (tau + filter) * measured.rate + tau * filter * measured.curvature)
+        .clamp(-half_stroke, half_stroke);
+    let v = measured.rate + (tau + filter) * measured.curvature + dv;
     y[o + X] = x;
     y[o + V] = v;
     let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
@@ -615,6 +619,7 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     }
     y[o + INTEGRAL] = snapshot.integral;
     y[o + SENSOR] = measured.value.clamp(-half_stroke, half_stroke);
+    y[o + SENSOR_FILTER] = (measured.value + tau * measured.rate).clamp(-half_stroke, half_stroke);
     y[o + SPOOL1] = f64::from(u8::from(snapshot.valves[0].open));
     y[o + SPOOL2] = f64::from(u8::from(snapshot.valves[1].open));
     let d = &mut sim.state.discrete[axis.index];

@@ -1,10 +1,10 @@
 //! One axis of the wrist: PI controller (eq. 1), PWM modulator (eqs. 2-3), two 3-way valves
 //! with delays, two orifice paths (eq. 8), two chambers (eq. 7) and the piston (eq. 9).
 //!
-//! The continuous state of an axis is `[x, v, P1, P2, I, x_s, Pt1, Pt2, xi1, xi2, T1, T2]`
-//! (see the index constants): the paper's five states, then the states of the optional
+//! The continuous state of an axis is `[x, v, P1, P2, I, x_s, x_f, Pt1, Pt2, xi1, xi2, T1,
+//! T2]` (see the index constants): the paper's five states, then the states of the optional
 //! effects (issue 4), which keep their initial values while their effect is off: the sensor
-//! reading (`sensor_lag`), the line pressures (`tube_dynamics`), the spool openings
+//! reading and its filter stage (`sensor_lag`), the line pressures (`tube_dynamics`), the spool openings
 //! (`valve_dynamics`) and the chamber temperatures (`heat_transfer`, wall form). The discrete state (comparator output, spools, stick mode) is
 //! [`AxisDiscrete`]. Derivatives hold the discrete state fixed; the solver calls the
 //! discrete updates at the instants the discrete state may change.
@@ -30,7 +30,7 @@ mod rhs;
 pub use events::{SlipHold, AXIS_INDICATORS, INDICATOR_SWITCHES_DYNAMICS};
 
 /// Number of continuous states of one axis.
-pub const AXIS_STATES: usize = 12;
+pub const AXIS_STATES: usize = 13;
 /// Index of the position x (m).
 pub const X: usize = 0;
 /// Index of the velocity v (m/s).
@@ -43,18 +43,21 @@ pub const P2: usize = 3;
 pub const INTEGRAL: usize = 4;
 /// Index of the gap sensor reading x_s (m), effect `sensor_lag` (`sensor.rs`).
 pub const SENSOR: usize = 5;
+/// Index of the sensor's filter stage x_f (m), effect `sensor_lag`, second-order form
+/// (`sensor.rs`).
+pub const SENSOR_FILTER: usize = 6;
 /// Index of the pressure in the line to chamber 1 (Pa), effect `tube_dynamics` (`tube.rs`).
-pub const LINE1: usize = 6;
+pub const LINE1: usize = 7;
 /// Index of the pressure in the line to chamber 2 (Pa).
-pub const LINE2: usize = 7;
+pub const LINE2: usize = 8;
 /// Index of the opening of valve 1's spool (0..1), effect `valve_dynamics` (`spool.rs`).
-pub const SPOOL1: usize = 8;
+pub const SPOOL1: usize = 9;
 /// Index of the opening of valve 2's spool (0..1).
-pub const SPOOL2: usize = 9;
+pub const SPOOL2: usize = 10;
 /// Index of the air temperature of chamber 1 (K), effect `heat_transfer` (wall form).
-pub const T1: usize = 10;
+pub const T1: usize = 11;
 /// Index of the air temperature of chamber 2 (K).
-pub const T2: usize = 11;
+pub const T2: usize = 12;
 
 /// Continuous state of one axis.
 pub type AxisState = [f64; AXIS_STATES];
@@ -175,7 +178,7 @@ impl AxisModel {
             .clamp(-self.piston.half_stroke, self.piston.half_stroke);
         let (p1, p2) = (self.p1_initial, self.p2_initial);
         let ts = self.temperature;
-        let mut y = [x0, 0.0, p1, p2, 0.0, x0, p1, p2, 0.0, 0.0, ts, ts];
+        let mut y = [x0, 0.0, p1, p2, 0.0, x0, x0, p1, p2, 0.0, 0.0, ts, ts];
         let s1 = pwm::s1(self.control(&y, input), self.carrier(t0));
         y[SPOOL1] = f64::from(u8::from(s1));
         y[SPOOL2] = f64::from(u8::from(!s1));
@@ -274,6 +277,8 @@ impl AxisModel {
             SPOOL2 + 1
         } else if e.line.is_some() {
             LINE2 + 1
+        } else if e.sensor_filter_time_constant > 0.0 {
+            SENSOR_FILTER + 1
         } else if e.sensor_time_constant > 0.0 {
             SENSOR + 1
         } else {
@@ -294,6 +299,7 @@ impl AxisModel {
         s[V] = h * f;
         s[INTEGRAL] = self.controller.sensor_gain * h / f;
         s[SENSOR] = h;
+        s[SENSOR_FILTER] = h;
         s[SPOOL1] = 1.0;
         s[SPOOL2] = 1.0;
         s[T1] = self.temperature;

@@ -106,10 +106,16 @@ impl AxisModel {
             );
         }
         if e.leaks {
-            let across = leakage::laminar_flow(e.internal_leakage, y[P1], y[P2]);
             let patm = self.atmospheric_pressure;
-            m1 -= across + leakage::laminar_flow(e.external_leakage[0], y[P1], patm);
-            m2 += across - leakage::laminar_flow(e.external_leakage[1], y[P2], patm);
+            let law = &self.orifice;
+            let across = leakage::laminar_flow(e.internal_leakage, y[P1], y[P2])
+                + leakage::orifice_flow(law, e.internal_leak_area, y[P1], y[P2]);
+            let out1 = leakage::laminar_flow(e.external_leakage[0], y[P1], patm)
+                + leakage::orifice_flow(law, e.external_leak_area[0], y[P1], patm);
+            let out2 = leakage::laminar_flow(e.external_leakage[1], y[P2], patm)
+                + leakage::orifice_flow(law, e.external_leak_area[1], y[P2], patm);
+            m1 -= across + out1;
+            m2 += across - out2;
         }
         let v1 = chamber::volume(self.dead_volume, area, 1.0, x);
         let v2 = chamber::volume(self.dead_volume, area, -1.0, x);
@@ -127,14 +133,20 @@ impl AxisModel {
         dy[INTEGRAL] = self
             .controller
             .integral_rate(input.reference, self.sensed_position(y));
-        dy[SENSOR] = match e.sensor_time_constant {
-            tau if tau > 0.0 => sensor::reading_rate(tau, x, y[SENSOR]),
-            _ => 0.0,
-        };
+        (dy[SENSOR], dy[SENSOR_FILTER]) =
+            match (e.sensor_time_constant, e.sensor_filter_time_constant) {
+                (tau, 0.0) if tau > 0.0 => (sensor::reading_rate(tau, x, y[SENSOR]), 0.0),
+                (tau, filter) if tau > 0.0 => (
+                    sensor::reading_rate(tau, y[SENSOR_FILTER], y[SENSOR]),
+                    sensor::reading_rate(filter, x, y[SENSOR_FILTER]),
+                ),
+                _ => (0.0, 0.0),
+            };
+        let closing = e.valve_closing_time_constant;
         (dy[SPOOL1], dy[SPOOL2]) = match e.valve_time_constant {
             tau if tau > 0.0 => (
-                spool::opening_rate(tau, d.valve1.open, y[SPOOL1]),
-                spool::opening_rate(tau, d.valve2.open, y[SPOOL2]),
+                spool::opening_rate(tau, closing, d.valve1.open, y[SPOOL1]),
+                spool::opening_rate(tau, closing, d.valve2.open, y[SPOOL2]),
             ),
             _ => (0.0, 0.0),
         };

@@ -73,7 +73,9 @@ pub(super) fn untried_forms(
     }
     (0..LIBRARY.len())
         .filter(|&i| {
-            contenders.contains(&LIBRARY[i].effect) && !current.contains(&LIBRARY[i].effect)
+            contenders.contains(&LIBRARY[i].effect)
+                && !current.contains(&LIBRARY[i].effect)
+                && LIBRARY[i].stands_alone()
         })
         .filter(|&i| {
             !fitted.iter().any(|f| {

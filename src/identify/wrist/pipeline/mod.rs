@@ -221,8 +221,12 @@ fn select_from(
 
 /// The selection again from the settings' rival (`calibrate::settings_rival`), when the
 /// baseline left a setting at the edge of its uncertainty (or held one, from the position
-/// alone) and the rival explains the record as well as the first effect named (or better
-/// than the baseline, when none was): a setting that is off and an effect may both be
+/// alone) and the first effect named does not pass the decision rule against the rival
+/// (or the rival passes it against the baseline, when none was named): the rival is a
+/// baseline, which an effect must beat as it must beat the declared one (on a record of
+/// an orifice 20 % tight, a heat exchange of three exponents an axis validated 7.8 %
+/// better than the orifice at 0.80, significant at p = 0.0099 over 14 blocks, below the
+/// 10 % an effect must gain). A setting that is off and an effect may both be
 /// there, and every effect must now explain what the settings calibrated within their
 /// reach cannot. The problem keeps the rival's bounds and settings; returns the selection,
 /// its baseline and the candidates' ranks there.
@@ -253,7 +257,9 @@ fn from_settings_rival(
     let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
     let (wins, against) = match selection.steps.first() {
         Some(first) => (
-            !Evidence::between(&blocks(&first.scored), &blocks(&wide)).significantly_higher(&rule),
+            !Evidence::between(&blocks(&wide), &blocks(&first.scored))
+                .verdict(&rule)
+                .passes(),
             format!("{} ({})", first.candidate.effect, first.candidate.form),
         ),
         None => (
@@ -277,7 +283,7 @@ fn from_settings_rival(
                  and the selection run again with it as the baseline"
             )
         } else {
-            format!("{against} validates significantly better")
+            format!("{against} passes the decision rule against it")
         }
     ));
     if !wins {
