@@ -317,6 +317,38 @@ fn an_orifice_leak_empties_a_sealed_chamber_exponentially_while_choked() {
 }
 
 #[test]
+fn a_one_chamber_orifice_leak_empties_that_chamber_alone() {
+    let mut p = sealed_and_held();
+    (p.x.p1_initial, p.x.p2_initial) = (5.0e5, 5.0e5);
+    let area = 2e-8;
+    p.x.external_leak_area_2 = area;
+    let t = pressures(p, &constant(rest()), 0.5, 1e-2);
+    let g = p.gas;
+    let law = vibratory_wrist::model::orifice::OrificeLaw::new(&g);
+    // Chamber 2 empties at the choked rate of eq. 8 (as in the test above), chamber 1 is
+    // sealed and stays where it was.
+    let rate = g.heat_capacity_ratio * g.gas_constant * g.supply_temperature * law.choked * area
+        / (g.supply_temperature.sqrt() * p.x.dead_volume);
+    for (k, o) in t.outputs.iter().enumerate() {
+        let expected = 5.0e5 * (-rate * t.times[k]).exp();
+        assert!(
+            (o.axes[0].p1 - 5.0e5).abs() < 1.0,
+            "chamber 1: {}",
+            o.axes[0].p1
+        );
+        if expected > 1.05 * p.atmospheric_pressure / law.critical_ratio {
+            assert!(
+                (o.axes[0].p2 - expected).abs() < 5e-4 * 5.0e5,
+                "t = {}: {} against {expected}",
+                t.times[k],
+                o.axes[0].p2
+            );
+        }
+    }
+    assert!(t.outputs.last().unwrap().axes[0].p2 < 0.9 * 5.0e5);
+}
+
+#[test]
 fn heat_transfer_makes_a_sealed_compression_polytropic() {
     // Sealed chambers, no friction, a load pushes the piston: with n the air follows
     // P V^n = const (eq. 7 with m = 0), between the isothermal (n = 1) and the adiabatic k.

@@ -14,8 +14,8 @@
 //! | leak to the atmosphere through a short passage, ISO 6358 (critical ratio 0.3) | `external_leakage`: laminar C_e (P - Patm), or an orifice by eq. 8 |
 //! | energy balance per flow (each inflow at its source's temperature, outflow at T), wall heat flow with a convection coefficient growing with the flow, h A (1 + |m| / m_ref) | `heat_transfer`: polytropic exponent, or constant h A with the net flow's temperature |
 //! | line of four volumes and four resistances (an RC ladder) | `tube_dynamics`: one lumped line |
-//! | linear spool ramp, closing delay growing with chamber pressure | `valve_dynamics`: first-order spool |
-//! | second-order sensor (40 Hz, damping 0.8) | `sensor_lag`: first-order |
+//! | linear spool ramp, closing delay growing with chamber pressure | `valve_dynamics`: first-order spool, its own closing time constant, or other fixed delays |
+//! | second-order sensor (40 Hz, damping 0.8: a complex pair) | `sensor_lag`: first-order, or two real poles |
 //! | gravity on a 15 degree tilt plus a hose spring of 300 N/m stiffening with the displacement, k x (1 + (x / 1.5 mm)^2) | `constant_load`: a constant force, or a linear spring |
 //! | Coulomb ~ gauge^0.8 and stiction ~ gauge, per chamber | `pressure_dependent_friction`: Coulomb linear in the gauge sum |
 //! | exponents 1.3 for each flow in, 1.1 for each flow out, their mean for the volume work | `heat_transfer`: one polytropic n, or charging/discharging exponents on the net flow with a free volume-work exponent |
