@@ -86,3 +86,49 @@ fn fmi3_declares_the_independent_time_and_the_capabilities() {
         assert!(xml.contains(&format!("<Category name=\"{category}\"")));
     }
 }
+
+/// The dependency tree of the library with and without the default feature `cli`
+/// (`cargo tree`, normal and build edges): the crates the FMU's cdylib compiles.
+fn library_dependencies(features: &[&str]) -> String {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let out = std::process::Command::new(cargo)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .args([
+            "tree",
+            "-p",
+            "vibratory-wrist",
+            "--edges",
+            "normal,build",
+            "--prefix",
+            "none",
+        ])
+        .args(features)
+        .output()
+        .expect("cargo runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).expect("utf-8")
+}
+
+#[test]
+fn the_fmu_library_compiles_no_command_line_plotting_or_font_crate() {
+    let crates = |tree: &str, name: &str| tree.lines().any(|l| l.starts_with(&format!("{name} ")));
+    let fmu = library_dependencies(&["--no-default-features"]);
+    let command = library_dependencies(&[]);
+    for name in [
+        "clap",
+        "indicatif",
+        "plotters",
+        "font-kit",
+        "yeslogic-fontconfig-sys",
+    ] {
+        assert!(!crates(&fmu, name), "the FMU's library depends on {name}");
+        assert!(
+            crates(&command, name),
+            "the command does not depend on {name}"
+        );
+    }
+}

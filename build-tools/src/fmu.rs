@@ -81,14 +81,14 @@ pub struct Fmu {
 
 /// Builds both FMUs into `out`, with the rig settings of `config` baked in when given.
 pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<Fmu>, String> {
-    super::cargo_build(root, &["--lib"])?;
+    let built = super::cargo_build_fmu_library(root)?;
     let configuration = match config {
         Some(path) => rig::load(path).map_err(|e| e.to_string())?,
         None => Configuration::default(),
     };
     warn_if_model_descriptions_are_stale(root)?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let library = stripped_library(root, out)?;
+    let library = stripped_library(&built, out)?;
     let documentation = documentation(root, &configuration)?;
     let rig_file = config.map(|path| {
         rig::to_toml(
@@ -153,18 +153,17 @@ fn generation_date() -> String {
 
 /// The release cdylib without debug information (`objcopy --strip-debug`), or as built
 /// when objcopy is missing.
-fn stripped_library(root: &Path, out: &Path) -> Result<Vec<u8>, String> {
-    let built = root.join("target/release/libvibratory_wrist.so");
+fn stripped_library(built: &Path, out: &Path) -> Result<Vec<u8>, String> {
     // In the output folder: builds into different folders may run at the same time.
     let stripped = out.join(".VibratoryWrist.stripped.so");
     let ok = std::process::Command::new("objcopy")
         .arg("--strip-debug")
-        .arg(&built)
+        .arg(built)
         .arg(&stripped)
         .status()
         .map(|s| s.success())
         .unwrap_or(false);
-    let source = if ok { &stripped } else { &built };
+    let source = if ok { stripped.as_path() } else { built };
     let bytes = std::fs::read(source).map_err(|e| format!("cannot read {}: {e}", source.display()));
     let _ = std::fs::remove_file(&stripped);
     bytes

@@ -163,9 +163,9 @@ pub(crate) fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String
     run_with_env(dir, program, args, &[])
 }
 
-/// `cargo build --release` of `target` (`--lib`, `--bin wrist`) with the packages of
-/// `cargo run -p build-tools` selected, so that every build resolves the same features
-/// and shares one build of the library (another selection rebuilds it, about a minute).
+/// `cargo build --release` of `target` (`--bin wrist`) with the packages of `cargo run -p
+/// build-tools` selected, so that every build resolves the same features and shares one
+/// build of the library (another selection rebuilds it, about a minute).
 pub(crate) fn cargo_build(root: &Path, target: &[&str]) -> Result<(), String> {
     let mut args = vec![
         "build",
@@ -177,6 +177,33 @@ pub(crate) fn cargo_build(root: &Path, target: &[&str]) -> Result<(), String> {
     ];
     args.extend(target);
     run(root, "cargo", &args)
+}
+
+/// Where [`cargo_build_fmu_library`] builds: a target folder of its own, because a cdylib's
+/// file carries no hash of its features, so a build with them and one without would write
+/// the same `libvibratory_wrist.so`, and cargo, finding the other build's newer file,
+/// would take its own for fresh.
+pub(crate) const FMU_TARGET: &str = "target/fmu-library";
+
+/// `cargo build --release` of the FMUs' library alone, without the default feature `cli`:
+/// the cdylib compiles neither clap, indicatif nor plotters and its font libraries.
+/// Returns the library's path.
+pub(crate) fn cargo_build_fmu_library(root: &Path) -> Result<PathBuf, String> {
+    run(
+        root,
+        "cargo",
+        &[
+            "build",
+            "--release",
+            "-p",
+            "vibratory-wrist",
+            "--lib",
+            "--no-default-features",
+            "--target-dir",
+            FMU_TARGET,
+        ],
+    )?;
+    Ok(root.join(FMU_TARGET).join("release/libvibratory_wrist.so"))
 }
 
 fn wrist(root: &Path) -> PathBuf {

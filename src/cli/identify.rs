@@ -69,8 +69,8 @@ pub fn run(args: Args) -> Result<(), String> {
 /// checked first, the plots and the calibrated settings are written next, the report last
 /// (atomically): on any error there is no report.
 fn wrist_data(args: &Args) -> Result<(), String> {
-    use crate::identify::wrist::output::write_plots;
     use crate::identify::wrist::pipeline::{identify_records, Options};
+    use crate::identify::wrist::plots::write_plots;
     let data = &args.data;
     if args.config.len() != 1 && args.config.len() != data.len() {
         return Err(format!(

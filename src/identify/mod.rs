@@ -15,6 +15,7 @@
 pub mod evidence;
 pub mod fit;
 pub mod friction_rig;
+#[cfg(feature = "cli")]
 pub mod plots;
 pub mod report;
 pub mod residual;

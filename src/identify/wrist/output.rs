@@ -1,8 +1,8 @@
-//! What a wrist identification hands back: the JSON report of `docs/formats.md` section 3, the
-//! calibrated rig settings and the PNG plots.
+//! What a wrist identification hands back: the JSON report of `docs/formats.md` section 3 and
+//! the calibrated rig settings (the PNG plots: `plots.rs`).
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use super::pipeline::{rmse, whiteness, Identification, Scored};
 use crate::identify::report::{
@@ -10,8 +10,6 @@ use crate::identify::report::{
     SpectralLine, Values, Window,
 };
 use crate::identify::residual;
-use crate::io::{FileError, Location};
-use crate::plot::{lines, Series, PALETTE};
 
 impl Identification {
     /// The scored model the tool recommends: the last accepted effect's, or the baseline.
@@ -228,7 +226,7 @@ fn correlations(id: &Identification) -> BTreeMap<String, Values> {
 }
 
 /// The median sampling interval of the records, s.
-fn sampling_interval(times: &[f64]) -> f64 {
+pub(super) fn sampling_interval(times: &[f64]) -> f64 {
     let mut d: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
     d.sort_by(f64::total_cmp);
     d.get(d.len() / 2).copied().unwrap_or(f64::NAN)
@@ -295,155 +293,5 @@ fn confidence(id: &Identification, chosen: f64, runner_up: Option<&Candidate>) -
              {:.1} %{runner}; {data}",
             100.0 * chosen
         ),
-    }
-}
-
-/// Writes the plots into `dir`: per measured position column, measured, baseline and
-/// extended on the validation window; the residuals before and after; their
-/// autocorrelations with the 99 % band.
-pub fn write_plots(dir: &Path, id: &Identification) -> Result<Vec<PathBuf>, FileError> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| FileError::new(dir, Location::File, format!("cannot create: {e}")))?;
-    let mut paths = Vec::new();
-    let after = id.after();
-    let effect = id.effect().unwrap_or("none");
-    let lags = residual::DEFAULT_LAGS;
-    for (c, column) in id.columns.iter().enumerate() {
-        let (scale, unit) = if column.ends_with("position") {
-            (1e3, "mm")
-        } else {
-            (1e-3, "kPa")
-        };
-        let v = &id.baseline.validation;
-        let a = &after.validation;
-        let series = |p: &super::shooting::Prediction, values: &[Vec<f64>]| -> Vec<(f64, f64)> {
-            (0..p.samples.len())
-                .map(|k| (id.times[p.samples[k]], values[c][k] * scale))
-                .collect()
-        };
-        let measured_values: Vec<Vec<f64>> = v
-            .predicted
-            .iter()
-            .zip(&v.residuals)
-            .map(|(p, r)| p.iter().zip(r).map(|(p, r)| p - r).collect())
-            .collect();
-        let measured = series(v, &measured_values);
-        let path = dir.join(format!("{column}_validation.png"));
-        lines(
-            &path,
-            &format!("{column}: measured, baseline and extended ({effect}), validation window"),
-            "time (s)",
-            &format!("{column} ({unit})"),
-            &[
-                Series {
-                    label: "measured",
-                    points: measured,
-                    color: PALETTE[0],
-                },
-                Series {
-                    label: "baseline (calibrated)",
-                    points: series(v, &v.predicted),
-                    color: PALETTE[1],
-                },
-                Series {
-                    label: "extended",
-                    points: series(a, &a.predicted),
-                    color: PALETTE[2],
-                },
-            ],
-        )?;
-        paths.push(path);
-        let path = dir.join(format!("{column}_residual.png"));
-        lines(
-            &path,
-            &format!("{column}: prediction residual before and after ({effect})"),
-            "time (s)",
-            &format!("residual ({unit})"),
-            &[
-                Series {
-                    label: "baseline",
-                    points: series(v, &v.residuals),
-                    color: PALETTE[1],
-                },
-                Series {
-                    label: "extended",
-                    points: series(a, &a.residuals),
-                    color: PALETTE[2],
-                },
-            ],
-        )?;
-        paths.push(path);
-        let acf = |p: &super::shooting::Prediction| -> Vec<(f64, f64)> {
-            residual::autocorrelation(&p.segments(c), lags)
-                .into_iter()
-                .enumerate()
-                .map(|(k, r)| (k as f64, r))
-                .collect()
-        };
-        let band = residual::band_99(v.samples.len());
-        let path = dir.join(format!("{column}_autocorrelation.png"));
-        lines(
-            &path,
-            &format!("{column}: residual autocorrelation, 99 % band +-{band:.3}"),
-            "lag (samples)",
-            "r_k",
-            &[
-                Series {
-                    label: "baseline",
-                    points: acf(v),
-                    color: PALETTE[1],
-                },
-                Series {
-                    label: "extended",
-                    points: acf(a),
-                    color: PALETTE[2],
-                },
-                Series {
-                    label: "99 % band",
-                    points: vec![(0.0, band), (lags as f64, band)],
-                    color: PALETTE[3],
-                },
-                Series {
-                    label: "",
-                    points: vec![(0.0, -band), (lags as f64, -band)],
-                    color: PALETTE[3],
-                },
-            ],
-        )?;
-        paths.push(path);
-        let dt = sampling_interval(&id.times);
-        let power = |p: &super::shooting::Prediction| -> Vec<(f64, f64)> {
-            residual::periodogram(&p.residuals[c], dt, super::signals::SPECTRUM_BINS)
-        };
-        let path = dir.join(format!("{column}_residual_spectrum.png"));
-        lines(
-            &path,
-            &format!("{column}: fit-window residual spectrum before and after ({effect})"),
-            "frequency (Hz)",
-            &format!("power density ({}^2/Hz)", column_unit(column)),
-            &[
-                Series {
-                    label: "baseline",
-                    points: power(&id.baseline.fit),
-                    color: PALETTE[1],
-                },
-                Series {
-                    label: "extended",
-                    points: power(&after.fit),
-                    color: PALETTE[2],
-                },
-            ],
-        )?;
-        paths.push(path);
-    }
-    Ok(paths)
-}
-
-/// The SI unit of a measured column.
-fn column_unit(column: &str) -> &'static str {
-    if column.ends_with("position") {
-        "m"
-    } else {
-        "Pa"
     }
 }
