@@ -222,7 +222,8 @@ fn select_from(
 /// The selection again from the settings' rival (`calibrate::settings_rival`), when the
 /// baseline left a setting at the edge of its uncertainty (or held one, from the position
 /// alone) and the first effect named does not pass the decision rule against the rival
-/// (or the rival passes it against the baseline, when none was named): the rival is a
+/// (with the rule's own effect-size floor; or the rival passes the rule against the
+/// baseline, when none was named): the rival is a
 /// baseline, which an effect must beat as it must beat the declared one (on a record of
 /// an orifice 20 % tight, a heat exchange of three exponents an axis validated 7.8 %
 /// better than the orifice at 0.80, significant at p = 0.0099 over 14 blocks, below the
@@ -255,10 +256,16 @@ fn from_settings_rival(
     )?;
     let rule = criteria_for(&options.criteria, problem.observation).rule;
     let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
+    // Against the rival the effect size is the rule's own floor, not the position-only
+    // one: that guards the baseline against the slack of the observer's pressures, which
+    // the rival has as much of as the effect (with the 30 % floor, a strong wall heat
+    // exchange seen from the position, right against the baseline, was reported as an
+    // orifice 1.11 of declared).
+    let against_rival = options.criteria.rule;
     let (wins, against) = match selection.steps.first() {
         Some(first) => (
             !Evidence::between(&blocks(&wide), &blocks(&first.scored))
-                .verdict(&rule)
+                .verdict(&against_rival)
                 .passes(),
             format!("{} ({})", first.candidate.effect, first.candidate.form),
         ),
