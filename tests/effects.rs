@@ -438,10 +438,29 @@ fn wall_heat_flow_brings_a_sealed_compression_to_the_isothermal_state() {
 /// `Patm + fraction (Ps - Patm)`. The run starts a quarter carrier period in (E = +Em, so
 /// valve 1 starts closed), then a huge positive control error commands it open for good.
 fn charge_time(p: WristParams, fraction: f64) -> f64 {
+    switch_time(p, fraction, true)
+}
+
+/// Chamber 1 vented from the supply, piston held: the time P1 needs to fall to
+/// `Patm + (1 - fraction) (Ps - Patm)`. The run starts three quarters of a carrier period in
+/// (E = -Em, so valve 1 starts open), then a huge negative control error commands it off
+/// for good.
+fn vent_time(p: WristParams, fraction: f64) -> f64 {
+    switch_time(p, fraction, false)
+}
+
+/// [`charge_time`] (`charge`) or [`vent_time`].
+fn switch_time(p: WristParams, fraction: f64, charge: bool) -> f64 {
     let mut p = p;
     p.x.kp = 100.0;
     p.x.coulomb_friction = 1e3;
-    (p.x.p1_initial, p.x.p2_initial) = (p.atmospheric_pressure, p.atmospheric_pressure);
+    let (patm, ps) = (p.atmospheric_pressure, p.supply_pressure);
+    let (from, target, reference, phase) = if charge {
+        (patm, patm + fraction * (ps - patm), 0.004, 0.25)
+    } else {
+        (ps, patm + (1.0 - fraction) * (ps - patm), -0.004, 0.75)
+    };
+    (p.x.p1_initial, p.x.p2_initial) = (from, from);
     let step = |r| Inputs {
         axes: [
             AxisInput {
@@ -451,11 +470,13 @@ fn charge_time(p: WristParams, fraction: f64) -> f64 {
             AxisInput::default(),
         ],
     };
-    let t0 = 0.25 / p.x.carrier_frequency;
-    let inputs = InputTable::new(vec![t0, t0 + 1e-9], vec![step(0.0), step(0.004)]);
+    let t0 = phase / p.x.carrier_frequency;
+    let inputs = InputTable::new(vec![t0, t0 + 1e-9], vec![step(0.0), step(reference)]);
     let mut sim = Simulation::new(p, SolverSettings::default(), t0, &inputs.at(t0));
-    assert!(!sim.state.discrete[0].valve1.open, "valve 1 starts closed");
-    let target = p.atmospheric_pressure + fraction * (p.supply_pressure - p.atmospheric_pressure);
+    assert_eq!(
+        sim.state.discrete[0].valve1.open, !charge,
+        "valve 1 at the start"
+    );
     let interval = 2e-5;
     let mut before = (t0, sim.state.axis(0)[P1]);
     for k in 1..=5000 {
@@ -463,7 +484,7 @@ fn charge_time(p: WristParams, fraction: f64) -> f64 {
         sim.advance_to(t, &inputs)
             .expect("stays in the model's domain");
         let now = sim.state.axis(0)[P1];
-        if now >= target {
+        if (now >= target) == charge {
             // Linear interpolation between the samples around the crossing.
             return before.0 + interval * (target - before.1) / (now - before.1);
         }
@@ -596,45 +617,6 @@ fn a_second_order_sensor_is_a_first_order_lag_of_a_filtered_position() {
         lag > 0.3 * (tau + filter) && lag < 1.5 * (tau + filter),
         "lag {lag} s"
     );
-}
-
-/// Chamber 1 vented from the supply, piston held: the time P1 needs to fall to
-/// `Patm + (1 - fraction) (Ps - Patm)`. The run starts three quarters of a carrier period in
-/// (E = -Em, so valve 1 starts open), then a huge negative control error commands it off
-/// for good.
-fn vent_time(p: WristParams, fraction: f64) -> f64 {
-    let mut p = p;
-    p.x.kp = 100.0;
-    p.x.coulomb_friction = 1e3;
-    (p.x.p1_initial, p.x.p2_initial) = (p.supply_pressure, p.supply_pressure);
-    let step = |r| Inputs {
-        axes: [
-            AxisInput {
-                reference: r,
-                load: 0.0,
-            },
-            AxisInput::default(),
-        ],
-    };
-    let t0 = 0.75 / p.x.carrier_frequency;
-    let inputs = InputTable::new(vec![t0, t0 + 1e-9], vec![step(0.0), step(-0.004)]);
-    let mut sim = Simulation::new(p, SolverSettings::default(), t0, &inputs.at(t0));
-    assert!(sim.state.discrete[0].valve1.open, "valve 1 starts open");
-    let target =
-        p.atmospheric_pressure + (1.0 - fraction) * (p.supply_pressure - p.atmospheric_pressure);
-    let interval = 2e-5;
-    let mut before = (t0, sim.state.axis(0)[P1]);
-    for k in 1..=5000 {
-        let t = t0 + k as f64 * interval;
-        sim.advance_to(t, &inputs)
-            .expect("stays in the model's domain");
-        let now = sim.state.axis(0)[P1];
-        if now <= target {
-            return before.0 + interval * (target - before.1) / (now - before.1);
-        }
-        before = (t, now);
-    }
-    panic!("P1 never fell to {target} Pa");
 }
 
 #[test]
