@@ -267,6 +267,19 @@ fn external_leakage_empties_a_sealed_chamber_to_the_atmosphere() {
     assert!(last.p1 - patm < 0.01 * (5.0e5 - patm));
 }
 
+/// Eq. 8's law of `p`'s gas and the rate `k R Ts C A / (sqrt(Ts) V)` at which a chamber of
+/// the dead volume leaking through an orifice of area `area` empties while choked.
+fn choked_emptying(
+    p: &WristParams,
+    area: f64,
+) -> (vibratory_wrist::model::orifice::OrificeLaw, f64) {
+    let g = p.gas;
+    let law = vibratory_wrist::model::orifice::OrificeLaw::new(&g);
+    let rate = g.heat_capacity_ratio * g.gas_constant * g.supply_temperature * law.choked * area
+        / (g.supply_temperature.sqrt() * p.x.dead_volume);
+    (law, rate)
+}
+
 /// The orifice form: a chamber leaking through an orifice of area A to the atmosphere is
 /// choked while P > Patm / 0.528 (eq. 8), its flow then `C A P / sqrt(Ts)`, so eq. 7 at
 /// fixed volume makes P itself decay exponentially, at the rate `k R Ts C A / (sqrt(Ts) V)`
@@ -279,10 +292,7 @@ fn an_orifice_leak_empties_a_sealed_chamber_exponentially_while_choked() {
     let area = 2e-8;
     p.x.external_leak_area = area;
     let t = pressures(p, &constant(rest()), 2.0, 1e-2);
-    let g = p.gas;
-    let law = vibratory_wrist::model::orifice::OrificeLaw::new(&g);
-    let rate = g.heat_capacity_ratio * g.gas_constant * g.supply_temperature * law.choked * area
-        / (g.supply_temperature.sqrt() * p.x.dead_volume);
+    let (law, rate) = choked_emptying(&p, area);
     let patm = p.atmospheric_pressure;
     let mut checked = 0;
     for (k, o) in t.outputs.iter().enumerate() {
@@ -323,12 +333,9 @@ fn a_one_chamber_orifice_leak_empties_that_chamber_alone() {
     let area = 2e-8;
     p.x.external_leak_area_2 = area;
     let t = pressures(p, &constant(rest()), 0.5, 1e-2);
-    let g = p.gas;
-    let law = vibratory_wrist::model::orifice::OrificeLaw::new(&g);
     // Chamber 2 empties at the choked rate of eq. 8 (as in the test above), chamber 1 is
     // sealed and stays where it was.
-    let rate = g.heat_capacity_ratio * g.gas_constant * g.supply_temperature * law.choked * area
-        / (g.supply_temperature.sqrt() * p.x.dead_volume);
+    let (law, rate) = choked_emptying(&p, area);
     for (k, o) in t.outputs.iter().enumerate() {
         let expected = 5.0e5 * (-rate * t.times[k]).exp();
         assert!(
