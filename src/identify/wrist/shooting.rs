@@ -603,18 +603,30 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     y[o + V] = v;
     let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
     if p1 > 0.0 && p2 > 0.0 {
-        (y[o + P1], y[o + P2]) = (p1, p2);
-        // A line's pressures at the measured chamber pressures (no rig measures them), or
-        // on a position-only axis the observer's own: restarting its line at the chamber
-        // pressure, an equilibrium a line is out of while a valve is open, cost the
-        // tube_dynamics candidate more than the line gained on a position-only
-        // 4-segment-line record (tests/identify_wrist_data.rs survey).
+        // No rig measures a line's pressures. On a position-only axis they are the
+        // observer's own; with the pressures measured, the previous prediction's (carried
+        // into `y`) moved by the correction its chamber gets (at the record's start the
+        // model's initial state, where line and chamber are at one pressure: the measured
+        // chamber's then). Restarted at the chamber pressure, an equilibrium a line is out
+        // of while a valve is open, a line lost or gained its volume times the difference
+        // at every restart, an error the chamber kept to the next one: on a position-only
+        // 4-segment-line record that cost the tube_dynamics candidate more than the line
+        // gained, and with the pressures the lumped line gained 11-12 % where a spool lag
+        // and a supply restriction gained 40-50 % (survey records 3-016, 3-176; restarted
+        // this way the line gains 70-81 % and is named).
+        let shift = [p1 - y[o + P1], p2 - y[o + P2]];
+        let carried = [y[o + LINE1] + shift[0], y[o + LINE2] + shift[1]];
         let [l1, l2] = axis
             .lines
             .get(k)
             .copied()
             .filter(|l| l.iter().all(|v| v.is_finite()))
-            .unwrap_or([p1, p2]);
+            .unwrap_or(if model.effects.line.is_some() {
+                carried
+            } else {
+                [p1, p2]
+            });
+        (y[o + P1], y[o + P2]) = (p1, p2);
         (y[o + LINE1], y[o + LINE2]) = (l1, l2);
     }
     y[o + INTEGRAL] = snapshot.integral;
