@@ -174,26 +174,17 @@ fn tilt_and_spring_are_named_as_a_constant_load_with_pressures_on_two_axes() {
 }
 
 /// A line of four segments between each valve and its chamber on both axes, with
-/// pressures. The candidate is one lumped volume and lag per line, whose capacitance sits
-/// all before the line's resistance where the ladder's is spread along it: it lowers the
-/// validation error by a fifth, no more than a spool lag or the directional heat form do
-/// (docs/identification.md, limits). What must hold is that no wrong effect is named, the
-/// line passes the rule, and the report says which experiment would decide.
+/// pressures: named tube_dynamics in its lumped form (one volume and lag per line), with
+/// no other effect. No rig measures a line's pressures: each restart of the multiple
+/// shooting carries them over from the prediction before (`shooting.rs`, `restart`); reset
+/// to the chamber's, the lumped line lowered the validation error by a fifth, no more than
+/// a spool lag or the directional heat form, and was not named.
 #[test]
-fn segmented_line_with_pressures_on_two_axes_is_not_given_a_wrong_name() {
-    let (report, _, _) = assert_none(&Case::new(Some(TrueEffect::SegmentedLine), 2, true, 204));
-    let line = report["candidates"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|c| c["effect"] == "tube_dynamics")
-        .expect("the line is among the fitted candidates");
-    assert!(
-        !line["verdict"].as_str().unwrap().starts_with("rejected"),
-        "{}",
-        line["verdict"]
-    );
-    assert!(report["suggested_experiment"]["experiment"].is_string());
+fn segmented_line_with_pressures_on_two_axes_is_named_tube_dynamics() {
+    let report = assert_found(&Case::new(Some(TrueEffect::SegmentedLine), 2, true, 204));
+    let effects = report["effects"].as_array().unwrap();
+    assert_eq!(effects.len(), 1, "{effects:?}");
+    assert_eq!(effects[0]["form"], "lumped_line");
 }
 
 /// A valve whose spool ramps and closes later at high pressure, one axis, with pressures:
