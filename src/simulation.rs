@@ -13,22 +13,7 @@ pub struct Configuration {
     pub solver: SolverSettings,
 }
 
-/// Inputs as a function of time.
-pub trait InputSignal {
-    fn at(&self, t: f64) -> Inputs;
-
-    /// The first instant after `t` where the signal is not smooth (a sample of a
-    /// piecewise-linear table), if any: a time event for the event solver. `None`: smooth.
-    fn next_change_after(&self, _t: f64) -> Option<f64> {
-        None
-    }
-}
-
-impl InputSignal for Inputs {
-    fn at(&self, _t: f64) -> Inputs {
-        *self
-    }
-}
+pub use crate::solver::InputSignal;
 
 /// Inputs given at sample times, linearly interpolated between them and held constant
 /// before the first and after the last sample. Two rows at the same time are a step: the

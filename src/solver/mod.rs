@@ -5,11 +5,15 @@
 //! - [`dopri`] + [`event`]: Dormand-Prince 5(4) with error control and dense output, stepping
 //!   exactly to every event (PWM crossings, valve transitions, stick/slip, end stops, input
 //!   samples); [`bogacki`]: Bogacki-Shampine 3(2) for the short steps an event limits.
+//! - [`input`]: the inputs as a solver reads them.
 
 pub mod bogacki;
 pub mod dopri;
 pub mod event;
+pub mod input;
 pub mod rk4;
+
+pub use input::InputSignal;
 
 /// The state left the model's domain (a pressure or a volume below zero, from parameters
 /// far from the rig's): the right-hand side is not finite even on the shortest step, so the

@@ -63,7 +63,7 @@ use super::OutOfDomain;
 use crate::model::axis::{self, AxisDiscrete, SlipHold, AXIS_INDICATORS, AXIS_STATES, INTEGRAL, X};
 use crate::model::wrist::{axis_slice, AXES, INDICATORS, STATES};
 use crate::model::{Inputs, Wrist, WristState};
-use crate::simulation::InputSignal;
+use crate::solver::InputSignal;
 
 mod core;
 mod model;
