@@ -69,14 +69,7 @@ impl AxisEffects {
                 p.external_leak_area + p.external_leak_area_1,
                 p.external_leak_area + p.external_leak_area_2,
             ],
-            leaks: p.internal_leakage != 0.0
-                || p.external_leakage != 0.0
-                || p.external_leakage_1 != 0.0
-                || p.external_leakage_2 != 0.0
-                || p.internal_leak_area != 0.0
-                || p.external_leak_area != 0.0
-                || p.external_leak_area_1 != 0.0
-                || p.external_leak_area_2 != 0.0,
+            leaks: false,
             line: (p.tube_volume > 0.0)
                 .then(|| Line::new(p.tube_volume, p.tube_time_constant, n_r_ts)),
             valve_time_constant: p.valve_time_constant,
@@ -96,6 +89,12 @@ impl AxisEffects {
             directional_heat: p.charging_exponent != 0.0 || p.discharging_exponent != 0.0,
             none: false,
         };
+        // Every leak parameter is non-negative (the variable table's ranges), so a leak is
+        // there when a conductance or an area of a chamber is.
+        effects.leaks = effects.internal_leakage != 0.0
+            || effects.internal_leak_area != 0.0
+            || effects.external_leakage.iter().any(|&c| c != 0.0)
+            || effects.external_leak_area.iter().any(|&a| a != 0.0);
         effects.none = !effects.leaks
             && effects.line.is_none()
             && effects.valve_time_constant == 0.0
