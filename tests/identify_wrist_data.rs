@@ -479,7 +479,7 @@ fn a_seal_leak_and_a_tilt_together_are_both_named() {
         413,
     ));
     case.second = Some(TrueEffect::TiltAndSpring);
-    case.name = "leak-and-tilt-xy-pressures-8s".into();
+    case.name = "leak-and-tilt-xy-pressures".into();
     let (report, _, _) = identify(&case);
     let names = common::effect_names(&report);
     assert!(
@@ -673,4 +673,30 @@ fn survey_subset_gives_no_wrong_name() {
             .is_file());
     }
     assert!(dir.join("confusion.png").metadata().unwrap().len() > 1000);
+}
+
+/// A ramped spool and a leak out of one chamber at once, two axes with pressures, 5.3 s:
+/// in the first round neither stands out (the valve's forms and a line take up the spool's
+/// ramp alike, and the leak, hidden under it, gains little), so the selection looks one
+/// step further from each contender (`pipeline/select.rs`, `settle`): the continuation
+/// with the valve and then the leak validates significantly better than the line's. Both
+/// are named, each step significant against the model before it.
+#[test]
+fn a_ramped_valve_and_a_one_chamber_leak_together_are_both_named() {
+    let mut case = Case::new(Some(TrueEffect::RampedValve), 2, true, 415);
+    case.duration = 5.3;
+    case.second = Some(TrueEffect::OneChamberOrificeLeak);
+    case.strength = 1.8;
+    case.carrier_frequency = Some(17.5);
+    case.name = "ramped-valve-and-one-chamber-leak-xy-pressures".into();
+    let (report, _, _) = identify(&case);
+    let names = common::effect_names(&report);
+    assert!(
+        names.contains(&"valve_dynamics") && names.contains(&"external_leakage"),
+        "{names:?}: {}",
+        report["confidence"]
+    );
+    for e in report["effects"].as_array().unwrap() {
+        assert!(e["evidence"]["p_lower"].as_f64().unwrap() < 0.01, "{e}");
+    }
 }

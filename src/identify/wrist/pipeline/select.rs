@@ -12,6 +12,7 @@ use super::rank::residual_scores;
 use super::starts::Starts;
 use crate::identify::evidence::{Evidence, Rule};
 use crate::identify::wrist::candidates::{Candidate, Scale, LIBRARY};
+use crate::identify::wrist::estimate::POSITION_LAGS;
 use crate::identify::wrist::Observation;
 
 /// A fitted candidate with its scores.
@@ -232,7 +233,7 @@ fn fit_candidates(
         .collect()
 }
 
-/// Forward selection over the library: each round fits every candidate whose effect the
+/// Forward selection over the library from `current` (the model after `steps`): each round fits every candidate whose effect the
 /// model does not have yet on top of the current model (its strength, companions and every
 /// parameter fitted so far together), and adds the one with the lowest validation error
 /// among those the rule accepts against the current model, provided every passing
@@ -240,20 +241,20 @@ fn fit_candidates(
 /// passes, when rivals stay, or at [`MAX_EFFECTS`]. Forms of one effect compete inside
 /// the round; the best one is the form reported. A backward check then refits the model
 /// without each effect in turn and drops an effect the others made redundant.
-pub(super) fn select(
+fn forward(
     problem: &Problem,
     axes: &[usize],
-    baseline: Current,
+    mut current: Current,
+    mut steps: Vec<Step>,
     starts: &Starts,
     scores: &[f64],
     rule: &Rule,
-) -> Selection {
-    let mut current = baseline.clone();
-    let mut steps: Vec<Step> = Vec::new();
+) -> Run {
     let mut first_round = Vec::new();
     let mut not_distinguishable = Vec::new();
     let mut notes = Vec::new();
     let mut screened_out = Vec::new();
+    let mut tie = Vec::new();
     while steps.len() < MAX_EFFECTS {
         let round = steps.len() + 1;
         let round_scores = if steps.is_empty() {
@@ -335,12 +336,13 @@ pub(super) fn select(
             ));
             if steps.is_empty() {
                 not_distinguishable.push(best.candidate.effect);
-                for r in rivals {
-                    if !not_distinguishable.contains(&r) {
+                for r in &rivals {
+                    if !not_distinguishable.contains(r) {
                         not_distinguishable.push(r);
                     }
                 }
             }
+            tie = contenders(best, &rivals, &fitted, rule);
             break;
         }
         notes.push(format!(
@@ -357,12 +359,195 @@ pub(super) fn select(
         current = current.with(&step);
         steps.push(step);
     }
-    backward_check(problem, &baseline, &mut steps, &mut notes, rule);
-    Selection {
-        steps,
-        first_round,
-        screened_out,
-        not_distinguishable,
-        notes,
+    Run {
+        selection: Selection {
+            steps,
+            first_round,
+            screened_out,
+            not_distinguishable,
+            notes,
+        },
+        current,
+        tie,
     }
+}
+
+/// A forward selection's result, the model it ended on, and the candidates that stopped it
+/// undecided (empty when it stopped otherwise).
+struct Run {
+    selection: Selection,
+    current: Current,
+    tie: Vec<FittedCandidate>,
+}
+
+/// The candidates of a round that stopped undecided: `best` and the best passing form of
+/// each of its `rivals`.
+fn contenders(
+    best: &FittedCandidate,
+    rivals: &[&'static str],
+    fitted: &[FittedCandidate],
+    rule: &Rule,
+) -> Vec<FittedCandidate> {
+    let best_form = |effect: &str| {
+        fitted
+            .iter()
+            .filter(|f| f.candidate.effect == effect && f.passes(rule))
+            .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
+            .cloned()
+    };
+    std::iter::once(best.clone())
+        .chain(rivals.iter().filter_map(|r| best_form(r)))
+        .collect()
+}
+
+/// Forward selection ([`forward`]) from the calibrated `baseline`, a tie settled by the
+/// continuations of its contenders ([`settle`]), then the backward check.
+pub(super) fn select(
+    problem: &Problem,
+    axes: &[usize],
+    baseline: Current,
+    starts: &Starts,
+    scores: &[f64],
+    rule: &Rule,
+) -> Selection {
+    let run = forward(
+        problem,
+        axes,
+        baseline.clone(),
+        Vec::new(),
+        starts,
+        scores,
+        rule,
+    );
+    let mut selection = settle(problem, axes, run, starts, scores, rule);
+    backward_check(
+        problem,
+        &baseline,
+        &mut selection.steps,
+        &mut selection.notes,
+        rule,
+    );
+    selection
+}
+
+/// A round that stopped because its best candidate was not significantly better than a
+/// rival of another effect is looked at one step further: each contender is added in
+/// turn and the selection goes on from it. Two effects that are both in the rig each
+/// explain part of what the model lacks, so alone neither may stand out (on a survey
+/// record with a ramped valve and a one-chamber leak, the valve's delays form and a line
+/// stayed level and the leak, hidden under them, was never tried); with one of them in
+/// the model, the other does. The continuations are the models compared: those that end
+/// with the same effects are one model (its best-validating fit), and one is adopted only
+/// if it validates significantly better than every other (a continuation that stopped
+/// undecided itself is compared at the model it stopped at); otherwise the record stays
+/// undecided as the round left it. Continuations do not branch again, and only the first
+/// round's tie is settled: a tie after an effect was named is between two ways to take up
+/// what the named effect's form left, and stops the selection as before. From the position alone the lags in the loop are
+/// not told apart this way either ([`POSITION_LAGS`]): linearised they are one lag, and
+/// what follows either is the same.
+fn settle(
+    problem: &Problem,
+    axes: &[usize],
+    run: Run,
+    starts: &Starts,
+    scores: &[f64],
+    rule: &Rule,
+) -> Selection {
+    let Run {
+        mut selection,
+        current,
+        tie,
+    } = run;
+    let lags = tie
+        .iter()
+        .filter(|f| POSITION_LAGS.contains(&f.candidate.effect))
+        .count();
+    let first_round = selection.steps.is_empty();
+    if !first_round
+        || tie.len() < 2
+        || (problem.observation == Observation::PositionOnly && lags > 1)
+    {
+        return selection;
+    }
+    let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
+    let sse = |s: &Scored| blocks(s).iter().sum::<f64>();
+    let branches: Vec<Run> = tie
+        .iter()
+        .map(|f| {
+            let step = Step {
+                candidate: f.candidate,
+                scored: f.scored.clone(),
+                evidence: f.evidence,
+            };
+            let steps = [selection.steps.clone(), vec![step.clone()]].concat();
+            forward(
+                problem,
+                axes,
+                current.with(&step),
+                steps,
+                starts,
+                scores,
+                rule,
+            )
+        })
+        .collect();
+    let effects_of = |r: &Run| {
+        let mut e = r.current.effects.clone();
+        e.sort_unstable();
+        e
+    };
+    // One model per set of effects: its best-validating continuation.
+    let mut models: Vec<&Run> = Vec::new();
+    for b in &branches {
+        match models.iter_mut().find(|m| effects_of(m) == effects_of(b)) {
+            Some(m) if sse(&b.current.scored) < sse(&m.current.scored) => *m = b,
+            Some(_) => {}
+            None => models.push(b),
+        }
+    }
+    let best = models
+        .iter()
+        .min_by(|a, b| sse(&a.current.scored).total_cmp(&sse(&b.current.scored)))
+        .expect("two contenders");
+    let worse = |m: &&Run| {
+        Evidence::between(&blocks(&best.current.scored), &blocks(&m.current.scored))
+            .significantly_higher(rule)
+    };
+    let name = |r: &Run| effects_of(r).join(" + ");
+    let others: Vec<&&Run> = models
+        .iter()
+        .filter(|m| !std::ptr::eq(**m, *best))
+        .collect();
+    if !others.iter().all(|m| worse(m)) {
+        selection.notes.push(format!(
+            "the contenders' continuations stay undecided: {}",
+            models
+                .iter()
+                .map(|m| name(m))
+                .collect::<Vec<_>>()
+                .join("; ")
+        ));
+        return selection;
+    }
+    selection.notes.push(format!(
+        "the contenders' continuations: {} validates significantly better than {}",
+        name(best),
+        others
+            .iter()
+            .map(|m| name(m))
+            .collect::<Vec<_>>()
+            .join("; ")
+    ));
+    for (b, f) in branches.iter().zip(&tie) {
+        let from = f.candidate.effect;
+        selection.notes.extend(
+            b.selection
+                .notes
+                .iter()
+                .map(|n| format!("continuation from {from}: {n}")),
+        );
+    }
+    selection.steps = best.selection.steps.clone();
+    selection.not_distinguishable.clear();
+    selection
 }
