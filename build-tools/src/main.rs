@@ -42,8 +42,8 @@ enum Task {
         #[arg(long)]
         python_only: bool,
     },
-    /// Run the FMUs' C-API walks (every function in every state, tests/fmi2_c_api.rs and
-    /// tests/fmi3_c_api.rs) and the call-sequence fuzzer (tests/robustness.rs, fewer
+    /// Run the FMUs' C-API walks (every function in every state, tests/fmu/fmi2_c_api.rs and
+    /// tests/fmu/fmi3_c_api.rs) and the call-sequence fuzzer (tests/robustness.rs, fewer
     /// sequences) under valgrind memcheck;
     /// any memcheck error fails the run. CI runs it after the tests.
     Memcheck,
@@ -276,8 +276,8 @@ const MEMCHECK_FUZZ_SEQUENCES: &str = "1000";
 
 /// The test binaries memcheck runs, each with its test-name filter.
 const MEMCHECK_TESTS: [(&str, &str); 3] = [
-    ("fmi2_c_api", "every_function_in_every_state"),
-    ("fmi3_c_api", "every_function_in_every_state"),
+    ("fmu", "fmi2_c_api::every_function_in_every_state"),
+    ("fmu", "fmi3_c_api::every_function_in_every_state"),
     ("robustness", "random_fmi2_and_fmi3_call_sequences"),
 ];
 
@@ -300,8 +300,10 @@ fn memcheck(root: &Path) -> Result<(), String> {
         "--no-run",
         "--message-format=json",
     ];
-    for (test, _) in MEMCHECK_TESTS {
-        args.extend(["--test", test]);
+    for (k, (test, _)) in MEMCHECK_TESTS.iter().enumerate() {
+        if MEMCHECK_TESTS[..k].iter().all(|(t, _)| t != test) {
+            args.extend(["--test", test]);
+        }
     }
     eprintln!("build-tools: cargo {}", args.join(" "));
     let built = Command::new("cargo")

@@ -6,7 +6,7 @@
 //! `sqrt(2 g^2 k / (R (k-1)))` and the subsonic branch evaluated at the critical ratio, for
 //! R in kgf m/(kg K). Here the flow is the *mass* flow (kg/s) with SI Ae and P, so the constants
 //! are `sqrt(2k / (R (k-1)))` and its value at the critical ratio; the paper's constants come
-//! back by multiplying with `g * 1e-4 * 98066.5 / g = 9.80665` (tested in `tests/paper_equations.rs`).
+//! back by multiplying with `g * 1e-4 * 98066.5 / g = 9.80665` (tested in `tests/model/paper_equations.rs`).
 
 use super::params::Gas;
 

@@ -61,7 +61,7 @@ pub const LIBRARY: [Candidate; 24] = [
         per_axis: false,
         range: (1e-9, 1e-6),
         scale: Scale::Logarithmic,
-        // The one-dimensional grid fit (tests/identify_wrist.rs) holds the volume at its start; the joint
+        // The one-dimensional grid fit (tests/identify/identify_wrist.rs) holds the volume at its start; the joint
         // fit frees it.
         fixed: &[("supply_volume", false, 1e-4)],
         // The volume behind the regulator is freed from 0.1 L (a regulator outlet plus
@@ -237,7 +237,7 @@ pub const LIBRARY: [Candidate; 24] = [
         per_axis: true,
         // The line switches itself practically off through its time constant: at 0.3 ms,
         // a tenth of the sampling interval, it follows the chamber within a sample.
-        // (Down to 2 mm^3 here, the grid of the one-dimensional fit of tests/identify_wrist.rs landed on
+        // (Down to 2 mm^3 here, the grid of the one-dimensional fit of tests/identify/identify_wrist.rs landed on
         // a line of 0.17 cm^3 on the 4-segment record of 0.4 cm^3.)
         range: (2e-8, 6e-7),
         scale: Scale::Logarithmic,
@@ -410,7 +410,7 @@ pub const LIBRARY: [Candidate; 24] = [
 /// form has three exponents per axis that act on the chamber pressures alone; from the
 /// position, which sees the pressures only through the motion they drive, it fitted the
 /// shape of every other chamber effect (a leak across the piston 77 % lower against the
-/// leak's own 83 %, a line 49 % against 81 %, tests/identify_wrist_data.rs). It is fitted
+/// leak's own 83 %, a line 49 % against 81 %, tests/identify/identify_wrist_data.rs). It is fitted
 /// there all the same, as a rival that cannot be named: directional heat exchange seen
 /// from the position alone looked like a seal leak (-54 %) to every form that may be named
 /// (the single polytropic exponent gained nothing), and only this form could object.

@@ -63,7 +63,7 @@ impl Default for Settings {
         // smoothed from 2 um noise, whose errors set a floor of about 12 um under every
         // model's 90 ms prediction; over 180 ms an effect on the chambers has grown
         // further above that floor (on the one-axis leak records of
-        // tests/identify_wrist_data.rs the leak's validation drop went from 29 % to 50 %).
+        // tests/identify/identify_wrist_data.rs the leak's validation drop went from 29 % to 50 %).
         Self {
             horizon: 30,
             position_only_horizon: 60,
@@ -482,7 +482,7 @@ fn predict_axes(
 /// variables). Zero where `samples` is 0 or the piston is stuck at the restart. On a
 /// position-only axis the restart pressures are the observer's own; the correction lowered
 /// the validation error of every position-only record tried (null record 13.2 -> 12.2 um,
-/// tests/identify_wrist_data.rs survey).
+/// tests/identify/identify_wrist_data.rs survey).
 fn velocity_offsets(
     axes: &[std::borrow::Cow<Axis>],
     inputs: &crate::simulation::InputTable,

@@ -43,7 +43,7 @@ pub const SETTING_REACH: f64 = 3.0;
 /// rival: the orifice area shapes the motion only through the chamber pressures, as every
 /// leak, line and heat exchange does. Calibrated within +-10 % in the baseline it took half
 /// of a seal leak's gain on the 8 s one-axis record (-26 % instead of -47 %,
-/// tests/identify_wrist_data.rs); held at its declared value with no rival, an orifice at
+/// tests/identify/identify_wrist_data.rs); held at its declared value with no rival, an orifice at
 /// 0.8 of declared was named a line (tube_dynamics) on null and leak records of the survey.
 /// So the baseline holds it, and the model "no effect, the orifice off" (within
 /// [`SETTING_REACH`] uncertainties, `settings_rival`) is a rival every effect named from

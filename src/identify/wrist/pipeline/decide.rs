@@ -14,7 +14,7 @@ use crate::identify::wrist::Observation;
 /// The acceptance rule for this record. Position only, the effect-size floor is 30 %: the
 /// pressures there are the model's own estimate, whose slack any leak-like candidate takes
 /// up a little of everywhere (on the null record of the synthetic rig,
-/// tests/identify_wrist_data.rs, `external_leakage` gained 23 %), while the effects that
+/// tests/identify/identify_wrist_data.rs, `external_leakage` gained 23 %), while the effects that
 /// act on the motion gain 70-90 %.
 pub fn criteria_for(criteria: &Criteria, observation: Observation) -> Criteria {
     let mut out = criteria.clone();

@@ -137,7 +137,7 @@ pub(super) struct Selection {
 /// Candidates fitted in the first round: the best of the score test at the calibrated
 /// baseline, and the best form of every other effect. The score test costs one simulation
 /// per candidate where a fit costs hundreds; on the generator's records of
-/// tests/identify_wrist_data.rs the effect that was named ranked first and every candidate
+/// tests/identify/identify_wrist_data.rs the effect that was named ranked first and every candidate
 /// that came near it within the first six (of thirteen forms then). The others are
 /// reported as screened out, with their scores.
 const FIRST_SCREENED: usize = 6;

@@ -16,7 +16,7 @@ use crate::variables::AXIS_NAMES;
 /// model alike, and their squares would set the calibration.
 /// - Position only, the chamber pressures there are the observer's (`shooting.rs`), which
 ///   starts from the rig's initial pressures, not the rig's: on the synthetic null record
-///   (tests/identify_wrist_data.rs) the first two 90 ms predictions were off by 700 and
+///   (tests/identify/identify_wrist_data.rs) the first two 90 ms predictions were off by 700 and
 ///   160 um at the true parameters (15 um after), 95 % of the fit window's squares
 ///   (friction and viscous coefficients at their bounds on every position-only record).
 /// - With pressures, the start transient (the first step of the reference from rest) is

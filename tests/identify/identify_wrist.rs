@@ -1,8 +1,6 @@
 //! Equation-error identification (`src/identify/wrist/`) on the synthetic rig data of
 //! `build-tools/src/rig_generator/`.
 
-mod common;
-
 use build_tools::rig_generator::{
     generate_csv, leak_flow, simulate_truth, standard_cases, true_baseline, truth, Case, TrueEffect,
 };

@@ -9,7 +9,7 @@
 //! comparator is sampled on the RK4 grid, so `(k + 1) * h` instead of `k * h + h` changes
 //! the valve timing and moves x by ~2e-5 m within a second.
 
-mod common;
+use crate::common;
 
 use fmi_rs::fmi2::builder::FMU2Builder;
 use fmi_rs::fmi2::types::fmi2Status;

@@ -2,7 +2,7 @@
 //! that names the fix, or runs with a warning that says what is implausible; nothing is left
 //! half written. And the loop from `wrist simulate` to `wrist identify --data`.
 
-mod common;
+use crate::common;
 
 use std::ffi::OsStr;
 use std::path::{Path, PathBuf};

@@ -7,7 +7,7 @@
 //! `unsafe` is needed to call a C library; the FMU's own code keeps its `unsafe` in its C
 //! layers.
 
-mod common;
+use crate::common;
 
 use common::fmi2::*;
 

@@ -8,7 +8,7 @@
 //! names none; a calibrated rig TOML is written that `wrist simulate --config` accepts; bad
 //! data give an error naming the line or key, a non-zero exit and no report.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;

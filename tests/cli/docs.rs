@@ -13,7 +13,7 @@ const SKIPPED_DIRS: [&str; 5] = ["target", "out", ".git", ".venv", "__pycache__"
 
 /// Text not checked: the friction-rig data set's own README (third party), and this file,
 /// which spells out the bad references it must catch.
-const NOT_CHECKED: [&str; 2] = ["tests/data/zillen-friction", "tests/docs.rs"];
+const NOT_CHECKED: [&str; 2] = ["tests/data/zillen-friction", "tests/cli/docs.rs"];
 
 const TEXT_EXTENSIONS: [&str; 7] = ["rs", "md", "toml", "py", "txt", "sh", "html"];
 

@@ -6,7 +6,7 @@
 //! Behaviour that lives in the shared core (values, steps, reset, several instances) is
 //! tested through FMI 2.0 in `fmi2_c_api.rs`.
 
-mod common;
+use crate::common;
 
 use common::fmi3::*;
 

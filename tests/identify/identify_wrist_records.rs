@@ -4,12 +4,12 @@
 //!
 //! Facts asserted (issue 4): a seal friction that grows with the chamber pressures (the
 //! generator's per-chamber gauge^0.8 law, not the candidate's linear one) cannot be told
-//! from a Coulomb level within one run at a fixed supply (tests/identify_wrist_pressures.rs
+//! from a Coulomb level within one run at a fixed supply (tests/identify/identify_wrist_pressures.rs
 //! measures why), but across runs at 3, 4.5 and 6 kgf/cm^2 it is named, with pressures and
 //! from the position only, with a validation error at least 30 % below the calibrated
 //! baseline's; runs with only friction drift and noise name none, either way; records that cannot be fitted together give an error naming the file.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 

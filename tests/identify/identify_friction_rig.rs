@@ -8,7 +8,7 @@
 //! not the candidate's linear one give `pressure_dependent_friction`; bad files give an error
 //! naming the line, a non-zero exit and no report.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -2,7 +2,7 @@
 //! (standard errors of every fitted parameter), the initial pressures taken from the data,
 //! and a sensor lag found on both axes.
 
-mod common;
+use crate::common;
 
 use std::path::PathBuf;
 use std::process::Command;

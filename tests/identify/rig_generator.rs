@@ -2,7 +2,7 @@
 //! measured data, its baseline is the paper's model, its noise is what it claims, and each
 //! true effect leaves a mark in the data larger than the noise.
 
-mod common;
+use crate::common;
 
 use build_tools::rig_generator::{
     generate_csv, sampled_inputs, simulate_truth, standard_cases, true_baseline, write_case, Case,

@@ -1,0 +1,8 @@
+//! The command and the repository as a user meets them: first-contact mistakes, rig and data files, and the documentation.
+//! One test binary, a module per file.
+
+#[path = "../common/mod.rs"]
+mod common;
+mod docs;
+mod files;
+mod first_contact;
