@@ -81,7 +81,7 @@ pub struct Fmu {
 
 /// Builds both FMUs into `out`, with the rig settings of `config` baked in when given.
 pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<Fmu>, String> {
-    let built = super::cargo_build_fmu_library(root)?;
+    let built = crate::commands::cargo_build_fmu_library(root)?;
     let configuration = match config {
         Some(path) => rig::load(path).map_err(|e| e.to_string())?,
         None => Configuration::default(),
@@ -169,7 +169,7 @@ fn stripped_library(built: &Path, out: &Path) -> Result<Vec<u8>, String> {
     bytes
 }
 
-pub(crate) fn zip_into(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
+pub fn zip_into(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
     vibratory_wrist::io::write_atomically(path, |w| {
         let mut buffer = std::io::Cursor::new(Vec::new());
         {

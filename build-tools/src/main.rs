@@ -21,8 +21,10 @@ use std::process::Command;
 use clap::{Parser, Subcommand};
 
 mod cross_check;
-mod fmu;
 mod system;
+
+use build_tools::commands::{run, run_with_env};
+use build_tools::fmu;
 
 #[derive(Parser)]
 #[command(about = "Builds, demos and tests vibratory-wrist")]
@@ -158,11 +160,6 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-/// Runs a command in `dir`, failing with its description when it does not succeed.
-pub(crate) fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String> {
-    run_with_env(dir, program, args, &[])
-}
-
 /// `cargo build --release` of `target` (`--bin wrist`) with the packages of `cargo run -p
 /// build-tools` selected, so that every build resolves the same features and shares one
 /// build of the library (another selection rebuilds it, about a minute).
@@ -177,33 +174,6 @@ pub(crate) fn cargo_build(root: &Path, target: &[&str]) -> Result<(), String> {
     ];
     args.extend(target);
     run(root, "cargo", &args)
-}
-
-/// Where [`cargo_build_fmu_library`] builds: a target folder of its own, because a cdylib's
-/// file carries no hash of its features, so a build with them and one without would write
-/// the same `libvibratory_wrist.so`, and cargo, finding the other build's newer file,
-/// would take its own for fresh.
-pub(crate) const FMU_TARGET: &str = "target/fmu-library";
-
-/// `cargo build --release` of the FMUs' library alone, without the default feature `cli`:
-/// the cdylib compiles neither clap, indicatif nor plotters and its font libraries.
-/// Returns the library's path.
-pub(crate) fn cargo_build_fmu_library(root: &Path) -> Result<PathBuf, String> {
-    run(
-        root,
-        "cargo",
-        &[
-            "build",
-            "--release",
-            "-p",
-            "vibratory-wrist",
-            "--lib",
-            "--no-default-features",
-            "--target-dir",
-            FMU_TARGET,
-        ],
-    )?;
-    Ok(root.join(FMU_TARGET).join("release/libvibratory_wrist.so"))
 }
 
 fn wrist(root: &Path) -> PathBuf {
@@ -362,28 +332,6 @@ fn test_executable(messages: &str, name: &str) -> Option<String> {
     let at = line.find("\"executable\":\"")? + "\"executable\":\"".len();
     let end = line[at..].find('"')?;
     Some(line[at..at + end].to_string())
-}
-
-/// Runs a command in `dir` with extra environment variables, failing with its description
-/// when it does not succeed.
-fn run_with_env(
-    dir: &Path,
-    program: &str,
-    args: &[&str],
-    env: &[(&str, &str)],
-) -> Result<(), String> {
-    eprintln!("build-tools: {program} {}", args.join(" "));
-    let status = Command::new(program)
-        .args(args)
-        .envs(env.iter().copied())
-        .current_dir(dir)
-        .status()
-        .map_err(|e| format!("cannot start {program}: {e}"))?;
-    if status.success() {
-        Ok(())
-    } else {
-        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
-    }
 }
 
 /// Tests counted over several runners, from their summary lines.

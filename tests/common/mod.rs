@@ -1,5 +1,5 @@
 //! Helpers shared by the integration tests: the synthetic rig-data generator, and the FMUs
-//! built once per test binary with the project's own packager (`build-tools fmu`), so
+//! built once per test binary with the project's own packager (`build_tools::fmu`), so
 //! `cargo test` alone works on a clean checkout.
 
 #![allow(dead_code)]
@@ -63,29 +63,13 @@ pub fn fmus(name: &str) -> (PathBuf, PathBuf) {
         .clone()
 }
 
-/// Builds the FMUs into `target/fmu-tests/<name>`, with rig settings baked in when given.
+/// Builds the FMUs into `target/fmu-tests/<name>` with the project's packager (the
+/// library of `build-tools fmu`), with rig settings baked in when given.
 pub fn build(name: &str, config: Option<&Path>) -> (PathBuf, PathBuf) {
     let out = root().join("target/fmu-tests").join(name);
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut command = Command::new(cargo);
-    command
-        .current_dir(root())
-        .args([
-            "run",
-            "--release",
-            "-q",
-            "-p",
-            "build-tools",
-            "--",
-            "fmu",
-            "--out",
-        ])
-        .arg(&out);
-    if let Some(config) = config {
-        command.arg("--config").arg(config);
+    if let Err(e) = build_tools::fmu::build(&root(), config, &out) {
+        panic!("build-tools fmu failed: {e}");
     }
-    let status = command.status().expect("cargo runs");
-    assert!(status.success(), "build-tools fmu failed: {status}");
     (
         out.join("VibratoryWrist-fmi2.fmu"),
         out.join("VibratoryWrist-fmi3.fmu"),
