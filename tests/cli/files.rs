@@ -11,11 +11,7 @@ use vibratory_wrist::variables::{self, Causality};
 
 /// A new empty scratch directory, kept after the test.
 fn scratch(name: &str) -> PathBuf {
-    tempfile::Builder::new()
-        .prefix(&format!("wrist-files-{name}-"))
-        .tempdir()
-        .expect("a scratch directory")
-        .keep()
+    crate::common::scratch("wrist-files", name)
 }
 
 fn parse_rig(text: &str) -> Result<Configuration, vibratory_wrist::io::FileError> {

@@ -67,7 +67,7 @@ pub fn fmus(name: &str) -> (PathBuf, PathBuf) {
 /// library of `build-tools fmu`), with rig settings baked in when given.
 pub fn build(name: &str, config: Option<&Path>) -> (PathBuf, PathBuf) {
     let out = root().join("target/fmu-tests").join(name);
-    if let Err(e) = build_tools::fmu::build(&root(), config, &out) {
+    if let Err(e) = build_tools::fmu::build(root(), config, &out) {
         panic!("build-tools fmu failed: {e}");
     }
     (
