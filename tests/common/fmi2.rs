@@ -33,17 +33,9 @@ pub struct Callbacks {
     pub environment: *mut c_void,
 }
 
-/// One logged message: environment pointer, instance name, status, category, message.
-#[derive(Debug, Clone)]
-pub struct Message {
-    pub environment: usize,
-    pub instance: String,
-    pub status: Status,
-    pub category: String,
-    pub text: String,
-}
-
-pub static MESSAGES: Mutex<Vec<Message>> = Mutex::new(Vec::new());
+// Each test binary uses a part of the shared fixture.
+#[allow(unused_imports)]
+pub use super::loaded::{discard_messages, environment, messages_of, Message, MESSAGES};
 
 /// Callbacks of the live instances (instance, callbacks), freed with the instance.
 static CALLBACKS: Mutex<Vec<(usize, usize)>> = Mutex::new(Vec::new());
@@ -67,48 +59,16 @@ pub unsafe extern "C" fn logger(
     });
 }
 
-/// Forgets the messages of `environment` (a long fuzzing run would keep them all).
-pub fn discard_messages(environment: usize) {
-    MESSAGES
-        .lock()
-        .unwrap()
-        .retain(|m| m.environment != environment);
-}
-
-pub fn messages_of(environment: usize) -> Vec<Message> {
-    MESSAGES
-        .lock()
-        .unwrap()
-        .iter()
-        .filter(|m| m.environment == environment)
-        .cloned()
-        .collect()
-}
-
-/// A unique environment pointer per instance, to find its messages.
-pub fn environment() -> *mut c_void {
-    static NEXT: Mutex<usize> = Mutex::new(0x1000);
-    let mut next = NEXT.lock().unwrap();
-    *next += 16;
-    *next as *mut c_void
-}
-
+/// An FMU loaded, with the URI of its resources folder this standard's instantiation takes.
 pub struct Fmu {
-    pub library: libloading::Library,
+    pub loaded: super::loaded::Loaded,
     pub resources: String,
-    pub _dir: tempfile::TempDir,
 }
 
 pub fn open(path: &Path) -> Fmu {
-    let dir = super::unzip(path);
-    let so = dir.path().join("binaries/linux64/VibratoryWrist.so");
-    let library = unsafe { libloading::Library::new(&so) }.expect("the library loads");
-    let resources = url_of(&dir.path().join("resources"));
-    Fmu {
-        library,
-        resources,
-        _dir: dir,
-    }
+    let loaded = super::loaded::Loaded::open(path, "linux64");
+    let resources = url_of(&loaded.dir.path().join("resources"));
+    Fmu { loaded, resources }
 }
 
 pub fn url_of(path: &Path) -> String {
@@ -117,12 +77,7 @@ pub fn url_of(path: &Path) -> String {
 
 impl Fmu {
     pub fn symbol<T: Copy>(&self, name: &str) -> T {
-        unsafe {
-            *self
-                .library
-                .get::<T>(name.as_bytes())
-                .unwrap_or_else(|e| panic!("{name}: {e}"))
-        }
+        self.loaded.symbol(name)
     }
 
     /// Instantiates with logging on and a fresh environment pointer.

@@ -3,7 +3,6 @@
 
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::path::Path;
-use std::sync::Mutex;
 
 use vibratory_wrist::variables;
 
@@ -15,15 +14,9 @@ pub const ERROR: Status = 3;
 
 pub type LogMessage = unsafe extern "C" fn(*mut c_void, Status, *const c_char, *const c_char);
 
-#[derive(Debug, Clone)]
-pub struct Message {
-    pub environment: usize,
-    pub status: Status,
-    pub category: String,
-    pub text: String,
-}
-
-pub static MESSAGES: Mutex<Vec<Message>> = Mutex::new(Vec::new());
+// Each test binary uses a part of the shared fixture.
+#[allow(unused_imports)]
+pub use super::loaded::{discard_messages, environment, messages_of, Message, MESSAGES};
 
 pub unsafe extern "C" fn log_message(
     environment: *mut c_void,
@@ -34,53 +27,23 @@ pub unsafe extern "C" fn log_message(
     let text = |p: *const c_char| CStr::from_ptr(p).to_string_lossy().into_owned();
     MESSAGES.lock().unwrap().push(Message {
         environment: environment as usize,
+        instance: String::new(),
         status,
         category: text(category),
         text: text(message),
     });
 }
 
-/// Forgets the messages of `environment` (a long fuzzing run would keep them all).
-pub fn discard_messages(environment: usize) {
-    MESSAGES
-        .lock()
-        .unwrap()
-        .retain(|m| m.environment != environment);
-}
-
-pub fn messages_of(environment: usize) -> Vec<Message> {
-    MESSAGES
-        .lock()
-        .unwrap()
-        .iter()
-        .filter(|m| m.environment == environment)
-        .cloned()
-        .collect()
-}
-
-pub fn environment() -> *mut c_void {
-    static NEXT: Mutex<usize> = Mutex::new(0x1000);
-    let mut next = NEXT.lock().unwrap();
-    *next += 16;
-    *next as *mut c_void
-}
-
+/// An FMU loaded, with the URI of its resources folder this standard's instantiation takes.
 pub struct Fmu {
-    pub library: libloading::Library,
+    pub loaded: super::loaded::Loaded,
     pub resources: String,
-    pub _dir: tempfile::TempDir,
 }
 
 pub fn open(path: &Path) -> Fmu {
-    let dir = super::unzip(path);
-    let so = dir.path().join("binaries/x86_64-linux/VibratoryWrist.so");
-    let library = unsafe { libloading::Library::new(&so) }.expect("the library loads");
-    let resources = format!("{}/", dir.path().join("resources").display());
-    Fmu {
-        library,
-        resources,
-        _dir: dir,
-    }
+    let loaded = super::loaded::Loaded::open(path, "x86_64-linux");
+    let resources = format!("{}/", loaded.dir.path().join("resources").display());
+    Fmu { loaded, resources }
 }
 
 pub fn vr(name: &str) -> u32 {
@@ -104,12 +67,7 @@ pub type InstantiateCs = unsafe extern "C" fn(
 
 impl Fmu {
     pub fn symbol<T: Copy>(&self, name: &str) -> T {
-        unsafe {
-            *self
-                .library
-                .get::<T>(name.as_bytes())
-                .unwrap_or_else(|e| panic!("{name}: {e}"))
-        }
+        self.loaded.symbol(name)
     }
 
     pub fn instantiate(&self, token: &str, resources: &str, event_mode: bool) -> (Instance, usize) {

@@ -6,6 +6,7 @@
 
 pub mod fmi2;
 pub mod fmi3;
+pub mod loaded;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

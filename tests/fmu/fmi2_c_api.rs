@@ -9,6 +9,7 @@
 
 use crate::common;
 
+use crate::state_walk::{self, ALL, S};
 use common::fmi2::*;
 
 use std::ffi::{c_char, c_int, c_uint, c_void, CString};
@@ -25,16 +26,6 @@ fn fmu() -> &'static Fmu {
 }
 
 // ------------------------------------------------------------------ the state-machine walk
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum S {
-    Instantiated,
-    Initialization,
-    Step,
-    Terminated,
-}
-
-const ALL: &[S] = &[S::Instantiated, S::Initialization, S::Step, S::Terminated];
 
 fn reach(fmu: &Fmu, state: S) -> (Component, usize) {
     let (c, e) = fmu.new_instance();
@@ -54,7 +45,7 @@ fn reach(fmu: &Fmu, state: S) -> (Component, usize) {
     (c, e)
 }
 
-type Call = Box<dyn Fn(&Fmu, Component) -> Status>;
+type Call = state_walk::Call<Fmu>;
 
 /// Every function of fmi2Functions.h that takes an instance, with valid arguments, and the
 /// states in which FMI 2.0 (section 4.2.4) allows it for a co-simulation FMU. Functions of
@@ -515,15 +506,6 @@ fn array_call(fmu: &Fmu, c: Component, name: &str) -> Status {
     unsafe { f(c, x.as_mut_ptr(), x.len()) }
 }
 
-fn state_name(s: S) -> &'static str {
-    match s {
-        S::Instantiated => "Instantiated",
-        S::Initialization => "InitializationMode",
-        S::Step => "StepMode",
-        S::Terminated => "Terminated",
-    }
-}
-
 #[test]
 fn every_function_in_every_state_is_accepted_or_refused_as_the_standard_says() {
     let fmu = fmu();
@@ -533,29 +515,7 @@ fn every_function_in_every_state_is_accepted_or_refused_as_the_standard_says() {
         40,
         "every function of fmi2Functions.h with an instance"
     );
-    for &state in ALL {
-        for (name, allowed, call) in &calls {
-            let (c, environment) = reach(fmu, state);
-            let status = call(fmu, c);
-            let messages = messages_of(environment);
-            if allowed.contains(&state) {
-                assert_eq!(status, OK, "{name} in {state:?}: {messages:#?}");
-            } else {
-                assert_eq!(status, ERROR, "{name} in {state:?} must be refused");
-                let named = messages.iter().any(|m| {
-                    m.status == ERROR
-                        && m.category == "logStatusError"
-                        && m.text.contains(name)
-                        && m.text.contains(state_name(state))
-                });
-                assert!(
-                    named,
-                    "{name} in {state:?}: no message naming call and state: {messages:#?}"
-                );
-            }
-            fmu.free(c);
-        }
-    }
+    state_walk::every_call_in_every_state(fmu, &calls, reach, |f, c| f.free(c));
 }
 
 #[test]

@@ -8,6 +8,7 @@
 
 use crate::common;
 
+use crate::state_walk::{self, ALL, S};
 use common::fmi3::*;
 
 use std::ffi::{c_char, c_void, CString};
@@ -21,15 +22,6 @@ fn fmu() -> &'static Fmu {
     FMU.get_or_init(|| open(&common::fmus("fmi3_c_api").1))
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum S {
-    Instantiated,
-    Initialization,
-    Step,
-    Terminated,
-}
-
-const ALL: &[S] = &[S::Instantiated, S::Initialization, S::Step, S::Terminated];
 const GET: &[S] = &[S::Initialization, S::Step, S::Terminated];
 const SET: &[S] = &[S::Instantiated, S::Initialization, S::Step];
 const NONE: &[S] = &[];
@@ -52,7 +44,7 @@ fn reach(fmu: &Fmu, state: S) -> (Instance, usize) {
     (c, e)
 }
 
-type Call = Box<dyn Fn(&Fmu, Instance) -> Status>;
+type Call = state_walk::Call<Fmu>;
 
 /// A getter or setter called for no variable (valid in any type).
 fn empty_array_call(name: &'static str) -> Call {
@@ -301,15 +293,6 @@ fn calls() -> Vec<(&'static str, &'static [S], Call)> {
     calls
 }
 
-fn state_name(s: S) -> &'static str {
-    match s {
-        S::Instantiated => "Instantiated",
-        S::Initialization => "InitializationMode",
-        S::Step => "StepMode",
-        S::Terminated => "Terminated",
-    }
-}
-
 #[test]
 fn every_function_in_every_state_is_accepted_or_refused_as_the_standard_says() {
     let fmu = fmu();
@@ -319,28 +302,9 @@ fn every_function_in_every_state_is_accepted_or_refused_as_the_standard_says() {
         70,
         "every function of fmi3Functions.h with an instance"
     );
-    for &state in ALL {
-        for (name, allowed, call) in &calls {
-            let (c, environment) = reach(fmu, state);
-            let status = call(fmu, c);
-            let messages = messages_of(environment);
-            if allowed.contains(&state) {
-                assert_eq!(status, OK, "{name} in {state:?}: {messages:#?}");
-            } else {
-                assert_eq!(status, ERROR, "{name} in {state:?} must be refused");
-                assert!(
-                    messages.iter().any(|m| m.status == ERROR
-                        && m.category == "logStatusError"
-                        && m.text.contains(name)
-                        && m.text.contains(state_name(state))),
-                    "{name} in {state:?}: no message naming call and state: {messages:#?}"
-                );
-            }
-            fmu.free(c);
-        }
-        for (name, _, call) in &calls {
-            assert_eq!(call(fmu, std::ptr::null_mut()), ERROR, "{name}(NULL)");
-        }
+    state_walk::every_call_in_every_state(fmu, &calls, reach, |f, c| f.free(c));
+    for (name, _, call) in &calls {
+        assert_eq!(call(fmu, std::ptr::null_mut()), ERROR, "{name}(NULL)");
     }
 }
 

@@ -7,3 +7,4 @@ mod fmi2_c_api;
 mod fmi3_c_api;
 mod fmu_importers;
 mod model_description;
+mod state_walk;
