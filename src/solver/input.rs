@@ -5,9 +5,9 @@
 
 use crate::model::Inputs;
 
-/// Inputs as a function of time.
-pub trait InputSignal {
-    fn at(&self, t: f64) -> Inputs;
+/// Inputs `I` as a function of time (the wrist's [`Inputs`] unless said otherwise).
+pub trait InputSignal<I = Inputs> {
+    fn at(&self, t: f64) -> I;
 
     /// The first instant after `t` where the signal is not smooth (a sample of a
     /// piecewise-linear table), if any: a time event for the event solver. `None`: smooth.

@@ -8,30 +8,39 @@ use super::*;
 /// inside it that left the right-hand side alone (a comparator crossing: the step goes on
 /// through it; a second one on the same axis ends the step like any other event).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub(super) struct Segment<const N: usize, const A: usize> {
+#[serde(bound(
+    serialize = "D: serde::Serialize",
+    deserialize = "D: serde::de::DeserializeOwned"
+))]
+pub(super) struct Segment<const N: usize, const A: usize, D> {
     pub(super) dense: Dense<N>,
     #[serde(with = "dopri::array")]
-    pub(super) discrete: [AxisDiscrete; A],
+    pub(super) discrete: [D; A],
     #[serde(with = "dopri::array")]
-    pub(super) switches: [Option<(f64, AxisDiscrete)>; A],
+    pub(super) switches: [Option<(f64, D)>; A],
 }
 
-/// One event-accurate integration of a system of `N` states and `A` axes.
+/// One event-accurate integration of a system of `N` states and `A` parts, with the
+/// discrete state `D` and held branch `H` of its parts (by default the wrist's axes').
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub(super) struct Core<const N: usize, const A: usize> {
+#[serde(bound(
+    serialize = "D: serde::Serialize, H: serde::Serialize",
+    deserialize = "D: serde::de::DeserializeOwned, H: serde::de::DeserializeOwned"
+))]
+pub(super) struct Core<const N: usize, const A: usize, D = AxisDiscrete, H = SlipHold> {
     /// Where the integration is (may be ahead of the caller's time).
     pub(super) t: f64,
-    pub(super) state: State<N, A>,
+    pub(super) state: State<N, A, D>,
     /// f(t, state) with the current discrete state (first stage of the next step, FSAL).
     #[serde(with = "dopri::array")]
     pub(super) k1: [f64; N],
     /// Friction branches held over the steps until the next event.
     #[serde(with = "dopri::array")]
-    pub(super) holds: [SlipHold; A],
+    pub(super) holds: [H; A],
     /// Step the controller proposes next.
     pub(super) h: f64,
     pub(super) controller: Controller,
-    pub(super) segment: Option<Segment<N, A>>,
+    pub(super) segment: Option<Segment<N, A, D>>,
     pub(super) evaluations: u64,
     pub(super) events: u64,
     pub(super) steps: u64,
@@ -69,16 +78,22 @@ pub(super) fn with_active<R>(active: usize, f: impl FnOnce(usize) -> R) -> R {
     }
 }
 
-impl<const N: usize, const A: usize> Core<N, A> {
+impl<
+        const N: usize,
+        const A: usize,
+        D: Copy + PartialEq + Default,
+        H: Copy + PartialEq + Default,
+    > Core<N, A, D, H>
+{
     pub(super) fn new() -> Self {
         Self {
             t: 0.0,
             state: State {
                 y: [0.0; N],
-                discrete: [AxisDiscrete::default(); A],
+                discrete: [D::default(); A],
             },
             k1: [0.0; N],
-            holds: [SlipHold::default(); A],
+            holds: [H::default(); A],
             h: FIRST_STEP,
             controller: Controller::default(),
             segment: None,
@@ -103,12 +118,12 @@ impl<const N: usize, const A: usize> Core<N, A> {
     }
 
     /// Starts from `(t, state)`, its discrete updates at `t` already applied.
-    pub(super) fn restart<const M: usize>(
+    pub(super) fn restart<const M: usize, I>(
         &mut self,
-        model: &impl EventModel<N, M, A>,
+        model: &impl EventModel<N, M, A, Discrete = D, Hold = H, Input = I>,
         t: f64,
-        state: State<N, A>,
-        at: &Inputs,
+        state: State<N, A, D>,
+        at: &I,
     ) {
         self.t = t;
         self.state = state;
@@ -119,12 +134,12 @@ impl<const N: usize, const A: usize> Core<N, A> {
 
     /// Takes the friction branches from the current state and evaluates the right-hand
     /// side there (after a restart or an event).
-    pub(super) fn rhs<const M: usize>(
+    pub(super) fn rhs<const M: usize, I>(
         &mut self,
-        model: &impl EventModel<N, M, A>,
-        at: &Inputs,
+        model: &impl EventModel<N, M, A, Discrete = D, Hold = H, Input = I>,
+        at: &I,
     ) -> [f64; N] {
-        self.holds = model.slip_holds(&self.state, at);
+        self.holds = model.holds(&self.state, at);
         let mut dy = [0.0; N];
         let s = &self.state;
         model.derivatives_held(&s.y, &s.discrete, at, &self.holds, &mut dy);
@@ -132,10 +147,10 @@ impl<const N: usize, const A: usize> Core<N, A> {
         dy
     }
 
-    pub(super) fn advance_to<const M: usize>(
+    pub(super) fn advance_to<const M: usize, I>(
         &mut self,
-        model: &impl EventModel<N, M, A>,
-        inputs: &impl InputSignal,
+        model: &impl EventModel<N, M, A, Discrete = D, Hold = H, Input = I>,
+        inputs: &impl InputSignal<I>,
         rtol: f64,
         t_end: f64,
     ) -> Result<(), OutOfDomain> {
@@ -151,10 +166,13 @@ impl<const N: usize, const A: usize> Core<N, A> {
     /// estimate would see the branch continued beyond the crossing and reject it. Never
     /// below `MIN_PREDICTED` of `h`, so a poor prediction cannot stall the integration.
     /// Also returns the indicators at the start of the step.
-    pub(super) fn predicted_crossing<const M: usize, S: EventModel<N, M, A>>(
+    pub(super) fn predicted_crossing<
+        const M: usize,
+        S: EventModel<N, M, A, Discrete = D, Hold = H>,
+    >(
         &self,
         model: &S,
-        inputs: &impl InputSignal,
+        inputs: &impl InputSignal<S::Input>,
         h: f64,
     ) -> (f64, [f64; M]) {
         let (t, y) = (self.t, &self.state.y);
@@ -184,10 +202,10 @@ impl<const N: usize, const A: usize> Core<N, A> {
     /// marked in `copied`.
     pub(super) fn write_state_at<const M: usize>(
         &mut self,
-        model: &impl EventModel<N, M, A>,
+        model: &impl EventModel<N, M, A, Discrete = D, Hold = H>,
         t: f64,
         y: &mut [f64; N],
-        discrete: &mut [AxisDiscrete; A],
+        discrete: &mut [D; A],
         copied: &mut [bool; A],
     ) {
         let step = self.steps;
@@ -215,10 +233,10 @@ impl<const N: usize, const A: usize> Core<N, A> {
     }
 
     /// One accepted step, ending at the first event in it, if any.
-    pub(super) fn step<const M: usize, S: EventModel<N, M, A>>(
+    pub(super) fn step<const M: usize, S: EventModel<N, M, A, Discrete = D, Hold = H>>(
         &mut self,
         model: &S,
-        inputs: &impl InputSignal,
+        inputs: &impl InputSignal<S::Input>,
         rtol: f64,
     ) -> Result<(), OutOfDomain> {
         let t = self.t;
@@ -352,7 +370,7 @@ impl<const N: usize, const A: usize> Core<N, A> {
             let goes_on = te < t1
                 && (0..A).all(|i| !changed[i] || segment.switches[i].is_none())
                 && model.same_dynamics(&before, &after)
-                && model.slip_holds(&after, &at) == holds
+                && model.holds(&after, &at) == holds
                 && next_time_event(model, &after.discrete, inputs, te) > t1;
             if !goes_on {
                 break Some((te, after));
@@ -396,16 +414,20 @@ impl<const N: usize, const A: usize> Core<N, A> {
     }
 }
 
-/// The earliest time event after `t`: a spool movement or an input sample.
-pub(super) fn next_time_event<const N: usize, const M: usize, const A: usize>(
-    model: &impl EventModel<N, M, A>,
-    discrete: &[AxisDiscrete; A],
-    inputs: &impl InputSignal,
+/// The earliest time event after `t`: one the discrete state scheduled (a spool
+/// movement) or an input sample.
+pub(super) fn next_time_event<const N: usize, const M: usize, const A: usize, S>(
+    model: &S,
+    discrete: &[S::Discrete; A],
+    inputs: &impl InputSignal<S::Input>,
     t: f64,
-) -> f64 {
-    let valve = model
-        .next_valve_transition(discrete)
+) -> f64
+where
+    S: EventModel<N, M, A>,
+{
+    let scheduled = model
+        .next_scheduled_event(discrete)
         .unwrap_or(f64::INFINITY);
     let input = inputs.next_change_after(t).unwrap_or(f64::INFINITY);
-    valve.min(input)
+    scheduled.min(input)
 }

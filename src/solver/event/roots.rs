@@ -4,18 +4,24 @@
 use super::*;
 
 /// State-event search over one accepted step.
-pub(super) struct Search<'a, S, const N: usize, const M: usize, const A: usize> {
+pub(super) struct Search<'a, S: EventModel<N, M, A>, const N: usize, const M: usize, const A: usize>
+{
     pub(super) model: &'a S,
     pub(super) dense: &'a Dense<N>,
-    pub(super) discrete: &'a [AxisDiscrete; A],
-    pub(super) holds: &'a [SlipHold; A],
+    pub(super) discrete: &'a [S::Discrete; A],
+    pub(super) holds: &'a [S::Hold; A],
     pub(super) active: usize,
 }
 
 impl<const N: usize, const M: usize, const A: usize, S: EventModel<N, M, A>>
     Search<'_, S, N, M, A>
 {
-    pub(super) fn indicators(&self, inputs: &impl InputSignal, s: f64, y: &[f64; N]) -> [f64; M] {
+    pub(super) fn indicators(
+        &self,
+        inputs: &impl InputSignal<S::Input>,
+        s: f64,
+        y: &[f64; N],
+    ) -> [f64; M] {
         self.model
             .event_indicators(s, y, self.discrete, &inputs.at(s), self.holds)
     }
@@ -34,7 +40,7 @@ impl<const N: usize, const M: usize, const A: usize, S: EventModel<N, M, A>>
     /// `from` is the start `(t0, indicators at t0)`.
     pub(super) fn first_crossing(
         &self,
-        inputs: &impl InputSignal,
+        inputs: &impl InputSignal<S::Input>,
         from: (f64, [f64; M]),
         t1: f64,
         y1: &[f64; N],
@@ -42,7 +48,7 @@ impl<const N: usize, const M: usize, const A: usize, S: EventModel<N, M, A>>
         let (t0, mut g_prev) = from;
         let mut s_prev = t0;
         let mut sample = 1;
-        let mut kink = self.model.next_carrier_kink(t0);
+        let mut kink = self.model.next_indicator_kink(t0);
         loop {
             let uniform = if sample < SAMPLES {
                 t0 + (t1 - t0) * sample as f64 / SAMPLES as f64
@@ -86,7 +92,7 @@ impl<const N: usize, const M: usize, const A: usize, S: EventModel<N, M, A>>
                 return None;
             }
             if s == kink {
-                kink = self.model.next_carrier_kink(s);
+                kink = self.model.next_indicator_kink(s);
             }
             if s == uniform {
                 sample += 1;
@@ -101,7 +107,7 @@ impl<const N: usize, const M: usize, const A: usize, S: EventModel<N, M, A>>
     /// Only the components the indicator reads are interpolated.
     pub(super) fn refine(
         &self,
-        inputs: &impl InputSignal,
+        inputs: &impl InputSignal<S::Input>,
         i: usize,
         mut a: f64,
         mut ga: f64,
