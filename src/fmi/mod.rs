@@ -347,7 +347,10 @@ impl Instance {
     /// `exitInitializationMode`: checks the parameters as a whole and starts the simulation
     /// at the start time in the default initial state for the current inputs.
     pub fn exit_initialization(&mut self) -> Result<(), String> {
-        self.configuration.params.check_consistency()?;
+        self.configuration
+            .params
+            .check_consistency()
+            .map_err(|e| e.to_string())?;
         self.simulation = Some(self.initial_simulation());
         Ok(())
     }

@@ -123,7 +123,7 @@ pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configurati
     configuration
         .params
         .check_consistency()
-        .map_err(|m| FileError::new(path, Location::File, m))?;
+        .map_err(|m| FileError::new(path, Location::File, m.to_string()))?;
     Ok(configuration)
 }
 

@@ -353,20 +353,21 @@ impl WristParams {
 
     /// Constraints between parameters that no single range can state. `Err` names the
     /// parameters (by their FMU names) and says why.
-    pub fn check_consistency(&self) -> Result<(), String> {
+    pub fn check_consistency(&self) -> Result<(), Inconsistent> {
         if self.supply_pressure <= self.atmospheric_pressure {
-            return Err(format!(
-                "supply_pressure ({} Pa) must exceed atmospheric_pressure ({} Pa): no air would flow into the chambers",
-                self.supply_pressure, self.atmospheric_pressure
-            ));
+            return Err(Inconsistent::SupplyBelowAtmosphere {
+                supply: self.supply_pressure,
+                atmosphere: self.atmospheric_pressure,
+            });
         }
         for (prefix, a) in [("x", &self.x), ("y", &self.y)] {
             let swept = 0.5 * a.stroke * a.piston_area;
             if a.dead_volume <= swept {
-                return Err(format!(
-                    "{prefix}.dead_volume ({} m3) must exceed {prefix}.piston_area * {prefix}.stroke / 2 ({swept} m3): a chamber would vanish at the end stop (eq. 7: V0 - A x > 0)",
-                    a.dead_volume
-                ));
+                return Err(Inconsistent::DeadVolumeTooSmall {
+                    axis: prefix,
+                    dead_volume: a.dead_volume,
+                    swept,
+                });
             }
             a.check_effects(prefix, self.gas.heat_capacity_ratio)?;
             a.check_tube_filling(
@@ -377,13 +378,64 @@ impl WristParams {
             )?;
         }
         if self.supply_volume != 0.0 && self.supply_volume < MIN_SUPPLY_VOLUME {
-            return Err(format!(
-                "supply_volume ({} m3) must be 0 (ideal supply) or at least {MIN_SUPPLY_VOLUME} m3",
-                self.supply_volume
-            ));
+            return Err(Inconsistent::SupplyVolumeTooSmall(self.supply_volume));
         }
         Ok(())
     }
+}
+
+/// A constraint between parameters that no single range can state, broken; its message
+/// names the parameters by their FMU names (`axis` is `x` or `y`) and says why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Inconsistent {
+    #[error("supply_pressure ({supply} Pa) must exceed atmospheric_pressure ({atmosphere} Pa): no air would flow into the chambers")]
+    SupplyBelowAtmosphere { supply: f64, atmosphere: f64 },
+    #[error("{axis}.dead_volume ({dead_volume} m3) must exceed {axis}.piston_area * {axis}.stroke / 2 ({swept} m3): a chamber would vanish at the end stop (eq. 7: V0 - A x > 0)")]
+    DeadVolumeTooSmall {
+        axis: &'static str,
+        dead_volume: f64,
+        swept: f64,
+    },
+    #[error("supply_volume ({0} m3) must be 0 (ideal supply) or at least {MIN_SUPPLY_VOLUME} m3")]
+    SupplyVolumeTooSmall(f64),
+    #[error("{axis}.tube_volume ({volume} m3) must be 0 (lumped, the paper) or at least {smallest:.3e} m3: a smaller line fills through {axis}.orifice_area in less than {MIN_EFFECT_TIME_CONSTANT} s")]
+    LineFillsTooFast {
+        axis: &'static str,
+        volume: f64,
+        smallest: f64,
+    },
+    #[error("{axis}.{name} ({value}) must be 0 (adiabatic, the paper) or between 1 (isothermal) and heat_capacity_ratio ({heat_capacity_ratio})")]
+    ExponentOutsideRange {
+        axis: &'static str,
+        name: &'static str,
+        value: f64,
+        heat_capacity_ratio: f64,
+    },
+    #[error(
+        "{axis}.wall_heat_conductance and {axis}.{other} are two forms of heat_transfer: give one"
+    )]
+    TwoHeatForms {
+        axis: &'static str,
+        other: &'static str,
+    },
+    #[error("{axis}.{name} ({value} s) must be 0 (off) or at least {MIN_EFFECT_TIME_CONSTANT} s")]
+    TimeConstantTooShort {
+        axis: &'static str,
+        name: &'static str,
+        value: f64,
+    },
+    #[error("{axis}.sensor_filter_time_constant needs {axis}.sensor_time_constant (the sensor's own lag): the sensor is ideal while that is 0")]
+    SensorFilterWithoutLag { axis: &'static str },
+    #[error("{axis}.valve_closing_time_constant needs {axis}.valve_time_constant (the opening's): the spool's travel is off while that is 0")]
+    ClosingWithoutOpening { axis: &'static str },
+    #[error("{axis}.tube_volume ({volume} m3) must be at most half the smallest chamber volume {axis}.dead_volume - {axis}.piston_area * {axis}.stroke / 2 ({chamber} m3): the line is part of V0")]
+    LineTooLarge {
+        axis: &'static str,
+        volume: f64,
+        chamber: f64,
+    },
+    #[error("{axis}.tube_time_constant ({value} s) must be at least {MIN_TUBE_TIME_CONSTANT} s when {axis}.tube_volume > 0")]
+    LineTimeConstantTooShort { axis: &'static str, value: f64 },
 }
 
 impl AxisParams {
@@ -396,11 +448,11 @@ impl AxisParams {
     /// At Table 1 the bound is about 1.4 mm^3.
     fn check_tube_filling(
         &self,
-        prefix: &str,
+        prefix: &'static str,
         gas: &Gas,
         ps: f64,
         patm: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), Inconsistent> {
         if self.tube_volume == 0.0 {
             return Ok(());
         }
@@ -408,17 +460,18 @@ impl AxisParams {
         let k_r_ts = gas.heat_capacity_ratio * gas.gas_constant * gas.supply_temperature;
         let smallest = MIN_EFFECT_TIME_CONSTANT * k_r_ts * choked / ps;
         if self.tube_volume < smallest {
-            return Err(format!(
-                "{prefix}.tube_volume ({} m3) must be 0 (lumped, the paper) or at least {smallest:.3e} m3: a smaller line fills through {prefix}.orifice_area in less than {MIN_EFFECT_TIME_CONSTANT} s",
-                self.tube_volume
-            ));
+            return Err(Inconsistent::LineFillsTooFast {
+                axis: prefix,
+                volume: self.tube_volume,
+                smallest,
+            });
         }
         Ok(())
     }
 
     /// The constraints of the optional effects that a range cannot state ("0 = off, else at
     /// least ..."). `Err` names the parameter.
-    fn check_effects(&self, prefix: &str, k: f64) -> Result<(), String> {
+    fn check_effects(&self, prefix: &'static str, k: f64) -> Result<(), Inconsistent> {
         let n = self.polytropic_exponent;
         for (name, n) in [
             ("polytropic_exponent", n),
@@ -426,17 +479,24 @@ impl AxisParams {
             ("discharging_exponent", self.discharging_exponent),
         ] {
             if n != 0.0 && !(1.0..=k).contains(&n) {
-                return Err(format!(
-                    "{prefix}.{name} ({n}) must be 0 (adiabatic, the paper) or between 1 (isothermal) and heat_capacity_ratio ({k})"
-                ));
+                return Err(Inconsistent::ExponentOutsideRange {
+                    axis: prefix,
+                    name,
+                    value: n,
+                    heat_capacity_ratio: k,
+                });
             }
         }
         let directional = self.charging_exponent != 0.0 || self.discharging_exponent != 0.0;
         if self.wall_heat_conductance > 0.0 && (n != 0.0 || directional) {
-            return Err(format!(
-                "{prefix}.wall_heat_conductance and {prefix}.{} are two forms of heat_transfer: give one",
-                if n != 0.0 { "polytropic_exponent" } else { "charging_exponent" }
-            ));
+            return Err(Inconsistent::TwoHeatForms {
+                axis: prefix,
+                other: if n != 0.0 {
+                    "polytropic_exponent"
+                } else {
+                    "charging_exponent"
+                },
+            });
         }
         for (name, tau) in [
             ("valve_time_constant", self.valve_time_constant),
@@ -451,36 +511,70 @@ impl AxisParams {
             ),
         ] {
             if tau != 0.0 && tau < MIN_EFFECT_TIME_CONSTANT {
-                return Err(format!(
-                    "{prefix}.{name} ({tau} s) must be 0 (off) or at least {MIN_EFFECT_TIME_CONSTANT} s"
-                ));
+                return Err(Inconsistent::TimeConstantTooShort {
+                    axis: prefix,
+                    name,
+                    value: tau,
+                });
             }
         }
         if self.sensor_filter_time_constant != 0.0 && self.sensor_time_constant == 0.0 {
-            return Err(format!(
-                "{prefix}.sensor_filter_time_constant needs {prefix}.sensor_time_constant (the sensor's own lag): the sensor is ideal while that is 0"
-            ));
+            return Err(Inconsistent::SensorFilterWithoutLag { axis: prefix });
         }
         if self.valve_closing_time_constant != 0.0 && self.valve_time_constant == 0.0 {
-            return Err(format!(
-                "{prefix}.valve_closing_time_constant needs {prefix}.valve_time_constant (the opening's): the spool's travel is off while that is 0"
-            ));
+            return Err(Inconsistent::ClosingWithoutOpening { axis: prefix });
         }
         if self.tube_volume > 0.0 {
             let chamber = self.dead_volume - 0.5 * self.stroke * self.piston_area;
             if self.tube_volume > 0.5 * chamber {
-                return Err(format!(
-                    "{prefix}.tube_volume ({} m3) must be at most half the smallest chamber volume {prefix}.dead_volume - {prefix}.piston_area * {prefix}.stroke / 2 ({chamber} m3): the line is part of V0",
-                    self.tube_volume
-                ));
+                return Err(Inconsistent::LineTooLarge {
+                    axis: prefix,
+                    volume: self.tube_volume,
+                    chamber,
+                });
             }
             if self.tube_time_constant < MIN_TUBE_TIME_CONSTANT {
-                return Err(format!(
-                    "{prefix}.tube_time_constant ({} s) must be at least {MIN_TUBE_TIME_CONSTANT} s when {prefix}.tube_volume > 0",
-                    self.tube_time_constant
-                ));
+                return Err(Inconsistent::LineTimeConstantTooShort {
+                    axis: prefix,
+                    value: self.tube_time_constant,
+                });
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The messages name the parameters and the limits by value, as users read them in
+    /// the FMU's log and the rig TOML's errors.
+    #[test]
+    fn an_inconsistency_names_its_parameters_and_limits() {
+        let mut p = WristParams::default();
+        p.supply_volume = 1e-6;
+        assert_eq!(
+            p.check_consistency().unwrap_err().to_string(),
+            "supply_volume (0.000001 m3) must be 0 (ideal supply) or at least 0.00001 m3"
+        );
+        let mut p = WristParams::default();
+        p.y.sensor_time_constant = 1e-5;
+        assert_eq!(
+            p.check_consistency().unwrap_err().to_string(),
+            "y.sensor_time_constant (0.00001 s) must be 0 (off) or at least 0.0001 s"
+        );
+        let mut p = WristParams::default();
+        p.x.tube_volume = 1e-12;
+        let message = p.check_consistency().unwrap_err().to_string();
+        assert!(
+            message.starts_with(
+                "x.tube_volume (0.000000000001 m3) must be 0 (lumped, the paper) or at least 1."
+            ) && message.ends_with(
+                "e-9 m3: a smaller line fills through x.orifice_area in less than 0.0001 s"
+            ),
+            "{message}"
+        );
+        assert!(WristParams::default().check_consistency().is_ok());
     }
 }
