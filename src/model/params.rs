@@ -552,8 +552,10 @@ mod tests {
     /// the FMU's log and the rig TOML's errors.
     #[test]
     fn an_inconsistency_names_its_parameters_and_limits() {
-        let mut p = WristParams::default();
-        p.supply_volume = 1e-6;
+        let p = WristParams {
+            supply_volume: 1e-6,
+            ..Default::default()
+        };
         assert_eq!(
             p.check_consistency().unwrap_err().to_string(),
             "supply_volume (0.000001 m3) must be 0 (ideal supply) or at least 0.00001 m3"
