@@ -152,20 +152,41 @@ impl Variable {
         value >= self.min && value <= self.max
     }
 
-    /// `Err` with a message naming the variable when `value` is NaN or out of range.
-    pub fn check(&self, value: f64) -> Result<(), String> {
+    /// `Err` naming the variable when `value` is NaN or out of range.
+    pub fn check(&self, value: f64) -> Result<(), BadValue> {
         if self.kind == ValueKind::Integer && value.fract() != 0.0 {
-            return Err(format!("{} = {value} must be an integer", self.name));
+            return Err(BadValue::NotInteger {
+                name: self.name.clone(),
+                value,
+            });
         }
         if self.in_range(value) {
             Ok(())
         } else {
-            Err(format!(
-                "{} = {value} is outside its range [{}, {}] {}",
-                self.name, self.min, self.max, self.unit
-            ))
+            Err(BadValue::OutOfRange {
+                name: self.name.clone(),
+                value,
+                min: self.min,
+                max: self.max,
+                unit: self.unit,
+            })
         }
     }
+}
+
+/// A value a variable cannot take.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BadValue {
+    #[error("{name} = {value} must be an integer")]
+    NotInteger { name: String, value: f64 },
+    #[error("{name} = {value} is outside its range [{min}, {max}] {unit}")]
+    OutOfRange {
+        name: String,
+        value: f64,
+        min: f64,
+        max: f64,
+        unit: &'static str,
+    },
 }
 
 const INF: f64 = f64::INFINITY;

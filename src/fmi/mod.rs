@@ -272,7 +272,7 @@ impl Instance {
             }
             _ => {}
         }
-        variable.check(value)?;
+        variable.check(value).map_err(|e| e.to_string())?;
         match variable.causality() {
             Causality::Parameter => variable.set_parameter(&mut self.configuration, value),
             _ => variable.set_input(&mut self.inputs, value),

@@ -69,7 +69,7 @@ fn restore_parameters(values: &Values) -> Result<Configuration, String> {
         let variable = variables::by_value_reference(vr)
             .filter(|v| v.causality() == Causality::Parameter)
             .ok_or_else(|| format!("serialized state: {vr} is no parameter"))?;
-        variable.check(value)?;
+        variable.check(value).map_err(|e| e.to_string())?;
         variable.set_parameter(&mut configuration, value);
     }
     Ok(configuration)
@@ -82,7 +82,7 @@ fn restore_inputs(values: &Values, checked: bool) -> Result<Inputs, String> {
             .filter(|v| v.causality() == Causality::Input)
             .ok_or_else(|| format!("serialized state: {vr} is no input"))?;
         if checked {
-            variable.check(value)?;
+            variable.check(value).map_err(|e| e.to_string())?;
         }
         variable.set_input(&mut restored, value);
     }

@@ -292,7 +292,7 @@ fn read_row(
                 // The FMU's own range check, so a file the FMU would refuse is refused here.
                 variable
                     .check(value)
-                    .map_err(|e| FileError::new(path, Location::Line(line), e))?;
+                    .map_err(|e| FileError::new(path, Location::Line(line), e.to_string()))?;
                 variable.set_input(&mut inputs, value);
             }
             Column::Measured(k) => record.measured[*k].1.push(value),

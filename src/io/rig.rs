@@ -171,7 +171,7 @@ fn set(configuration: &mut Configuration, key: &str, value: &toml::Value) -> Res
         toml::Value::Integer(i) => *i as f64,
         other => return Err(format!("expected a number, found {}", other.type_str())),
     };
-    variable.check(number)?;
+    variable.check(number).map_err(|e| e.to_string())?;
     variable.set_parameter(configuration, number);
     Ok(())
 }
