@@ -5,18 +5,21 @@
 
 use std::ffi::{c_char, c_void, CStr, CString};
 
-use crate::fmi::{guarded, Component, State, Status};
+use crate::fmi::{guarded, Component, Refusal, State, Status};
 
 /// `n` elements at `ptr`; `Err` naming `what` when `ptr` is null and `n > 0`.
 ///
 /// # Safety
 /// `ptr` must be null or point to `n` valid elements that outlive `'a`.
-pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Refusal> {
     if n == 0 {
         return Ok(&[]);
     }
     if ptr.is_null() {
-        return Err(format!("{what} is NULL but {n} values were announced"));
+        return Err(Refusal::NullArray {
+            what: what.to_string(),
+            n,
+        });
     }
     Ok(std::slice::from_raw_parts(ptr, n))
 }
@@ -25,12 +28,15 @@ pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T
 ///
 /// # Safety
 /// As [`slice`], and nothing else may access the elements meanwhile.
-pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Refusal> {
     if n == 0 {
         return Ok(&mut []);
     }
     if ptr.is_null() {
-        return Err(format!("{what} is NULL but {n} values were announced"));
+        return Err(Refusal::NullArray {
+            what: what.to_string(),
+            n,
+        });
     }
     Ok(std::slice::from_raw_parts_mut(ptr, n))
 }
@@ -49,9 +55,9 @@ pub fn c_string(text: &str) -> CString {
 }
 
 /// `Err` when `ptr` (an output argument named `what`) is NULL.
-pub fn non_null<T>(ptr: *const T, what: &str) -> Result<(), String> {
+pub fn non_null<T>(ptr: *const T, what: &str) -> Result<(), Refusal> {
     if ptr.is_null() {
-        Err(format!("{what} is NULL"))
+        Err(Refusal::Null(what.to_string()))
     } else {
         Ok(())
     }
@@ -78,13 +84,13 @@ impl SavedStates {
     pub unsafe fn saved<'a>(
         &self,
         state: *mut std::ffi::c_void,
-    ) -> Result<&'a mut crate::fmi::Instance, String> {
+    ) -> Result<&'a mut crate::fmi::Instance, Refusal> {
         let saved = state
             .cast::<SavedState>()
             .as_mut()
-            .ok_or_else(|| format!("{} is NULL", self.name))?;
+            .ok_or_else(|| Refusal::Null(self.name.to_string()))?;
         if saved.tag != self.tag {
-            return Err(format!("{} was not made by this FMU", self.name));
+            return Err(Refusal::ForeignState(self.name.to_string()));
         }
         Ok(&mut saved.instance)
     }
@@ -97,7 +103,7 @@ impl SavedStates {
         &self,
         target: *mut *mut std::ffi::c_void,
         instance: crate::fmi::Instance,
-    ) -> Result<(), String> {
+    ) -> Result<(), Refusal> {
         non_null(target, self.name)?;
         if (*target).is_null() {
             let state = Box::new(SavedState {
@@ -115,7 +121,7 @@ impl SavedStates {
     ///
     /// # Safety
     /// As [`SavedStates::store`].
-    pub unsafe fn free(&self, target: *mut *mut std::ffi::c_void) -> Result<(), String> {
+    pub unsafe fn free(&self, target: *mut *mut std::ffi::c_void) -> Result<(), Refusal> {
         non_null(target, self.name)?;
         if !(*target).is_null() {
             self.saved(*target)?;
@@ -129,7 +135,7 @@ impl SavedStates {
     ///
     /// # Safety
     /// As [`SavedStates::saved`].
-    pub unsafe fn serialized_size(&self, state: *mut std::ffi::c_void) -> Result<usize, String> {
+    pub unsafe fn serialized_size(&self, state: *mut std::ffi::c_void) -> Result<usize, Refusal> {
         Ok(crate::fmi::snapshot::to_bytes(self.saved(state)?)?.len())
     }
 
@@ -144,13 +150,14 @@ impl SavedStates {
         buffer: *mut u8,
         size: usize,
         size_call: &str,
-    ) -> Result<(), String> {
+    ) -> Result<(), Refusal> {
         let bytes = crate::fmi::snapshot::to_bytes(self.saved(state)?)?;
         if size < bytes.len() {
-            return Err(format!(
-                "size {size} is too small: the state needs {} bytes ({size_call})",
-                bytes.len()
-            ));
+            return Err(Refusal::BufferTooSmall {
+                size,
+                needed: bytes.len(),
+                size_call: size_call.to_string(),
+            });
         }
         slice_mut(buffer, bytes.len(), "serializedState")?.copy_from_slice(&bytes);
         Ok(())
@@ -167,8 +174,8 @@ impl SavedStates {
 pub unsafe fn call(
     instance: *mut c_void,
     name: &str,
-    allowed: &[State],
-    body: impl FnOnce(&mut Component) -> Result<Status, String>,
+    allowed: &'static [State],
+    body: impl FnOnce(&mut Component) -> Result<Status, Refusal>,
 ) -> Status {
     if instance.is_null() {
         return Status::Error;

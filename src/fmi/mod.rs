@@ -7,6 +7,7 @@
 //! NaN, causality, variability) and runs the model. Nothing here is `unsafe` and nothing
 //! here is physics.
 
+pub mod error;
 pub mod model_description;
 pub mod resources;
 pub mod snapshot;
@@ -15,6 +16,7 @@ pub mod ssp;
 use crate::model::Inputs;
 use crate::simulation::{Configuration, InputSignal, Outputs, Simulation};
 use crate::variables::{self, Causality, ValueKind, Variable};
+pub use error::{Panic, Refusal};
 
 /// Name of the model and of its shared library (`binaries/<platform>/VibratoryWrist.so`).
 pub const MODEL_IDENTIFIER: &str = "VibratoryWrist";
@@ -118,17 +120,15 @@ impl Logger {
 
     /// `setDebugLogging`: logging on or off; with categories, only those (and `logAll`
     /// means every one); without, all. An unknown category is an error naming it.
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), Refusal> {
         let mut enabled = [categories.is_empty(); LOG_CATEGORIES.len()];
         for name in categories {
             let index = LOG_CATEGORIES
                 .iter()
                 .position(|(n, _)| n == name)
-                .ok_or_else(|| {
-                    format!(
-                        "unknown log category \"{name}\"; the categories are {}",
-                        LOG_CATEGORIES.map(|(n, _)| n).join(", ")
-                    )
+                .ok_or_else(|| Refusal::UnknownLogCategory {
+                    name: name.clone(),
+                    categories: LOG_CATEGORIES.map(|(n, _)| n).join(", "),
                 })?;
             if index == Category::All as usize {
                 enabled = [true; LOG_CATEGORIES.len()];
@@ -225,20 +225,22 @@ impl Instance {
     }
 
     /// The variable with value reference `vr` and the expected kind, or an error naming why.
-    pub fn variable(vr: u32, kind: ValueKind) -> Result<&'static Variable, String> {
-        let variable = variables::by_value_reference(vr)
-            .ok_or_else(|| format!("unknown value reference {vr}"))?;
+    pub fn variable(vr: u32, kind: ValueKind) -> Result<&'static Variable, Refusal> {
+        let variable =
+            variables::by_value_reference(vr).ok_or(Refusal::UnknownValueReference(vr))?;
         if variable.kind != kind {
-            return Err(format!(
-                "{} (value reference {vr}) is {:?}, not {kind:?}",
-                variable.name, variable.kind
-            ));
+            return Err(Refusal::WrongType {
+                name: variable.name.clone(),
+                vr,
+                is: variable.kind,
+                asked: kind,
+            });
         }
         Ok(variable)
     }
 
     /// The value of variable `vr` (of `kind`).
-    pub fn get(&self, vr: u32, kind: ValueKind) -> Result<f64, String> {
+    pub fn get(&self, vr: u32, kind: ValueKind) -> Result<f64, Refusal> {
         if vr == TIME_VALUE_REFERENCE && kind == ValueKind::Real {
             return Ok(self.time());
         }
@@ -254,25 +256,20 @@ impl Instance {
     /// Sets variable `vr` (of `kind`) to `value`: parameters before `exitInitializationMode`
     /// only (variability fixed), inputs in Instantiated, Initialization and Step Mode, outputs
     /// never; NaN, infinite or out-of-range values are refused naming the variable.
-    pub fn set(&mut self, vr: u32, kind: ValueKind, value: f64) -> Result<(), String> {
+    pub fn set(&mut self, vr: u32, kind: ValueKind, value: f64) -> Result<(), Refusal> {
         let variable = Self::variable(vr, kind)?;
         let before_exit = matches!(self.state, State::Instantiated | State::InitializationMode);
         match variable.causality() {
-            Causality::Output => {
-                return Err(format!(
-                    "{} is an output: it cannot be set",
-                    variable.name
-                ))
-            }
+            Causality::Output => return Err(Refusal::OutputSet(variable.name.clone())),
             Causality::Parameter if !before_exit => {
-                return Err(format!(
-                    "{} is a fixed parameter: it can be set only before exitInitializationMode (state is {:?})",
-                    variable.name, self.state
-                ))
+                return Err(Refusal::FixedParameter {
+                    name: variable.name.clone(),
+                    state: self.state,
+                })
             }
             _ => {}
         }
-        variable.check(value).map_err(|e| e.to_string())?;
+        variable.check(value)?;
         match variable.causality() {
             Causality::Parameter => variable.set_parameter(&mut self.configuration, value),
             _ => variable.set_input(&mut self.inputs, value),
@@ -281,21 +278,19 @@ impl Instance {
     }
 
     /// Sets the time derivative of input `vr` (FMI 2.0 `fmi2SetRealInputDerivatives`, order 1).
-    pub fn set_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<(), String> {
+    pub fn set_input_derivative(&mut self, vr: u32, order: i32, value: f64) -> Result<(), Refusal> {
         let variable = Self::variable(vr, ValueKind::Real)?;
         if variable.causality() != Causality::Input {
-            return Err(format!("{} is not an input", variable.name));
+            return Err(Refusal::NotAnInput(variable.name.clone()));
         }
         if order != 1 {
-            return Err(format!(
-                "input derivatives of order {order} are not supported (maxOrder is 1)"
-            ));
+            return Err(Refusal::DerivativeOrder(order));
         }
         if !value.is_finite() {
-            return Err(format!(
-                "derivative of {} must be finite, got {value}",
-                variable.name
-            ));
+            return Err(Refusal::DerivativeNotFinite {
+                name: variable.name.clone(),
+                value,
+            });
         }
         variable.set_input(&mut self.input_derivatives, value);
         Ok(())
@@ -320,24 +315,21 @@ impl Instance {
     }
 
     /// Start, stop time and tolerance; refused when they contradict each other.
-    pub fn setup_experiment(&mut self, experiment: Experiment) -> Result<(), String> {
+    pub fn setup_experiment(&mut self, experiment: Experiment) -> Result<(), Refusal> {
         if !experiment.start.is_finite() {
-            return Err(format!(
-                "startTime must be finite, got {}",
-                experiment.start
-            ));
+            return Err(Refusal::StartNotFinite(experiment.start));
         }
         if let Some(stop) = experiment.stop {
             if stop.is_nan() || stop < experiment.start {
-                return Err(format!(
-                    "stopTime {stop} is before startTime {}",
-                    experiment.start
-                ));
+                return Err(Refusal::StopBeforeStart {
+                    stop,
+                    start: experiment.start,
+                });
             }
         }
         if let Some(tolerance) = experiment.tolerance {
             if !(tolerance > 0.0 && tolerance.is_finite()) {
-                return Err(format!("tolerance must be positive, got {tolerance}"));
+                return Err(Refusal::ToleranceNotPositive(tolerance));
             }
         }
         self.experiment = experiment;
@@ -346,11 +338,8 @@ impl Instance {
 
     /// `exitInitializationMode`: checks the parameters as a whole and starts the simulation
     /// at the start time in the default initial state for the current inputs.
-    pub fn exit_initialization(&mut self) -> Result<(), String> {
-        self.configuration
-            .params
-            .check_consistency()
-            .map_err(|e| e.to_string())?;
+    pub fn exit_initialization(&mut self) -> Result<(), Refusal> {
+        self.configuration.params.check_consistency()?;
         self.simulation = Some(self.initial_simulation());
         Ok(())
     }
@@ -358,30 +347,24 @@ impl Instance {
     /// `doStep`: advances from `current` (which must be the instance's time) by `step` with
     /// the model's own solver in sub-steps, inputs held (or extrapolated with their
     /// derivatives) over the step. A step ending past the stop time is refused.
-    pub fn do_step(&mut self, current: f64, step: f64) -> Result<(), String> {
+    pub fn do_step(&mut self, current: f64, step: f64) -> Result<(), Refusal> {
         if !(step > 0.0 && step.is_finite()) {
-            return Err(format!(
-                "communicationStepSize must be positive and finite, got {step}"
-            ));
+            return Err(Refusal::StepNotPositive(step));
         }
         if step > MAX_COMMUNICATION_STEP {
-            return Err(format!(
-                "communicationStepSize {step} s is longer than the {MAX_COMMUNICATION_STEP} s \
-                 one doStep may take; take several steps"
-            ));
+            return Err(Refusal::StepTooLong {
+                step,
+                longest: MAX_COMMUNICATION_STEP,
+            });
         }
         let now = self.time();
         if !current.is_finite() || (current - now).abs() > time_slack(now) {
-            return Err(format!(
-                "currentCommunicationPoint {current} is not the FMU's time {now}"
-            ));
+            return Err(Refusal::NotAtTime { current, now });
         }
         let end = current + step;
         if let Some(stop) = self.experiment.stop {
             if end > stop + time_slack(stop) {
-                return Err(format!(
-                    "the step ends at {end}, past the stopTime {stop} set at initialization"
-                ));
+                return Err(Refusal::PastStop { end, stop });
             }
         }
         let signal = StepInputs {
@@ -389,13 +372,8 @@ impl Instance {
             at_t0: self.inputs,
             derivatives: self.input_derivatives,
         };
-        let simulation = self
-            .simulation
-            .as_mut()
-            .ok_or("no simulation: exitInitializationMode was not called")?;
-        simulation
-            .advance_to(end, &signal)
-            .map_err(|e| e.to_string())
+        let simulation = self.simulation.as_mut().ok_or(Refusal::NotInitialized)?;
+        Ok(simulation.advance_to(end, &signal)?)
     }
 }
 
@@ -428,14 +406,15 @@ pub struct Component {
 
 impl Component {
     /// `Err` naming the call and the state when `call` is not allowed in the current state.
-    pub fn check_state(&self, call: &str, allowed: &[State]) -> Result<(), String> {
+    pub fn check_state(&self, call: &str, allowed: &'static [State]) -> Result<(), Refusal> {
         if allowed.contains(&self.core.state) {
             Ok(())
         } else {
-            Err(format!(
-                "{call} is not allowed in state {:?} (allowed in: {allowed:?})",
-                self.core.state
-            ))
+            Err(Refusal::IllegalCall {
+                call: call.to_string(),
+                state: self.core.state,
+                allowed,
+            })
         }
     }
 
@@ -447,7 +426,7 @@ impl Component {
         vrs: &[u32],
         values: &mut [T],
         convert: impl Fn(f64) -> T,
-    ) -> Result<Status, String> {
+    ) -> Result<Status, Refusal> {
         for (&vr, value) in vrs.iter().zip(values) {
             *value = convert(self.core.get(vr, Self::kind_of(kind, vr)?)?);
         }
@@ -461,7 +440,7 @@ impl Component {
         vrs: &[u32],
         values: &[T],
         convert: impl Fn(T) -> f64,
-    ) -> Result<Status, String> {
+    ) -> Result<Status, Refusal> {
         for (&vr, &value) in vrs.iter().zip(values) {
             self.core
                 .set(vr, Self::kind_of(kind, vr)?, convert(value))?;
@@ -469,8 +448,8 @@ impl Component {
         Ok(Status::Ok)
     }
 
-    fn kind_of(kind: Option<ValueKind>, vr: u32) -> Result<ValueKind, String> {
-        kind.ok_or_else(|| format!("no variable of this type has value reference {vr}"))
+    fn kind_of(kind: Option<ValueKind>, vr: u32) -> Result<ValueKind, Refusal> {
+        kind.ok_or(Refusal::NoVariableOfType(vr))
     }
 
     /// Logs a message of `status` in the category of that status.
@@ -491,7 +470,7 @@ impl Component {
 /// process ~100 MB of debug information) are no business of a library inside somebody
 /// else's simulator, so the first call installs a hook that, inside `guarded`, only notes
 /// where the panic happened (and elsewhere defers to the hook it replaced).
-pub fn guarded<R>(f: impl FnOnce() -> R) -> Result<R, String> {
+pub fn guarded<R>(f: impl FnOnce() -> R) -> Result<R, Panic> {
     static QUIET: std::sync::Once = std::sync::Once::new();
     QUIET.call_once(|| {
         let previous = std::panic::take_hook();
@@ -515,9 +494,9 @@ pub fn guarded<R>(f: impl FnOnce() -> R) -> Result<R, String> {
             .map(|s| s.to_string())
             .or_else(|| payload.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown panic".to_string());
-        match PANIC_PLACE.with(|p| p.take()) {
-            Some(place) => format!("internal error at {place}: {message}"),
-            None => format!("internal error: {message}"),
+        Panic {
+            message,
+            place: PANIC_PLACE.with(|p| p.take()),
         }
     })
 }
@@ -555,11 +534,13 @@ mod tests {
         let mut instance = Instance::new(Configuration::default());
         let error = instance
             .set(vr("x.mass"), ValueKind::Real, f64::NAN)
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
         assert!(error.contains("x.mass"), "{error}");
         let error = instance
             .set(vr("x.ref"), ValueKind::Real, f64::INFINITY)
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
         assert!(error.contains("x.ref"), "{error}");
         assert!(instance
             .set(vr("x.position"), ValueKind::Real, 0.0)
@@ -600,7 +581,8 @@ mod tests {
         let instance = Instance::new(Configuration::default());
         let error = instance
             .get(vr("x.position"), ValueKind::Integer)
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
         assert!(
             error.contains("x.position") && error.contains("Real"),
             "{error}"
@@ -626,8 +608,8 @@ mod tests {
 
     #[test]
     fn a_panic_becomes_an_error_message() {
-        let result: Result<(), String> = guarded(|| panic!("boom {}", 42));
-        let message = result.unwrap_err();
+        let result: Result<(), Panic> = guarded(|| panic!("boom {}", 42));
+        let message = result.unwrap_err().to_string();
         assert!(
             message.starts_with("internal error at src/fmi/mod.rs:"),
             "{message}"
@@ -641,7 +623,8 @@ mod tests {
         let mut logger = Logger::new(None, true);
         let error = logger
             .set_debug_logging(true, &["logNothing".to_string()])
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
         assert!(error.contains("logNothing"));
         logger
             .set_debug_logging(true, &["logEvents".to_string()])

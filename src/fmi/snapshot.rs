@@ -15,6 +15,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::error::SnapshotError;
 use super::{model_description, Experiment, Instance, State};
 use crate::model::{Inputs, WristState};
 use crate::simulation::{Configuration, Simulation};
@@ -63,26 +64,26 @@ fn inputs(inputs: &Inputs) -> Values {
         .collect()
 }
 
-fn restore_parameters(values: &Values) -> Result<Configuration, String> {
+fn restore_parameters(values: &Values) -> Result<Configuration, SnapshotError> {
     let mut configuration = Configuration::default();
     for &(vr, value) in values {
         let variable = variables::by_value_reference(vr)
             .filter(|v| v.causality() == Causality::Parameter)
-            .ok_or_else(|| format!("serialized state: {vr} is no parameter"))?;
-        variable.check(value).map_err(|e| e.to_string())?;
+            .ok_or(SnapshotError::NoParameter(vr))?;
+        variable.check(value)?;
         variable.set_parameter(&mut configuration, value);
     }
     Ok(configuration)
 }
 
-fn restore_inputs(values: &Values, checked: bool) -> Result<Inputs, String> {
+fn restore_inputs(values: &Values, checked: bool) -> Result<Inputs, SnapshotError> {
     let mut restored = Inputs::default();
     for &(vr, value) in values {
         let variable = variables::by_value_reference(vr)
             .filter(|v| v.causality() == Causality::Input)
-            .ok_or_else(|| format!("serialized state: {vr} is no input"))?;
+            .ok_or(SnapshotError::NoInput(vr))?;
         if checked {
-            variable.check(value).map_err(|e| e.to_string())?;
+            variable.check(value)?;
         }
         variable.set_input(&mut restored, value);
     }
@@ -91,7 +92,7 @@ fn restore_inputs(values: &Values, checked: bool) -> Result<Inputs, String> {
 
 /// The instance as [`SIZE`] bytes; an error only if the body outgrew them (a defect of
 /// this build, reported instead of written truncated).
-pub fn to_bytes(instance: &Instance) -> Result<Vec<u8>, String> {
+pub fn to_bytes(instance: &Instance) -> Result<Vec<u8>, SnapshotError> {
     let data = Data {
         guid: model_description::guid().to_string(),
         state: instance.state,
@@ -105,12 +106,13 @@ pub fn to_bytes(instance: &Instance) -> Result<Vec<u8>, String> {
             .as_ref()
             .map(|s| (s.time, s.state, *s.event_integrator())),
     };
-    let body = postcard::to_stdvec(&data).map_err(|e| format!("state not serializable: {e}"))?;
+    let body =
+        postcard::to_stdvec(&data).map_err(|e| SnapshotError::NotSerializable(e.to_string()))?;
     if body.len() > SIZE - HEADER {
-        return Err(format!(
-            "the state needs {} bytes, more than the {SIZE} of this FMU's serialized states",
-            body.len() + HEADER
-        ));
+        return Err(SnapshotError::TooLarge {
+            needed: body.len() + HEADER,
+            size: SIZE,
+        });
     }
     let mut bytes = Vec::with_capacity(SIZE);
     bytes.extend_from_slice(MAGIC);
@@ -122,39 +124,39 @@ pub fn to_bytes(instance: &Instance) -> Result<Vec<u8>, String> {
 }
 
 /// An instance from bytes written by [`to_bytes`]; an error says what does not fit.
-pub fn from_bytes(bytes: &[u8]) -> Result<Instance, String> {
+pub fn from_bytes(bytes: &[u8]) -> Result<Instance, SnapshotError> {
     let body = bytes
         .strip_prefix(MAGIC.as_slice())
-        .ok_or("not a serialized state of this FMU (bad magic)")?;
+        .ok_or(SnapshotError::BadMagic)?;
     let (version, body) = body
         .split_first_chunk::<2>()
-        .ok_or("serialized state truncated")?;
+        .ok_or(SnapshotError::Truncated)?;
     let version = u16::from_le_bytes(*version);
     if version != VERSION {
-        return Err(format!(
-            "serialized state has format version {version}, this FMU reads {VERSION}"
-        ));
+        return Err(SnapshotError::Version {
+            found: version,
+            reads: VERSION,
+        });
     }
     if bytes.len() != SIZE {
-        return Err(format!(
-            "serialized state is corrupt: {} bytes, this FMU's states have {SIZE}",
+        return Err(SnapshotError::Corrupt(format!(
+            "{} bytes, this FMU's states have {SIZE}",
             bytes.len()
-        ));
+        )));
     }
     let (length, body) = body
         .split_first_chunk::<4>()
-        .ok_or("serialized state truncated")?;
+        .ok_or(SnapshotError::Truncated)?;
     let body = body
         .get(..u32::from_le_bytes(*length) as usize)
-        .ok_or("serialized state is corrupt: body length past the end")?;
+        .ok_or_else(|| SnapshotError::Corrupt("body length past the end".into()))?;
     let data: Data =
-        postcard::from_bytes(body).map_err(|e| format!("serialized state is corrupt: {e}"))?;
+        postcard::from_bytes(body).map_err(|e| SnapshotError::Corrupt(e.to_string()))?;
     if data.guid != model_description::guid() {
-        return Err(format!(
-            "serialized state belongs to the FMU with GUID {}, this is {}",
-            data.guid,
-            model_description::guid()
-        ));
+        return Err(SnapshotError::OtherFmu {
+            found: data.guid,
+            this: model_description::guid().to_string(),
+        });
     }
     let configuration = restore_parameters(&data.configuration)?;
     let inputs = restore_inputs(&data.inputs, true)?;
@@ -204,10 +206,14 @@ mod tests {
         let bytes = to_bytes(&Instance::new(Configuration::default())).unwrap();
         assert!(from_bytes(&bytes[..bytes.len() - 3])
             .unwrap_err()
+            .to_string()
             .contains("corrupt"));
         let mut long = bytes.clone();
         long[6..10].copy_from_slice(&(SIZE as u32).to_le_bytes());
-        assert!(from_bytes(&long).unwrap_err().contains("past the end"));
+        assert!(from_bytes(&long)
+            .unwrap_err()
+            .to_string()
+            .contains("past the end"));
     }
 
     /// The body of a running instance stays far below [`SIZE`]: what can still vary (the

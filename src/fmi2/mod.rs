@@ -15,6 +15,7 @@
 use std::ffi::{c_char, c_int, c_uint, c_void};
 
 use crate::ffi::{c_string, non_null, slice, slice_mut, string, SavedStates};
+use crate::fmi::Refusal;
 use crate::fmi::{
     guarded, model_description, resources, snapshot, Component, Experiment, Instance, LogSink,
     Logger, State, Status,
@@ -93,8 +94,8 @@ const NEVER: &[State] = &[];
 unsafe fn call(
     c: fmi2Component,
     name: &str,
-    allowed: &[State],
-    body: impl FnOnce(&mut Component) -> Result<Status, String>,
+    allowed: &'static [State],
+    body: impl FnOnce(&mut Component) -> Result<Status, Refusal>,
 ) -> fmi2Status {
     code(crate::ffi::call(c, name, allowed, body))
 }
@@ -102,9 +103,10 @@ unsafe fn call(
 /// Calls of capabilities this FMU does not offer (model exchange, directional derivatives).
 unsafe fn unsupported(c: fmi2Component, name: &str, what: &str) -> fmi2Status {
     call(c, name, ANY, |_| {
-        Err(format!(
-            "{what} is not supported by this FMU (co-simulation only)"
-        ))
+        Err(Refusal::Unsupported {
+            what: what.to_string(),
+            offered: "co-simulation only",
+        })
     })
 }
 
@@ -128,7 +130,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     call(c, "fmi2SetDebugLogging", ANY, |component| {
         let names = slice(categories, nCategories, "categories")?
             .iter()
-            .map(|&p| string(p).ok_or("a category is NULL"))
+            .map(|&p| string(p).ok_or(Refusal::NullCategory))
             .collect::<Result<Vec<_>, _>>()?;
         component
             .logger
@@ -680,9 +682,7 @@ pub unsafe extern "C" fn fmi2GetStatus(
     _s: fmi2StatusKind,
     _value: *mut fmi2Status,
 ) -> fmi2Status {
-    call(c, "fmi2GetStatus", STATUS, |_| {
-        Err("no step is pending: fmi2DoStep never returns fmi2Pending".into())
-    })
+    call(c, "fmi2GetStatus", STATUS, |_| Err(Refusal::NoPendingStep))
 }
 
 #[no_mangle]
@@ -694,7 +694,10 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     call(c, "fmi2GetRealStatus", STATUS, |component| {
         non_null(value, "value")?;
         if s != fmi2LastSuccessfulTime {
-            return Err(format!("status kind {s} has no Real value"));
+            return Err(Refusal::NoStatusValue {
+                kind: s,
+                of: "Real",
+            });
         }
         *value = component.core.time();
         Ok(Status::Ok)
@@ -708,7 +711,10 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
     call(c, "fmi2GetIntegerStatus", STATUS, |_| {
-        Err(format!("status kind {s} has no Integer value"))
+        Err(Refusal::NoStatusValue {
+            kind: s,
+            of: "Integer",
+        })
     })
 }
 
@@ -721,7 +727,10 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     call(c, "fmi2GetBooleanStatus", STATUS, |_| {
         non_null(value, "value")?;
         if s != fmi2Terminated {
-            return Err(format!("status kind {s} has no Boolean value"));
+            return Err(Refusal::NoStatusValue {
+                kind: s,
+                of: "Boolean",
+            });
         }
         // The wrist never asks to end the simulation.
         *value = 0;
@@ -736,6 +745,9 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     _value: *mut fmi2String,
 ) -> fmi2Status {
     call(c, "fmi2GetStringStatus", STATUS, |_| {
-        Err(format!("status kind {s} has no String value"))
+        Err(Refusal::NoStatusValue {
+            kind: s,
+            of: "String",
+        })
     })
 }

@@ -18,6 +18,7 @@
 use std::ffi::{c_char, c_void};
 
 use crate::ffi::{c_string, non_null, slice, slice_mut, string, SavedStates};
+use crate::fmi::Refusal;
 use crate::fmi::{
     guarded, model_description, resources, snapshot, Component, Experiment, Instance, LogSink,
     Logger, State, Status,
@@ -50,8 +51,8 @@ use State::{InitializationMode, StepMode, Terminated};
 unsafe fn call(
     instance: fmi3Instance,
     name: &str,
-    allowed: &[State],
-    body: impl FnOnce(&mut Component) -> Result<Status, String>,
+    allowed: &'static [State],
+    body: impl FnOnce(&mut Component) -> Result<Status, Refusal>,
 ) -> fmi3Status {
     code(crate::ffi::call(instance, name, allowed, body))
 }
@@ -59,9 +60,10 @@ unsafe fn call(
 /// Calls of capabilities this FMU does not offer.
 unsafe fn unsupported(instance: fmi3Instance, name: &str, what: &str) -> fmi3Status {
     call(instance, name, ANY, |_| {
-        Err(format!(
-            "{what} is not supported by this FMU (co-simulation without event mode only)"
-        ))
+        Err(Refusal::Unsupported {
+            what: what.to_string(),
+            offered: "co-simulation without event mode only",
+        })
     })
 }
 
@@ -80,7 +82,7 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     call(instance, "fmi3SetDebugLogging", ANY, |component| {
         let names = slice(categories, nCategories, "categories")?
             .iter()
-            .map(|&p| string(p).ok_or("a category is NULL"))
+            .map(|&p| string(p).ok_or(Refusal::NullCategory))
             .collect::<Result<Vec<_>, _>>()?;
         component
             .logger

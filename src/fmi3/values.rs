@@ -14,9 +14,11 @@ unsafe fn get<T>(
 ) -> fmi3Status {
     call(instance, name, GET, |component| {
         if n_values != nvr {
-            return Err(format!(
-                "nValues = {n_values} but {nvr} scalar variables were asked for"
-            ));
+            return Err(Refusal::CountMismatch {
+                values: n_values,
+                references: nvr,
+                asked: "asked for",
+            });
         }
         let vrs = slice(vr, nvr, "valueReferences")?;
         let values = slice_mut(values, nvr, "values")?;
@@ -35,9 +37,11 @@ unsafe fn set<T: Copy>(
 ) -> fmi3Status {
     call(instance, name, SET, |component| {
         if n_values != nvr {
-            return Err(format!(
-                "nValues = {n_values} but {nvr} scalar variables were given"
-            ));
+            return Err(Refusal::CountMismatch {
+                values: n_values,
+                references: nvr,
+                asked: "given",
+            });
         }
         let vrs = slice(vr, nvr, "valueReferences")?;
         let values = slice(values, nvr, "values")?;

@@ -1,0 +1,143 @@
+//! Why a call of the FMI layers was refused: the one error type of the instance
+//! (`fmi/mod.rs`), its snapshots (`snapshot.rs`) and the two C layers (`ffi.rs`, `fmi2/`,
+//! `fmi3/`). Every message names the call's argument, variable or state at fault; the C
+//! layers log it, prefixed with the function and the instance's state.
+
+use crate::fmi::State;
+use crate::model::params::Inconsistent;
+use crate::solver::OutOfDomain;
+use crate::variables::{BadValue, ValueKind};
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Refusal {
+    #[error("{call} is not allowed in state {state:?} (allowed in: {allowed:?})")]
+    IllegalCall {
+        call: String,
+        state: State,
+        allowed: &'static [State],
+    },
+    #[error("unknown log category \"{name}\"; the categories are {categories}")]
+    UnknownLogCategory { name: String, categories: String },
+    #[error("a category is NULL")]
+    NullCategory,
+    #[error("unknown value reference {0}")]
+    UnknownValueReference(u32),
+    #[error("no variable of this type has value reference {0}")]
+    NoVariableOfType(u32),
+    #[error("{name} (value reference {vr}) is {is:?}, not {asked:?}")]
+    WrongType {
+        name: String,
+        vr: u32,
+        is: ValueKind,
+        asked: ValueKind,
+    },
+    #[error("{0} is an output: it cannot be set")]
+    OutputSet(String),
+    #[error("{name} is a fixed parameter: it can be set only before exitInitializationMode (state is {state:?})")]
+    FixedParameter { name: String, state: State },
+    #[error(transparent)]
+    Value(#[from] BadValue),
+    #[error("{0} is not an input")]
+    NotAnInput(String),
+    #[error("input derivatives of order {0} are not supported (maxOrder is 1)")]
+    DerivativeOrder(i32),
+    #[error("derivative of {name} must be finite, got {value}")]
+    DerivativeNotFinite { name: String, value: f64 },
+    #[error("nValues = {values} but {references} scalar variables were {asked}")]
+    CountMismatch {
+        values: usize,
+        references: usize,
+        /// "asked for" (get) or "given" (set).
+        asked: &'static str,
+    },
+    #[error("startTime must be finite, got {0}")]
+    StartNotFinite(f64),
+    #[error("stopTime {stop} is before startTime {start}")]
+    StopBeforeStart { stop: f64, start: f64 },
+    #[error("tolerance must be positive, got {0}")]
+    ToleranceNotPositive(f64),
+    #[error(transparent)]
+    Inconsistent(#[from] Inconsistent),
+    #[error("communicationStepSize must be positive and finite, got {0}")]
+    StepNotPositive(f64),
+    #[error("communicationStepSize {step} s is longer than the {longest} s one doStep may take; take several steps")]
+    StepTooLong { step: f64, longest: f64 },
+    #[error("currentCommunicationPoint {current} is not the FMU's time {now}")]
+    NotAtTime { current: f64, now: f64 },
+    #[error("the step ends at {end}, past the stopTime {stop} set at initialization")]
+    PastStop { end: f64, stop: f64 },
+    #[error("no simulation: exitInitializationMode was not called")]
+    NotInitialized,
+    #[error(transparent)]
+    OutOfDomain(#[from] OutOfDomain),
+    #[error("{what} is not supported by this FMU ({offered})")]
+    Unsupported {
+        what: String,
+        /// What the FMU offers instead, as this standard names it.
+        offered: &'static str,
+    },
+    #[error("no step is pending: fmi2DoStep never returns fmi2Pending")]
+    NoPendingStep,
+    #[error("status kind {kind} has no {of} value")]
+    NoStatusValue { kind: i32, of: &'static str },
+    #[error("{what} is NULL but {n} values were announced")]
+    NullArray { what: String, n: usize },
+    #[error("{0} is NULL")]
+    Null(String),
+    #[error("{0} was not made by this FMU")]
+    ForeignState(String),
+    #[error("size {size} is too small: the state needs {needed} bytes ({size_call})")]
+    BufferTooSmall {
+        size: usize,
+        needed: usize,
+        size_call: String,
+    },
+    #[error(transparent)]
+    Snapshot(#[from] SnapshotError),
+    #[error("{0}")]
+    Panic(Panic),
+}
+
+/// A panic caught at the C boundary (`guarded`): its message and, when the hook saw it,
+/// where it happened.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Panic {
+    pub message: String,
+    pub place: Option<String>,
+}
+
+impl std::fmt::Display for Panic {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match &self.place {
+            Some(place) => write!(f, "internal error at {place}: {}", self.message),
+            None => write!(f, "internal error: {}", self.message),
+        }
+    }
+}
+
+/// Why a serialized state cannot be written or read (`snapshot.rs`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SnapshotError {
+    #[error("state not serializable: {0}")]
+    NotSerializable(String),
+    #[error(
+        "the state needs {needed} bytes, more than the {size} of this FMU's serialized states"
+    )]
+    TooLarge { needed: usize, size: usize },
+    #[error("not a serialized state of this FMU (bad magic)")]
+    BadMagic,
+    #[error("serialized state truncated")]
+    Truncated,
+    #[error("serialized state has format version {found}, this FMU reads {reads}")]
+    Version { found: u16, reads: u16 },
+    #[error("serialized state is corrupt: {0}")]
+    Corrupt(String),
+    #[error("serialized state belongs to the FMU with GUID {found}, this is {this}")]
+    OtherFmu { found: String, this: String },
+    #[error("serialized state: {0} is no parameter")]
+    NoParameter(u32),
+    #[error("serialized state: {0} is no input")]
+    NoInput(u32),
+    #[error(transparent)]
+    Value(#[from] BadValue),
+}
