@@ -21,7 +21,7 @@ struct Flavour {
     suffix: &'static str,
     fmi_version: &'static str,
     platform: &'static str,
-    generate: fn(&Configuration) -> Result<String, String>,
+    generate: fn(&Configuration) -> Result<String, vibratory_wrist::fmi::error::DescriptionError>,
     committed: &'static str,
 }
 
@@ -46,7 +46,7 @@ const FLAVOURS: [Flavour; 2] = [
 /// `committed_model_descriptions_are_the_generated_ones` fails then too).
 fn warn_if_model_descriptions_are_stale(root: &Path) -> Result<(), String> {
     for flavour in &FLAVOURS {
-        let xml = (flavour.generate)(&Configuration::default())?;
+        let xml = (flavour.generate)(&Configuration::default()).map_err(|e| e.to_string())?;
         let committed = std::fs::read_to_string(root.join(flavour.committed)).unwrap_or_default();
         if committed != xml {
             eprintln!(
@@ -61,7 +61,7 @@ fn warn_if_model_descriptions_are_stale(root: &Path) -> Result<(), String> {
 /// The committed model descriptions (default start values), regenerated.
 pub fn write_model_descriptions(root: &Path) -> Result<(), String> {
     for flavour in &FLAVOURS {
-        let xml = (flavour.generate)(&Configuration::default())?;
+        let xml = (flavour.generate)(&Configuration::default()).map_err(|e| e.to_string())?;
         let path = root.join(flavour.committed);
         std::fs::create_dir_all(path.parent().expect("a folder")).map_err(|e| e.to_string())?;
         vibratory_wrist::io::write_atomically(&path, |w| w.write_all(xml.as_bytes()))
@@ -103,7 +103,7 @@ pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<Fmu>,
     for flavour in &FLAVOURS {
         let path = out.join(format!("{MODEL_IDENTIFIER}-{}.fmu", flavour.suffix));
         let model_description = model_description::with_generation_date(
-            &(flavour.generate)(&configuration)?,
+            &(flavour.generate)(&configuration).map_err(|e| e.to_string())?,
             &generation_date(),
         );
         let mut entries: Vec<(String, Vec<u8>)> = vec![

@@ -237,20 +237,26 @@ fn write_package(
         step: STEP,
     }
     };
-    let default = ssp::ssd(&system("WristOnArm", "Fig. 7 rig", &wrist))?;
+    let default =
+        ssp::ssd(&system("WristOnArm", "Fig. 7 rig", &wrist)).map_err(|e| e.to_string())?;
     let configuration = rig::load(calibrated).map_err(|e| e.to_string())?;
     wrist.parameters = Some("resources/calibrated.ssv".into());
-    let variant = ssp::ssd(&system("WristOnArm-calibrated", "calibrated rig", &wrist))?;
+    let variant = ssp::ssd(&system("WristOnArm-calibrated", "calibrated rig", &wrist))
+        .map_err(|e| e.to_string())?;
     let mut entries: Vec<(String, Vec<u8>)> = vec![
         ("SystemStructure.ssd".into(), default.into_bytes()),
         ("Calibrated.ssd".into(), variant.into_bytes()),
         (
             "resources/fig7.ssv".into(),
-            ssp::ssv("fig7", &Configuration::default())?.into_bytes(),
+            ssp::ssv("fig7", &Configuration::default())
+                .map_err(|e| e.to_string())?
+                .into_bytes(),
         ),
         (
             "resources/calibrated.ssv".into(),
-            ssp::ssv("calibrated", &configuration)?.into_bytes(),
+            ssp::ssv("calibrated", &configuration)
+                .map_err(|e| e.to_string())?
+                .into_bytes(),
         ),
     ];
     for (source, path) in [(wrist_source, wrist_fmu), (arm_source, arm_fmu)] {

@@ -115,6 +115,59 @@ impl std::fmt::Display for Panic {
     }
 }
 
+/// Why a model description or SSP file cannot be written or read (`model_description.rs`,
+/// `ssp/`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum DescriptionError {
+    #[error(
+        "{variable}unit \"{unit}\" has no SI base-unit definition in model_description::base_unit"
+    )]
+    NoBaseUnit {
+        /// The variable that uses it, with ": " after it, or empty.
+        variable: String,
+        unit: String,
+    },
+    #[error("cannot write the {what}: {message}")]
+    NotWritten { what: &'static str, message: String },
+    #[error("modelDescription.xml cannot be read: {0}")]
+    NotRead(String),
+    #[error("modelDescription.xml: fmiVersion is \"{0}\"; an SSP 1.0 component must be an FMI 2.0 FMU (libcosim and fmpy.ssp load FMI 1.0 and 2.0 only)")]
+    NotFmi2(String),
+    #[error("modelDescription.xml: the FMU has no CoSimulation interface")]
+    NoCoSimulation,
+    #[error("modelDescription.xml: variable `{0}` has no Real, Integer, Boolean or String type")]
+    NoType(String),
+    #[error("modelDescription.xml: unit \"{0}\" is used but not in UnitDefinitions")]
+    UndeclaredUnit(String),
+    #[error("`{component}` has no output `{name}` ({unit}) to feed the wrist's input of that name; the wrist needs {needed}")]
+    MissingOutput {
+        component: String,
+        name: String,
+        unit: String,
+        needed: String,
+    },
+    #[error("`{component}.{name}` is {theirs:?}, the wrist's `{ours_name}` is {ours:?}")]
+    OtherType {
+        component: String,
+        name: String,
+        theirs: crate::fmi::ssp::Type,
+        ours_name: String,
+        ours: crate::fmi::ssp::Type,
+    },
+    #[error("`{component}.{name}` is in {theirs}, the wrist's `{ours_name}` in {ours}: give it in {ours} (the SSP engines here convert no units)")]
+    OtherUnit {
+        component: String,
+        name: String,
+        theirs: String,
+        ours_name: String,
+        ours: String,
+    },
+    #[error("unit \"{unit}\" of `{component}` differs from the one of the same name in another component")]
+    UnitDiffers { unit: String, component: String },
+    #[error("connection to `{element}.{connector}`: no such connector")]
+    NoSuchConnector { element: String, connector: String },
+}
+
 /// Why a serialized state cannot be written or read (`snapshot.rs`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SnapshotError {

@@ -16,6 +16,7 @@ use std::sync::OnceLock;
 
 use serde::Serialize;
 
+use super::error::DescriptionError;
 use super::{LOG_CATEGORIES, MODEL_IDENTIFIER, TIME_VALUE_REFERENCE, VERSION};
 use crate::simulation::Configuration;
 use crate::variables::{self, Causality, ValueKind, Variability, Variable};
@@ -192,18 +193,16 @@ struct UnitDefinitions {
 }
 
 /// Every unit the variables use, in order of first use.
-fn unit_definitions() -> Result<UnitDefinitions, String> {
+fn unit_definitions() -> Result<UnitDefinitions, DescriptionError> {
     let mut units: Vec<Unit> = Vec::new();
     for v in variables::table() {
         let Some(name) = unit_of(v) else { continue };
         if units.iter().any(|u| u.name == name) {
             continue;
         }
-        let e = base_unit(&name).ok_or_else(|| {
-            format!(
-                "{}: unit \"{name}\" has no SI base-unit definition in model_description::base_unit",
-                v.name
-            )
+        let e = base_unit(&name).ok_or_else(|| DescriptionError::NoBaseUnit {
+            variable: format!("{}: ", v.name),
+            unit: name.clone(),
         })?;
         units.push(Unit {
             name,
@@ -415,7 +414,7 @@ mod fmi2 {
 }
 
 /// The FMI 2.0 model description with the parameters of `configuration` as start values.
-pub fn fmi2(configuration: &Configuration) -> Result<String, String> {
+pub fn fmi2(configuration: &Configuration) -> Result<String, DescriptionError> {
     let table = variables::table();
     // ModelStructure indices are 1-based positions in ModelVariables, which lists the
     // table in order.
@@ -647,7 +646,7 @@ mod fmi3 {
 }
 
 /// The FMI 3.0 model description with the parameters of `configuration` as start values.
-pub fn fmi3(configuration: &Configuration) -> Result<String, String> {
+pub fn fmi3(configuration: &Configuration) -> Result<String, DescriptionError> {
     let reference = |v: &Variable| fmi3::Reference {
         value_reference: v.value_reference,
     };
@@ -726,13 +725,19 @@ pub(crate) fn generation_tool() -> String {
 }
 
 /// An XML document of `value`, indented; `what` names it in the error.
-pub(crate) fn to_xml(value: &impl Serialize, what: &str) -> Result<String, String> {
+pub(crate) fn to_xml(
+    value: &impl Serialize,
+    what: &'static str,
+) -> Result<String, DescriptionError> {
     let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let mut serializer = quick_xml::se::Serializer::new(&mut xml);
     serializer.indent(' ', 2);
     value
         .serialize(serializer)
-        .map_err(|e| format!("cannot write the {what}: {e}"))?;
+        .map_err(|e| DescriptionError::NotWritten {
+            what,
+            message: e.to_string(),
+        })?;
     xml.push('\n');
     Ok(xml)
 }

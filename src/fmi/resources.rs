@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::io::rig;
+use crate::io::{rig, FileError};
 use crate::simulation::Configuration;
 
 /// File name of the baked rig settings inside `resources/`.
@@ -26,7 +26,7 @@ pub fn folder_of_uri(uri: &str) -> Option<PathBuf> {
 /// The configuration an instance starts from: the rig settings in `folder/rig.toml` when
 /// the FMU has them, the defaults otherwise. An unreadable or invalid file is an error
 /// naming the file and key.
-pub fn base_configuration(folder: Option<&Path>) -> Result<Configuration, String> {
+pub fn base_configuration(folder: Option<&Path>) -> Result<Configuration, FileError> {
     let Some(folder) = folder else {
         return Ok(Configuration::default());
     };
@@ -34,7 +34,7 @@ pub fn base_configuration(folder: Option<&Path>) -> Result<Configuration, String
     if !file.is_file() {
         return Ok(Configuration::default());
     }
-    rig::load(&file).map_err(|e| e.to_string())
+    rig::load(&file)
 }
 
 #[cfg(test)]

@@ -213,7 +213,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let folder = string(fmuResourceLocation).and_then(|uri| resources::folder_of_uri(&uri));
         let base = match resources::base_configuration(folder.as_deref()) {
             Ok(base) => base,
-            Err(message) => return fail(message),
+            Err(error) => return fail(error.to_string()),
         };
         let component = Component {
             name: name.clone(),

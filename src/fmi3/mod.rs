@@ -213,7 +213,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
         let folder = resource_folder(string(resourcePath));
         let base = match resources::base_configuration(folder.as_deref()) {
             Ok(base) => base,
-            Err(message) => return fail(message),
+            Err(error) => return fail(error.to_string()),
         };
         let component = Component {
             name: name.clone(),

@@ -20,6 +20,7 @@ mod xml;
 use serde::{Deserialize, Serialize};
 
 use super::model_description::{base_unit, number, to_xml, unit_of, BaseUnit};
+use crate::fmi::error::DescriptionError;
 use crate::simulation::Configuration;
 use crate::variables::{self, Causality, ValueKind};
 
@@ -75,9 +76,10 @@ pub struct Interface {
 }
 
 /// A unit of the variable table.
-fn table_unit(name: &str) -> Result<Unit, String> {
-    let e = base_unit(name).ok_or_else(|| {
-        format!("unit \"{name}\" has no SI base-unit definition in model_description::base_unit")
+fn table_unit(name: &str) -> Result<Unit, DescriptionError> {
+    let e = base_unit(name).ok_or_else(|| DescriptionError::NoBaseUnit {
+        variable: String::new(),
+        unit: name.to_string(),
     })?;
     Ok(Unit {
         name: name.to_string(),
@@ -90,8 +92,8 @@ fn table_unit(name: &str) -> Result<Unit, String> {
 /// The units named by `names` (each once, in order of first use), from `lookup`.
 fn units_of<'a>(
     names: impl Iterator<Item = &'a str>,
-    lookup: impl Fn(&str) -> Result<Unit, String>,
-) -> Result<Vec<Unit>, String> {
+    lookup: impl Fn(&str) -> Result<Unit, DescriptionError>,
+) -> Result<Vec<Unit>, DescriptionError> {
     let mut units: Vec<Unit> = Vec::new();
     for name in names {
         if !units.iter().any(|u| u.name == name) {
@@ -135,17 +137,14 @@ impl Interface {
 
     /// The inputs and outputs of an FMI 2.0 co-simulation FMU, from its `modelDescription.xml`
     /// (`xml`). Errors say what is missing; the caller names the file.
-    pub fn of_model_description(xml: &str) -> Result<Interface, String> {
-        let md: md::ModelDescription = quick_xml::de::from_str(xml)
-            .map_err(|e| format!("modelDescription.xml cannot be read: {e}"))?;
+    pub fn of_model_description(xml: &str) -> Result<Interface, DescriptionError> {
+        let md: md::ModelDescription =
+            quick_xml::de::from_str(xml).map_err(|e| DescriptionError::NotRead(e.to_string()))?;
         if md.fmi_version != "2.0" {
-            return Err(format!(
-                "modelDescription.xml: fmiVersion is \"{}\"; an SSP 1.0 component must be an FMI 2.0 FMU (libcosim and fmpy.ssp load FMI 1.0 and 2.0 only)",
-                md.fmi_version
-            ));
+            return Err(DescriptionError::NotFmi2(md.fmi_version));
         }
         if md.co_simulation.is_none() {
-            return Err("modelDescription.xml: the FMU has no CoSimulation interface".into());
+            return Err(DescriptionError::NoCoSimulation);
         }
         let mut connectors = Vec::new();
         for v in md.variables.variables {
@@ -159,12 +158,7 @@ impl Interface {
                 (None, Some(_), ..) => (Type::Integer, None),
                 (None, None, Some(_), _) => (Type::Boolean, None),
                 (None, None, None, Some(_)) => (Type::String, None),
-                _ => {
-                    return Err(format!(
-                        "modelDescription.xml: variable `{}` has no Real, Integer, Boolean or String type",
-                        v.name
-                    ))
-                }
+                _ => return Err(DescriptionError::NoType(v.name)),
             };
             connectors.push(Connector {
                 name: v.name,
@@ -174,22 +168,22 @@ impl Interface {
             });
         }
         let declared = md.units.map(|u| u.units).unwrap_or_default();
-        let units =
-            units_of(
-                connectors.iter().filter_map(|c| c.unit.as_deref()),
-                |name| {
-                    let unit = declared.iter().find(|u| u.name == name).ok_or_else(|| {
-                format!("modelDescription.xml: unit \"{name}\" is used but not in UnitDefinitions")
-            })?;
-                    let b = unit.base.clone().unwrap_or_default();
-                    Ok(Unit {
-                        name: name.to_string(),
-                        exponents: [b.kg, b.m, b.s, b.a, b.k, b.mol, b.cd, b.rad],
-                        factor: b.factor.unwrap_or(1.0),
-                        offset: b.offset.unwrap_or(0.0),
-                    })
-                },
-            )?;
+        let units = units_of(
+            connectors.iter().filter_map(|c| c.unit.as_deref()),
+            |name| {
+                let unit = declared
+                    .iter()
+                    .find(|u| u.name == name)
+                    .ok_or_else(|| DescriptionError::UndeclaredUnit(name.to_string()))?;
+                let b = unit.base.clone().unwrap_or_default();
+                Ok(Unit {
+                    name: name.to_string(),
+                    exponents: [b.kg, b.m, b.s, b.a, b.k, b.mol, b.cd, b.rad],
+                    factor: b.factor.unwrap_or(1.0),
+                    offset: b.offset.unwrap_or(0.0),
+                })
+            },
+        )?;
         Ok(Interface { connectors, units })
     }
 }
@@ -216,7 +210,10 @@ pub struct Connection {
 /// The connections between the wrist and `other` (module documentation: by name, same
 /// unit). A connector of `other` that declares no unit takes the wrist's, so the SSD states
 /// the unit of both ends. Errors name the connector and say what the wrist needs.
-pub fn couple(wrist: &Component, other: &mut Component) -> Result<Vec<Connection>, String> {
+pub fn couple(
+    wrist: &Component,
+    other: &mut Component,
+) -> Result<Vec<Connection>, DescriptionError> {
     let mut connections = Vec::new();
     for ours in &wrist.interface.connectors {
         let (theirs, from, to) = match ours.kind {
@@ -230,29 +227,34 @@ pub fn couple(wrist: &Component, other: &mut Component) -> Result<Vec<Connection
             .position(|c| c.name == ours.name && c.kind == theirs)
         else {
             if ours.kind == Kind::Input {
-                return Err(format!(
-                    "`{}` has no output `{}` ({}) to feed the wrist's input of that name; the wrist needs {}",
-                    other.name,
-                    ours.name,
-                    ours.unit.as_deref().unwrap_or("no unit"),
-                    needed_outputs(wrist)
-                ));
+                return Err(DescriptionError::MissingOutput {
+                    component: other.name.clone(),
+                    name: ours.name.clone(),
+                    unit: ours.unit.as_deref().unwrap_or("no unit").to_string(),
+                    needed: needed_outputs(wrist),
+                });
             }
             continue;
         };
         let connector = &mut other.interface.connectors[index];
         if connector.value_type != ours.value_type {
-            return Err(format!(
-                "`{}.{}` is {:?}, the wrist's `{}` is {:?}",
-                other.name, connector.name, connector.value_type, ours.name, ours.value_type
-            ));
+            return Err(DescriptionError::OtherType {
+                component: other.name.clone(),
+                name: connector.name.clone(),
+                theirs: connector.value_type,
+                ours_name: ours.name.clone(),
+                ours: ours.value_type,
+            });
         }
         match (&connector.unit, &ours.unit) {
             (Some(a), Some(b)) if a != b => {
-                return Err(format!(
-                    "`{}.{}` is in {a}, the wrist's `{}` in {b}: give it in {b} (the SSP engines here convert no units)",
-                    other.name, connector.name, ours.name
-                ))
+                return Err(DescriptionError::OtherUnit {
+                    component: other.name.clone(),
+                    name: connector.name.clone(),
+                    theirs: a.clone(),
+                    ours_name: ours.name.clone(),
+                    ours: b.clone(),
+                })
             }
             (None, Some(unit)) => {
                 connector.unit = Some(unit.clone());
@@ -297,16 +299,16 @@ pub struct System {
 }
 
 /// The System Structure Description of `system`.
-pub fn ssd(system: &System) -> Result<String, String> {
+pub fn ssd(system: &System) -> Result<String, DescriptionError> {
     let mut units: Vec<Unit> = Vec::new();
     for component in &system.components {
         for unit in &component.interface.units {
             match units.iter().find(|u| u.name == unit.name) {
                 Some(known) if known != unit => {
-                    return Err(format!(
-                        "unit \"{}\" of `{}` differs from the one of the same name in another component",
-                        unit.name, component.name
-                    ))
+                    return Err(DescriptionError::UnitDiffers {
+                        unit: unit.name.clone(),
+                        component: component.name.clone(),
+                    })
                 }
                 Some(_) => {}
                 None => units.push(unit.clone()),
@@ -321,9 +323,10 @@ pub fn ssd(system: &System) -> Result<String, String> {
                 .find(|c| &c.name == element)
                 .is_some_and(|c| c.interface.connectors.iter().any(|k| &k.name == connector));
             if !known {
-                return Err(format!(
-                    "connection to `{element}.{connector}`: no such connector"
-                ));
+                return Err(DescriptionError::NoSuchConnector {
+                    element: element.clone(),
+                    connector: connector.clone(),
+                });
             }
         }
     }
@@ -375,7 +378,7 @@ pub fn ssd(system: &System) -> Result<String, String> {
 /// The parameter set `name` with every parameter of the wrist at its value in
 /// `configuration`, with units. Parameter names are the FMU's, for a binding on the wrist
 /// component.
-pub fn ssv(name: &str, configuration: &Configuration) -> Result<String, String> {
+pub fn ssv(name: &str, configuration: &Configuration) -> Result<String, DescriptionError> {
     let parameters: Vec<_> = variables::of_causality(Causality::Parameter).collect();
     let names: Vec<String> = parameters.iter().filter_map(|v| unit_of(v)).collect();
     let units = units_of(names.iter().map(String::as_str), table_unit)?;
@@ -521,7 +524,7 @@ mod tests {
     fn a_missing_output_or_another_unit_is_refused_by_name() {
         let wrist = wrist();
         let mut arm = other(&model_description(&ARM[1..], NEWTON));
-        let e = couple(&wrist, &mut arm).unwrap_err();
+        let e = couple(&wrist, &mut arm).unwrap_err().to_string();
         assert!(e.contains("no output `x.ref` (m)"), "{e}");
         assert!(e.contains("x.load (N)"), "{e}");
         let kilo = "<UnitDefinitions><Unit name=\"kN\"><BaseUnit kg=\"1\" m=\"1\" s=\"-2\" \
@@ -530,7 +533,7 @@ mod tests {
             &[("x.ref", "output", None), ("x.load", "output", Some("kN"))],
             kilo,
         ));
-        let e = couple(&wrist, &mut arm).unwrap_err();
+        let e = couple(&wrist, &mut arm).unwrap_err().to_string();
         assert!(e.contains("`arm.x.load` is in kN"), "{e}");
         let kilo = &arm.interface.units[0];
         assert_eq!((kilo.exponents[0], kilo.factor), (1, 1000.0));
@@ -563,17 +566,21 @@ mod tests {
         // Each unit is defined once, though both components use it.
         assert_eq!(text.matches("<ssc:Unit name=\"N\">").count(), 1);
         system.connections[0].to.1 = "x.nothing".into();
-        let e = ssd(&system).unwrap_err();
+        let e = ssd(&system).unwrap_err().to_string();
         assert!(e.contains("`wrist.x.nothing`: no such connector"), "{e}");
     }
 
     #[test]
     fn only_fmi2_co_simulation_fmus_are_read() {
         let fmi3 = model_description(&ARM, "").replace("fmiVersion=\"2.0\"", "fmiVersion=\"3.0\"");
-        let e = Interface::of_model_description(&fmi3).unwrap_err();
+        let e = Interface::of_model_description(&fmi3)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("FMI 2.0"), "{e}");
         let no_units = model_description(&ARM, "");
-        let e = Interface::of_model_description(&no_units).unwrap_err();
+        let e = Interface::of_model_description(&no_units)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("unit \"N\" is used but not in UnitDefinitions"),
             "{e}"
