@@ -153,10 +153,10 @@ pub fn run(args: Args) -> Result<(), String> {
         ));
     }
     check_settle(args.settle)?;
-    check_output_path("--heat-map", &args.heat_map)?;
-    check_output_path("--best", &args.best)?;
+    check_output_path("--heat-map", &args.heat_map).map_err(|e| e.to_string())?;
+    check_output_path("--best", &args.best).map_err(|e| e.to_string())?;
     if let Some(file) = &args.report {
-        check_output_path("--report", file)?;
+        check_output_path("--report", file).map_err(|e| e.to_string())?;
     }
     let optional = |option: &str, text: &Option<String>| {
         text.as_ref()

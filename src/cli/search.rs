@@ -206,11 +206,11 @@ pub fn run(args: Args) -> Result<(), String> {
     };
     for (flag, file) in [("--report", &args.report), ("--times", &args.times)] {
         if let Some(file) = file {
-            check_output_path(flag, file)?;
+            check_output_path(flag, file).map_err(|e| e.to_string())?;
         }
     }
     if let Some(dir) = &args.plots {
-        prepare_output_dir("--plots", dir)?;
+        prepare_output_dir("--plots", dir).map_err(|e| e.to_string())?;
     }
     let path = search::search_path(&configuration, &friction, args.settle, args.duration);
     if path.times.last().copied() != Some(args.duration) {

@@ -122,9 +122,9 @@ pub fn run(args: Args) -> Result<(), String> {
             args.duration, args.output_interval
         ));
     }
-    check_output_path("--output", &args.output)?;
+    check_output_path("--output", &args.output).map_err(|e| e.to_string())?;
     if let Some(plot) = &args.plot {
-        check_output_path("--plot", plot)?;
+        check_output_path("--plot", plot).map_err(|e| e.to_string())?;
     }
     let mut configuration = match &args.config {
         Some(path) => rig::load(path).map_err(|e| e.to_string())?,

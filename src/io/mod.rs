@@ -132,12 +132,18 @@ impl<R: std::io::Read> std::io::Read for LineLimited<R> {
 /// Checks, before a run, that `path` can be written: its folder exists and takes a file, and
 /// `path` is not a folder. So a bad `--output` or `--plot` fails at once with one line, not
 /// after the run (and not after another output was written). `flag` names the option.
-pub fn check_output_path(flag: &str, path: &Path) -> Result<(), String> {
+pub fn check_output_path(flag: &str, path: &Path) -> Result<(), OutputPathError> {
     let folder = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
-    let fail = |why: String| Err(format!("{flag} {}: {why}", path.display()));
+    let fail = |why: String| {
+        Err(OutputPathError {
+            flag: flag.to_string(),
+            path: path.to_path_buf(),
+            why,
+        })
+    };
     if path.is_dir() {
         return fail("is a folder, not a file".into());
     }
@@ -150,13 +156,20 @@ pub fn check_output_path(flag: &str, path: &Path) -> Result<(), String> {
     if path.file_name().is_none() {
         return fail("not a file name".into());
     }
-    probe(folder).map_err(|e| {
-        format!(
-            "{flag} {}: cannot write in {}: {e}",
-            path.display(),
-            folder.display()
-        )
-    })
+    match probe(folder) {
+        Ok(()) => Ok(()),
+        Err(e) => fail(format!("cannot write in {}: {e}", folder.display())),
+    }
+}
+
+/// An output path or folder a run could not write, found before the run: the option, its
+/// value, and why.
+#[derive(Debug, thiserror::Error)]
+#[error("{flag} {}: {why}", path.display())]
+pub struct OutputPathError {
+    pub flag: String,
+    pub path: PathBuf,
+    pub why: String,
 }
 
 /// Whether a file can be made in `folder` (made and removed at once).
@@ -168,10 +181,14 @@ fn probe(folder: &Path) -> std::io::Result<()> {
 
 /// Checks, before a run, that `dir` is a folder files can be written in, making it when it
 /// is missing. `flag` names the option.
-pub fn prepare_output_dir(flag: &str, dir: &Path) -> Result<(), String> {
-    std::fs::create_dir_all(dir)
-        .map_err(|e| format!("{flag} {}: cannot create the folder: {e}", dir.display()))?;
-    probe(dir).map_err(|e| format!("{flag} {}: cannot write in it: {e}", dir.display()))
+pub fn prepare_output_dir(flag: &str, dir: &Path) -> Result<(), OutputPathError> {
+    let fail = |why: String| OutputPathError {
+        flag: flag.to_string(),
+        path: dir.to_path_buf(),
+        why,
+    };
+    std::fs::create_dir_all(dir).map_err(|e| fail(format!("cannot create the folder: {e}")))?;
+    probe(dir).map_err(|e| fail(format!("cannot write in it: {e}")))
 }
 
 /// Writes `path` atomically: `write` fills a temporary file beside it, which replaces

@@ -117,7 +117,7 @@ pub fn parse(text: &str, path: &Path, base: Configuration) -> Result<Configurati
                 return Err(dotted_key(path, key, sub));
             }
             set(&mut configuration, key, value)
-                .map_err(|m| FileError::new(path, Location::Key(key.clone()), m))?;
+                .map_err(|m| FileError::new(path, Location::Key(key.clone()), m.to_string()))?;
         }
     }
     configuration
@@ -154,24 +154,38 @@ fn dotted_key(path: &Path, key: &str, table: &toml::Table) -> FileError {
     FileError::new(path, Location::Key(full), message)
 }
 
-fn set(configuration: &mut Configuration, key: &str, value: &toml::Value) -> Result<(), String> {
+/// Why a setting of the rig TOML was not taken.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+enum SettingError {
+    #[error("unknown parameter (did you mean \"{0}\"? `wrist parameters` lists them all)")]
+    UnknownNear(String),
+    #[error("unknown parameter (`wrist parameters` lists them all)")]
+    Unknown,
+    #[error("expected a number, found {0}")]
+    NotANumber(&'static str),
+    #[error(transparent)]
+    Value(#[from] crate::variables::BadValue),
+}
+
+fn set(
+    configuration: &mut Configuration,
+    key: &str,
+    value: &toml::Value,
+) -> Result<(), SettingError> {
     let variable = variables::by_name(key)
         .filter(|v| v.causality() == Causality::Parameter)
         .ok_or_else(|| {
-            let near = variables::closest_name(key, |v| v.causality() == Causality::Parameter);
-            match near {
-                Some(near) => format!(
-                    "unknown parameter (did you mean \"{near}\"? `wrist parameters` lists them all)"
-                ),
-                None => "unknown parameter (`wrist parameters` lists them all)".to_string(),
+            match variables::closest_name(key, |v| v.causality() == Causality::Parameter) {
+                Some(near) => SettingError::UnknownNear(near.to_string()),
+                None => SettingError::Unknown,
             }
         })?;
     let number = match value {
         toml::Value::Float(f) => *f,
         toml::Value::Integer(i) => *i as f64,
-        other => return Err(format!("expected a number, found {}", other.type_str())),
+        other => return Err(SettingError::NotANumber(other.type_str())),
     };
-    variable.check(number).map_err(|e| e.to_string())?;
+    variable.check(number)?;
     variable.set_parameter(configuration, number);
     Ok(())
 }
