@@ -431,20 +431,23 @@ pub(super) fn select(
 }
 
 /// A round that stopped because its best candidate was not significantly better than a
-/// rival of another effect is looked at one step further: each contender is added in
-/// turn and the selection goes on from it. Two effects that are both in the rig each
-/// explain part of what the model lacks, so alone neither may stand out (on a survey
-/// record with a ramped valve and a one-chamber leak, the valve's delays form and a line
-/// stayed level and the leak, hidden under them, was never tried); with one of them in
-/// the model, the other does. The continuations are the models compared: those that end
-/// with the same effects are one model (its best-validating fit), and one is adopted only
-/// if it validates significantly better than every other (a continuation that stopped
-/// undecided itself is compared at the model it stopped at); otherwise the record stays
+/// rival of another effect is looked at one step further: each contender is added in turn
+/// and the selection goes on from it. Two effects that are both in the rig each explain
+/// part of what the model lacks, so alone neither may stand out (on a survey record with a
+/// ramped valve and a one-chamber leak, the valve's delays form and a line stayed level and
+/// the leak, hidden under them, was never tried); with one of them in the model, the other
+/// does. The round's best candidate's own continuation is adopted only if it validates
+/// significantly better than every continuation that ends with other effects (one that
+/// stopped undecided itself is compared at the model it stopped at). A rival's
+/// continuation can keep the record undecided but not win it: that would overturn the
+/// round's own ranking (on a survey record of directional heat exchange the valve's
+/// delays with a polytropic exponent validated better than the charging/discharging heat
+/// form alone, and there was no valve effect in the rig). Otherwise the record stays
 /// undecided as the round left it. Continuations do not branch again, and only the first
 /// round's tie is settled: a tie after an effect was named is between two ways to take up
-/// what the named effect's form left, and stops the selection as before. From the position alone the lags in the loop are
-/// not told apart this way either ([`POSITION_LAGS`]): linearised they are one lag, and
-/// what follows either is the same.
+/// what the named effect's form left, and stops the selection as before. From the
+/// position alone the lags in the loop are not told apart this way either
+/// ([`POSITION_LAGS`]): linearised they are one lag, and what follows either is the same.
 fn settle(
     problem: &Problem,
     axes: &[usize],
@@ -496,48 +499,43 @@ fn settle(
         e.sort_unstable();
         e
     };
-    // One model per set of effects: its best-validating continuation.
-    let mut models: Vec<&Run> = Vec::new();
-    for b in &branches {
-        match models.iter_mut().find(|m| effects_of(m) == effects_of(b)) {
+    // The best's own continuation against one model per other set of effects (its
+    // best-validating continuation); those that end as the best's does are its model.
+    let own = &branches[0];
+    let mut others: Vec<&Run> = Vec::new();
+    for b in branches[1..]
+        .iter()
+        .filter(|b| effects_of(b) != effects_of(own))
+    {
+        match others.iter_mut().find(|m| effects_of(m) == effects_of(b)) {
             Some(m) if sse(&b.current.scored) < sse(&m.current.scored) => *m = b,
             Some(_) => {}
-            None => models.push(b),
+            None => others.push(b),
         }
     }
-    let best = models
-        .iter()
-        .min_by(|a, b| sse(&a.current.scored).total_cmp(&sse(&b.current.scored)))
-        .expect("two contenders");
-    let worse = |m: &&Run| {
-        Evidence::between(&blocks(&best.current.scored), &blocks(&m.current.scored))
+    let worse = |m: &Run| {
+        Evidence::between(&blocks(&own.current.scored), &blocks(&m.current.scored))
             .significantly_higher(rule)
     };
     let name = |r: &Run| effects_of(r).join(" + ");
-    let others: Vec<&&Run> = models
-        .iter()
-        .filter(|m| !std::ptr::eq(**m, *best))
-        .collect();
+    let names = |runs: &[&Run]| runs.iter().map(|m| name(m)).collect::<Vec<_>>().join("; ");
     if !others.iter().all(|m| worse(m)) {
         selection.notes.push(format!(
-            "the contenders' continuations stay undecided: {}",
-            models
-                .iter()
-                .map(|m| name(m))
-                .collect::<Vec<_>>()
-                .join("; ")
+            "the contenders' continuations stay undecided: the best's, {}, is not significantly better than {}",
+            name(own),
+            names(&others)
         ));
         return selection;
     }
-    selection.notes.push(format!(
-        "the contenders' continuations: {} validates significantly better than {}",
-        name(best),
-        others
-            .iter()
-            .map(|m| name(m))
-            .collect::<Vec<_>>()
-            .join("; ")
-    ));
+    selection.notes.push(if others.is_empty() {
+        format!("the contenders' continuations all end with {}", name(own))
+    } else {
+        format!(
+            "the contenders' continuations: the best's, {}, validates significantly better than {}",
+            name(own),
+            names(&others)
+        )
+    });
     for (b, f) in branches.iter().zip(&tie) {
         let from = f.candidate.effect;
         selection.notes.extend(
@@ -547,7 +545,7 @@ fn settle(
                 .map(|n| format!("continuation from {from}: {n}")),
         );
     }
-    selection.steps = best.selection.steps.clone();
+    selection.steps = own.selection.steps.clone();
     selection.not_distinguishable.clear();
     selection
 }
