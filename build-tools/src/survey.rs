@@ -183,7 +183,7 @@ pub fn survey_one(case: &Case, dir: &Path) -> Result<Outcome, String> {
         ..Options::default()
     };
     let start = Instant::now();
-    let id = identify(&record, &rig.params, &options)?;
+    let id = identify(&record, &rig.params, &options).map_err(|e| e.to_string())?;
     let seconds = start.elapsed().as_secs_f64();
     let report: Report = id.report(
         &[csv.display().to_string()],

@@ -16,6 +16,7 @@ use std::path::PathBuf;
 use crate::identify::friction_rig::{self, Options};
 use crate::identify::plots;
 use crate::identify::report::{Criteria, Report};
+use crate::identify::wrist::pipeline::IdentifyError;
 
 /// Identify the effect the model lacks from measured data, with evidence.
 ///
@@ -143,16 +144,12 @@ fn wrist_data(args: &Args) -> Result<(), String> {
     Ok(())
 }
 
-/// A pipeline error with the file it is about: "record k: ..." names record k's file, any
+/// A pipeline error with the file it is about: one of record k names record k's file, any
 /// other error the only file or all of them.
-fn name_record(error: &str, files: &[String]) -> String {
-    if let Some((k, rest)) = error
-        .strip_prefix("record ")
-        .and_then(|r| r.split_once(": "))
-        .and_then(|(k, rest)| Some((k.parse::<usize>().ok()?, rest)))
-    {
-        if let Some(file) = files.get(k.wrapping_sub(1)) {
-            return format!("{file}: {rest}");
+fn name_record(error: &IdentifyError, files: &[String]) -> String {
+    if let IdentifyError::Record { record, problem } = error {
+        if let Some(file) = files.get(record.wrapping_sub(1)) {
+            return format!("{file}: {problem}");
         }
     }
     format!("{}: {error}", files.join(", "))

@@ -5,7 +5,7 @@
 use super::names::value_of;
 use super::problem::{Bounds, Problem, Scored};
 use super::starts::{equation_error_start, mean_start};
-use super::Options;
+use super::{IdentifyError, Options};
 use crate::identify::report::Values;
 use crate::model::WristParams;
 use crate::variables::AXIS_NAMES;
@@ -171,7 +171,7 @@ pub(super) fn baseline(
     rig: &WristParams,
     axes: &[usize],
     options: &Options,
-) -> Result<Baseline, String> {
+) -> Result<Baseline, IdentifyError> {
     let pressures = problem.observation.pressures();
     let friction: Vec<String> = axes
         .iter()
@@ -219,7 +219,7 @@ pub(super) fn baseline(
         moved(&names, &nominal, &values)
     );
     let scored = scored_with_errors(problem, rig, calibrated, &names, &values)
-        .ok_or("the calibrated baseline cannot be simulated")?;
+        .ok_or(IdentifyError::BaselineNotSimulated)?;
     let at_bound = problem.at_bound(&names, &values);
     Ok(Baseline {
         scored,

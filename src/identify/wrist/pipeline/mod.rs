@@ -25,6 +25,7 @@
 mod backward;
 mod calibrate;
 mod decide;
+pub mod error;
 mod explain;
 mod names;
 mod problem;
@@ -51,6 +52,7 @@ pub use crate::identify::wrist::Observation;
 use crate::io::data::Record;
 use crate::model::WristParams;
 use calibrate::Baseline;
+pub use error::{IdentifyError, RecordProblem};
 use select::{Current, Selection};
 
 /// Settings of a wrist identification.
@@ -126,7 +128,7 @@ pub fn identify(
     record: &Record,
     rig: &WristParams,
     options: &Options,
-) -> Result<Identification, String> {
+) -> Result<Identification, IdentifyError> {
     identify_records(&[(record, *rig)], options)
 }
 
@@ -136,13 +138,11 @@ pub fn identify(
 pub fn identify_records(
     records: &[(&Record, WristParams)],
     options: &Options,
-) -> Result<Identification, String> {
-    let first = records.first().ok_or("no record to identify")?.0;
+) -> Result<Identification, IdentifyError> {
+    let first = records.first().ok_or(IdentifyError::NoRecord)?.0;
     let (axes, observation) = measured_axes(first);
     if axes.is_empty() {
-        return Err("no measured position column (x.position or y.position): \
-             identification compares the model's sensor position with it"
-            .to_string());
+        return Err(IdentifyError::NoPosition);
     }
     setup::same_columns(records)?;
     // The initial pressures from the data where measured (`initial_pressures.rs`).

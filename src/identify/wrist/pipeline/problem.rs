@@ -7,7 +7,7 @@ use rayon::prelude::*;
 
 use super::names::{range_of, with_values};
 use super::setup;
-use super::Options;
+use super::{IdentifyError, Options};
 use crate::identify::fit::{self, least_squares_with, Parameter};
 use crate::identify::report::Values;
 use crate::identify::wrist::axis_cache::AxisCache;
@@ -93,7 +93,7 @@ impl<'a> Problem<'a> {
         rigs: &[(WristParams, Vec<String>)],
         options: &'a Options,
         observation: Observation,
-    ) -> Result<Self, String> {
+    ) -> Result<Self, IdentifyError> {
         let rig = &rigs[0].0;
         let parts = setup::parts(records, rigs, options, observation)?;
         let observed = parts
@@ -114,7 +114,7 @@ impl<'a> Problem<'a> {
         };
         let at_rig = problem
             .predict(rig, false)
-            .ok_or("the records' predictions do not join")?;
+            .ok_or(IdentifyError::NotJoined)?;
         problem.noise = at_rig
             .columns
             .iter()

@@ -2,7 +2,7 @@
 //! validation windows (`records.rs`), and the checks that records fitted together agree.
 
 use super::calibrate::{CALIBRATED, DEFAULT_UNCERTAINTY};
-use super::Options;
+use super::{IdentifyError, Options, RecordProblem};
 use crate::identify::wrist::candidates::LIBRARY;
 use crate::identify::wrist::equation_error::AxisSignals;
 use crate::identify::wrist::records::Part;
@@ -63,18 +63,17 @@ pub(super) fn parts<'a>(
     rigs: &[(WristParams, Vec<String>)],
     options: &Options,
     observation: Observation,
-) -> Result<Vec<Part<'a>>, String> {
+) -> Result<Vec<Part<'a>>, IdentifyError> {
     let rig = &rigs[0].0;
     let mut parts = Vec::new();
     let mut offset = 0;
     for (k, ((record, _), (own, _))) in records.iter().zip(rigs).enumerate() {
         let overrides = crate::identify::wrist::records::overrides(rig, own);
         if let Some((name, _)) = overrides.iter().find(|o| is_fitted(&o.0)) {
-            return Err(format!(
-                "record {}: its rig settings give {name} another value than record 1's; \
-                 identify fits {name}, so every record must start from the same value",
-                k + 1
-            ));
+            return Err(IdentifyError::Record {
+                record: k + 1,
+                problem: RecordProblem::FittedSettingDiffers(name.clone()),
+            });
         }
         let times = &record.times;
         let (t0, t1) = (times[0], times[times.len() - 1]);
@@ -102,19 +101,17 @@ pub(super) fn parts<'a>(
             .is_some()
         });
         if !long_enough {
-            return Err(format!(
-                "{}the record is too short: {} samples, both the fit ({:.0} %) and the \
-                 validation window need more than {} samples",
-                if records.len() > 1 {
-                    format!("record {}: ", k + 1)
-                } else {
-                    String::new()
+            let least = options.shooting.horizon_for(observation.pressures())
+                + 2 * options.shooting.half_window
+                + 1;
+            return Err(IdentifyError::of_record(
+                k,
+                records.len(),
+                RecordProblem::TooShort {
+                    samples: times.len(),
+                    fit_percent: 100.0 * options.fit_fraction,
+                    least,
                 },
-                times.len(),
-                100.0 * options.fit_fraction,
-                options.shooting.horizon_for(observation.pressures())
-                    + 2 * options.shooting.half_window
-                    + 1
             ));
         }
         offset += times.len();
@@ -124,18 +121,18 @@ pub(super) fn parts<'a>(
 }
 
 /// An error unless every record measures the columns of the first.
-pub(super) fn same_columns(records: &[(&Record, WristParams)]) -> Result<(), String> {
+pub(super) fn same_columns(records: &[(&Record, WristParams)]) -> Result<(), IdentifyError> {
     let first = records[0].0;
     let measured_names = |r: &Record| r.measured.iter().map(|c| c.0.clone()).collect::<Vec<_>>();
     for (k, (r, _)) in records.iter().enumerate().skip(1) {
         if measured_names(r) != measured_names(first) {
-            return Err(format!(
-                "record {}: measures {:?}, record 1 {:?}; records identified together \
-                 must measure the same columns",
-                k + 1,
-                measured_names(r),
-                measured_names(first)
-            ));
+            return Err(IdentifyError::Record {
+                record: k + 1,
+                problem: RecordProblem::OtherColumns {
+                    columns: measured_names(r),
+                    first: measured_names(first),
+                },
+            });
         }
     }
     Ok(())
