@@ -51,7 +51,7 @@ fn temp_dir(name: &str) -> tempfile::TempDir {
 fn wrist(args: &[&str]) -> Result<(), String> {
     let mut all = vec!["wrist"];
     all.extend_from_slice(args);
-    run(Cli::try_parse_from(all).map_err(|e| e.to_string())?)
+    run(Cli::try_parse_from(all).map_err(|e| e.to_string())?).map_err(|e| e.to_string())
 }
 
 fn read_json(path: &std::path::Path) -> serde_json::Value {

@@ -4,6 +4,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::Instant;
 
+use crate::cli::error::{fail, CliError};
 use crate::io::write_atomically;
 use crate::model::{Inputs, WristParams};
 use crate::plot::{self, Series, PALETTE};
@@ -181,7 +182,7 @@ fn time_rows(rows: &mut [Row], args: &Args) {
     }
 }
 
-pub fn run(args: Args) -> Result<(), String> {
+pub fn run(args: Args) -> Result<(), CliError> {
     if let Some(n) = args.rhs_only {
         println!(
             "one right-hand-side evaluation (both axes): {:.1} ns (mean of {n})",
@@ -195,7 +196,7 @@ pub fn run(args: Args) -> Result<(), String> {
         ("--reference-tolerance", args.reference_tolerance),
     ] {
         if !(v > 0.0 && v.is_finite()) {
-            return Err(format!("{name} must be positive, got {v}"));
+            return fail(format!("{name} must be positive, got {v}"));
         }
     }
     let event = |tolerance| SolverSettings {
@@ -247,7 +248,7 @@ pub fn run(args: Args) -> Result<(), String> {
     std::fs::create_dir_all(&args.output_dir)
         .map_err(|e| format!("{}: cannot create: {e}", args.output_dir.display()))?;
     let csv = args.output_dir.join("work_precision.csv");
-    write_atomically(&csv, |w| write_csv(w, &rows, check, &args)).map_err(|e| e.to_string())?;
+    write_atomically(&csv, |w| write_csv(w, &rows, check, &args))?;
     let png = args.output_dir.join("work_precision.png");
     plot_rows(&png, &rows)?;
     println!("wrote {} and {}", csv.display(), png.display());
@@ -320,7 +321,7 @@ fn write_csv(
 }
 
 /// Two panels: log10 error against log10 RHS evaluations and against log10 wall time.
-fn plot_rows(path: &std::path::Path, rows: &[Row]) -> Result<(), String> {
+fn plot_rows(path: &std::path::Path, rows: &[Row]) -> Result<(), CliError> {
     use plotters::prelude::*;
     let series = |kind: SolverKind, x: fn(&Row) -> f64, label, color| Series {
         label,
@@ -356,5 +357,5 @@ fn plot_rows(path: &std::path::Path, rows: &[Row]) -> Result<(), String> {
     })?;
     draw(&panels[1], "log10 wall time (s)", |r| r.wall_time)?;
     root.present()
-        .map_err(|e| format!("{}: cannot write: {e}", path.display()))
+        .map_err(|e| format!("{}: cannot write: {e}", path.display()).into())
 }

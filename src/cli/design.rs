@@ -6,6 +6,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 
 use super::search::{check_search, check_settle, configuration, write_json, MAX_TRIALS};
+use crate::cli::error::{fail, CliError};
 use crate::io::{check_output_path, rig, write_atomically};
 use crate::search::design::{self, Candidate, DesignGrid, DesignProblem};
 use crate::search::{offsets, plots};
@@ -138,7 +139,7 @@ struct Report<'a> {
     candidates: &'a [Candidate],
 }
 
-pub fn run(args: Args) -> Result<(), String> {
+pub fn run(args: Args) -> Result<(), CliError> {
     let friction = check_search(
         args.clearance,
         args.error_radius,
@@ -147,16 +148,16 @@ pub fn run(args: Args) -> Result<(), String> {
         args.duration,
     )?;
     if !(1..=MAX_TRIALS).contains(&args.trials) {
-        return Err(format!(
+        return fail(format!(
             "--trials must be between 1 and {MAX_TRIALS}, got {}",
             args.trials
         ));
     }
     check_settle(args.settle)?;
-    check_output_path("--heat-map", &args.heat_map).map_err(|e| e.to_string())?;
-    check_output_path("--best", &args.best).map_err(|e| e.to_string())?;
+    check_output_path("--heat-map", &args.heat_map)?;
+    check_output_path("--best", &args.best)?;
     if let Some(file) = &args.report {
-        check_output_path("--report", file).map_err(|e| e.to_string())?;
+        check_output_path("--report", file)?;
     }
     let optional = |option: &str, text: &Option<String>| {
         text.as_ref()
@@ -171,7 +172,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let base = configuration(&args.config)?;
     let count = design::candidates(&base, &grid).len();
     if count > MAX_CANDIDATES {
-        return Err(format!(
+        return fail(format!(
             "{count} candidates: at most {MAX_CANDIDATES} in one grid"
         ));
     }
@@ -198,8 +199,7 @@ pub fn run(args: Args) -> Result<(), String> {
     );
     crate::io::drawn_atomically(&args.heat_map, |file| {
         plots::design_heat_map(file, &candidates, best, &title)
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     let best = best.ok_or("no candidate")?;
     let s = &best.summary;
     let figures = format!(
@@ -217,7 +217,7 @@ pub fn run(args: Args) -> Result<(), String> {
         best.x_orifice_area, best.y_orifice_area
     );
     let toml = rig::to_toml(&best.configure(&base), &comment);
-    write_atomically(&args.best, |w| w.write_all(toml.as_bytes())).map_err(|e| e.to_string())?;
+    write_atomically(&args.best, |w| w.write_all(toml.as_bytes()))?;
     if let Some(file) = &args.report {
         write_json(
             file,
@@ -238,7 +238,7 @@ pub fn run(args: Args) -> Result<(), String> {
 }
 
 /// Every grid value must be a valid value of its FMU parameter (the variable table's range).
-fn check_ranges(grid: &DesignGrid) -> Result<(), String> {
+fn check_ranges(grid: &DesignGrid) -> Result<(), CliError> {
     let lists = [
         ("--fx", "x.carrier_frequency", &grid.fx),
         ("--fy", "y.carrier_frequency", &grid.fy),

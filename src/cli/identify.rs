@@ -13,6 +13,7 @@
 
 use std::path::PathBuf;
 
+use crate::cli::error::{fail, CliError};
 use crate::identify::friction_rig::{self, Options};
 use crate::identify::plots;
 use crate::identify::report::{Criteria, Report};
@@ -59,7 +60,7 @@ pub struct Args {
     pub plots: Option<PathBuf>,
 }
 
-pub fn run(args: Args) -> Result<(), String> {
+pub fn run(args: Args) -> Result<(), CliError> {
     if !args.data.is_empty() {
         return wrist_data(&args);
     }
@@ -69,12 +70,12 @@ pub fn run(args: Args) -> Result<(), String> {
 /// Identification on wrist records (`docs/formats.md` section 3): every input is read and
 /// checked first, the plots and the calibrated settings are written next, the report last
 /// (atomically): on any error there is no report.
-fn wrist_data(args: &Args) -> Result<(), String> {
+fn wrist_data(args: &Args) -> Result<(), CliError> {
     use crate::identify::wrist::pipeline::{identify_records, Options};
     use crate::identify::wrist::plots::write_plots;
     let data = &args.data;
     if args.config.len() != 1 && args.config.len() != data.len() {
-        return Err(format!(
+        return fail(format!(
             "--config: give one rig TOML for all records or one per --data ({} records, {} \
              configs)",
             data.len(),
@@ -85,10 +86,10 @@ fn wrist_data(args: &Args) -> Result<(), String> {
     let mut configurations = Vec::new();
     for (k, path) in data.iter().enumerate() {
         let config = &args.config[k.min(args.config.len() - 1)];
-        let record = crate::io::data::load(path).map_err(|e| e.to_string())?;
-        let configuration = crate::io::rig::load(config).map_err(|e| e.to_string())?;
+        let record = crate::io::data::load(path)?;
+        let configuration = crate::io::rig::load(config)?;
         if record.times.is_empty() {
-            return Err(format!("{}: no data rows", path.display()));
+            return fail(format!("{}: no data rows", path.display()));
         }
         for notice in &record.notices {
             eprintln!("{}: {notice}", path.display());
@@ -97,7 +98,7 @@ fn wrist_data(args: &Args) -> Result<(), String> {
         configurations.push(configuration);
     }
     let options = Options {
-        uncertainty: crate::io::rig::uncertainties(&args.config[0]).map_err(|e| e.to_string())?,
+        uncertainty: crate::io::rig::uncertainties(&args.config[0])?,
         ..Options::default()
     };
     let pairs: Vec<_> = records
@@ -110,7 +111,7 @@ fn wrist_data(args: &Args) -> Result<(), String> {
     let id = identify_records(&pairs, &options).map_err(|e| name_record(&e, &names))?;
     let configuration = &configurations[0];
     if let Some(dir) = &args.plots {
-        write_plots(dir, &id).map_err(|e| e.to_string())?;
+        write_plots(dir, &id)?;
     }
     if let Some(path) = &args.calibrated {
         let calibrated = crate::simulation::Configuration {
@@ -131,15 +132,14 @@ fn wrist_data(args: &Args) -> Result<(), String> {
             id.effect().unwrap_or("none")
         );
         let text = crate::io::rig::to_toml(&calibrated, &comment);
-        crate::io::write_atomically(path, |w| w.write_all(text.as_bytes()))
-            .map_err(|e| e.to_string())?;
+        crate::io::write_atomically(path, |w| w.write_all(text.as_bytes()))?;
     }
     let report = id.report(
         &names,
         args.calibrated.as_deref(),
         options.criteria.whiteness_lags,
     );
-    report.write(&args.report).map_err(|e| e.to_string())?;
+    report.write(&args.report)?;
     print!("{}", wrist_table(&report));
     Ok(())
 }
@@ -245,15 +245,15 @@ fn parameter_table(model: &crate::identify::report::ModelSummary) -> String {
     out
 }
 
-fn friction_rig(args: &Args) -> Result<(), String> {
+fn friction_rig(args: &Args) -> Result<(), CliError> {
     let bore = args.bore.unwrap_or(f64::NAN);
     if !(bore > 0.0 && bore.is_finite()) {
-        return Err(format!(
+        return fail(format!(
             "--bore must be a positive diameter in m, got {bore}"
         ));
     }
     if !(args.min_speed >= 0.0 && args.min_speed.is_finite()) {
-        return Err(format!(
+        return fail(format!(
             "--min-speed must be a speed >= 0 in m/s, got {}",
             args.min_speed
         ));
@@ -262,21 +262,17 @@ fn friction_rig(args: &Args) -> Result<(), String> {
         .friction_rig
         .iter()
         .map(|path| friction_rig::load(path))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| e.to_string())?;
+        .collect::<Result<Vec<_>, _>>()?;
     let options = Options {
         bore,
         min_speed: args.min_speed,
         criteria: Criteria::default(),
     };
-    let identification = friction_rig::identify(&files, &options).map_err(|e| e.to_string())?;
+    let identification = friction_rig::identify(&files, &options)?;
     if let Some(dir) = &args.plots {
-        plots::write(dir, &identification).map_err(|e| e.to_string())?;
+        plots::write(dir, &identification)?;
     }
-    identification
-        .report
-        .write(&args.report)
-        .map_err(|e| e.to_string())?;
+    identification.report.write(&args.report)?;
     print!("{}", table(&identification.report));
     Ok(())
 }

@@ -3,6 +3,7 @@
 
 pub mod bench;
 pub mod design;
+pub mod error;
 pub mod identify;
 pub mod parameters;
 pub mod phase;
@@ -11,6 +12,7 @@ pub mod simulate;
 pub mod sweep;
 
 use clap::{Parser, Subcommand};
+pub use error::{fail, CliError};
 
 /// The pneumatic vibratory wrist for robotic assembly: simulate it and reproduce the paper.
 ///
@@ -47,7 +49,7 @@ pub enum Command {
 }
 
 /// Runs a parsed command line.
-pub fn run(cli: Cli) -> Result<(), String> {
+pub fn run(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Simulate(args) => simulate::run(args),
         Command::Identify(args) => identify::run(args),

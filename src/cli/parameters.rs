@@ -1,15 +1,16 @@
 //! `wrist parameters`: the variable table, for people writing rig settings.
 
+use crate::cli::error::{fail, CliError};
 use crate::variables::{self, Causality};
 
 /// List every parameter (name, unit, default, range, meaning) and every input and output.
 #[derive(Debug, clap::Args)]
 pub struct Args {}
 
-pub fn run(_args: Args) -> Result<(), String> {
+pub fn run(_args: Args) -> Result<(), CliError> {
     match print_table(&mut std::io::stdout().lock()) {
         // A closed pipe (`wrist parameters | head`) is the reader's choice, not an error.
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("cannot print: {e}")),
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => fail(format!("cannot print: {e}")),
         _ => Ok(()),
     }
 }

@@ -3,6 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
+use crate::cli::error::CliError;
 use crate::io::{output, rig, write_atomically, FileError, Location};
 use crate::plot::{self, Series, PALETTE};
 use crate::simulation::Trajectory;
@@ -28,9 +29,9 @@ pub struct Args {
     pub output_dir: PathBuf,
 }
 
-pub fn run(args: Args) -> Result<(), String> {
+pub fn run(args: Args) -> Result<(), CliError> {
     let configuration = match &args.config {
-        Some(path) => rig::load(path).map_err(|e| e.to_string())?,
+        Some(path) => rig::load(path)?,
         None => paper_base(),
     };
     std::fs::create_dir_all(&args.output_dir)
@@ -39,13 +40,12 @@ pub fn run(args: Args) -> Result<(), String> {
         fig7::run(&configuration).map_err(|e| format!("{e}; check the rig settings"))?;
     let summary = fig7::summarize(&trajectory);
     let dir = &args.output_dir;
-    output::write_csv(&dir.join("fig7.csv"), &trajectory).map_err(|e| e.to_string())?;
+    output::write_csv(&dir.join("fig7.csv"), &trajectory)?;
     write_atomically(&dir.join("fig7_summary.csv"), |w| {
         write_summary(w, &summary)
-    })
-    .map_err(|e| e.to_string())?;
-    plot::time_responses(&dir.join("fig7_time.png"), &trajectory).map_err(|e| e.to_string())?;
-    phase_plot(&dir.join("fig7_phase.png"), &trajectory).map_err(|e| e.to_string())?;
+    })?;
+    plot::time_responses(&dir.join("fig7_time.png"), &trajectory)?;
+    phase_plot(&dir.join("fig7_phase.png"), &trajectory)?;
     println!(
         "x: {:.2} Hz, {:.3} mm p-p; y: {:.2} Hz, {:.3} mm p-p; covers {:.0} % of its bounding box",
         summary.dominant_frequency[0],

@@ -4,6 +4,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use crate::cli::error::{fail, CliError};
 use crate::io::{
     check_output_path, prepare_output_dir, rig, write_atomically, FileError, Location,
 };
@@ -87,13 +88,13 @@ pub const MAX_DURATION: f64 = 3600.0;
 pub const MAX_TRIALS: usize = 50_000_000;
 
 /// `value` must be a finite number > 0 (or >= 0 when `zero_ok`).
-pub fn check_number(option: &str, value: f64, zero_ok: bool, unit: &str) -> Result<(), String> {
+pub fn check_number(option: &str, value: f64, zero_ok: bool, unit: &str) -> Result<(), CliError> {
     let ok = value.is_finite() && (value > 0.0 || (zero_ok && value == 0.0));
     if ok {
         Ok(())
     } else {
         let bound = if zero_ok { ">= 0" } else { "> 0" };
-        Err(format!(
+        fail(format!(
             "{option} must be a finite number {bound} ({unit}), got {value}"
         ))
     }
@@ -106,14 +107,14 @@ pub fn check_search(
     insertion_force: f64,
     mu: f64,
     duration: f64,
-) -> Result<SurfaceFriction, String> {
+) -> Result<SurfaceFriction, CliError> {
     check_number("--clearance", clearance, false, "m")?;
     check_number("--error-radius", error_radius, false, "m")?;
     check_number("--insertion-force", insertion_force, true, "N")?;
     check_number("--surface-friction", mu, true, "friction coefficient")?;
     check_number("--duration", duration, false, "s")?;
     if duration > MAX_DURATION {
-        return Err(format!(
+        return fail(format!(
             "--duration must be at most {MAX_DURATION} s, got {duration}"
         ));
     }
@@ -129,10 +130,10 @@ pub fn check_search(
 }
 
 /// `--settle` must be >= 0 and at most [`MAX_DURATION`].
-pub fn check_settle(settle: f64) -> Result<(), String> {
+pub fn check_settle(settle: f64) -> Result<(), CliError> {
     check_number("--settle", settle, true, "s")?;
     if settle > MAX_DURATION {
-        return Err(format!(
+        return fail(format!(
             "--settle must be at most {MAX_DURATION} s, got {settle}"
         ));
     }
@@ -140,9 +141,9 @@ pub fn check_settle(settle: f64) -> Result<(), String> {
 }
 
 /// The rig settings, or the paper's defaults.
-pub fn configuration(path: &Option<PathBuf>) -> Result<Configuration, String> {
+pub fn configuration(path: &Option<PathBuf>) -> Result<Configuration, CliError> {
     match path {
-        Some(path) => rig::load(path).map_err(|e| e.to_string()),
+        Some(path) => Ok(rig::load(path)?),
         None => Ok(Configuration::default()),
     }
 }
@@ -184,7 +185,7 @@ struct Parameters<'a> {
     friction_regularisation_speed_m_s: f64,
 }
 
-pub fn run(args: Args) -> Result<(), String> {
+pub fn run(args: Args) -> Result<(), CliError> {
     let friction = check_search(
         args.clearance,
         args.error_radius,
@@ -193,7 +194,7 @@ pub fn run(args: Args) -> Result<(), String> {
         args.duration,
     )?;
     if args.offsets.is_none() && !(1..=MAX_TRIALS).contains(&args.trials) {
-        return Err(format!(
+        return fail(format!(
             "--trials must be between 1 and {MAX_TRIALS}, got {}",
             args.trials
         ));
@@ -201,16 +202,16 @@ pub fn run(args: Args) -> Result<(), String> {
     check_settle(args.settle)?;
     let configuration = configuration(&args.config)?;
     let offsets = match &args.offsets {
-        Some(path) => read_offsets(path).map_err(|e| e.to_string())?,
+        Some(path) => read_offsets(path)?,
         None => offsets::uniform_on_disc(args.trials, args.error_radius, args.seed),
     };
     for (flag, file) in [("--report", &args.report), ("--times", &args.times)] {
         if let Some(file) = file {
-            check_output_path(flag, file).map_err(|e| e.to_string())?;
+            check_output_path(flag, file)?;
         }
     }
     if let Some(dir) = &args.plots {
-        prepare_output_dir("--plots", dir).map_err(|e| e.to_string())?;
+        prepare_output_dir("--plots", dir)?;
     }
     let path = search::search_path(&configuration, &friction, args.settle, args.duration);
     if path.times.last().copied() != Some(args.duration) {
@@ -260,7 +261,7 @@ pub fn run(args: Args) -> Result<(), String> {
         write_json(file, &report)?;
     }
     if let Some(file) = &args.times {
-        write_times(file, &offsets, &times).map_err(|e| e.to_string())?;
+        write_times(file, &offsets, &times)?;
     }
     if let Some(dir) = &args.plots {
         plot(dir, &path, &offsets, &times, &map, &args)?;
@@ -330,9 +331,9 @@ fn print_summary(s: &Summary, coverage: f64, peak_to_peak: [f64; 2], args: &Args
 }
 
 /// Writes `value` as pretty JSON, atomically.
-pub fn write_json(file: &Path, value: &impl Serialize) -> Result<(), String> {
+pub fn write_json(file: &Path, value: &impl Serialize) -> Result<(), CliError> {
     let text = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
-    write_atomically(file, |w| writeln!(w, "{text}")).map_err(|e| e.to_string())
+    Ok(write_atomically(file, |w| writeln!(w, "{text}"))?)
 }
 
 fn write_times(file: &Path, offsets: &[Point], times: &[Option<f64>]) -> Result<(), FileError> {
@@ -355,7 +356,7 @@ fn plot(
     times: &[Option<f64>],
     map: &search::CoverageMap,
     args: &Args,
-) -> Result<(), String> {
+) -> Result<(), CliError> {
     let settings = format!(
         "c = {} um, R = {} mm, S = {} s",
         args.clearance * 1e6,
@@ -370,8 +371,7 @@ fn plot(
             times,
             &format!("Search path and holes at -e0 ({settings})"),
         )
-    })
-    .map_err(|e| e.to_string())?;
+    })?;
     crate::io::drawn_atomically(&dir.join("coverage.png"), |file| {
         search::plots::coverage(
             file,
@@ -379,8 +379,8 @@ fn plot(
             args.duration,
             &format!("Coverage {:.3} ({settings})", map.coverage()),
         )
-    })
-    .map_err(|e| e.to_string())
+    })?;
+    Ok(())
 }
 
 /// Reads offsets e0 from a CSV with columns `dx` and `dy` (m); other columns are ignored.

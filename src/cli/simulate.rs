@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::cli::error::{fail, CliError};
 use crate::io::{check_output_path, data, output, rig};
 use crate::model::Inputs;
 use crate::simulation::{self, Configuration, InputSignal};
@@ -67,7 +68,7 @@ pub enum SolverChoice {
 
 /// The rig's solver settings with the command-line overrides applied; each value is
 /// checked against the range of its variable (`step_size`, `tolerance`).
-fn solver_settings(base: SolverSettings, args: &Args) -> Result<SolverSettings, String> {
+fn solver_settings(base: SolverSettings, args: &Args) -> Result<SolverSettings, CliError> {
     let mut s = base;
     if let Some(choice) = args.solver {
         s.kind = match choice {
@@ -100,34 +101,34 @@ pub const MAX_OUTPUT_ROWS: f64 = 1e7;
 /// Runs longer than this (simulated seconds) show a progress bar (on a terminal only).
 const PROGRESS_AFTER_S: f64 = 100.0;
 
-pub fn run(args: Args) -> Result<(), String> {
+pub fn run(args: Args) -> Result<(), CliError> {
     if !(args.duration > 0.0 && args.duration.is_finite()) {
-        return Err(format!(
+        return fail(format!(
             "--duration must be a positive number of seconds, got {}",
             args.duration
         ));
     }
     if !(args.output_interval > 0.0 && args.output_interval.is_finite()) {
-        return Err(format!(
+        return fail(format!(
             "--output-interval must be a positive number of seconds, got {}",
             args.output_interval
         ));
     }
     let rows = args.duration / args.output_interval;
     if rows > MAX_OUTPUT_ROWS {
-        return Err(format!(
+        return fail(format!(
             "--duration {} s at --output-interval {} s is {rows:.3e} output rows, more than \
              the {MAX_OUTPUT_ROWS:.0e} allowed (about 3 GB of CSV): raise --output-interval \
              or shorten --duration",
             args.duration, args.output_interval
         ));
     }
-    check_output_path("--output", &args.output).map_err(|e| e.to_string())?;
+    check_output_path("--output", &args.output)?;
     if let Some(plot) = &args.plot {
-        check_output_path("--plot", plot).map_err(|e| e.to_string())?;
+        check_output_path("--plot", plot)?;
     }
     let mut configuration = match &args.config {
-        Some(path) => rig::load(path).map_err(|e| e.to_string())?,
+        Some(path) => rig::load(path)?,
         None => Configuration::default(),
     };
     configuration.solver = solver_settings(configuration.solver, &args)?;
@@ -136,7 +137,7 @@ pub fn run(args: Args) -> Result<(), String> {
             let options = data::Options {
                 ignore_unknown_columns: args.ignore_unknown_columns,
             };
-            let record = data::load_with(path, options).map_err(|e| e.to_string())?;
+            let record = data::load_with(path, options)?;
             for notice in &record.notices {
                 eprintln!("notice: {notice}");
             }
@@ -147,10 +148,10 @@ pub fn run(args: Args) -> Result<(), String> {
         }
         None => run_with(configuration, &Inputs::default(), &args),
     }?;
-    output::write_csv(&args.output, &trajectory).map_err(|e| e.to_string())?;
+    output::write_csv(&args.output, &trajectory)?;
     let mut wrote = args.output.display().to_string();
     if let Some(plot) = &args.plot {
-        crate::plot::time_responses(plot, &trajectory).map_err(|e| e.to_string())?;
+        crate::plot::time_responses(plot, &trajectory)?;
         wrote = format!("{wrote} and {}", plot.display());
     }
     eprintln!(
@@ -194,7 +195,7 @@ fn run_with(
     configuration: Configuration,
     inputs: &impl InputSignal,
     args: &Args,
-) -> Result<simulation::Trajectory, String> {
+) -> Result<simulation::Trajectory, CliError> {
     let bar = if args.duration > PROGRESS_AFTER_S {
         ProgressBar::new(args.duration.ceil() as u64).with_style(
             ProgressStyle::with_template(

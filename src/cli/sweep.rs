@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::cli::error::{fail, CliError};
 use crate::io::{rig, write_atomically};
 use crate::plot::{self, Series, PALETTE};
 use crate::studies::fig6::{self, Point};
@@ -34,16 +35,16 @@ pub struct Args {
     pub output_dir: PathBuf,
 }
 
-pub fn run(args: Args) -> Result<(), String> {
+pub fn run(args: Args) -> Result<(), CliError> {
     if let Some(bad) = args
         .frequencies
         .iter()
         .find(|f| !(**f > 0.0 && f.is_finite()))
     {
-        return Err(format!("--frequencies: {bad} is not a positive frequency"));
+        return fail(format!("--frequencies: {bad} is not a positive frequency"));
     }
     let base = match &args.config {
-        Some(path) => rig::load(path).map_err(|e| e.to_string())?,
+        Some(path) => rig::load(path)?,
         None => fig6::paper_base(),
     };
     std::fs::create_dir_all(&args.output_dir)
@@ -61,9 +62,9 @@ pub fn run(args: Args) -> Result<(), String> {
             .expect("finite grid values")
     });
     let csv = args.output_dir.join("fig6.csv");
-    write_atomically(&csv, |w| write_csv(w, &points)).map_err(|e| e.to_string())?;
+    write_atomically(&csv, |w| write_csv(w, &points))?;
     let png = args.output_dir.join("fig6.png");
-    plot_points(&png, &points).map_err(|e| e.to_string())?;
+    plot_points(&png, &points)?;
     print_table(&points);
     eprintln!("wrote {} and {}", csv.display(), png.display());
     Ok(())
