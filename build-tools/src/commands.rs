@@ -1,11 +1,12 @@
 //! Running the commands build-tools drives: a program in a folder, and the FMUs' library
 //! built by cargo.
 
+use crate::error::ToolError;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// Runs a command in `dir`, failing with its description when it does not succeed.
-pub fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), String> {
+pub fn run(dir: &Path, program: &str, args: &[&str]) -> Result<(), ToolError> {
     run_with_env(dir, program, args, &[])
 }
 
@@ -16,18 +17,24 @@ pub fn run_with_env(
     program: &str,
     args: &[&str],
     env: &[(&str, &str)],
-) -> Result<(), String> {
+) -> Result<(), ToolError> {
     eprintln!("build-tools: {program} {}", args.join(" "));
     let status = Command::new(program)
         .args(args)
         .envs(env.iter().copied())
         .current_dir(dir)
         .status()
-        .map_err(|e| format!("cannot start {program}: {e}"))?;
+        .map_err(|source| ToolError::NotStarted {
+            program: program.to_string(),
+            source,
+        })?;
     if status.success() {
         Ok(())
     } else {
-        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
+        Err(ToolError::Failed {
+            command: format!("{program} {}", args.join(" ")),
+            status,
+        })
     }
 }
 
@@ -40,7 +47,7 @@ pub const FMU_TARGET: &str = "target/fmu-library";
 /// `cargo build --release` of the FMUs' library alone, without the default feature `cli`:
 /// the cdylib compiles neither clap, indicatif nor plotters and its font libraries.
 /// Returns the library's path.
-pub fn cargo_build_fmu_library(root: &Path) -> Result<PathBuf, String> {
+pub fn cargo_build_fmu_library(root: &Path) -> Result<PathBuf, ToolError> {
     run(
         root,
         "cargo",

@@ -12,6 +12,7 @@
 //! simulate`), never from an importer, so that an importer's run compared with it is a real
 //! cross-check.
 
+use build_tools::error::{fail, ToolError};
 use std::path::{Path, PathBuf};
 
 use vibratory_wrist::fmi::{MODEL_IDENTIFIER, VERSION};
@@ -78,7 +79,7 @@ const INTERFACES: [(&str, &str, &str); 2] = [
 
 /// Writes the cross-check folders of `fmus` under `out/fmus` (replacing what an earlier run
 /// left there) and returns the model folders.
-pub fn write(fmus: &[Fmu], out: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn write(fmus: &[Fmu], out: &Path) -> Result<Vec<PathBuf>, ToolError> {
     let tree = out.join("fmus");
     if tree.exists() {
         std::fs::remove_dir_all(&tree)
@@ -133,8 +134,8 @@ pub fn write(fmus: &[Fmu], out: &Path) -> Result<Vec<PathBuf>, String> {
     Ok(folders)
 }
 
-fn write_text(path: &Path, text: &str) -> Result<(), String> {
-    write_atomically(path, |w| w.write_all(text.as_bytes())).map_err(|e| e.to_string())
+fn write_text(path: &Path, text: &str) -> Result<(), ToolError> {
+    Ok(write_atomically(path, |w| w.write_all(text.as_bytes()))?)
 }
 
 /// A CSV in the cross-check's conventions: the names quoted in the first line, `time`
@@ -177,7 +178,7 @@ fn input_csv() -> String {
 
 /// The reference run: the native event-accurate simulator with the FMU's default
 /// parameters and solver, from the cross-check input file at `path`.
-fn reference_run(path: &Path) -> Result<Trajectory, String> {
+fn reference_run(path: &Path) -> Result<Trajectory, ToolError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
     let record =
@@ -190,13 +191,13 @@ fn reference_run(path: &Path) -> Result<Trajectory, String> {
         STOP_TIME,
         STEP_SIZE,
     )
-    .map_err(|e| format!("the reference run from {}: {e}", path.display()))
+    .map_err(|e| format!("the reference run from {}: {e}", path.display()).into())
 }
 
 /// The cross-check input as the native reader takes it: a row at the time of the row before
 /// it (the after-value of a step) moves [`NATIVE_STEP_WIDTH`] later. Rows stay where they
 /// were, so the native reader's line numbers are the file's.
-fn native_input(text: &str, path: &Path) -> Result<String, String> {
+fn native_input(text: &str, path: &Path) -> Result<String, ToolError> {
     let mut lines = text.lines();
     let mut native = lines.next().unwrap_or_default().to_string();
     native.push('\n');
@@ -303,7 +304,7 @@ inputs, where the native run stepped through the ramp.
 }
 
 /// Fails, naming the file, when a file of `folder` exceeds the cross-check's size limits.
-fn check_sizes(folder: &Path) -> Result<(), String> {
+fn check_sizes(folder: &Path) -> Result<(), ToolError> {
     let entries =
         std::fs::read_dir(folder).map_err(|e| format!("cannot list {}: {e}", folder.display()))?;
     for entry in entries {
@@ -319,7 +320,7 @@ fn check_sizes(folder: &Path) -> Result<(), String> {
             MAX_FILE_BYTES
         };
         if size > limit {
-            return Err(format!(
+            return fail(format!(
                 "{} has {size} bytes, over the cross-check's limit of {limit}",
                 path.display()
             ));
@@ -372,8 +373,8 @@ mod tests {
     fn a_bad_time_is_an_error_naming_the_file_and_line() {
         let error = native_input("\"time\",\"x.ref\"\n0,0\nsoon,1\n", Path::new("in.csv"));
         assert_eq!(
-            error,
-            Err("in.csv, line 3: `soon` is not a time".to_string())
+            error.unwrap_err().to_string(),
+            "in.csv, line 3: `soon` is not a time"
         );
     }
 }

@@ -7,6 +7,7 @@
 //! assumptions taken from `src/model/params.rs`) and, when rig settings are baked in,
 //! `resources/rig.toml`: the binary starts from it, the XML carries the same start values.
 
+use crate::error::ToolError;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -44,7 +45,7 @@ const FLAVOURS: [Flavour; 2] = [
 
 /// Warns when a committed model description is not what the generator writes (the test
 /// `committed_model_descriptions_are_the_generated_ones` fails then too).
-fn warn_if_model_descriptions_are_stale(root: &Path) -> Result<(), String> {
+fn warn_if_model_descriptions_are_stale(root: &Path) -> Result<(), ToolError> {
     for flavour in &FLAVOURS {
         let xml = (flavour.generate)(&Configuration::default()).map_err(|e| e.to_string())?;
         let committed = std::fs::read_to_string(root.join(flavour.committed)).unwrap_or_default();
@@ -59,7 +60,7 @@ fn warn_if_model_descriptions_are_stale(root: &Path) -> Result<(), String> {
 }
 
 /// The committed model descriptions (default start values), regenerated.
-pub fn write_model_descriptions(root: &Path) -> Result<(), String> {
+pub fn write_model_descriptions(root: &Path) -> Result<(), ToolError> {
     for flavour in &FLAVOURS {
         let xml = (flavour.generate)(&Configuration::default()).map_err(|e| e.to_string())?;
         let path = root.join(flavour.committed);
@@ -80,7 +81,7 @@ pub struct Fmu {
 }
 
 /// Builds both FMUs into `out`, with the rig settings of `config` baked in when given.
-pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<Fmu>, String> {
+pub fn build(root: &Path, config: Option<&Path>, out: &Path) -> Result<Vec<Fmu>, ToolError> {
     let built = crate::commands::cargo_build_fmu_library(root)?;
     let configuration = match config {
         Some(path) => rig::load(path).map_err(|e| e.to_string())?,
@@ -153,7 +154,7 @@ fn generation_date() -> String {
 
 /// The release cdylib without debug information (`objcopy --strip-debug`), or as built
 /// when objcopy is missing.
-fn stripped_library(built: &Path, out: &Path) -> Result<Vec<u8>, String> {
+fn stripped_library(built: &Path, out: &Path) -> Result<Vec<u8>, ToolError> {
     // In the output folder: builds into different folders may run at the same time.
     let stripped = out.join(".VibratoryWrist.stripped.so");
     let ok = std::process::Command::new("objcopy")
@@ -166,10 +167,10 @@ fn stripped_library(built: &Path, out: &Path) -> Result<Vec<u8>, String> {
     let source = if ok { stripped.as_path() } else { built };
     let bytes = std::fs::read(source).map_err(|e| format!("cannot read {}: {e}", source.display()));
     let _ = std::fs::remove_file(&stripped);
-    bytes
+    Ok(bytes?)
 }
 
-pub fn zip_into(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String> {
+pub fn zip_into(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), ToolError> {
     vibratory_wrist::io::write_atomically(path, |w| {
         let mut buffer = std::io::Cursor::new(Vec::new());
         {
@@ -185,8 +186,8 @@ pub fn zip_into(path: &Path, entries: &[(String, Vec<u8>)]) -> Result<(), String
             zip.finish().map_err(std::io::Error::other)?;
         }
         w.write_all(buffer.get_ref())
-    })
-    .map_err(|e| e.to_string())
+    })?;
+    Ok(())
 }
 
 fn escape(text: &str) -> String {
@@ -198,7 +199,7 @@ fn escape(text: &str) -> String {
 /// `documentation/index.html`: the variables (from the table) and the notes on every
 /// parameter's source and assumptions (the doc comments of `src/model/params.rs`, where
 /// each assumption is written once).
-fn documentation(root: &Path, configuration: &Configuration) -> Result<String, String> {
+fn documentation(root: &Path, configuration: &Configuration) -> Result<String, ToolError> {
     let mut html = String::from(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>VibratoryWrist</title>\
          <style>body{font-family:sans-serif}td,th{border:1px solid #aaa;padding:2px 6px}\
@@ -261,7 +262,7 @@ fn documentation(root: &Path, configuration: &Configuration) -> Result<String, S
 }
 
 /// The doc comments of the fields of `src/model/params.rs`, each joined with the field name.
-fn parameter_notes(root: &Path) -> Result<Vec<String>, String> {
+fn parameter_notes(root: &Path) -> Result<Vec<String>, ToolError> {
     let path = root.join("src/model/params.rs");
     let source = std::fs::read_to_string(&path)
         .map_err(|e| format!("cannot read {}: {e}", path.display()))?;

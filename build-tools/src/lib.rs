@@ -9,6 +9,7 @@
 //!   partial / missed / wrong per class.
 
 pub mod commands;
+pub mod error;
 pub mod fmu;
 pub mod rig_generator;
 pub mod survey;

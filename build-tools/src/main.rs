@@ -15,6 +15,7 @@
 //! - `cargo run --release -p build-tools -- cross-check [--out DIR]`: the FMI cross-check
 //!   package only (default `out/cross-check`).
 
+use build_tools::error::{fail, ToolError};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -163,7 +164,7 @@ fn workspace_root() -> PathBuf {
 /// `cargo build --release` of `target` (`--bin wrist`) with the packages of `cargo run -p
 /// build-tools` selected, so that every build resolves the same features and shares one
 /// build of the library (another selection rebuilds it, about a minute).
-pub(crate) fn cargo_build(root: &Path, target: &[&str]) -> Result<(), String> {
+pub(crate) fn cargo_build(root: &Path, target: &[&str]) -> Result<(), ToolError> {
     let mut args = vec![
         "build",
         "--release",
@@ -180,7 +181,7 @@ fn wrist(root: &Path) -> PathBuf {
     root.join("target/release/wrist")
 }
 
-fn all(root: &Path) -> Result<(), String> {
+fn all(root: &Path) -> Result<(), ToolError> {
     cargo_build(root, &["--bin", "wrist"])?;
     let out = root.join("out");
     let fmus = fmu::build(root, None, &out)?;
@@ -197,7 +198,7 @@ fn all(root: &Path) -> Result<(), String> {
 
 /// `wrist identify` on the real friction-rig data of both seal types (tests/data/
 /// zillen-friction, CC0) into out/identify/<seal>/: report and plots.
-fn identify_friction_rig(root: &Path, wrist: &str) -> Result<(), String> {
+fn identify_friction_rig(root: &Path, wrist: &str) -> Result<(), ToolError> {
     for seal in ["NAPN", "O-ring"] {
         let dir = format!("out/identify/{seal}");
         std::fs::create_dir_all(root.join(&dir)).map_err(|e| format!("{dir}: {e}"))?;
@@ -214,7 +215,7 @@ fn identify_friction_rig(root: &Path, wrist: &str) -> Result<(), String> {
     Ok(())
 }
 
-fn test(root: &Path, python_only: bool) -> Result<(), String> {
+fn test(root: &Path, python_only: bool) -> Result<(), ToolError> {
     let mut tally = Tally::default();
     let rust = if python_only {
         Ok(())
@@ -257,7 +258,7 @@ const MEMCHECK_TESTS: [(&str, &str); 3] = [
 /// (callbacks of refused instantiations). The FMUs are built first and handed to the tests
 /// (`WRIST_TEST_FMUS`), and the test binaries run directly: no cargo inside valgrind, and
 /// the library is built once for the FMUs and once for the tests.
-fn memcheck(root: &Path) -> Result<(), String> {
+fn memcheck(root: &Path) -> Result<(), ToolError> {
     let start = std::time::Instant::now();
     let fmus = root.join("target/fmu-memcheck");
     fmu::build(root, None, &fmus)?;
@@ -283,7 +284,7 @@ fn memcheck(root: &Path) -> Result<(), String> {
         .output()
         .map_err(|e| format!("cannot start cargo: {e}"))?;
     if !built.status.success() {
-        return Err(format!(
+        return fail(format!(
             "`cargo {}` failed ({})",
             args.join(" "),
             built.status
@@ -372,7 +373,12 @@ impl Tally {
 }
 
 /// Like `run`, echoing the command's standard output and counting its test summaries.
-fn run_counting(dir: &Path, program: &str, args: &[&str], tally: &mut Tally) -> Result<(), String> {
+fn run_counting(
+    dir: &Path,
+    program: &str,
+    args: &[&str],
+    tally: &mut Tally,
+) -> Result<(), ToolError> {
     use std::io::{BufRead, BufReader};
     eprintln!("build-tools: {program} {}", args.join(" "));
     let mut child = Command::new(program)
@@ -380,7 +386,10 @@ fn run_counting(dir: &Path, program: &str, args: &[&str], tally: &mut Tally) -> 
         .current_dir(dir)
         .stdout(std::process::Stdio::piped())
         .spawn()
-        .map_err(|e| format!("cannot start {program}: {e}"))?;
+        .map_err(|source| ToolError::NotStarted {
+            program: program.to_string(),
+            source,
+        })?;
     let stdout = child.stdout.take().expect("piped stdout");
     for line in BufReader::new(stdout).lines() {
         let line = line.map_err(|e| format!("reading {program}'s output: {e}"))?;
@@ -393,13 +402,16 @@ fn run_counting(dir: &Path, program: &str, args: &[&str], tally: &mut Tally) -> 
     if status.success() {
         Ok(())
     } else {
-        Err(format!("`{program} {}` failed ({status})", args.join(" ")))
+        Err(ToolError::Failed {
+            command: format!("{program} {}", args.join(" ")),
+            status,
+        })
     }
 }
 
 /// The Python tests (tests/python) in the venv, after the SSP package of `fmu_dir`
 /// (`system::build`).
-fn python_tests(root: &Path, fmu_dir: &Path, tally: &mut Tally) -> Result<(), String> {
+fn python_tests(root: &Path, fmu_dir: &Path, tally: &mut Tally) -> Result<(), ToolError> {
     let venv = venv(root)?;
     system::build(root, fmu_dir, None, None)?;
     let python = venv.join("bin/python");
@@ -410,7 +422,7 @@ fn python_tests(root: &Path, fmu_dir: &Path, tally: &mut Tally) -> Result<(), St
 /// The venv `target/venv` with tests/python/requirements.txt installed (the Python tests,
 /// and pythonfmu, which makes the robot-arm FMU), made here when missing; pip runs once per
 /// build-tools run.
-pub(crate) fn venv(root: &Path) -> Result<PathBuf, String> {
+pub(crate) fn venv(root: &Path) -> Result<PathBuf, ToolError> {
     static READY: std::sync::OnceLock<PathBuf> = std::sync::OnceLock::new();
     if let Some(venv) = READY.get() {
         return Ok(venv.clone());

@@ -12,6 +12,7 @@
 //! although the record has one, **wrong** when a name is not among the true ones (on a null
 //! record: any name).
 
+use crate::error::ToolError;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -174,7 +175,7 @@ impl Outcome {
 
 /// Writes record `case` into `dir`, identifies it as `wrist identify --data` does (the files
 /// read back through the project's readers) and scores the answer.
-pub fn survey_one(case: &Case, dir: &Path) -> Result<Outcome, String> {
+pub fn survey_one(case: &Case, dir: &Path) -> Result<Outcome, ToolError> {
     let (csv, toml) = write_case(case, dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let record = vibratory_wrist::io::data::load(&csv).map_err(|e| e.to_string())?;
     let rig = vibratory_wrist::io::rig::load(&toml).map_err(|e| e.to_string())?;
@@ -205,7 +206,7 @@ pub fn survey_one(case: &Case, dir: &Path) -> Result<Outcome, String> {
 
 /// Runs records `first..first + cases` of the survey of `seed`, writing each record, its
 /// report and the running results into `out`; prints a line per record.
-pub fn run(seed: u64, first: usize, cases: usize, out: &Path) -> Result<Vec<Outcome>, String> {
+pub fn run(seed: u64, first: usize, cases: usize, out: &Path) -> Result<Vec<Outcome>, ToolError> {
     let records = out.join("records");
     std::fs::create_dir_all(&records).map_err(|e| format!("{}: {e}", records.display()))?;
     let mut outcomes = Vec::new();
@@ -251,7 +252,7 @@ pub fn line(o: &Outcome) -> String {
 
 /// The results so far: `survey.csv` (one row per record) and `confusion.png` (single-effect
 /// and null records: truth against the first name).
-pub fn write_results(out: &Path, outcomes: &[Outcome]) -> Result<(), String> {
+pub fn write_results(out: &Path, outcomes: &[Outcome]) -> Result<(), ToolError> {
     let mut csv = String::from(
         "record,truth,strength,axes,pressures,duration_s,carrier_hz,orifice_scale,named,verdict,setting_reported,seconds\n",
     );
@@ -278,7 +279,7 @@ pub fn write_results(out: &Path, outcomes: &[Outcome]) -> Result<(), String> {
         std::io::Write::write_all(w, csv.as_bytes())
     })
     .map_err(|e| e.to_string())?;
-    confusion(&out.join("confusion.png"), outcomes).map_err(|e| e.to_string())
+    Ok(confusion(&out.join("confusion.png"), outcomes)?)
 }
 
 /// Counts per class and verdict as a Markdown table, with the totals the targets are

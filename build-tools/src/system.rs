@@ -17,6 +17,7 @@
 //! has no measured wrist record, so it simulates one (`record`) from a rig whose x friction
 //! is off the Fig. 7 values, and identifies that.
 
+use build_tools::error::{fail, ToolError};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
@@ -43,7 +44,7 @@ pub fn build(
     out: &Path,
     arm: Option<&Path>,
     calibrated: Option<&Path>,
-) -> Result<PathBuf, String> {
+) -> Result<PathBuf, ToolError> {
     let arm = match arm {
         Some(path) => path.to_path_buf(),
         None => {
@@ -71,9 +72,9 @@ pub fn build(
     Ok(package)
 }
 
-fn path_str(path: &Path) -> Result<&str, String> {
+fn path_str(path: &Path) -> Result<&str, ToolError> {
     path.to_str()
-        .ok_or_else(|| format!("{}: not a UTF-8 path", path.display()))
+        .ok_or_else(|| format!("{}: not a UTF-8 path", path.display()).into())
 }
 
 /// The rig the main job's record comes from: the Fig. 7 rig with the x seal's friction as a
@@ -100,7 +101,7 @@ fn record_reference(t: f64) -> f64 {
 /// grid; the simulation is driven by the linear interpolation of exactly these samples, as
 /// the identification will be), `dir/fig7.toml` (the rig the identification starts from)
 /// and `dir/record-rig.toml`; then `wrist identify --calibrated dir/calibrated.toml`.
-fn calibrated_rig(root: &Path, dir: &Path) -> Result<PathBuf, String> {
+fn calibrated_rig(root: &Path, dir: &Path) -> Result<PathBuf, ToolError> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let samples = (RECORD_DURATION / RECORD_INTERVAL).round() as usize;
     let times: Vec<f64> = (0..=samples)
@@ -167,7 +168,7 @@ fn calibrated_rig(root: &Path, dir: &Path) -> Result<PathBuf, String> {
 }
 
 /// The `modelDescription.xml` of the FMU at `path`.
-fn model_description(path: &Path) -> Result<String, String> {
+fn model_description(path: &Path) -> Result<String, ToolError> {
     let file = std::fs::File::open(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut archive =
         zip::ZipArchive::new(file).map_err(|e| format!("{}: not an FMU: {e}", path.display()))?;
@@ -181,11 +182,11 @@ fn model_description(path: &Path) -> Result<String, String> {
     Ok(text)
 }
 
-fn file_name(path: &Path) -> Result<String, String> {
+fn file_name(path: &Path) -> Result<String, ToolError> {
     path.file_name()
         .and_then(|n| n.to_str())
         .map(str::to_string)
-        .ok_or_else(|| format!("{}: no file name", path.display()))
+        .ok_or_else(|| format!("{}: no file name", path.display()).into())
 }
 
 /// Writes the package `out` of the wrist FMU `wrist_fmu` (FMI 2.0) coupled with `arm_fmu`
@@ -197,13 +198,13 @@ fn write_package(
     arm_fmu: &Path,
     calibrated: &Path,
     out: &Path,
-) -> Result<(), String> {
+) -> Result<(), ToolError> {
     let wrist_interface = Interface::of_model_description(&model_description(wrist_fmu)?)
         .map_err(|e| format!("{}: {e}", wrist_fmu.display()))?;
     // The package's SSD is written from the variable table; an FMU built from another table
     // would not fit it.
     if wrist_interface != Interface::wrist() {
-        return Err(format!(
+        return fail(format!(
             "{}: its inputs and outputs are not those of this wrist's variable table; rebuild it (`cargo run --release -p build-tools -- fmu`)",
             wrist_fmu.display()
         ));

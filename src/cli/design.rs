@@ -95,8 +95,10 @@ pub struct Args {
 const MAX_CANDIDATES: usize = 100_000;
 
 /// Parses `a,b,c` or `from:to:step` into positive finite values.
-pub fn parse_list(option: &str, text: &str) -> Result<Vec<f64>, String> {
-    let bad = |why: &str| format!("{option} \"{text}\": {why} (use a,b,c or FROM:TO:STEP)");
+pub fn parse_list(option: &str, text: &str) -> Result<Vec<f64>, CliError> {
+    let bad = |why: &str| -> CliError {
+        format!("{option} \"{text}\": {why} (use a,b,c or FROM:TO:STEP)").into()
+    };
     let number = |s: &str| {
         s.trim()
             .parse::<f64>()
@@ -272,7 +274,7 @@ mod tests {
         for bad in [
             "", "14,,16", "0,14", "-1", "8:24", "24:8:1", "8:24:0", "a:b:c",
         ] {
-            let e = parse_list("--fx", bad).unwrap_err();
+            let e = parse_list("--fx", bad).unwrap_err().to_string();
             assert!(e.starts_with("--fx"), "{e}");
         }
     }

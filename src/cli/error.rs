@@ -16,6 +16,8 @@ pub enum CliError {
     Identify(#[from] IdentifyError),
     #[error(transparent)]
     OutOfDomain(#[from] OutOfDomain),
+    #[error(transparent)]
+    Fig6Point(#[from] crate::studies::fig6::PointError),
     /// The command's own finding about its options and their combination, or a lower
     /// layer's message with the option or file it concerns put in front.
     #[error("{0}")]

@@ -60,13 +60,23 @@ pub fn magnitude(c: &Configuration) -> Result<f64, OutOfDomain> {
     ))
 }
 
+/// A point of the grid whose simulation left the model's domain.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("Fig. 6 point m = {mass} kg, orifice area = {orifice_area:e} m^2, carrier = {frequency} Hz: {source}")]
+pub struct PointError {
+    pub mass: f64,
+    pub orifice_area: f64,
+    pub frequency: f64,
+    pub source: OutOfDomain,
+}
+
 /// The whole grid, in parallel; `progress` is called once per finished point. A point whose
 /// simulation leaves the model's domain is an error that names it.
 pub fn sweep(
     base: &Configuration,
     frequencies: &[f64],
     progress: impl Fn() + Sync,
-) -> Result<Vec<Point>, String> {
+) -> Result<Vec<Point>, PointError> {
     let grid: Vec<(FrictionRow, f64, f64)> = MASSES
         .iter()
         .flat_map(|&row| {
@@ -78,11 +88,11 @@ pub fn sweep(
     grid.par_iter()
         .map(|&(row, area, frequency)| {
             let c = configuration(base, row, area, frequency);
-            let magnitude = magnitude(&c).map_err(|e| {
-                format!(
-                    "Fig. 6 point m = {} kg, orifice area = {area:e} m^2, carrier = {frequency} Hz: {e}",
-                    c.params.x.mass
-                )
+            let magnitude = magnitude(&c).map_err(|source| PointError {
+                mass: c.params.x.mass,
+                orifice_area: area,
+                frequency,
+                source,
             })?;
             progress();
             Ok(Point {
