@@ -322,7 +322,6 @@ fn write_csv(
 
 /// Two panels: log10 error against log10 RHS evaluations and against log10 wall time.
 fn plot_rows(path: &std::path::Path, rows: &[Row]) -> Result<(), CliError> {
-    use plotters::prelude::*;
     let series = |kind: SolverKind, x: fn(&Row) -> f64, label, color| Series {
         label,
         points: rows
@@ -332,30 +331,23 @@ fn plot_rows(path: &std::path::Path, rows: &[Row]) -> Result<(), CliError> {
             .collect(),
         color,
     };
-    let root = BitMapBackend::new(path, (1200, 550)).into_drawing_area();
-    let panels = root.split_evenly((1, 2));
-    let draw = |area, x_label, x: fn(&Row) -> f64| {
-        plot::draw_lines(
-            area,
-            "Work-precision, Fig. 7 case",
-            x_label,
-            "log10 max position error (m)",
-            &[
-                series(SolverKind::Rk4, x, "RK4 (1 .. 0.05 ms)", PALETTE[0]),
-                series(
-                    SolverKind::Event,
-                    x,
-                    "event DP5 (tol 1e-3 .. 1e-9)",
-                    PALETTE[1],
-                ),
-            ],
-        )
-        .map_err(|e| format!("{}: cannot draw the plot: {e}", path.display()))
+    let panel = |x_label, x: fn(&Row) -> f64| plot::Panel {
+        title: "Work-precision, Fig. 7 case".to_string(),
+        x_label,
+        y_label: "log10 max position error (m)",
+        series: vec![
+            series(SolverKind::Rk4, x, "RK4 (1 .. 0.05 ms)", PALETTE[0]),
+            series(
+                SolverKind::Event,
+                x,
+                "event DP5 (tol 1e-3 .. 1e-9)",
+                PALETTE[1],
+            ),
+        ],
     };
-    draw(&panels[0], "log10 RHS evaluations", |r| {
-        r.rhs_evaluations as f64
-    })?;
-    draw(&panels[1], "log10 wall time (s)", |r| r.wall_time)?;
-    root.present()
-        .map_err(|e| format!("{}: cannot write: {e}", path.display()).into())
+    let panels = [
+        panel("log10 RHS evaluations", |r| r.rhs_evaluations as f64),
+        panel("log10 wall time (s)", |r| r.wall_time),
+    ];
+    Ok(plot::panels(path, (1200, 550), (1, 2), &panels)?)
 }

@@ -8,8 +8,9 @@ use serde::Serialize;
 use super::search::{check_search, check_settle, configuration, write_json, MAX_TRIALS};
 use crate::cli::error::{fail, CliError};
 use crate::io::{check_output_path, rig, write_atomically};
+use crate::plot::search as plots;
 use crate::search::design::{self, Candidate, DesignGrid, DesignProblem};
-use crate::search::{offsets, plots};
+use crate::search::offsets;
 
 /// Grid search over the carrier frequencies (fx, fy), and optionally the orifice areas, for
 /// the smallest 90th percentile time-to-find of a hole of clearance C within an error

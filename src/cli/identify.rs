@@ -15,9 +15,9 @@ use std::path::PathBuf;
 
 use crate::cli::error::{fail, CliError};
 use crate::identify::friction_rig::{self, Options};
-use crate::identify::plots;
 use crate::identify::report::{Criteria, Report};
 use crate::identify::wrist::pipeline::IdentifyError;
+use crate::plot::friction_rig as plots;
 
 /// Identify the effect the model lacks from measured data, with evidence.
 ///
@@ -72,7 +72,7 @@ pub fn run(args: Args) -> Result<(), CliError> {
 /// (atomically): on any error there is no report.
 fn wrist_data(args: &Args) -> Result<(), CliError> {
     use crate::identify::wrist::pipeline::{identify_records, Options};
-    use crate::identify::wrist::plots::write_plots;
+    use crate::plot::wrist_identification::write_plots;
     let data = &args.data;
     if args.config.len() != 1 && args.config.len() != data.len() {
         return fail(format!(

@@ -364,7 +364,7 @@ fn plot(
         args.duration
     );
     crate::io::drawn_atomically(&dir.join("trajectory.png"), |file| {
-        search::plots::trajectory(
+        crate::plot::search::trajectory(
             file,
             path,
             offsets,
@@ -373,7 +373,7 @@ fn plot(
         )
     })?;
     crate::io::drawn_atomically(&dir.join("coverage.png"), |file| {
-        search::plots::coverage(
+        crate::plot::search::coverage(
             file,
             map,
             args.duration,

@@ -100,14 +100,11 @@ fn print_table(points: &[Point]) {
 
 /// Two panels, (a) 2.15 kg and (b) 3.15 kg as in the paper, one curve per orifice area.
 fn plot_points(path: &std::path::Path, points: &[Point]) -> Result<(), crate::io::FileError> {
-    use plotters::prelude::*;
-    let root = BitMapBackend::new(path, (1000, 900)).into_drawing_area();
-    let panels = root.split_evenly((2, 1));
-    for (panel, row) in panels.iter().zip(fig6::MASSES) {
+    let panel = |row| {
         let mass = crate::model::AxisParams::paper_x()
             .with_friction_row(row)
             .mass;
-        let series: Vec<Series> = fig6::ORIFICE_AREAS
+        let series = fig6::ORIFICE_AREAS
             .iter()
             .enumerate()
             .map(|(i, &area)| Series {
@@ -124,18 +121,15 @@ fn plot_points(path: &std::path::Path, points: &[Point]) -> Result<(), crate::io
                 color: PALETTE[i],
             })
             .collect();
-        let title = format!("Vibration magnitude, M = {mass} kg");
-        plot::draw_lines(
-            panel,
-            &title,
-            "carrier frequency (Hz)",
-            "magnitude, peak-to-peak (mm)",
-            &series,
-        )
-        .map_err(|e| crate::io::FileError::new(path, crate::io::Location::File, e.to_string()))?;
-    }
-    root.present()
-        .map_err(|e| crate::io::FileError::new(path, crate::io::Location::File, e.to_string()))
+        plot::Panel {
+            title: format!("Vibration magnitude, M = {mass} kg"),
+            x_label: "carrier frequency (Hz)",
+            y_label: "magnitude, peak-to-peak (mm)",
+            series,
+        }
+    };
+    let panels: Vec<plot::Panel> = fig6::MASSES.into_iter().map(panel).collect();
+    plot::panels(path, (1000, 900), (2, 1), &panels)
 }
 
 #[cfg(test)]

@@ -15,8 +15,6 @@
 pub mod evidence;
 pub mod fit;
 pub mod friction_rig;
-#[cfg(feature = "cli")]
-pub mod plots;
 pub mod report;
 pub mod residual;
 pub mod wrist;

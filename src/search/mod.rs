@@ -29,8 +29,6 @@
 pub mod design;
 pub mod geometry;
 pub mod offsets;
-#[cfg(feature = "cli")]
-pub mod plots;
 pub mod statistics;
 pub mod surface;
 

@@ -47,8 +47,6 @@ pub mod initial_pressures;
 pub mod noise;
 pub mod output;
 pub mod pipeline;
-#[cfg(feature = "cli")]
-pub mod plots;
 pub mod records;
 pub mod regression;
 pub mod shooting;

@@ -226,7 +226,7 @@ fn correlations(id: &Identification) -> BTreeMap<String, Values> {
 }
 
 /// The median sampling interval of the records, s.
-pub(super) fn sampling_interval(times: &[f64]) -> f64 {
+pub fn sampling_interval(times: &[f64]) -> f64 {
     let mut d: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
     d.sort_by(f64::total_cmp);
     d.get(d.len() / 2).copied().unwrap_or(f64::NAN)

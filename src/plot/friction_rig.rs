@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 
-use super::friction_rig::{Identification, Sample};
-use super::residual;
+use crate::identify::friction_rig::{Identification, Sample};
+use crate::identify::residual;
 use crate::io::{FileError, Location};
 use crate::plot::{padded_range, PALETTE};
 
@@ -100,7 +100,7 @@ fn friction_vs_velocity(area: &Area, id: &Identification) -> DrawResult {
         .map(|k| x_range.0 + (x_range.1 - x_range.0) * k as f64 / 400.0)
         .filter(|v| v.abs() * 1e-3 >= id.min_speed * 0.5)
         .collect();
-    let curve = |model: &super::friction_rig::Fitted, p: f64| -> Vec<Vec<(f64, f64)>> {
+    let curve = |model: &crate::identify::friction_rig::Fitted, p: f64| -> Vec<Vec<(f64, f64)>> {
         let value = |v: f64| {
             let sample = Sample {
                 velocity: v * 1e-3,
@@ -110,7 +110,7 @@ fn friction_vs_velocity(area: &Area, id: &Identification) -> DrawResult {
             };
             (
                 v,
-                super::friction_rig::prediction(model, &sample, id.mid_position),
+                crate::identify::friction_rig::prediction(model, &sample, id.mid_position),
             )
         };
         // Draw the two branches separately (the law jumps at v = 0).
@@ -203,7 +203,7 @@ fn residual_vs_pressure(area: &Area, id: &Identification) -> DrawResult {
 
 fn autocorrelation(area: &Area, id: &Identification) -> DrawResult {
     area.fill(&WHITE)?;
-    let column = super::friction_rig::COLUMN;
+    let column = crate::identify::friction_rig::COLUMN;
     let before = &id.report.baseline.residual_autocorrelation[column];
     let after = &id.report.after.residual_autocorrelation[column];
     let n = id.report.validation_samples;
@@ -253,7 +253,7 @@ fn autocorrelation(area: &Area, id: &Identification) -> DrawResult {
 }
 
 /// The effects of a friction-rig model joined by "+", or "none".
-fn effects_name(model: &super::friction_rig::Fitted) -> String {
+fn effects_name(model: &crate::identify::friction_rig::Fitted) -> String {
     if model.effects.is_empty() {
         "none".to_string()
     } else {

@@ -5,10 +5,10 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use super::design::Candidate;
-use super::{CoverageMap, Point, SampledPath};
 use crate::io::{FileError, Location};
 use crate::plot::{padded_range, PALETTE};
+use crate::search::design::Candidate;
+use crate::search::{CoverageMap, Point, SampledPath};
 
 fn plot_error(path: &Path, e: impl std::fmt::Display) -> FileError {
     FileError::new(path, Location::File, format!("cannot draw the plot: {e}"))

@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use super::pipeline::Identification;
 use crate::identify::residual;
+use crate::identify::wrist::pipeline::Identification;
 use crate::io::{FileError, Location};
 use crate::plot::{lines, Series, PALETTE};
 
@@ -27,7 +27,9 @@ pub fn write_plots(dir: &Path, id: &Identification) -> Result<Vec<PathBuf>, File
         };
         let v = &id.baseline.validation;
         let a = &after.validation;
-        let series = |p: &super::shooting::Prediction, values: &[Vec<f64>]| -> Vec<(f64, f64)> {
+        let series = |p: &crate::identify::wrist::shooting::Prediction,
+                      values: &[Vec<f64>]|
+         -> Vec<(f64, f64)> {
             (0..p.samples.len())
                 .map(|k| (id.times[p.samples[k]], values[c][k] * scale))
                 .collect()
@@ -84,7 +86,7 @@ pub fn write_plots(dir: &Path, id: &Identification) -> Result<Vec<PathBuf>, File
             ],
         )?;
         paths.push(path);
-        let acf = |p: &super::shooting::Prediction| -> Vec<(f64, f64)> {
+        let acf = |p: &crate::identify::wrist::shooting::Prediction| -> Vec<(f64, f64)> {
             residual::autocorrelation(&p.segments(c), lags)
                 .into_iter()
                 .enumerate()
@@ -122,9 +124,13 @@ pub fn write_plots(dir: &Path, id: &Identification) -> Result<Vec<PathBuf>, File
             ],
         )?;
         paths.push(path);
-        let dt = super::output::sampling_interval(&id.times);
-        let power = |p: &super::shooting::Prediction| -> Vec<(f64, f64)> {
-            residual::periodogram(&p.residuals[c], dt, super::signals::SPECTRUM_BINS)
+        let dt = crate::identify::wrist::output::sampling_interval(&id.times);
+        let power = |p: &crate::identify::wrist::shooting::Prediction| -> Vec<(f64, f64)> {
+            residual::periodogram(
+                &p.residuals[c],
+                dt,
+                crate::identify::wrist::signals::SPECTRUM_BINS,
+            )
         };
         let path = dir.join(format!("{column}_residual_spectrum.png"));
         lines(

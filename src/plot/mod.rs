@@ -2,6 +2,10 @@
 
 use std::path::Path;
 
+pub mod friction_rig;
+pub mod search;
+pub mod wrist_identification;
+
 use plotters::prelude::*;
 
 use crate::io::{FileError, Location};
@@ -54,6 +58,29 @@ pub fn lines(
 ) -> Result<(), FileError> {
     let root = BitMapBackend::new(path, (1000, 600)).into_drawing_area();
     draw_lines(&root, title, x_label, y_label, series).map_err(|e| plot_error(path, e))?;
+    root.present().map_err(|e| plot_error(path, e))
+}
+
+/// One panel of a figure: its title, axis labels and curves.
+pub struct Panel<'a> {
+    pub title: String,
+    pub x_label: &'a str,
+    pub y_label: &'a str,
+    pub series: Vec<Series<'a>>,
+}
+
+/// A figure of `size` pixels with `panels` laid out in `(rows, columns)`, row by row.
+pub fn panels(
+    path: &Path,
+    size: (u32, u32),
+    layout: (usize, usize),
+    panels: &[Panel],
+) -> Result<(), FileError> {
+    let root = BitMapBackend::new(path, size).into_drawing_area();
+    for (area, p) in root.split_evenly(layout).iter().zip(panels) {
+        draw_lines(area, &p.title, p.x_label, p.y_label, &p.series)
+            .map_err(|e| plot_error(path, e))?;
+    }
     root.present().map_err(|e| plot_error(path, e))
 }
 
