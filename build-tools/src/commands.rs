@@ -31,10 +31,7 @@ pub fn run_with_env(
     if status.success() {
         Ok(())
     } else {
-        Err(ToolError::Failed {
-            command: format!("{program} {}", args.join(" ")),
-            status,
-        })
+        Err(ToolError::failed(program, args, status))
     }
 }
 

@@ -37,6 +37,16 @@ impl From<&str> for ToolError {
     }
 }
 
+impl ToolError {
+    /// `program` run with `args` that exited with `status`.
+    pub fn failed(program: &str, args: &[&str], status: std::process::ExitStatus) -> Self {
+        ToolError::Failed {
+            command: format!("{program} {}", args.join(" ")),
+            status,
+        }
+    }
+}
+
 /// `Err` with the task's own `message`.
 pub fn fail<T>(message: String) -> Result<T, ToolError> {
     Err(ToolError::Message(message))

@@ -402,10 +402,7 @@ fn run_counting(
     if status.success() {
         Ok(())
     } else {
-        Err(ToolError::Failed {
-            command: format!("{program} {}", args.join(" ")),
-            status,
-        })
+        Err(ToolError::failed(program, args, status))
     }
 }
 

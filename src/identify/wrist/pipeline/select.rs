@@ -341,8 +341,9 @@ fn forward(
                         not_distinguishable.push(r);
                     }
                 }
+                // Only a first round's tie is settled (`settle`).
+                tie = contenders(best, &rivals, &fitted, rule);
             }
-            tie = contenders(best, &rivals, &fitted, rule);
             break;
         }
         notes.push(format!(
@@ -372,8 +373,8 @@ fn forward(
     }
 }
 
-/// A forward selection's result, the model it ended on, and the candidates that stopped it
-/// undecided (empty when it stopped otherwise).
+/// A forward selection's result, the model it ended on, and the candidates that stopped its
+/// first round undecided (empty when it stopped otherwise).
 struct Run {
     selection: Selection,
     current: Current,
@@ -465,11 +466,7 @@ fn settle(
         .iter()
         .filter(|f| POSITION_LAGS.contains(&f.candidate.effect))
         .count();
-    let first_round = selection.steps.is_empty();
-    if !first_round
-        || tie.len() < 2
-        || (problem.observation == Observation::PositionOnly && lags > 1)
-    {
+    if tie.len() < 2 || (problem.observation == Observation::PositionOnly && lags > 1) {
         return selection;
     }
     let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
