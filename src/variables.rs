@@ -11,7 +11,9 @@
 
 use std::sync::OnceLock;
 
+use crate::model::axis::{self, AXIS_INDICATORS, AXIS_STATES};
 use crate::model::params::AxisParams;
+use crate::model::wrist;
 use crate::model::{AxisInput, Inputs};
 use crate::simulation::{AxisOutputs, Configuration, Outputs};
 use crate::solver::SolverKind;
@@ -22,6 +24,9 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    /// The model-exchange interface: continuous states, their derivatives and the event
+    /// indicators (computed, never set by value).
+    Local,
 }
 
 /// FMI variability.
@@ -65,6 +70,21 @@ pub enum Access {
         axis: usize,
         get: fn(&AxisOutputs) -> f64,
     },
+    /// Component `index` of the wrist's continuous state vector (`model::wrist`).
+    State { index: usize },
+    /// The time derivative of state component `index`.
+    Derivative { index: usize },
+    /// Event indicator `index` of the wrist (`Wrist::event_indicators`).
+    Indicator { index: usize },
+}
+
+/// The model-exchange quantities of one instant, by index: the continuous states, their
+/// derivatives and the event indicators, which the `Local` variables read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Locals<'a> {
+    pub states: &'a [f64],
+    pub derivatives: &'a [f64],
+    pub indicators: &'a [f64],
 }
 
 /// One variable of the table.
@@ -89,6 +109,43 @@ impl Variable {
             Access::Parameter { .. } | Access::AxisParameter { .. } => Causality::Parameter,
             Access::Input { .. } => Causality::Input,
             Access::Output { .. } => Causality::Output,
+            Access::State { .. } | Access::Derivative { .. } | Access::Indicator { .. } => {
+                Causality::Local
+            }
+        }
+    }
+
+    /// The state this variable is the derivative of (its index in the state vector).
+    pub fn derivative_of(&self) -> Option<usize> {
+        match self.access {
+            Access::Derivative { index } => Some(index),
+            _ => None,
+        }
+    }
+
+    /// The state-vector index of a continuous-state variable.
+    pub fn state_index(&self) -> Option<usize> {
+        match self.access {
+            Access::State { index } => Some(index),
+            _ => None,
+        }
+    }
+
+    /// The index of an event-indicator variable.
+    pub fn indicator_index(&self) -> Option<usize> {
+        match self.access {
+            Access::Indicator { index } => Some(index),
+            _ => None,
+        }
+    }
+
+    /// The value of a local variable in `locals`; `None` for other variables.
+    pub fn local(&self, locals: &Locals) -> Option<f64> {
+        match self.access {
+            Access::State { index } => locals.states.get(index).copied(),
+            Access::Derivative { index } => locals.derivatives.get(index).copied(),
+            Access::Indicator { index } => locals.indicators.get(index).copied(),
+            _ => None,
         }
     }
 
@@ -96,7 +153,10 @@ impl Variable {
     /// none for outputs (they are computed).
     pub fn start(&self) -> Option<f64> {
         match self.access {
-            Access::Output { .. } => None,
+            Access::Output { .. }
+            | Access::State { .. }
+            | Access::Derivative { .. }
+            | Access::Indicator { .. } => None,
             Access::Input { .. } => self.input(&Inputs::default()),
             _ => self.parameter(&Configuration::default()),
         }
@@ -210,6 +270,18 @@ enum Place {
     Output {
         get: fn(&AxisOutputs) -> f64,
     },
+    /// Component `index` of an axis's state (`axis/mod.rs` layout), or of the wrist's
+    /// state vector on a wrist-wide row.
+    State {
+        index: usize,
+    },
+    Derivative {
+        index: usize,
+    },
+    /// Indicator `index` of an axis (`AxisModel::event_indicators`).
+    Indicator {
+        index: usize,
+    },
 }
 
 /// The value references of a row's variables: one wrist-wide, or those of `x.` and `y.`.
@@ -316,6 +388,75 @@ macro_rules! output {
     };
 }
 
+/// A continuous state of each axis, component `$index` of the axis layout (`axis/mod.rs`),
+/// for model exchange: `x.state.{name}`.
+macro_rules! state {
+    ([$x:literal, $y:literal], $name:literal, $index:expr, $unit:literal, $description:literal) => {
+        Row {
+            name: concat!("state.", $name),
+            references: References::Axes([$x, $y]),
+            variability: Variability::Continuous,
+            kind: ValueKind::Real,
+            unit: $unit,
+            description: $description,
+            range: (-INF, INF),
+            place: Place::State { index: $index },
+        }
+    };
+}
+
+/// The time derivative of each axis's state `$index`: `der(x.state.{name})`.
+macro_rules! derivative {
+    ([$x:literal, $y:literal], $name:literal, $index:expr, $unit:literal) => {
+        Row {
+            name: concat!("state.", $name),
+            references: References::Axes([$x, $y]),
+            variability: Variability::Continuous,
+            kind: ValueKind::Real,
+            unit: $unit,
+            description: "time derivative of the state of the same name (model exchange)",
+            range: (-INF, INF),
+            place: Place::Derivative { index: $index },
+        }
+    };
+}
+
+/// Event indicator `$index` of each axis: `x.indicator.{name}`.
+macro_rules! indicator {
+    ([$x:literal, $y:literal], $name:literal, $index:expr, $description:literal) => {
+        Row {
+            name: concat!("indicator.", $name),
+            references: References::Axes([$x, $y]),
+            variability: Variability::Continuous,
+            kind: ValueKind::Real,
+            unit: "1",
+            description: $description,
+            range: (-INF, INF),
+            place: Place::Indicator { index: $index },
+        }
+    };
+}
+
+/// The supply-pressure state, component `$index` of the wrist's state vector.
+macro_rules! wrist_state {
+    ($vr:literal, $name:literal, $index:expr, $unit:literal, $description:literal) => {
+        Row {
+            references: References::Wrist($vr),
+            ..state!([0, 0], $name, $index, $unit, $description)
+        }
+    };
+}
+
+/// The time derivative of the wrist-wide state `$index`.
+macro_rules! wrist_derivative {
+    ($vr:literal, $name:literal, $index:expr, $unit:literal) => {
+        Row {
+            references: References::Wrist($vr),
+            ..derivative!([0, 0], $name, $index, $unit)
+        }
+    };
+}
+
 /// Every variable. The effects beyond the paper (issue 4, `docs/formats.md` section 3) are
 /// each off at their default; `WristParams::check_consistency` states the "0 = off, else at
 /// least ..." rules a range cannot.
@@ -401,6 +542,40 @@ static ROWS: &[Row] = &[
     axis_parameter!([82, 92], friction_pressure_coefficient, "N/Pa", [0.0, 1e-4], "effect pressure_dependent_friction: Coulomb friction growth per Pa of chamber gauge pressure (sum of both chambers)"),
     axis_parameter!([94, 95], stiction_pressure_coefficient, "N/Pa", [0.0, 1e-4], "effect pressure_dependent_friction: stiction excess growth per Pa of chamber gauge pressure (sum of both chambers)"),
     axis_parameter!([106, 107], friction_pressure_exponent, "1", [0.2, 3.0], "effect pressure_dependent_friction, power-law form: exponent m of each chamber's gauge pressure, c (g1^m + g2^m) (1 bar)^(1-m) (1: linear in the gauge sum)"),
+    // Model exchange: the continuous states of each axis (layout of model/axis/mod.rs), the
+    // supply pressure, their derivatives and the event indicators (Wrist::event_indicators).
+    state!([121, 134], "position", axis::X, "m", "continuous state: piston position x (eq. 9)"),
+    state!([122, 135], "velocity", axis::V, "m/s", "continuous state: piston velocity v (eq. 9)"),
+    state!([123, 136], "p1", axis::P1, "Pa", "continuous state: absolute pressure of chamber 1 (eq. 7)"),
+    state!([124, 137], "p2", axis::P2, "Pa", "continuous state: absolute pressure of chamber 2 (eq. 7)"),
+    state!([125, 138], "integral", axis::INTEGRAL, "V.s", "continuous state: PI integral of Ks (x_d - x) (eq. 1)"),
+    state!([126, 139], "sensor", axis::SENSOR, "m", "continuous state: gap sensor reading, effect sensor_lag (constant while off)"),
+    state!([127, 140], "sensor_filter", axis::SENSOR_FILTER, "m", "continuous state: sensor filter stage, effect sensor_lag second-order form (constant while off)"),
+    state!([128, 141], "line1", axis::LINE1, "Pa", "continuous state: pressure of the line to chamber 1, effect tube_dynamics (constant while off)"),
+    state!([129, 142], "line2", axis::LINE2, "Pa", "continuous state: pressure of the line to chamber 2, effect tube_dynamics (constant while off)"),
+    state!([130, 143], "spool1", axis::SPOOL1, "1", "continuous state: opening of valve 1's spool, effect valve_dynamics (constant while off)"),
+    state!([131, 144], "spool2", axis::SPOOL2, "1", "continuous state: opening of valve 2's spool, effect valve_dynamics (constant while off)"),
+    state!([132, 145], "t1", axis::T1, "K", "continuous state: air temperature of chamber 1, effect heat_transfer wall form (constant while off)"),
+    state!([133, 146], "t2", axis::T2, "K", "continuous state: air temperature of chamber 2, effect heat_transfer wall form (constant while off)"),
+    wrist_state!(147, "supply_pressure", wrist::SUPPLY, "Pa", "continuous state: pressure of the supply volume, effect supply_dynamics (Ps while off)"),
+    derivative!([148, 161], "position", axis::X, "m/s"),
+    derivative!([149, 162], "velocity", axis::V, "m/s2"),
+    derivative!([150, 163], "p1", axis::P1, "Pa/s"),
+    derivative!([151, 164], "p2", axis::P2, "Pa/s"),
+    derivative!([152, 165], "integral", axis::INTEGRAL, "V"),
+    derivative!([153, 166], "sensor", axis::SENSOR, "m/s"),
+    derivative!([154, 167], "sensor_filter", axis::SENSOR_FILTER, "m/s"),
+    derivative!([155, 168], "line1", axis::LINE1, "Pa/s"),
+    derivative!([156, 169], "line2", axis::LINE2, "Pa/s"),
+    derivative!([157, 170], "spool1", axis::SPOOL1, "1/s"),
+    derivative!([158, 171], "spool2", axis::SPOOL2, "1/s"),
+    derivative!([159, 172], "t1", axis::T1, "K/s"),
+    derivative!([160, 173], "t2", axis::T2, "K/s"),
+    wrist_derivative!(174, "supply_pressure", wrist::SUPPLY, "Pa/s"),
+    indicator!([175, 179], "comparator", 0, "event indicator: PWM comparator (eq. 3): u - E(t) while S1 = +1, E(t) - u while S1 = -1; an event where it falls below 0"),
+    indicator!([176, 180], "motion", 1, "event indicator: sliding: v in the direction of the held friction branch (stick or reversal, Fig. 4); stuck: breakaway force minus the freeing force"),
+    indicator!([177, 181], "end_stop", 2, "event indicator: sliding: half stroke minus |x| (end stop); stuck: 1"),
+    indicator!([178, 182], "plateau", 3, "event indicator: sliding: distance of |v| from the plateau velocity fv of Fig. 4 on the held side; stuck: 1"),
 ];
 
 /// Axis prefixes, in the order of `Inputs::axes` and `Outputs::axes`.
@@ -428,28 +603,53 @@ impl Row {
                     Access::Parameter { get, set },
                 )]
             }
+            (References::Wrist(vr), Place::State { index }) => {
+                vec![variable(self.name.to_string(), vr, Access::State { index })]
+            }
+            (References::Wrist(vr), Place::Derivative { index }) => vec![variable(
+                format!("der({})", self.name),
+                vr,
+                Access::Derivative { index },
+            )],
             (References::Axes(vrs), place) => (0..AXIS_NAMES.len())
                 .map(|axis| {
-                    let access = match place {
-                        Place::AxisParameter { get, set } => {
-                            Access::AxisParameter { axis, get, set }
-                        }
-                        Place::Input { get, set } => Access::Input { axis, get, set },
-                        Place::Output { get } => Access::Output { axis, get },
-                        Place::Parameter { .. } => {
-                            unreachable!("a wrist-wide accessor on axis row {}", self.name)
-                        }
-                    };
-                    variable(
-                        format!("{}.{}", AXIS_NAMES[axis], self.name),
-                        vrs[axis],
-                        access,
-                    )
+                    let name = format!("{}.{}", AXIS_NAMES[axis], self.name);
+                    let (name, access) = Self::axis_access(place, axis, name);
+                    variable(name, vrs[axis], access)
                 })
                 .collect(),
             (References::Wrist(_), _) => {
                 unreachable!("an axis accessor on wrist-wide row {}", self.name)
             }
+        }
+    }
+
+    /// The name and accessor of the variable of axis `axis` (named `name`) of a row with
+    /// `place`: an axis's state and indicator indices become indices of the wrist's vectors.
+    fn axis_access(place: Place, axis: usize, name: String) -> (String, Access) {
+        match place {
+            Place::AxisParameter { get, set } => (name, Access::AxisParameter { axis, get, set }),
+            Place::Input { get, set } => (name, Access::Input { axis, get, set }),
+            Place::Output { get } => (name, Access::Output { axis, get }),
+            Place::State { index } => (
+                name,
+                Access::State {
+                    index: axis * AXIS_STATES + index,
+                },
+            ),
+            Place::Derivative { index } => (
+                format!("der({name})"),
+                Access::Derivative {
+                    index: axis * AXIS_STATES + index,
+                },
+            ),
+            Place::Indicator { index } => (
+                name,
+                Access::Indicator {
+                    index: axis * AXIS_INDICATORS + index,
+                },
+            ),
+            Place::Parameter { .. } => unreachable!("a wrist-wide accessor on axis row {name}"),
         }
     }
 }
@@ -500,6 +700,17 @@ pub fn closest_name(name: &str, keep: impl Fn(&Variable) -> bool) -> Option<&'st
         .filter(|&(distance, _)| distance <= limit)
         .min_by_key(|&(distance, _)| distance)
         .map(|(_, n)| n)
+}
+
+/// The continuous states of model exchange in state-vector order (index `i` of
+/// `fmi2GetContinuousStates` is the variable whose `state_index` is `i`).
+pub fn states() -> Vec<&'static Variable> {
+    let mut states: Vec<_> = table()
+        .iter()
+        .filter(|v| v.state_index().is_some())
+        .collect();
+    states.sort_by_key(|v| v.state_index());
+    states
 }
 
 /// The variables of one causality, in table order.

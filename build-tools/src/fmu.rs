@@ -216,7 +216,12 @@ fn documentation(root: &Path, configuration: &Configuration) -> Result<String, T
          <code>solver</code> = 1 selects the paper's fixed-step RK4 with step \
          <code>step_size</code>. SI units; pressures absolute; x = 0 is mid-stroke. Inputs \
          are held over a communication step (FMI 2.0: extrapolated with the input \
-         derivatives when the importer sets them). Warnings and errors always reach the \
+         derivatives when the importer sets them). For model exchange the master integrates \
+         the continuous states (the <code>state.</code> variables, their <code>der(...)</code> \
+         derivatives) and locates the events of the <code>indicator.</code> variables (the \
+         comparator, stick/slip and friction-branch switches, end stops); the valve \
+         transitions tau_on / tau_off after a command and the carrier's corners are time \
+         events. Warnings and errors always reach the \
          importer's logger, naming the call and the variable; the <code>logEvents</code> \
          messages only when logging is on.</p>\n<h2>Variables</h2>\n<table><tr><th>name</th>\
          <th>value reference</th><th>causality</th><th>variability</th><th>type</th>\
@@ -226,7 +231,7 @@ fn documentation(root: &Path, configuration: &Configuration) -> Result<String, T
         let start = match v.causality() {
             Causality::Parameter => v.parameter(configuration).map(|x| format!("{x:e}")),
             Causality::Input => v.start().map(|x| format!("{x:e}")),
-            Causality::Output => None,
+            Causality::Output | Causality::Local => None,
         };
         let bound = |x: f64| {
             if x.is_finite() {

@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{af9fc107-fc00-5241-89fd-090fc1fb6cd3}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{51ab232c-1fa9-5b57-88a2-97b00af89d77}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
+  <ModelExchange modelIdentifier="VibratoryWrist" completedIntegratorStepNotNeeded="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -58,6 +59,21 @@
     </Unit>
     <Unit name="N/m">
       <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="V.s">
+      <BaseUnit kg="1" m="2" s="-2" A="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="Pa/s">
+      <BaseUnit kg="1" m="-1" s="-3"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="K/s">
+      <BaseUnit s="-1" K="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -432,6 +448,192 @@
     <ScalarVariable name="y.sensor_filter_time_constant" valueReference="120" description="effect sensor_lag, second-order form: time constant of a filter stage before the sensor's own lag (0: first order)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" min="0" max="1" start="0"/>
     </ScalarVariable>
+    <ScalarVariable name="x.state.position" valueReference="121" description="continuous state: piston position x (eq. 9)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.velocity" valueReference="122" description="continuous state: piston velocity v (eq. 9)" causality="local" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.p1" valueReference="123" description="continuous state: absolute pressure of chamber 1 (eq. 7)" causality="local" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.p2" valueReference="124" description="continuous state: absolute pressure of chamber 2 (eq. 7)" causality="local" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.integral" valueReference="125" description="continuous state: PI integral of Ks (x_d - x) (eq. 1)" causality="local" variability="continuous">
+      <Real unit="V.s"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.sensor" valueReference="126" description="continuous state: gap sensor reading, effect sensor_lag (constant while off)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.sensor_filter" valueReference="127" description="continuous state: sensor filter stage, effect sensor_lag second-order form (constant while off)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.line1" valueReference="128" description="continuous state: pressure of the line to chamber 1, effect tube_dynamics (constant while off)" causality="local" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.line2" valueReference="129" description="continuous state: pressure of the line to chamber 2, effect tube_dynamics (constant while off)" causality="local" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.spool1" valueReference="130" description="continuous state: opening of valve 1's spool, effect valve_dynamics (constant while off)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.spool2" valueReference="131" description="continuous state: opening of valve 2's spool, effect valve_dynamics (constant while off)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.t1" valueReference="132" description="continuous state: air temperature of chamber 1, effect heat_transfer wall form (constant while off)" causality="local" variability="continuous">
+      <Real unit="K"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.state.t2" valueReference="133" description="continuous state: air temperature of chamber 2, effect heat_transfer wall form (constant while off)" causality="local" variability="continuous">
+      <Real unit="K"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.position" valueReference="134" description="continuous state: piston position x (eq. 9)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.velocity" valueReference="135" description="continuous state: piston velocity v (eq. 9)" causality="local" variability="continuous">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.p1" valueReference="136" description="continuous state: absolute pressure of chamber 1 (eq. 7)" causality="local" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.p2" valueReference="137" description="continuous state: absolute pressure of chamber 2 (eq. 7)" causality="local" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.integral" valueReference="138" description="continuous state: PI integral of Ks (x_d - x) (eq. 1)" causality="local" variability="continuous">
+      <Real unit="V.s"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.sensor" valueReference="139" description="continuous state: gap sensor reading, effect sensor_lag (constant while off)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.sensor_filter" valueReference="140" description="continuous state: sensor filter stage, effect sensor_lag second-order form (constant while off)" causality="local" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.line1" valueReference="141" description="continuous state: pressure of the line to chamber 1, effect tube_dynamics (constant while off)" causality="local" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.line2" valueReference="142" description="continuous state: pressure of the line to chamber 2, effect tube_dynamics (constant while off)" causality="local" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.spool1" valueReference="143" description="continuous state: opening of valve 1's spool, effect valve_dynamics (constant while off)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.spool2" valueReference="144" description="continuous state: opening of valve 2's spool, effect valve_dynamics (constant while off)" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.t1" valueReference="145" description="continuous state: air temperature of chamber 1, effect heat_transfer wall form (constant while off)" causality="local" variability="continuous">
+      <Real unit="K"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.state.t2" valueReference="146" description="continuous state: air temperature of chamber 2, effect heat_transfer wall form (constant while off)" causality="local" variability="continuous">
+      <Real unit="K"/>
+    </ScalarVariable>
+    <ScalarVariable name="state.supply_pressure" valueReference="147" description="continuous state: pressure of the supply volume, effect supply_dynamics (Ps while off)" causality="local" variability="continuous">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.position)" valueReference="148" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="122"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.velocity)" valueReference="149" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="m/s2" derivative="123"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.p1)" valueReference="150" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="Pa/s" derivative="124"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.p2)" valueReference="151" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="Pa/s" derivative="125"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.integral)" valueReference="152" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="V" derivative="126"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.sensor)" valueReference="153" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="127"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.sensor_filter)" valueReference="154" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="128"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.line1)" valueReference="155" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="Pa/s" derivative="129"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.line2)" valueReference="156" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="Pa/s" derivative="130"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.spool1)" valueReference="157" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="131"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.spool2)" valueReference="158" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="132"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.t1)" valueReference="159" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="K/s" derivative="133"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x.state.t2)" valueReference="160" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="K/s" derivative="134"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.position)" valueReference="161" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="135"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.velocity)" valueReference="162" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="m/s2" derivative="136"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.p1)" valueReference="163" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="Pa/s" derivative="137"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.p2)" valueReference="164" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="Pa/s" derivative="138"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.integral)" valueReference="165" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="V" derivative="139"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.sensor)" valueReference="166" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="140"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.sensor_filter)" valueReference="167" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="m/s" derivative="141"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.line1)" valueReference="168" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="Pa/s" derivative="142"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.line2)" valueReference="169" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="Pa/s" derivative="143"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.spool1)" valueReference="170" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="144"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.spool2)" valueReference="171" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="1/s" derivative="145"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.t1)" valueReference="172" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="K/s" derivative="146"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y.state.t2)" valueReference="173" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="K/s" derivative="147"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(state.supply_pressure)" valueReference="174" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous">
+      <Real unit="Pa/s" derivative="148"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.indicator.comparator" valueReference="175" description="event indicator: PWM comparator (eq. 3): u - E(t) while S1 = +1, E(t) - u while S1 = -1; an event where it falls below 0" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="x.indicator.motion" valueReference="176" description="event indicator: sliding: v in the direction of the held friction branch (stick or reversal, Fig. 4); stuck: breakaway force minus the freeing force" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="x.indicator.end_stop" valueReference="177" description="event indicator: sliding: half stroke minus |x| (end stop); stuck: 1" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="x.indicator.plateau" valueReference="178" description="event indicator: sliding: distance of |v| from the plateau velocity fv of Fig. 4 on the held side; stuck: 1" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="y.indicator.comparator" valueReference="179" description="event indicator: PWM comparator (eq. 3): u - E(t) while S1 = +1, E(t) - u while S1 = -1; an event where it falls below 0" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="y.indicator.motion" valueReference="180" description="event indicator: sliding: v in the direction of the held friction branch (stick or reversal, Fig. 4); stuck: breakaway force minus the freeing force" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="y.indicator.end_stop" valueReference="181" description="event indicator: sliding: half stroke minus |x| (end stop); stuck: 1" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="y.indicator.plateau" valueReference="182" description="event indicator: sliding: distance of |v| from the plateau velocity fv of Fig. 4 on the held side; stuck: 1" causality="local" variability="continuous">
+      <Real/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -456,6 +658,35 @@
       <Unknown index="71"/>
       <Unknown index="72"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
+      <Unknown index="154"/>
+      <Unknown index="155"/>
+      <Unknown index="156"/>
+      <Unknown index="157"/>
+      <Unknown index="158"/>
+      <Unknown index="159"/>
+      <Unknown index="160"/>
+      <Unknown index="161"/>
+      <Unknown index="162"/>
+      <Unknown index="163"/>
+      <Unknown index="164"/>
+      <Unknown index="165"/>
+      <Unknown index="166"/>
+      <Unknown index="167"/>
+      <Unknown index="168"/>
+      <Unknown index="169"/>
+      <Unknown index="170"/>
+      <Unknown index="171"/>
+      <Unknown index="172"/>
+      <Unknown index="173"/>
+      <Unknown index="174"/>
+      <Unknown index="175"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="5"/>
       <Unknown index="6"/>
@@ -477,6 +708,60 @@
       <Unknown index="70"/>
       <Unknown index="71"/>
       <Unknown index="72"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
+      <Unknown index="130"/>
+      <Unknown index="131"/>
+      <Unknown index="132"/>
+      <Unknown index="133"/>
+      <Unknown index="134"/>
+      <Unknown index="135"/>
+      <Unknown index="136"/>
+      <Unknown index="137"/>
+      <Unknown index="138"/>
+      <Unknown index="139"/>
+      <Unknown index="140"/>
+      <Unknown index="141"/>
+      <Unknown index="142"/>
+      <Unknown index="143"/>
+      <Unknown index="144"/>
+      <Unknown index="145"/>
+      <Unknown index="146"/>
+      <Unknown index="147"/>
+      <Unknown index="148"/>
+      <Unknown index="149"/>
+      <Unknown index="150"/>
+      <Unknown index="151"/>
+      <Unknown index="152"/>
+      <Unknown index="153"/>
+      <Unknown index="154"/>
+      <Unknown index="155"/>
+      <Unknown index="156"/>
+      <Unknown index="157"/>
+      <Unknown index="158"/>
+      <Unknown index="159"/>
+      <Unknown index="160"/>
+      <Unknown index="161"/>
+      <Unknown index="162"/>
+      <Unknown index="163"/>
+      <Unknown index="164"/>
+      <Unknown index="165"/>
+      <Unknown index="166"/>
+      <Unknown index="167"/>
+      <Unknown index="168"/>
+      <Unknown index="169"/>
+      <Unknown index="170"/>
+      <Unknown index="171"/>
+      <Unknown index="172"/>
+      <Unknown index="173"/>
+      <Unknown index="174"/>
+      <Unknown index="175"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

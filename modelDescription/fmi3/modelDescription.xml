@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{af9fc107-fc00-5241-89fd-090fc1fb6cd3}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{51ab232c-1fa9-5b57-88a2-97b00af89d77}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
+  <ModelExchange modelIdentifier="VibratoryWrist" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true"/>
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -58,6 +59,21 @@
     </Unit>
     <Unit name="N/m">
       <BaseUnit kg="1" s="-2"/>
+    </Unit>
+    <Unit name="V.s">
+      <BaseUnit kg="1" m="2" s="-2" A="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="Pa/s">
+      <BaseUnit kg="1" m="-1" s="-3"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="K/s">
+      <BaseUnit s="-1" K="1"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -191,6 +207,68 @@
     <Float64 name="y.valve_closing_time_constant" valueReference="118" description="effect valve_dynamics, opening/closing form: time constant of the spool's travel back to closed (0: valve_time_constant's)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="1" start="0"/>
     <Float64 name="x.sensor_filter_time_constant" valueReference="119" description="effect sensor_lag, second-order form: time constant of a filter stage before the sensor's own lag (0: first order)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="1" start="0"/>
     <Float64 name="y.sensor_filter_time_constant" valueReference="120" description="effect sensor_lag, second-order form: time constant of a filter stage before the sensor's own lag (0: first order)" causality="parameter" variability="fixed" initial="exact" unit="s" min="0" max="1" start="0"/>
+    <Float64 name="x.state.position" valueReference="121" description="continuous state: piston position x (eq. 9)" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="x.state.velocity" valueReference="122" description="continuous state: piston velocity v (eq. 9)" causality="local" variability="continuous" unit="m/s"/>
+    <Float64 name="x.state.p1" valueReference="123" description="continuous state: absolute pressure of chamber 1 (eq. 7)" causality="local" variability="continuous" unit="Pa"/>
+    <Float64 name="x.state.p2" valueReference="124" description="continuous state: absolute pressure of chamber 2 (eq. 7)" causality="local" variability="continuous" unit="Pa"/>
+    <Float64 name="x.state.integral" valueReference="125" description="continuous state: PI integral of Ks (x_d - x) (eq. 1)" causality="local" variability="continuous" unit="V.s"/>
+    <Float64 name="x.state.sensor" valueReference="126" description="continuous state: gap sensor reading, effect sensor_lag (constant while off)" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="x.state.sensor_filter" valueReference="127" description="continuous state: sensor filter stage, effect sensor_lag second-order form (constant while off)" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="x.state.line1" valueReference="128" description="continuous state: pressure of the line to chamber 1, effect tube_dynamics (constant while off)" causality="local" variability="continuous" unit="Pa"/>
+    <Float64 name="x.state.line2" valueReference="129" description="continuous state: pressure of the line to chamber 2, effect tube_dynamics (constant while off)" causality="local" variability="continuous" unit="Pa"/>
+    <Float64 name="x.state.spool1" valueReference="130" description="continuous state: opening of valve 1's spool, effect valve_dynamics (constant while off)" causality="local" variability="continuous"/>
+    <Float64 name="x.state.spool2" valueReference="131" description="continuous state: opening of valve 2's spool, effect valve_dynamics (constant while off)" causality="local" variability="continuous"/>
+    <Float64 name="x.state.t1" valueReference="132" description="continuous state: air temperature of chamber 1, effect heat_transfer wall form (constant while off)" causality="local" variability="continuous" unit="K"/>
+    <Float64 name="x.state.t2" valueReference="133" description="continuous state: air temperature of chamber 2, effect heat_transfer wall form (constant while off)" causality="local" variability="continuous" unit="K"/>
+    <Float64 name="y.state.position" valueReference="134" description="continuous state: piston position x (eq. 9)" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="y.state.velocity" valueReference="135" description="continuous state: piston velocity v (eq. 9)" causality="local" variability="continuous" unit="m/s"/>
+    <Float64 name="y.state.p1" valueReference="136" description="continuous state: absolute pressure of chamber 1 (eq. 7)" causality="local" variability="continuous" unit="Pa"/>
+    <Float64 name="y.state.p2" valueReference="137" description="continuous state: absolute pressure of chamber 2 (eq. 7)" causality="local" variability="continuous" unit="Pa"/>
+    <Float64 name="y.state.integral" valueReference="138" description="continuous state: PI integral of Ks (x_d - x) (eq. 1)" causality="local" variability="continuous" unit="V.s"/>
+    <Float64 name="y.state.sensor" valueReference="139" description="continuous state: gap sensor reading, effect sensor_lag (constant while off)" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="y.state.sensor_filter" valueReference="140" description="continuous state: sensor filter stage, effect sensor_lag second-order form (constant while off)" causality="local" variability="continuous" unit="m"/>
+    <Float64 name="y.state.line1" valueReference="141" description="continuous state: pressure of the line to chamber 1, effect tube_dynamics (constant while off)" causality="local" variability="continuous" unit="Pa"/>
+    <Float64 name="y.state.line2" valueReference="142" description="continuous state: pressure of the line to chamber 2, effect tube_dynamics (constant while off)" causality="local" variability="continuous" unit="Pa"/>
+    <Float64 name="y.state.spool1" valueReference="143" description="continuous state: opening of valve 1's spool, effect valve_dynamics (constant while off)" causality="local" variability="continuous"/>
+    <Float64 name="y.state.spool2" valueReference="144" description="continuous state: opening of valve 2's spool, effect valve_dynamics (constant while off)" causality="local" variability="continuous"/>
+    <Float64 name="y.state.t1" valueReference="145" description="continuous state: air temperature of chamber 1, effect heat_transfer wall form (constant while off)" causality="local" variability="continuous" unit="K"/>
+    <Float64 name="y.state.t2" valueReference="146" description="continuous state: air temperature of chamber 2, effect heat_transfer wall form (constant while off)" causality="local" variability="continuous" unit="K"/>
+    <Float64 name="state.supply_pressure" valueReference="147" description="continuous state: pressure of the supply volume, effect supply_dynamics (Ps while off)" causality="local" variability="continuous" unit="Pa"/>
+    <Float64 name="der(x.state.position)" valueReference="148" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="m/s" derivative="121"/>
+    <Float64 name="der(x.state.velocity)" valueReference="149" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="m/s2" derivative="122"/>
+    <Float64 name="der(x.state.p1)" valueReference="150" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="Pa/s" derivative="123"/>
+    <Float64 name="der(x.state.p2)" valueReference="151" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="Pa/s" derivative="124"/>
+    <Float64 name="der(x.state.integral)" valueReference="152" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="V" derivative="125"/>
+    <Float64 name="der(x.state.sensor)" valueReference="153" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="m/s" derivative="126"/>
+    <Float64 name="der(x.state.sensor_filter)" valueReference="154" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="m/s" derivative="127"/>
+    <Float64 name="der(x.state.line1)" valueReference="155" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="Pa/s" derivative="128"/>
+    <Float64 name="der(x.state.line2)" valueReference="156" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="Pa/s" derivative="129"/>
+    <Float64 name="der(x.state.spool1)" valueReference="157" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="1/s" derivative="130"/>
+    <Float64 name="der(x.state.spool2)" valueReference="158" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="1/s" derivative="131"/>
+    <Float64 name="der(x.state.t1)" valueReference="159" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="K/s" derivative="132"/>
+    <Float64 name="der(x.state.t2)" valueReference="160" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="K/s" derivative="133"/>
+    <Float64 name="der(y.state.position)" valueReference="161" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="m/s" derivative="134"/>
+    <Float64 name="der(y.state.velocity)" valueReference="162" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="m/s2" derivative="135"/>
+    <Float64 name="der(y.state.p1)" valueReference="163" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="Pa/s" derivative="136"/>
+    <Float64 name="der(y.state.p2)" valueReference="164" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="Pa/s" derivative="137"/>
+    <Float64 name="der(y.state.integral)" valueReference="165" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="V" derivative="138"/>
+    <Float64 name="der(y.state.sensor)" valueReference="166" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="m/s" derivative="139"/>
+    <Float64 name="der(y.state.sensor_filter)" valueReference="167" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="m/s" derivative="140"/>
+    <Float64 name="der(y.state.line1)" valueReference="168" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="Pa/s" derivative="141"/>
+    <Float64 name="der(y.state.line2)" valueReference="169" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="Pa/s" derivative="142"/>
+    <Float64 name="der(y.state.spool1)" valueReference="170" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="1/s" derivative="143"/>
+    <Float64 name="der(y.state.spool2)" valueReference="171" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="1/s" derivative="144"/>
+    <Float64 name="der(y.state.t1)" valueReference="172" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="K/s" derivative="145"/>
+    <Float64 name="der(y.state.t2)" valueReference="173" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="K/s" derivative="146"/>
+    <Float64 name="der(state.supply_pressure)" valueReference="174" description="time derivative of the state of the same name (model exchange)" causality="local" variability="continuous" unit="Pa/s" derivative="147"/>
+    <Float64 name="x.indicator.comparator" valueReference="175" description="event indicator: PWM comparator (eq. 3): u - E(t) while S1 = +1, E(t) - u while S1 = -1; an event where it falls below 0" causality="local" variability="continuous"/>
+    <Float64 name="x.indicator.motion" valueReference="176" description="event indicator: sliding: v in the direction of the held friction branch (stick or reversal, Fig. 4); stuck: breakaway force minus the freeing force" causality="local" variability="continuous"/>
+    <Float64 name="x.indicator.end_stop" valueReference="177" description="event indicator: sliding: half stroke minus |x| (end stop); stuck: 1" causality="local" variability="continuous"/>
+    <Float64 name="x.indicator.plateau" valueReference="178" description="event indicator: sliding: distance of |v| from the plateau velocity fv of Fig. 4 on the held side; stuck: 1" causality="local" variability="continuous"/>
+    <Float64 name="y.indicator.comparator" valueReference="179" description="event indicator: PWM comparator (eq. 3): u - E(t) while S1 = +1, E(t) - u while S1 = -1; an event where it falls below 0" causality="local" variability="continuous"/>
+    <Float64 name="y.indicator.motion" valueReference="180" description="event indicator: sliding: v in the direction of the held friction branch (stick or reversal, Fig. 4); stuck: breakaway force minus the freeing force" causality="local" variability="continuous"/>
+    <Float64 name="y.indicator.end_stop" valueReference="181" description="event indicator: sliding: half stroke minus |x| (end stop); stuck: 1" causality="local" variability="continuous"/>
+    <Float64 name="y.indicator.plateau" valueReference="182" description="event indicator: sliding: distance of |v| from the plateau velocity fv of Fig. 4 on the held side; stuck: 1" causality="local" variability="continuous"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4"/>
@@ -213,6 +291,33 @@
     <Output valueReference="69"/>
     <Output valueReference="70"/>
     <Output valueReference="71"/>
+    <ContinuousStateDerivative valueReference="148"/>
+    <ContinuousStateDerivative valueReference="149"/>
+    <ContinuousStateDerivative valueReference="150"/>
+    <ContinuousStateDerivative valueReference="151"/>
+    <ContinuousStateDerivative valueReference="152"/>
+    <ContinuousStateDerivative valueReference="153"/>
+    <ContinuousStateDerivative valueReference="154"/>
+    <ContinuousStateDerivative valueReference="155"/>
+    <ContinuousStateDerivative valueReference="156"/>
+    <ContinuousStateDerivative valueReference="157"/>
+    <ContinuousStateDerivative valueReference="158"/>
+    <ContinuousStateDerivative valueReference="159"/>
+    <ContinuousStateDerivative valueReference="160"/>
+    <ContinuousStateDerivative valueReference="161"/>
+    <ContinuousStateDerivative valueReference="162"/>
+    <ContinuousStateDerivative valueReference="163"/>
+    <ContinuousStateDerivative valueReference="164"/>
+    <ContinuousStateDerivative valueReference="165"/>
+    <ContinuousStateDerivative valueReference="166"/>
+    <ContinuousStateDerivative valueReference="167"/>
+    <ContinuousStateDerivative valueReference="168"/>
+    <ContinuousStateDerivative valueReference="169"/>
+    <ContinuousStateDerivative valueReference="170"/>
+    <ContinuousStateDerivative valueReference="171"/>
+    <ContinuousStateDerivative valueReference="172"/>
+    <ContinuousStateDerivative valueReference="173"/>
+    <ContinuousStateDerivative valueReference="174"/>
     <InitialUnknown valueReference="4"/>
     <InitialUnknown valueReference="5"/>
     <InitialUnknown valueReference="6"/>
@@ -233,5 +338,67 @@
     <InitialUnknown valueReference="69"/>
     <InitialUnknown valueReference="70"/>
     <InitialUnknown valueReference="71"/>
+    <InitialUnknown valueReference="121"/>
+    <InitialUnknown valueReference="122"/>
+    <InitialUnknown valueReference="123"/>
+    <InitialUnknown valueReference="124"/>
+    <InitialUnknown valueReference="125"/>
+    <InitialUnknown valueReference="126"/>
+    <InitialUnknown valueReference="127"/>
+    <InitialUnknown valueReference="128"/>
+    <InitialUnknown valueReference="129"/>
+    <InitialUnknown valueReference="130"/>
+    <InitialUnknown valueReference="131"/>
+    <InitialUnknown valueReference="132"/>
+    <InitialUnknown valueReference="133"/>
+    <InitialUnknown valueReference="134"/>
+    <InitialUnknown valueReference="135"/>
+    <InitialUnknown valueReference="136"/>
+    <InitialUnknown valueReference="137"/>
+    <InitialUnknown valueReference="138"/>
+    <InitialUnknown valueReference="139"/>
+    <InitialUnknown valueReference="140"/>
+    <InitialUnknown valueReference="141"/>
+    <InitialUnknown valueReference="142"/>
+    <InitialUnknown valueReference="143"/>
+    <InitialUnknown valueReference="144"/>
+    <InitialUnknown valueReference="145"/>
+    <InitialUnknown valueReference="146"/>
+    <InitialUnknown valueReference="147"/>
+    <InitialUnknown valueReference="148"/>
+    <InitialUnknown valueReference="149"/>
+    <InitialUnknown valueReference="150"/>
+    <InitialUnknown valueReference="151"/>
+    <InitialUnknown valueReference="152"/>
+    <InitialUnknown valueReference="153"/>
+    <InitialUnknown valueReference="154"/>
+    <InitialUnknown valueReference="155"/>
+    <InitialUnknown valueReference="156"/>
+    <InitialUnknown valueReference="157"/>
+    <InitialUnknown valueReference="158"/>
+    <InitialUnknown valueReference="159"/>
+    <InitialUnknown valueReference="160"/>
+    <InitialUnknown valueReference="161"/>
+    <InitialUnknown valueReference="162"/>
+    <InitialUnknown valueReference="163"/>
+    <InitialUnknown valueReference="164"/>
+    <InitialUnknown valueReference="165"/>
+    <InitialUnknown valueReference="166"/>
+    <InitialUnknown valueReference="167"/>
+    <InitialUnknown valueReference="168"/>
+    <InitialUnknown valueReference="169"/>
+    <InitialUnknown valueReference="170"/>
+    <InitialUnknown valueReference="171"/>
+    <InitialUnknown valueReference="172"/>
+    <InitialUnknown valueReference="173"/>
+    <InitialUnknown valueReference="174"/>
+    <EventIndicator valueReference="175"/>
+    <EventIndicator valueReference="176"/>
+    <EventIndicator valueReference="177"/>
+    <EventIndicator valueReference="178"/>
+    <EventIndicator valueReference="179"/>
+    <EventIndicator valueReference="180"/>
+    <EventIndicator valueReference="181"/>
+    <EventIndicator valueReference="182"/>
   </ModelStructure>
 </fmiModelDescription>

@@ -33,6 +33,26 @@ pub enum Refusal {
     },
     #[error("{0} is an output: it cannot be set")]
     OutputSet(String),
+    #[error("{0} is a local variable (model exchange): it cannot be set by value; continuous states are set with SetContinuousStates")]
+    LocalSet(String),
+    #[error("{call} is a function of {needs:?}, but this instance was instantiated for {is:?} (state {state:?})")]
+    OtherInterface {
+        call: String,
+        state: State,
+        needs: crate::fmi::Interface,
+        is: crate::fmi::Interface,
+    },
+    #[error("{what}: {given} values given, but the FMU has {expected} {of}")]
+    WrongCount {
+        what: &'static str,
+        given: usize,
+        expected: usize,
+        of: &'static str,
+    },
+    #[error("{name} = {value}: a continuous state must be finite")]
+    StateNotFinite { name: String, value: f64 },
+    #[error("time must be finite, got {0}")]
+    TimeNotFinite(f64),
     #[error("{name} is a fixed parameter: it can be set only before exitInitializationMode (state is {state:?})")]
     FixedParameter { name: String, state: State },
     #[error(transparent)]

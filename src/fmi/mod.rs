@@ -8,6 +8,7 @@
 //! here is physics.
 
 pub mod error;
+pub mod exchange;
 pub mod model_description;
 pub mod resources;
 pub mod snapshot;
@@ -15,6 +16,7 @@ pub mod ssp;
 
 use crate::model::Inputs;
 use crate::simulation::{Configuration, InputSignal, Outputs, Simulation};
+use crate::solver::event::Exchange;
 use crate::variables::{self, Causality, ValueKind, Variable};
 pub use error::{Panic, Refusal};
 
@@ -29,9 +31,11 @@ pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// (FMI 3.0 requires one). It lies far past the variable table, which grows by appending.
 pub const TIME_VALUE_REFERENCE: u32 = 1_000_000;
 
-/// The states of the FMI state machines that a co-simulation FMU without event mode goes
-/// through (FMI 2.0 section 4.2.4, FMI 3.0 section 4.2). `StepMode` is FMI 2.0's
-/// "stepComplete" and FMI 3.0's "Step Mode".
+/// The states of the FMI state machines: those a co-simulation FMU without event mode goes
+/// through (FMI 2.0 section 4.2.4, FMI 3.0 section 4.2; `StepMode` is FMI 2.0's
+/// "stepComplete" and FMI 3.0's "Step Mode"), and model exchange's Event Mode and
+/// Continuous-Time Mode (FMI 2.0 section 3.2.3, FMI 3.0 section 3.2). Which interface an
+/// instance has decides which it can reach ([`Interface`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum State {
     Instantiated,
@@ -42,6 +46,17 @@ pub enum State {
     Error,
     /// A call failed with Fatal: only free is allowed.
     Fatal,
+    /// Model exchange: discrete states are updated (after initialization and at events).
+    EventMode,
+    /// Model exchange: the master integrates the continuous states.
+    ContinuousTimeMode,
+}
+
+/// The interface an instance was instantiated for: one binary offers both.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
 }
 
 /// Status of a call, common to both standards (same order and numbers as `fmi2Status` /
@@ -197,9 +212,14 @@ pub struct Instance {
     pub state: State,
     /// The running simulation, from `exitInitializationMode` on.
     pub simulation: Option<Simulation>,
+    pub interface: Interface,
+    /// Model exchange: the friction branches held since the last event (from
+    /// `exitInitializationMode` on).
+    pub exchange: Option<Exchange>,
 }
 
 impl Instance {
+    /// A co-simulation instance.
     pub fn new(base: Configuration) -> Self {
         Self {
             base,
@@ -209,12 +229,17 @@ impl Instance {
             experiment: Experiment::default(),
             state: State::Instantiated,
             simulation: None,
+            interface: Interface::CoSimulation,
+            exchange: None,
         }
     }
 
-    /// `reset`: the instance as it was just after instantiation.
+    /// `reset`: the instance as it was just after instantiation, of the same interface.
     pub fn reset(&mut self) {
-        *self = Self::new(self.base);
+        *self = Self {
+            interface: self.interface,
+            ..Self::new(self.base)
+        };
     }
 
     /// The current time: the simulation's, or the start time before it runs.
@@ -249,6 +274,7 @@ impl Instance {
             Causality::Parameter => variable.parameter(&self.configuration),
             Causality::Input => variable.input(&self.inputs),
             Causality::Output => variable.output(&self.outputs()),
+            Causality::Local => variable.local(&self.locals().view()),
         };
         Ok(value.expect("the accessor of the variable's causality"))
     }
@@ -261,6 +287,7 @@ impl Instance {
         let before_exit = matches!(self.state, State::Instantiated | State::InitializationMode);
         match variable.causality() {
             Causality::Output => return Err(Refusal::OutputSet(variable.name.clone())),
+            Causality::Local => return Err(Refusal::LocalSet(variable.name.clone())),
             Causality::Parameter if !before_exit => {
                 return Err(Refusal::FixedParameter {
                     name: variable.name.clone(),
@@ -305,7 +332,7 @@ impl Instance {
         }
     }
 
-    fn initial_simulation(&self) -> Simulation {
+    pub(crate) fn initial_simulation(&self) -> Simulation {
         Simulation::new(
             self.configuration.params,
             self.configuration.solver,
@@ -340,7 +367,15 @@ impl Instance {
     /// at the start time in the default initial state for the current inputs.
     pub fn exit_initialization(&mut self) -> Result<(), Refusal> {
         self.configuration.params.check_consistency()?;
-        self.simulation = Some(self.initial_simulation());
+        let simulation = self.initial_simulation();
+        if self.interface == Interface::ModelExchange {
+            self.exchange = Some(Exchange::new(
+                &simulation.wrist,
+                &simulation.state,
+                &self.inputs,
+            ));
+        }
+        self.simulation = Some(simulation);
         Ok(())
     }
 
@@ -386,14 +421,56 @@ pub mod allowed {
         Instantiated,
         InitializationMode,
         StepMode,
+        EventMode,
+        ContinuousTimeMode,
         Terminated,
         Error,
     ];
     pub const SETUP: &[State] = &[Instantiated];
     pub const INIT: &[State] = &[InitializationMode];
     pub const STEP: &[State] = &[StepMode];
-    pub const GET: &[State] = &[InitializationMode, StepMode, Terminated, Error];
-    pub const SET: &[State] = &[Instantiated, InitializationMode, StepMode];
+    pub const GET: &[State] = &[
+        InitializationMode,
+        StepMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ];
+    pub const SET: &[State] = &[
+        Instantiated,
+        InitializationMode,
+        StepMode,
+        EventMode,
+        ContinuousTimeMode,
+    ];
+    /// terminate: after a step (co-simulation), in either mode of model exchange.
+    pub const TERMINATE: &[State] = &[StepMode, EventMode, ContinuousTimeMode];
+    /// Model exchange (FMI 2.0 section 3.2.3, FMI 3.0 section 3.2): the event updates and
+    /// the switch to continuous time...
+    pub const EVENT: &[State] = &[EventMode];
+    /// ...the integrator's calls that change the state, and the switch to Event Mode...
+    pub const CONTINUOUS: &[State] = &[ContinuousTimeMode];
+    /// ...the time...
+    pub const TIME: &[State] = &[EventMode, ContinuousTimeMode];
+    /// ...the states, derivatives and event indicators (of the initial state during
+    /// initialization)...
+    pub const MODEL: &[State] = &[
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ];
+    /// ...and the nominal values of the states, known from the parameters.
+    pub const NOMINALS: &[State] = &[
+        Instantiated,
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ];
 }
 
 /// One instance as the C layers hold it: its name (copied at instantiation), its logger and
@@ -414,6 +491,21 @@ impl Component {
                 call: call.to_string(),
                 state: self.core.state,
                 allowed,
+            })
+        }
+    }
+
+    /// `Err` naming the call, the state and the interface when `call` belongs to the other
+    /// interface than the one this instance was instantiated for.
+    pub fn check_interface(&self, call: &str, interface: Interface) -> Result<(), Refusal> {
+        if self.core.interface == interface {
+            Ok(())
+        } else {
+            Err(Refusal::OtherInterface {
+                call: call.to_string(),
+                state: self.core.state,
+                needs: interface,
+                is: self.core.interface,
             })
         }
     }

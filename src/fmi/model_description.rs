@@ -3,10 +3,19 @@
 //! the same table.
 //!
 //! Element order is the one the standards' XSDs require:
-//! - FMI 2.0 (`fmi2ModelDescription.xsd`): CoSimulation, UnitDefinitions, LogCategories,
-//!   DefaultExperiment, ModelVariables, ModelStructure (Outputs, InitialUnknowns).
-//! - FMI 3.0 (`fmi3ModelDescription.xsd`): CoSimulation, UnitDefinitions, LogCategories,
-//!   DefaultExperiment, ModelVariables, ModelStructure (Output, InitialUnknown).
+//! - FMI 2.0 (`fmi2ModelDescription.xsd`): ModelExchange, CoSimulation, UnitDefinitions,
+//!   LogCategories, DefaultExperiment, ModelVariables, ModelStructure (Outputs,
+//!   Derivatives, InitialUnknowns).
+//! - FMI 3.0 (`fmi3ModelDescription.xsd`): ModelExchange, CoSimulation, UnitDefinitions,
+//!   LogCategories, DefaultExperiment, ModelVariables, ModelStructure (Output,
+//!   ContinuousStateDerivative, InitialUnknown, EventIndicator).
+//!
+//! Model exchange: the continuous states are the `Local` state variables of the table, in
+//! state-vector order (the order of the derivatives in the ModelStructure, which the
+//! standards make the order of the state vector), each derivative variable naming its
+//! state; the event indicators are the wrist's (`Wrist::event_indicators`). No
+//! `dependencies` are written: an unknown without them depends on every known, which is
+//! complete (the outputs and derivatives depend on states and inputs).
 //!
 //! No generation date is written here, so the output is a pure function of the table and the
 //! start values (the committed files are compared with it by a test); the packager adds
@@ -48,6 +57,12 @@ pub fn base_unit(symbol: &str) -> Option<[i32; 5]> {
         "s/m" => [0, -1, 1, 0, 0],
         "m/s" => [0, 1, -1, 0, 0],
         "J/(kg.K)" => [0, 2, -2, 0, -1],
+        // The model-exchange states' and derivatives' units.
+        "V.s" => [1, 2, -2, -1, 0],
+        "m/s2" => [0, 1, -2, 0, 0],
+        "Pa/s" => [1, -1, -3, 0, 0],
+        "1/s" => [0, 0, -1, 0, 0],
+        "K/s" => [0, 0, -1, 0, 1],
         // Effects of the identification library.
         "N/Pa" => [0, 2, 0, 0, 0],
         "W/K" => [1, 2, -3, 0, -1],
@@ -98,6 +113,7 @@ fn causality_name(c: Causality) -> &'static str {
         Causality::Parameter => "parameter",
         Causality::Input => "input",
         Causality::Output => "output",
+        Causality::Local => "local",
     }
 }
 
@@ -118,7 +134,7 @@ pub(crate) fn unit_of(v: &Variable) -> Option<String> {
 /// `configuration`, zero for inputs, none for outputs.
 fn start_of(v: &Variable, configuration: &Configuration) -> Option<String> {
     let value = match v.causality() {
-        Causality::Output => return None,
+        Causality::Output | Causality::Local => return None,
         Causality::Input => v.start()?,
         Causality::Parameter => v.parameter(configuration)?,
     };
@@ -259,6 +275,44 @@ fn outputs() -> impl Iterator<Item = &'static Variable> {
     variables::of_causality(Causality::Output)
 }
 
+/// The state derivatives in state-vector order.
+fn derivatives() -> Vec<&'static Variable> {
+    let mut derivatives: Vec<_> = variables::table()
+        .iter()
+        .filter(|v| v.derivative_of().is_some())
+        .collect();
+    derivatives.sort_by_key(|v| v.derivative_of());
+    derivatives
+}
+
+/// The state variable whose derivative `v` is.
+fn state_of(v: &Variable) -> Option<&'static Variable> {
+    let index = v.derivative_of()?;
+    variables::states()
+        .into_iter()
+        .find(|s| s.state_index() == Some(index))
+}
+
+/// The initial unknowns, in table order: the outputs, the states and their derivatives
+/// (all `initial = calculated`: the initial state follows from parameters and inputs).
+fn initial_unknowns() -> impl Iterator<Item = &'static Variable> {
+    variables::table().iter().filter(|v| {
+        v.causality() == Causality::Output
+            || v.state_index().is_some()
+            || v.derivative_of().is_some()
+    })
+}
+
+/// The event indicators in indicator order.
+fn event_indicators() -> Vec<&'static Variable> {
+    let mut indicators: Vec<_> = variables::table()
+        .iter()
+        .filter(|v| v.indicator_index().is_some())
+        .collect();
+    indicators.sort_by_key(|v| v.indicator_index());
+    indicators
+}
+
 // ---------------------------------------------------------------- FMI 2.0
 
 mod fmi2 {
@@ -282,7 +336,9 @@ mod fmi2 {
         #[serde(rename = "@variableNamingConvention")]
         pub naming: &'static str,
         #[serde(rename = "@numberOfEventIndicators")]
-        pub event_indicators: u32,
+        pub event_indicators: usize,
+        #[serde(rename = "ModelExchange")]
+        pub model_exchange: ModelExchange,
         #[serde(rename = "CoSimulation")]
         pub co_simulation: CoSimulation,
         #[serde(rename = "UnitDefinitions")]
@@ -295,6 +351,20 @@ mod fmi2 {
         pub variables: ModelVariables,
         #[serde(rename = "ModelStructure")]
         pub structure: ModelStructure,
+    }
+
+    #[derive(Serialize)]
+    pub struct ModelExchange {
+        #[serde(rename = "@modelIdentifier")]
+        pub model_identifier: &'static str,
+        #[serde(rename = "@completedIntegratorStepNotNeeded")]
+        pub completed_step_not_needed: bool,
+        #[serde(rename = "@canGetAndSetFMUstate")]
+        pub get_set_state: bool,
+        #[serde(rename = "@canSerializeFMUstate")]
+        pub serialize_state: bool,
+        #[serde(rename = "@providesDirectionalDerivative")]
+        pub directional_derivative: bool,
     }
 
     #[derive(Serialize)]
@@ -349,6 +419,9 @@ mod fmi2 {
     pub struct Real {
         #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
         pub unit: Option<String>,
+        /// Index (1-based, in ModelVariables) of the state this is the derivative of.
+        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+        pub derivative: Option<usize>,
         #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
         pub min: Option<String>,
         #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
@@ -371,6 +444,8 @@ mod fmi2 {
     pub struct ModelStructure {
         #[serde(rename = "Outputs")]
         pub outputs: Unknowns,
+        #[serde(rename = "Derivatives")]
+        pub derivatives: Unknowns,
         #[serde(rename = "InitialUnknowns")]
         pub initial_unknowns: Unknowns,
     }
@@ -387,10 +462,15 @@ mod fmi2 {
         pub index: usize,
     }
 
-    pub fn variable(v: &Variable, configuration: &Configuration) -> ScalarVariable {
+    pub fn variable(
+        v: &Variable,
+        configuration: &Configuration,
+        index: impl Fn(&Variable) -> usize,
+    ) -> ScalarVariable {
         let value = match v.kind {
             ValueKind::Real => Value::Real(Real {
                 unit: unit_of(v),
+                derivative: state_of(v).map(index),
                 min: finite(v.min),
                 max: finite(v.max),
                 start: start_of(v, configuration),
@@ -424,10 +504,8 @@ pub fn fmi2(configuration: &Configuration) -> Result<String, DescriptionError> {
             .position(|t| t.value_reference == v.value_reference)
             .expect("in the table")
     };
-    let unknowns = || fmi2::Unknowns {
-        unknowns: outputs()
-            .map(|v| fmi2::Unknown { index: index(v) })
-            .collect(),
+    let unknowns = |of: &mut dyn Iterator<Item = &'static Variable>| fmi2::Unknowns {
+        unknowns: of.map(|v| fmi2::Unknown { index: index(v) }).collect(),
     };
     let description = fmi2::ModelDescription {
         fmi_version: "2.0",
@@ -437,7 +515,15 @@ pub fn fmi2(configuration: &Configuration) -> Result<String, DescriptionError> {
         version: VERSION,
         generation_tool: generation_tool(),
         naming: "structured",
-        event_indicators: 0,
+        event_indicators: event_indicators().len(),
+        model_exchange: fmi2::ModelExchange {
+            model_identifier: MODEL_IDENTIFIER,
+            // The friction branches are held from event to event, not from step to step.
+            completed_step_not_needed: true,
+            get_set_state: true,
+            serialize_state: true,
+            directional_derivative: false,
+        },
         co_simulation: fmi2::CoSimulation {
             model_identifier: MODEL_IDENTIFIER,
             variable_step: true,
@@ -453,12 +539,13 @@ pub fn fmi2(configuration: &Configuration) -> Result<String, DescriptionError> {
         variables: fmi2::ModelVariables {
             variables: table
                 .iter()
-                .map(|v| fmi2::variable(v, configuration))
+                .map(|v| fmi2::variable(v, configuration, index))
                 .collect(),
         },
         structure: fmi2::ModelStructure {
-            outputs: unknowns(),
-            initial_unknowns: unknowns(),
+            outputs: unknowns(&mut outputs()),
+            derivatives: unknowns(&mut derivatives().into_iter()),
+            initial_unknowns: unknowns(&mut initial_unknowns()),
         },
     };
     to_xml(&description, "model description")
@@ -486,6 +573,8 @@ mod fmi3 {
         pub generation_tool: String,
         #[serde(rename = "@variableNamingConvention")]
         pub naming: &'static str,
+        #[serde(rename = "ModelExchange")]
+        pub model_exchange: ModelExchange,
         #[serde(rename = "CoSimulation")]
         pub co_simulation: CoSimulation,
         #[serde(rename = "UnitDefinitions")]
@@ -498,6 +587,18 @@ mod fmi3 {
         pub variables: ModelVariables,
         #[serde(rename = "ModelStructure")]
         pub structure: ModelStructure,
+    }
+
+    #[derive(Serialize)]
+    pub struct ModelExchange {
+        #[serde(rename = "@modelIdentifier")]
+        pub model_identifier: &'static str,
+        #[serde(rename = "@needsCompletedIntegratorStep")]
+        pub needs_completed_step: bool,
+        #[serde(rename = "@canGetAndSetFMUState")]
+        pub get_set_state: bool,
+        #[serde(rename = "@canSerializeFMUState")]
+        pub serialize_state: bool,
     }
 
     #[derive(Serialize)]
@@ -552,6 +653,9 @@ mod fmi3 {
         pub max: Option<String>,
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
         pub start: Option<String>,
+        /// Value reference of the state this is the derivative of.
+        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+        pub derivative: Option<u32>,
     }
 
     #[derive(Serialize)]
@@ -585,7 +689,9 @@ mod fmi3 {
     #[derive(Serialize)]
     pub enum StructureEntry {
         Output(Reference),
+        ContinuousStateDerivative(Reference),
         InitialUnknown(Reference),
+        EventIndicator(Reference),
     }
 
     #[derive(Serialize)]
@@ -607,6 +713,7 @@ mod fmi3 {
             min: None,
             max: None,
             start: None,
+            derivative: None,
         })
     }
 
@@ -629,6 +736,7 @@ mod fmi3 {
                 min: finite(v.min),
                 max: finite(v.max),
                 start: start_of(v, configuration),
+                derivative: state_of(v).map(|s| s.value_reference),
             }),
             ValueKind::Integer => ModelVariable::Int32(Int32 {
                 name,
@@ -650,9 +758,20 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, DescriptionError> {
     let reference = |v: &Variable| fmi3::Reference {
         value_reference: v.value_reference,
     };
+    use fmi3::StructureEntry::{ContinuousStateDerivative, EventIndicator, InitialUnknown, Output};
     let entries = outputs()
-        .map(|v| fmi3::StructureEntry::Output(reference(v)))
-        .chain(outputs().map(|v| fmi3::StructureEntry::InitialUnknown(reference(v))))
+        .map(|v| Output(reference(v)))
+        .chain(
+            derivatives()
+                .into_iter()
+                .map(|v| ContinuousStateDerivative(reference(v))),
+        )
+        .chain(initial_unknowns().map(|v| InitialUnknown(reference(v))))
+        .chain(
+            event_indicators()
+                .into_iter()
+                .map(|v| EventIndicator(reference(v))),
+        )
         .collect();
     let description = fmi3::ModelDescription {
         fmi_version: "3.0",
@@ -662,6 +781,13 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, DescriptionError> {
         version: VERSION,
         generation_tool: generation_tool(),
         naming: "structured",
+        model_exchange: fmi3::ModelExchange {
+            model_identifier: MODEL_IDENTIFIER,
+            // The friction branches are held from event to event, not from step to step.
+            needs_completed_step: false,
+            get_set_state: true,
+            serialize_state: true,
+        },
         co_simulation: fmi3::CoSimulation {
             model_identifier: MODEL_IDENTIFIER,
             variable_step: true,

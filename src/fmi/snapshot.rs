@@ -16,14 +16,14 @@
 use serde::{Deserialize, Serialize};
 
 use super::error::SnapshotError;
-use super::{model_description, Experiment, Instance, State};
+use super::{model_description, Experiment, Instance, Interface, State};
 use crate::model::{Inputs, WristState};
 use crate::simulation::{Configuration, Simulation};
-use crate::solver::event::EventIntegrator;
+use crate::solver::event::{EventIntegrator, Exchange};
 use crate::variables::{self, Causality};
 
 const MAGIC: &[u8; 4] = b"VWFS";
-const VERSION: u16 = 4;
+const VERSION: u16 = 5;
 /// Bytes of every serialized state. A state of the running two-axis wrist needs about
 /// 4.6 KiB (the event solver's dense output is most of it); the rest is headroom for the
 /// varint widths and optional parts, far more than they can take (checked by a test).
@@ -45,6 +45,9 @@ struct Data {
     input_derivatives: Values,
     /// Time, model state and event-solver integration of the running simulation.
     simulation: Option<(f64, WristState, EventIntegrator)>,
+    interface: Interface,
+    /// Model exchange: the friction branches held since the last event.
+    exchange: Option<Exchange>,
 }
 
 fn parameters(configuration: &Configuration) -> Values {
@@ -105,6 +108,8 @@ pub fn to_bytes(instance: &Instance) -> Result<Vec<u8>, SnapshotError> {
             .simulation
             .as_ref()
             .map(|s| (s.time, s.state, *s.event_integrator())),
+        interface: instance.interface,
+        exchange: instance.exchange,
     };
     let body =
         postcard::to_stdvec(&data).map_err(|e| SnapshotError::NotSerializable(e.to_string()))?;
@@ -174,6 +179,8 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Instance, SnapshotError> {
         experiment: data.experiment,
         state: data.state,
         simulation,
+        interface: data.interface,
+        exchange: data.exchange,
     })
 }
 

@@ -1,9 +1,10 @@
-//! The FMI 2.0 C ABI: every function of `fmi2Functions.h`, co-simulation offered,
-//! model exchange refused with Error and a log message.
+//! The FMI 2.0 C ABI: every function of `fmi2Functions.h`, co-simulation and model
+//! exchange from one binary (the instance's `fmuType` decides which).
 //!
-//! Each function checks the FMI 2.0 co-simulation state machine (section 4.2.4 of the
-//! standard), translates its arguments onto [`crate::fmi::Instance`] and catches every
-//! panic. No physics here.
+//! Each function checks the FMI 2.0 state machine of its interface (section 4.2.4 of the
+//! standard for co-simulation, section 3.2.3 for model exchange) and that it belongs to
+//! the instance's interface, translates its arguments onto [`crate::fmi::Instance`] and
+//! catches every panic. No physics here.
 
 #![allow(
     non_snake_case,
@@ -17,8 +18,8 @@ use std::ffi::{c_char, c_int, c_uint, c_void};
 use crate::ffi::{c_string, non_null, slice, slice_mut, string, SavedStates};
 use crate::fmi::Refusal;
 use crate::fmi::{
-    guarded, model_description, resources, snapshot, Component, Experiment, Instance, LogSink,
-    Logger, State, Status,
+    guarded, model_description, resources, snapshot, Component, Experiment, Instance, Interface,
+    LogSink, Logger, State, Status,
 };
 use crate::variables::ValueKind;
 
@@ -40,6 +41,7 @@ pub const fmi2Warning: fmi2Status = 1;
 pub const fmi2Discard: fmi2Status = 2;
 pub const fmi2Error: fmi2Status = 3;
 pub const fmi2Fatal: fmi2Status = 4;
+pub const fmi2ModelExchange: fmi2Type = 0;
 pub const fmi2CoSimulation: fmi2Type = 1;
 const fmi2LastSuccessfulTime: fmi2StatusKind = 2;
 const fmi2Terminated: fmi2StatusKind = 3;
@@ -83,8 +85,10 @@ fn code(status: Status) -> fmi2Status {
 }
 
 // States in which each group of calls is allowed: the common sets, and FMI 2.0's own ones.
-use crate::fmi::allowed::{ANY, GET, INIT, SET, SETUP, STEP};
-use State::{InitializationMode, StepMode, Terminated};
+use crate::fmi::allowed::{
+    ANY, CONTINUOUS, EVENT, GET, INIT, MODEL, NOMINALS, SET, SETUP, STEP, TERMINATE, TIME,
+};
+use State::{ContinuousTimeMode, EventMode, InitializationMode, StepMode, Terminated};
 /// fmi2Get*Status (section 4.2.4).
 const STATUS: &[State] = &[StepMode, Terminated];
 /// Calls of capabilities this FMU does not offer: allowed nowhere.
@@ -100,12 +104,26 @@ unsafe fn call(
     code(crate::ffi::call(c, name, allowed, body))
 }
 
-/// Calls of capabilities this FMU does not offer (model exchange, directional derivatives).
+/// [`call`] of a function of one interface only: on an instance of the other, Error.
+unsafe fn call_of(
+    c: fmi2Component,
+    name: &str,
+    interface: Interface,
+    allowed: &'static [State],
+    body: impl FnOnce(&mut Component) -> Result<Status, Refusal>,
+) -> fmi2Status {
+    call(c, name, allowed, |component| {
+        component.check_interface(name, interface)?;
+        body(component)
+    })
+}
+
+/// Calls of capabilities this FMU does not offer (directional and output derivatives).
 unsafe fn unsupported(c: fmi2Component, name: &str, what: &str) -> fmi2Status {
     call(c, name, ANY, |_| {
         Err(Refusal::Unsupported {
             what: what.to_string(),
-            offered: "co-simulation only",
+            offered: "co-simulation and model exchange without it",
         })
     })
 }
@@ -198,11 +216,15 @@ pub unsafe extern "C" fn fmi2Instantiate(
         if instanceName.is_null() {
             return fail("instanceName is NULL".into());
         }
-        if fmuType != fmi2CoSimulation {
-            return fail(format!(
-                "fmuType {fmuType}: this FMU offers co-simulation (fmi2CoSimulation) only"
-            ));
-        }
+        let interface = match fmuType {
+            fmi2CoSimulation => Interface::CoSimulation,
+            fmi2ModelExchange => Interface::ModelExchange,
+            _ => {
+                return fail(format!(
+                    "fmuType {fmuType}: this FMU offers fmi2ModelExchange (0) and fmi2CoSimulation (1)"
+                ))
+            }
+        };
         let token = string(fmuGUID).unwrap_or_default();
         if token != model_description::guid() {
             return fail(format!(
@@ -218,9 +240,14 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let component = Component {
             name: name.clone(),
             logger,
-            core: Instance::new(base),
+            core: match interface {
+                Interface::CoSimulation => Instance::new(base),
+                Interface::ModelExchange => Instance::model_exchange(base),
+            },
         };
-        component.event(&format!("fmi2Instantiate: instance \"{name}\" created"));
+        component.event(&format!(
+            "fmi2Instantiate: instance \"{name}\" created for {interface:?}"
+        ));
         Some(Box::into_raw(Box::new(component)).cast::<c_void>())
     })
     .ok()
@@ -268,7 +295,11 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     call(c, "fmi2ExitInitializationMode", INIT, |component| {
         component.core.exit_initialization()?;
-        component.core.state = StepMode;
+        // Model exchange goes on in Event Mode (the initial event), co-simulation steps.
+        component.core.state = match component.core.interface {
+            Interface::CoSimulation => StepMode,
+            Interface::ModelExchange => EventMode,
+        };
         component.event("fmi2ExitInitializationMode");
         Ok(Status::Ok)
     })
@@ -276,7 +307,7 @@ pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Sta
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    call(c, "fmi2Terminate", STEP, |component| {
+    call(c, "fmi2Terminate", TERMINATE, |component| {
         component.core.state = Terminated;
         component.event("fmi2Terminate");
         Ok(Status::Ok)
@@ -540,84 +571,176 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     )
 }
 
-// ------------------------------------------------------------ model exchange: not offered
+// ------------------------------------------------------------------------ model exchange
+
+/// [`call_of`] for model exchange.
+unsafe fn me_call(
+    c: fmi2Component,
+    name: &str,
+    allowed: &'static [State],
+    body: impl FnOnce(&mut Component) -> Result<Status, Refusal>,
+) -> fmi2Status {
+    call_of(c, name, Interface::ModelExchange, allowed, body)
+}
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-    unsupported(c, "fmi2EnterEventMode", "model exchange")
+    me_call(c, "fmi2EnterEventMode", CONTINUOUS, |component| {
+        component.core.state = EventMode;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(
     c: fmi2Component,
-    _eventInfo: *mut fmi2EventInfo,
+    eventInfo: *mut fmi2EventInfo,
 ) -> fmi2Status {
-    unsupported(c, "fmi2NewDiscreteStates", "model exchange")
+    me_call(c, "fmi2NewDiscreteStates", EVENT, |component| {
+        non_null(eventInfo, "eventInfo")?;
+        let update = component.core.update_discrete_states()?;
+        let info = &mut *eventInfo;
+        info.newDiscreteStatesNeeded = update.again.into();
+        info.terminateSimulation = 0;
+        info.nominalsOfContinuousStatesChanged = 0;
+        info.valuesOfContinuousStatesChanged = update.states_changed.into();
+        info.nextEventTimeDefined = update.next_event.is_finite().into();
+        info.nextEventTime = if update.next_event.is_finite() {
+            update.next_event
+        } else {
+            0.0
+        };
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    unsupported(c, "fmi2EnterContinuousTimeMode", "model exchange")
+    me_call(c, "fmi2EnterContinuousTimeMode", EVENT, |component| {
+        component.core.state = ContinuousTimeMode;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     c: fmi2Component,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-    _enterEventMode: *mut fmi2Boolean,
-    _terminateSimulation: *mut fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
-    unsupported(c, "fmi2CompletedIntegratorStep", "model exchange")
+    me_call(c, "fmi2CompletedIntegratorStep", CONTINUOUS, |_| {
+        non_null(enterEventMode, "enterEventMode")?;
+        non_null(terminateSimulation, "terminateSimulation")?;
+        // Every switch is a state or time event: a completed step never needs one.
+        *enterEventMode = 0;
+        *terminateSimulation = 0;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, _time: fmi2Real) -> fmi2Status {
-    unsupported(c, "fmi2SetTime", "model exchange")
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    me_call(c, "fmi2SetTime", TIME, |component| {
+        component.core.set_time(time)?;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetContinuousStates(
     c: fmi2Component,
-    _x: *const fmi2Real,
-    _nx: usize,
+    x: *const fmi2Real,
+    nx: usize,
 ) -> fmi2Status {
-    unsupported(c, "fmi2SetContinuousStates", "model exchange")
+    me_call(c, "fmi2SetContinuousStates", CONTINUOUS, |component| {
+        component.core.set_continuous_states(slice(x, nx, "x")?)?;
+        Ok(Status::Ok)
+    })
+}
+
+/// A model-exchange getter of `n` values into `values` (argument `what`).
+unsafe fn me_get(
+    c: fmi2Component,
+    name: &str,
+    allowed: &'static [State],
+    values: *mut fmi2Real,
+    n: usize,
+    what: &str,
+    get: impl FnOnce(&Instance, &mut [f64]) -> Result<(), Refusal>,
+) -> fmi2Status {
+    me_call(c, name, allowed, |component| {
+        get(&component.core, slice_mut(values, n, what)?)?;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDerivatives(
     c: fmi2Component,
-    _derivatives: *mut fmi2Real,
-    _nx: usize,
+    derivatives: *mut fmi2Real,
+    nx: usize,
 ) -> fmi2Status {
-    unsupported(c, "fmi2GetDerivatives", "model exchange")
+    me_get(
+        c,
+        "fmi2GetDerivatives",
+        MODEL,
+        derivatives,
+        nx,
+        "derivatives",
+        Instance::derivatives,
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetEventIndicators(
     c: fmi2Component,
-    _eventIndicators: *mut fmi2Real,
-    _ni: usize,
+    eventIndicators: *mut fmi2Real,
+    ni: usize,
 ) -> fmi2Status {
-    unsupported(c, "fmi2GetEventIndicators", "model exchange")
+    me_get(
+        c,
+        "fmi2GetEventIndicators",
+        MODEL,
+        eventIndicators,
+        ni,
+        "eventIndicators",
+        Instance::event_indicators,
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetContinuousStates(
     c: fmi2Component,
-    _x: *mut fmi2Real,
-    _nx: usize,
+    x: *mut fmi2Real,
+    nx: usize,
 ) -> fmi2Status {
-    unsupported(c, "fmi2GetContinuousStates", "model exchange")
+    me_get(
+        c,
+        "fmi2GetContinuousStates",
+        MODEL,
+        x,
+        nx,
+        "x",
+        Instance::continuous_states,
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     c: fmi2Component,
-    _x_nominal: *mut fmi2Real,
-    _nx: usize,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
 ) -> fmi2Status {
-    unsupported(c, "fmi2GetNominalsOfContinuousStates", "model exchange")
+    me_get(
+        c,
+        "fmi2GetNominalsOfContinuousStates",
+        NOMINALS,
+        x_nominal,
+        nx,
+        "x_nominal",
+        Instance::nominals,
+    )
 }
 
 // ------------------------------------------------------------------------ co-simulation
@@ -630,15 +753,21 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     order: *const fmi2Integer,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    call(c, "fmi2SetRealInputDerivatives", SET, |component| {
-        let vrs = slice(vr, nvr, "vr")?;
-        let orders = slice(order, nvr, "order")?;
-        let values = slice(value, nvr, "value")?;
-        for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
-            component.core.set_input_derivative(vr, order, value)?;
-        }
-        Ok(Status::Ok)
-    })
+    call_of(
+        c,
+        "fmi2SetRealInputDerivatives",
+        Interface::CoSimulation,
+        SET,
+        |component| {
+            let vrs = slice(vr, nvr, "vr")?;
+            let orders = slice(order, nvr, "order")?;
+            let values = slice(value, nvr, "value")?;
+            for ((&vr, &order), &value) in vrs.iter().zip(orders).zip(values) {
+                component.core.set_input_derivative(vr, order, value)?;
+            }
+            Ok(Status::Ok)
+        },
+    )
 }
 
 #[no_mangle]
@@ -663,12 +792,18 @@ pub unsafe extern "C" fn fmi2DoStep(
     communicationStepSize: fmi2Real,
     _noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
-    call(c, "fmi2DoStep", STEP, |component| {
-        component
-            .core
-            .do_step(currentCommunicationPoint, communicationStepSize)?;
-        Ok(Status::Ok)
-    })
+    call_of(
+        c,
+        "fmi2DoStep",
+        Interface::CoSimulation,
+        STEP,
+        |component| {
+            component
+                .core
+                .do_step(currentCommunicationPoint, communicationStepSize)?;
+            Ok(Status::Ok)
+        },
+    )
 }
 
 #[no_mangle]
@@ -682,7 +817,9 @@ pub unsafe extern "C" fn fmi2GetStatus(
     _s: fmi2StatusKind,
     _value: *mut fmi2Status,
 ) -> fmi2Status {
-    call(c, "fmi2GetStatus", STATUS, |_| Err(Refusal::NoPendingStep))
+    call_of(c, "fmi2GetStatus", Interface::CoSimulation, STATUS, |_| {
+        Err(Refusal::NoPendingStep)
+    })
 }
 
 #[no_mangle]
@@ -691,17 +828,23 @@ pub unsafe extern "C" fn fmi2GetRealStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    call(c, "fmi2GetRealStatus", STATUS, |component| {
-        non_null(value, "value")?;
-        if s != fmi2LastSuccessfulTime {
-            return Err(Refusal::NoStatusValue {
-                kind: s,
-                of: "Real",
-            });
-        }
-        *value = component.core.time();
-        Ok(Status::Ok)
-    })
+    call_of(
+        c,
+        "fmi2GetRealStatus",
+        Interface::CoSimulation,
+        STATUS,
+        |component| {
+            non_null(value, "value")?;
+            if s != fmi2LastSuccessfulTime {
+                return Err(Refusal::NoStatusValue {
+                    kind: s,
+                    of: "Real",
+                });
+            }
+            *value = component.core.time();
+            Ok(Status::Ok)
+        },
+    )
 }
 
 #[no_mangle]
@@ -710,12 +853,18 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     s: fmi2StatusKind,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
-    call(c, "fmi2GetIntegerStatus", STATUS, |_| {
-        Err(Refusal::NoStatusValue {
-            kind: s,
-            of: "Integer",
-        })
-    })
+    call_of(
+        c,
+        "fmi2GetIntegerStatus",
+        Interface::CoSimulation,
+        STATUS,
+        |_| {
+            Err(Refusal::NoStatusValue {
+                kind: s,
+                of: "Integer",
+            })
+        },
+    )
 }
 
 #[no_mangle]
@@ -724,18 +873,24 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     s: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    call(c, "fmi2GetBooleanStatus", STATUS, |_| {
-        non_null(value, "value")?;
-        if s != fmi2Terminated {
-            return Err(Refusal::NoStatusValue {
-                kind: s,
-                of: "Boolean",
-            });
-        }
-        // The wrist never asks to end the simulation.
-        *value = 0;
-        Ok(Status::Ok)
-    })
+    call_of(
+        c,
+        "fmi2GetBooleanStatus",
+        Interface::CoSimulation,
+        STATUS,
+        |_| {
+            non_null(value, "value")?;
+            if s != fmi2Terminated {
+                return Err(Refusal::NoStatusValue {
+                    kind: s,
+                    of: "Boolean",
+                });
+            }
+            // The wrist never asks to end the simulation.
+            *value = 0;
+            Ok(Status::Ok)
+        },
+    )
 }
 
 #[no_mangle]
@@ -744,10 +899,16 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     s: fmi2StatusKind,
     _value: *mut fmi2String,
 ) -> fmi2Status {
-    call(c, "fmi2GetStringStatus", STATUS, |_| {
-        Err(Refusal::NoStatusValue {
-            kind: s,
-            of: "String",
-        })
-    })
+    call_of(
+        c,
+        "fmi2GetStringStatus",
+        Interface::CoSimulation,
+        STATUS,
+        |_| {
+            Err(Refusal::NoStatusValue {
+                kind: s,
+                of: "String",
+            })
+        },
+    )
 }

@@ -1,11 +1,13 @@
 //! The FMI 3.0 C ABI: every function of `fmi3Functions.h`; co-simulation without event
-//! mode is offered, model exchange, scheduled execution, clocks and the other types'
-//! getters and setters return Error with a log message.
+//! mode and model exchange are offered (the instantiation function decides which);
+//! scheduled execution, clocks and the other types' getters and setters return Error with
+//! a log message.
 //!
-//! Each function checks the FMI 3.0 co-simulation state machine (section 4.2 of the
-//! standard; `hasEventMode = false`, so Initialization Mode leads straight to Step Mode),
-//! translates its arguments onto [`crate::fmi::Instance`] and catches every panic. No
-//! physics here.
+//! Each function checks the FMI 3.0 state machine of its interface (section 4.2 of the
+//! standard for co-simulation, with `hasEventMode = false`, so Initialization Mode leads
+//! straight to Step Mode; section 3.2 for model exchange) and that it belongs to the
+//! instance's interface, translates its arguments onto [`crate::fmi::Instance`] and
+//! catches every panic. No physics here.
 
 #![allow(
     non_snake_case,
@@ -20,8 +22,8 @@ use std::ffi::{c_char, c_void};
 use crate::ffi::{c_string, non_null, slice, slice_mut, string, SavedStates};
 use crate::fmi::Refusal;
 use crate::fmi::{
-    guarded, model_description, resources, snapshot, Component, Experiment, Instance, LogSink,
-    Logger, State, Status,
+    guarded, model_description, resources, snapshot, Component, Experiment, Instance, Interface,
+    LogSink, Logger, State, Status,
 };
 use crate::variables::ValueKind;
 
@@ -44,8 +46,10 @@ fn code(status: Status) -> fmi3Status {
 }
 
 // States in which each group of calls is allowed.
-use crate::fmi::allowed::{ANY, GET, INIT, SET, SETUP, STEP};
-use State::{InitializationMode, StepMode, Terminated};
+use crate::fmi::allowed::{
+    ANY, CONTINUOUS, EVENT, GET, INIT, MODEL, NOMINALS, SET, SETUP, STEP, TERMINATE, TIME,
+};
+use State::{ContinuousTimeMode, EventMode, InitializationMode, StepMode, Terminated};
 
 /// [`crate::ffi::call`] with this standard's status codes.
 unsafe fn call(
@@ -57,12 +61,26 @@ unsafe fn call(
     code(crate::ffi::call(instance, name, allowed, body))
 }
 
+/// [`call`] of a function of one interface only: on an instance of the other, Error.
+unsafe fn call_of(
+    instance: fmi3Instance,
+    name: &str,
+    interface: Interface,
+    allowed: &'static [State],
+    body: impl FnOnce(&mut Component) -> Result<Status, Refusal>,
+) -> fmi3Status {
+    call(instance, name, allowed, |component| {
+        component.check_interface(name, interface)?;
+        body(component)
+    })
+}
+
 /// Calls of capabilities this FMU does not offer.
 unsafe fn unsupported(instance: fmi3Instance, name: &str, what: &str) -> fmi3Status {
     call(instance, name, ANY, |_| {
         Err(Refusal::Unsupported {
             what: what.to_string(),
-            offered: "co-simulation without event mode only",
+            offered: "co-simulation without event mode and model exchange only",
         })
     })
 }
@@ -134,22 +152,67 @@ fn resource_folder(path: Option<String>) -> Option<std::path::PathBuf> {
     Some(std::path::PathBuf::from(path))
 }
 
+/// What both instantiation functions do: check the name and the token, read the
+/// resources, and make an instance of `interface`, or log why not and return NULL.
+#[allow(clippy::too_many_arguments)]
+unsafe fn instantiate(
+    call: &str,
+    interface: Interface,
+    instanceName: fmi3String,
+    instantiationToken: fmi3String,
+    resourcePath: fmi3String,
+    loggingOn: fmi3Boolean,
+    instanceEnvironment: fmi3InstanceEnvironment,
+    logMessage: Option<fmi3LogMessageCallback>,
+) -> fmi3Instance {
+    let fail = |message: String| failed(logMessage, instanceEnvironment, call, &message);
+    let Some(name) = string(instanceName) else {
+        return fail("instanceName is NULL".into());
+    };
+    let token = string(instantiationToken).unwrap_or_default();
+    if token != model_description::guid() {
+        return fail(format!(
+            "instantiationToken \"{token}\" does not match this FMU's {}: the model description and the binary are of different builds",
+            model_description::guid()
+        ));
+    }
+    let folder = resource_folder(string(resourcePath));
+    let base = match resources::base_configuration(folder.as_deref()) {
+        Ok(base) => base,
+        Err(error) => return fail(error.to_string()),
+    };
+    let component = Component {
+        name: name.clone(),
+        logger: Logger::new(logMessage.map(|l| sink(l, instanceEnvironment)), loggingOn),
+        core: match interface {
+            Interface::CoSimulation => Instance::new(base),
+            Interface::ModelExchange => Instance::model_exchange(base),
+        },
+    };
+    component.event(&format!("{call}: instance \"{name}\" created"));
+    Box::into_raw(Box::new(component)).cast::<c_void>()
+}
+
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-    _instanceName: fmi3String,
-    _instantiationToken: fmi3String,
-    _resourcePath: fmi3String,
+    instanceName: fmi3String,
+    instantiationToken: fmi3String,
+    resourcePath: fmi3String,
     _visible: fmi3Boolean,
-    _loggingOn: fmi3Boolean,
+    loggingOn: fmi3Boolean,
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: Option<fmi3LogMessageCallback>,
 ) -> fmi3Instance {
     guarded(|| {
-        failed(
-            logMessage,
-            instanceEnvironment,
+        instantiate(
             "fmi3InstantiateModelExchange",
-            "this FMU offers co-simulation only",
+            Interface::ModelExchange,
+            instanceName,
+            instantiationToken,
+            resourcePath,
+            loggingOn,
+            instanceEnvironment,
+            logMessage,
         )
     })
     .unwrap_or(std::ptr::null_mut())
@@ -196,32 +259,24 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 ) -> fmi3Instance {
     const CALL: &str = "fmi3InstantiateCoSimulation";
     guarded(|| {
-        let fail = |message: String| failed(logMessage, instanceEnvironment, CALL, &message);
-        let Some(name) = string(instanceName) else {
-            return fail("instanceName is NULL".into());
-        };
         if eventModeUsed {
-            return fail("eventModeUsed: this FMU has no event mode (hasEventMode = false)".into());
+            return failed(
+                logMessage,
+                instanceEnvironment,
+                CALL,
+                "eventModeUsed: this FMU has no event mode (hasEventMode = false)",
+            );
         }
-        let token = string(instantiationToken).unwrap_or_default();
-        if token != model_description::guid() {
-            return fail(format!(
-                "instantiationToken \"{token}\" does not match this FMU's {}: the model description and the binary are of different builds",
-                model_description::guid()
-            ));
-        }
-        let folder = resource_folder(string(resourcePath));
-        let base = match resources::base_configuration(folder.as_deref()) {
-            Ok(base) => base,
-            Err(error) => return fail(error.to_string()),
-        };
-        let component = Component {
-            name: name.clone(),
-            logger: Logger::new(logMessage.map(|l| sink(l, instanceEnvironment)), loggingOn),
-            core: Instance::new(base),
-        };
-        component.event(&format!("{CALL}: instance \"{name}\" created"));
-        Box::into_raw(Box::new(component)).cast::<c_void>()
+        instantiate(
+            CALL,
+            Interface::CoSimulation,
+            instanceName,
+            instantiationToken,
+            resourcePath,
+            loggingOn,
+            instanceEnvironment,
+            logMessage,
+        )
     })
     .unwrap_or(std::ptr::null_mut())
 }
@@ -264,7 +319,11 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
     call(instance, "fmi3ExitInitializationMode", INIT, |component| {
         component.core.exit_initialization()?;
-        component.core.state = StepMode;
+        // Model exchange goes on in Event Mode (the initial event), co-simulation steps.
+        component.core.state = match component.core.interface {
+            Interface::CoSimulation => StepMode,
+            Interface::ModelExchange => EventMode,
+        };
         component.event("fmi3ExitInitializationMode");
         Ok(Status::Ok)
     })
@@ -272,12 +331,16 @@ pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> f
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-    unsupported(instance, "fmi3EnterEventMode", "event mode")
+    // Co-simulation has no event mode here: only model exchange enters it.
+    me_call(instance, "fmi3EnterEventMode", CONTINUOUS, |component| {
+        component.core.state = EventMode;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
-    call(instance, "fmi3Terminate", STEP, |component| {
+    call(instance, "fmi3Terminate", TERMINATE, |component| {
         component.core.state = Terminated;
         component.event("fmi3Terminate");
         Ok(Status::Ok)
@@ -439,108 +502,233 @@ pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> f
 #[no_mangle]
 pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     instance: fmi3Instance,
-    _discreteStatesNeedUpdate: *mut fmi3Boolean,
-    _terminateSimulation: *mut fmi3Boolean,
-    _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-    _valuesOfContinuousStatesChanged: *mut fmi3Boolean,
-    _nextEventTimeDefined: *mut fmi3Boolean,
-    _nextEventTime: *mut fmi3Float64,
+    discreteStatesNeedUpdate: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
+    nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+    valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+    nextEventTimeDefined: *mut fmi3Boolean,
+    nextEventTime: *mut fmi3Float64,
 ) -> fmi3Status {
-    unsupported(instance, "fmi3UpdateDiscreteStates", "event mode")
+    me_call(instance, "fmi3UpdateDiscreteStates", EVENT, |component| {
+        non_null(discreteStatesNeedUpdate, "discreteStatesNeedUpdate")?;
+        non_null(terminateSimulation, "terminateSimulation")?;
+        non_null(
+            nominalsOfContinuousStatesChanged,
+            "nominalsOfContinuousStatesChanged",
+        )?;
+        non_null(
+            valuesOfContinuousStatesChanged,
+            "valuesOfContinuousStatesChanged",
+        )?;
+        non_null(nextEventTimeDefined, "nextEventTimeDefined")?;
+        non_null(nextEventTime, "nextEventTime")?;
+        let update = component.core.update_discrete_states()?;
+        *discreteStatesNeedUpdate = update.again;
+        *terminateSimulation = false;
+        *nominalsOfContinuousStatesChanged = false;
+        *valuesOfContinuousStatesChanged = update.states_changed;
+        *nextEventTimeDefined = update.next_event.is_finite();
+        *nextEventTime = if update.next_event.is_finite() {
+            update.next_event
+        } else {
+            0.0
+        };
+        Ok(Status::Ok)
+    })
 }
 
-// ------------------------------------------------------------ model exchange: not offered
+// ------------------------------------------------------------------------ model exchange
+
+/// [`call_of`] for model exchange.
+unsafe fn me_call(
+    instance: fmi3Instance,
+    name: &str,
+    allowed: &'static [State],
+    body: impl FnOnce(&mut Component) -> Result<Status, Refusal>,
+) -> fmi3Status {
+    call_of(instance, name, Interface::ModelExchange, allowed, body)
+}
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
-    unsupported(instance, "fmi3EnterContinuousTimeMode", "model exchange")
+    me_call(
+        instance,
+        "fmi3EnterContinuousTimeMode",
+        EVENT,
+        |component| {
+            component.core.state = ContinuousTimeMode;
+            Ok(Status::Ok)
+        },
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     instance: fmi3Instance,
     _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
-    _enterEventMode: *mut fmi3Boolean,
-    _terminateSimulation: *mut fmi3Boolean,
+    enterEventMode: *mut fmi3Boolean,
+    terminateSimulation: *mut fmi3Boolean,
 ) -> fmi3Status {
-    unsupported(instance, "fmi3CompletedIntegratorStep", "model exchange")
+    me_call(instance, "fmi3CompletedIntegratorStep", CONTINUOUS, |_| {
+        non_null(enterEventMode, "enterEventMode")?;
+        non_null(terminateSimulation, "terminateSimulation")?;
+        // Every switch is a state or time event: a completed step never needs one.
+        *enterEventMode = false;
+        *terminateSimulation = false;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64) -> fmi3Status {
-    unsupported(instance, "fmi3SetTime", "model exchange")
+pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
+    me_call(instance, "fmi3SetTime", TIME, |component| {
+        component.core.set_time(time)?;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3SetContinuousStates(
     instance: fmi3Instance,
-    _continuousStates: *const fmi3Float64,
-    _nContinuousStates: usize,
+    continuousStates: *const fmi3Float64,
+    nContinuousStates: usize,
 ) -> fmi3Status {
-    unsupported(instance, "fmi3SetContinuousStates", "model exchange")
+    me_call(
+        instance,
+        "fmi3SetContinuousStates",
+        CONTINUOUS,
+        |component| {
+            let x = slice(continuousStates, nContinuousStates, "continuousStates")?;
+            component.core.set_continuous_states(x)?;
+            Ok(Status::Ok)
+        },
+    )
+}
+
+/// A model-exchange getter of `n` values into `values` (argument `what`).
+unsafe fn me_get(
+    instance: fmi3Instance,
+    name: &str,
+    allowed: &'static [State],
+    values: *mut fmi3Float64,
+    n: usize,
+    what: &str,
+    get: impl FnOnce(&Instance, &mut [f64]) -> Result<(), Refusal>,
+) -> fmi3Status {
+    me_call(instance, name, allowed, |component| {
+        get(&component.core, slice_mut(values, n, what)?)?;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     instance: fmi3Instance,
-    _derivatives: *mut fmi3Float64,
-    _nContinuousStates: usize,
+    derivatives: *mut fmi3Float64,
+    nContinuousStates: usize,
 ) -> fmi3Status {
-    unsupported(
+    me_get(
         instance,
         "fmi3GetContinuousStateDerivatives",
-        "model exchange",
+        MODEL,
+        derivatives,
+        nContinuousStates,
+        "derivatives",
+        Instance::derivatives,
     )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetEventIndicators(
     instance: fmi3Instance,
-    _eventIndicators: *mut fmi3Float64,
-    _nEventIndicators: usize,
+    eventIndicators: *mut fmi3Float64,
+    nEventIndicators: usize,
 ) -> fmi3Status {
-    unsupported(instance, "fmi3GetEventIndicators", "model exchange")
+    me_get(
+        instance,
+        "fmi3GetEventIndicators",
+        MODEL,
+        eventIndicators,
+        nEventIndicators,
+        "eventIndicators",
+        Instance::event_indicators,
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetContinuousStates(
     instance: fmi3Instance,
-    _continuousStates: *mut fmi3Float64,
-    _nContinuousStates: usize,
+    continuousStates: *mut fmi3Float64,
+    nContinuousStates: usize,
 ) -> fmi3Status {
-    unsupported(instance, "fmi3GetContinuousStates", "model exchange")
+    me_get(
+        instance,
+        "fmi3GetContinuousStates",
+        MODEL,
+        continuousStates,
+        nContinuousStates,
+        "continuousStates",
+        Instance::continuous_states,
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     instance: fmi3Instance,
-    _nominals: *mut fmi3Float64,
-    _nContinuousStates: usize,
+    nominals: *mut fmi3Float64,
+    nContinuousStates: usize,
 ) -> fmi3Status {
-    unsupported(
+    me_get(
         instance,
         "fmi3GetNominalsOfContinuousStates",
-        "model exchange",
+        NOMINALS,
+        nominals,
+        nContinuousStates,
+        "nominals",
+        Instance::nominals,
     )
+}
+
+/// A count of the model-exchange interface into `n` (argument `what`).
+unsafe fn me_count(
+    instance: fmi3Instance,
+    name: &str,
+    n: *mut usize,
+    what: &str,
+    count: usize,
+) -> fmi3Status {
+    me_call(instance, name, NOMINALS, |_| {
+        non_null(n, what)?;
+        *n = count;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     instance: fmi3Instance,
-    _nEventIndicators: *mut usize,
+    nEventIndicators: *mut usize,
 ) -> fmi3Status {
-    unsupported(instance, "fmi3GetNumberOfEventIndicators", "model exchange")
+    me_count(
+        instance,
+        "fmi3GetNumberOfEventIndicators",
+        nEventIndicators,
+        "nEventIndicators",
+        crate::model::wrist::INDICATORS,
+    )
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
     instance: fmi3Instance,
-    _nContinuousStates: *mut usize,
+    nContinuousStates: *mut usize,
 ) -> fmi3Status {
-    unsupported(
+    me_count(
         instance,
         "fmi3GetNumberOfContinuousStates",
-        "model exchange",
+        nContinuousStates,
+        "nContinuousStates",
+        crate::model::wrist::STATES,
     )
 }
 
@@ -582,20 +770,26 @@ pub unsafe extern "C" fn fmi3DoStep(
     earlyReturn: *mut fmi3Boolean,
     lastSuccessfulTime: *mut fmi3Float64,
 ) -> fmi3Status {
-    call(instance, "fmi3DoStep", STEP, |component| {
-        non_null(eventHandlingNeeded, "eventHandlingNeeded")?;
-        non_null(terminateSimulation, "terminateSimulation")?;
-        non_null(earlyReturn, "earlyReturn")?;
-        non_null(lastSuccessfulTime, "lastSuccessfulTime")?;
-        let result = component
-            .core
-            .do_step(currentCommunicationPoint, communicationStepSize);
-        *eventHandlingNeeded = false;
-        *terminateSimulation = false;
-        *earlyReturn = false;
-        *lastSuccessfulTime = component.core.time();
-        result.map(|()| Status::Ok)
-    })
+    call_of(
+        instance,
+        "fmi3DoStep",
+        Interface::CoSimulation,
+        STEP,
+        |component| {
+            non_null(eventHandlingNeeded, "eventHandlingNeeded")?;
+            non_null(terminateSimulation, "terminateSimulation")?;
+            non_null(earlyReturn, "earlyReturn")?;
+            non_null(lastSuccessfulTime, "lastSuccessfulTime")?;
+            let result = component
+                .core
+                .do_step(currentCommunicationPoint, communicationStepSize);
+            *eventHandlingNeeded = false;
+            *terminateSimulation = false;
+            *earlyReturn = false;
+            *lastSuccessfulTime = component.core.time();
+            result.map(|()| Status::Ok)
+        },
+    )
 }
 
 #[no_mangle]

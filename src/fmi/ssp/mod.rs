@@ -113,7 +113,7 @@ impl Interface {
                 let kind = match v.causality() {
                     Causality::Input => Kind::Input,
                     Causality::Output => Kind::Output,
-                    Causality::Parameter => return None,
+                    Causality::Parameter | Causality::Local => return None,
                 };
                 let value_type = match v.kind {
                     ValueKind::Real => Type::Real,

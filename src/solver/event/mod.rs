@@ -68,12 +68,14 @@ use crate::solver::InputSignal;
 #[cfg(test)]
 mod bouncing_ball;
 mod core;
+mod exchange;
 mod model;
 mod roots;
 mod wrist;
 mod zeno;
 
 use self::core::*;
+pub use exchange::{Exchange, Update};
 use model::*;
 use roots::*;
 pub use wrist::EventIntegrator;
