@@ -12,6 +12,9 @@ pub type Component = *mut c_void;
 pub type Status = c_int;
 pub const OK: Status = 0;
 pub const ERROR: Status = 3;
+/// `fmi2Type`.
+pub const MODEL_EXCHANGE: c_int = 0;
+pub const CO_SIMULATION: c_int = 1;
 
 /// The FMI 2.0 logger is variadic; the FMU always calls it with the format "%s" and one
 /// string argument, which on x86_64 (System V) arrives like a sixth pointer argument.
@@ -82,6 +85,17 @@ impl Fmu {
 
     /// Instantiates with logging on and a fresh environment pointer.
     pub fn instantiate(&self, name: &str, guid: &str, resources: &str) -> (Component, usize) {
+        self.instantiate_as(CO_SIMULATION, name, guid, resources)
+    }
+
+    /// `fmi2Instantiate` with `fmu_type` (fmi2ModelExchange 0, fmi2CoSimulation 1).
+    pub fn instantiate_as(
+        &self,
+        fmu_type: c_int,
+        name: &str,
+        guid: &str,
+        resources: &str,
+    ) -> (Component, usize) {
         let environment = environment();
         // The callbacks must outlive the instance: kept until `free`, or leaked when the
         // instantiation fails (a few refused calls per test).
@@ -107,7 +121,7 @@ impl Fmu {
         let c = unsafe {
             f(
                 name.as_ptr(),
-                1,
+                fmu_type,
                 guid.as_ptr(),
                 resources.as_ptr(),
                 callbacks,
@@ -122,6 +136,13 @@ impl Fmu {
                 .push((c as usize, callbacks as usize));
         }
         (c, environment as usize)
+    }
+
+    /// A fresh model-exchange instance.
+    pub fn new_me_instance(&self) -> (Component, usize) {
+        let (c, e) = self.instantiate_as(MODEL_EXCHANGE, "wrist", guid(), &self.resources);
+        assert!(!c.is_null());
+        (c, e)
     }
 
     pub fn new_instance(&self) -> (Component, usize) {

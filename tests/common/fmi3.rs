@@ -65,6 +65,20 @@ pub type InstantiateCs = unsafe extern "C" fn(
     *const c_void,
 ) -> Instance;
 
+pub type InstantiateMe = unsafe extern "C" fn(
+    *const c_char,
+    *const c_char,
+    *const c_char,
+    bool,
+    bool,
+    *mut c_void,
+    Option<LogMessage>,
+) -> Instance;
+
+fn variables_token() -> &'static str {
+    vibratory_wrist::fmi::model_description::guid()
+}
+
 impl Fmu {
     pub fn symbol<T: Copy>(&self, name: &str) -> T {
         self.loaded.symbol(name)
@@ -89,6 +103,29 @@ impl Fmu {
                 environment,
                 Some(log_message),
                 std::ptr::null(),
+            )
+        };
+        (c, environment as usize)
+    }
+
+    /// `fmi3InstantiateModelExchange` with this FMU's token and resources.
+    pub fn instantiate_me(&self) -> (Instance, usize) {
+        let environment = environment();
+        let f: InstantiateMe = self.symbol("fmi3InstantiateModelExchange");
+        let (name, token) = (
+            CString::new("wrist").unwrap(),
+            CString::new(variables_token()).unwrap(),
+        );
+        let resources = CString::new(self.resources.as_str()).unwrap();
+        let c = unsafe {
+            f(
+                name.as_ptr(),
+                token.as_ptr(),
+                resources.as_ptr(),
+                false,
+                true,
+                environment,
+                Some(log_message),
             )
         };
         (c, environment as usize)

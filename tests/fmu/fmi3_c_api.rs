@@ -11,7 +11,7 @@ use crate::common;
 use crate::state_walk::{self, ALL, S};
 use common::fmi3::*;
 
-use std::ffi::{c_char, c_void, CString};
+use std::ffi::{c_char, CString};
 use std::sync::OnceLock;
 
 use vibratory_wrist::fmi::model_description::guid;
@@ -324,30 +324,10 @@ fn wrong_token_event_mode_and_other_interface_types_are_refused_with_a_message()
     assert!(messages_of(environment)
         .iter()
         .any(|m| m.text.contains("eventModeUsed")));
-    let me: unsafe extern "C" fn(
-        *const c_char,
-        *const c_char,
-        *const c_char,
-        bool,
-        bool,
-        *mut c_void,
-        Option<LogMessage>,
-    ) -> Instance = fmu.symbol("fmi3InstantiateModelExchange");
-    let (name, token) = (CString::new("me").unwrap(), CString::new(guid()).unwrap());
-    let env = self::environment();
-    let c = unsafe {
-        me(
-            name.as_ptr(),
-            token.as_ptr(),
-            std::ptr::null(),
-            false,
-            true,
-            env,
-            Some(log_message),
-        )
-    };
-    assert!(c.is_null());
-    assert!(!messages_of(env as usize).is_empty());
+    // Model exchange is offered: its instantiation gives an instance.
+    let (c, _) = fmu.instantiate_me();
+    assert!(!c.is_null());
+    fmu.free(c);
 }
 
 #[test]
@@ -449,5 +429,228 @@ fn the_fmi3_and_fmi2_layers_step_the_same_model() {
             "step {k}"
         );
     }
+    fmu.free(c);
+}
+
+// ------------------------------------------------------------------ model exchange
+
+/// A model-exchange instance brought to `state` (FMI 3.0 section 3.2): initialization ends
+/// in Event Mode, `fmi3EnterContinuousTimeMode` leads to Continuous-Time Mode.
+fn reach_me(fmu: &Fmu, state: S) -> (Instance, usize) {
+    let (c, e) = fmu.instantiate_me();
+    assert!(!c.is_null());
+    if state == S::Instantiated {
+        return (c, e);
+    }
+    assert_eq!(fmu.enter_initialization(c, Some(10.0)), OK);
+    if state == S::Initialization {
+        return (c, e);
+    }
+    assert_eq!(fmu.call0("fmi3ExitInitializationMode", c), OK);
+    match state {
+        S::Event => {}
+        S::Continuous => assert_eq!(fmu.call0("fmi3EnterContinuousTimeMode", c), OK),
+        _ => assert_eq!(fmu.call0("fmi3Terminate", c), OK),
+    }
+    (c, e)
+}
+
+const STATES: usize = vibratory_wrist::model::wrist::STATES;
+const INDICATORS: usize = vibratory_wrist::model::wrist::INDICATORS;
+
+/// A model-exchange array function with the right number of values; the states given to
+/// `fmi3SetContinuousStates` are a fresh instance's.
+fn me_array_call(name: &'static str) -> Call {
+    Box::new(move |fmu: &Fmu, c: Instance| {
+        let f: unsafe extern "C" fn(Instance, *mut f64, usize) -> Status = fmu.symbol(name);
+        let n = if name == "fmi3GetEventIndicators" {
+            INDICATORS
+        } else {
+            STATES
+        };
+        let mut x = initial_states(fmu);
+        unsafe { f(c, x.as_mut_ptr(), n) }
+    })
+}
+
+fn initial_states(fmu: &Fmu) -> Vec<f64> {
+    let (c, _) = fmu.instantiate_me();
+    assert_eq!(fmu.enter_initialization(c, None), OK);
+    let f: unsafe extern "C" fn(Instance, *mut f64, usize) -> Status =
+        fmu.symbol("fmi3GetContinuousStates");
+    let mut x = vec![0.0; STATES];
+    assert_eq!(unsafe { f(c, x.as_mut_ptr(), STATES) }, OK);
+    fmu.free(c);
+    x
+}
+
+/// The model-exchange functions with valid arguments, for the walk.
+fn me_call(name: &'static str) -> Option<Call> {
+    Some(match name {
+        "fmi3SetContinuousStates"
+        | "fmi3GetContinuousStateDerivatives"
+        | "fmi3GetEventIndicators"
+        | "fmi3GetContinuousStates"
+        | "fmi3GetNominalsOfContinuousStates" => me_array_call(name),
+        "fmi3GetNumberOfEventIndicators" | "fmi3GetNumberOfContinuousStates" => {
+            Box::new(move |fmu: &Fmu, c: Instance| {
+                let f: unsafe extern "C" fn(Instance, *mut usize) -> Status = fmu.symbol(name);
+                let mut n = 0;
+                unsafe { f(c, &mut n) }
+            })
+        }
+        "fmi3EnterEventMode" | "fmi3EnterContinuousTimeMode" => {
+            Box::new(move |fmu: &Fmu, c: Instance| fmu.call0(name, c))
+        }
+        "fmi3SetTime" => Box::new(|fmu: &Fmu, c: Instance| {
+            let f: unsafe extern "C" fn(Instance, f64) -> Status = fmu.symbol("fmi3SetTime");
+            unsafe { f(c, 0.1) }
+        }),
+        "fmi3CompletedIntegratorStep" => Box::new(|fmu: &Fmu, c: Instance| {
+            let f: unsafe extern "C" fn(Instance, bool, *mut bool, *mut bool) -> Status =
+                fmu.symbol("fmi3CompletedIntegratorStep");
+            let (mut event, mut terminate) = (true, true);
+            unsafe { f(c, true, &mut event, &mut terminate) }
+        }),
+        "fmi3UpdateDiscreteStates" => Box::new(|fmu: &Fmu, c: Instance| update(fmu, c).0),
+        _ => return None,
+    })
+}
+
+/// `fmi3UpdateDiscreteStates`: status, whether another update is needed, the next time
+/// event.
+fn update(fmu: &Fmu, c: Instance) -> (Status, bool, Option<f64>) {
+    let f: unsafe extern "C" fn(
+        Instance,
+        *mut bool,
+        *mut bool,
+        *mut bool,
+        *mut bool,
+        *mut bool,
+        *mut f64,
+    ) -> Status = fmu.symbol("fmi3UpdateDiscreteStates");
+    let (mut again, mut terminate, mut nominals, mut values, mut defined, mut next) =
+        (false, false, false, false, false, f64::NAN);
+    let status = unsafe {
+        f(
+            c,
+            &mut again,
+            &mut terminate,
+            &mut nominals,
+            &mut values,
+            &mut defined,
+            &mut next,
+        )
+    };
+    (status, again, defined.then_some(next))
+}
+
+/// The states in which FMI 3.0 (section 3.2) allows each function for a model-exchange
+/// instance; the co-simulation functions and the capabilities not offered in none.
+fn me_allowed(name: &str) -> &'static [S] {
+    use S::*;
+    const ANY: &[S] = state_walk::ME_ALL;
+    const GET: &[S] = &[Initialization, Event, Continuous, Terminated];
+    const SET: &[S] = &[Instantiated, Initialization, Event, Continuous];
+    match name {
+        "fmi3SetDebugLogging"
+        | "fmi3Reset"
+        | "fmi3GetFMUState"
+        | "fmi3SetFMUState"
+        | "fmi3FreeFMUState"
+        | "fmi3SerializedFMUStateSize"
+        | "fmi3SerializeFMUState"
+        | "fmi3DeserializeFMUState" => ANY,
+        "fmi3EnterInitializationMode" => &[Instantiated],
+        "fmi3ExitInitializationMode" => &[Initialization],
+        "fmi3Terminate" => &[Event, Continuous],
+        "fmi3GetContinuousStateDerivatives"
+        | "fmi3GetEventIndicators"
+        | "fmi3GetContinuousStates" => GET,
+        "fmi3GetNominalsOfContinuousStates"
+        | "fmi3GetNumberOfEventIndicators"
+        | "fmi3GetNumberOfContinuousStates" => {
+            &[Instantiated, Initialization, Event, Continuous, Terminated]
+        }
+        "fmi3SetTime" => &[Event, Continuous],
+        "fmi3EnterEventMode" | "fmi3SetContinuousStates" | "fmi3CompletedIntegratorStep" => {
+            &[Continuous]
+        }
+        "fmi3UpdateDiscreteStates" | "fmi3EnterContinuousTimeMode" => &[Event],
+        n if n.starts_with("fmi3Get")
+            && n != "fmi3GetClock"
+            && !n.contains("Interval")
+            && !n.contains("Shift")
+            && !n.contains("Dependencies")
+            && !n.contains("Derivative") =>
+        {
+            GET
+        }
+        n if n.starts_with("fmi3Set")
+            && n != "fmi3SetClock"
+            && !n.contains("Interval")
+            && !n.contains("Shift") =>
+        {
+            SET
+        }
+        _ => &[],
+    }
+}
+
+#[test]
+fn every_function_in_every_model_exchange_state_is_accepted_or_refused() {
+    let fmu = fmu();
+    let calls: Vec<_> = calls()
+        .into_iter()
+        .map(|(name, _, call)| (name, me_allowed(name), me_call(name).unwrap_or(call)))
+        .collect();
+    state_walk::every_call_in_each_of(state_walk::ME_ALL, fmu, &calls, reach_me, |f, c| f.free(c));
+}
+
+#[test]
+fn a_model_exchange_instance_runs_its_events_and_its_state_round_trips() {
+    let fmu = fmu();
+    let (c, _) = reach_me(fmu, S::Event);
+    let (status, again, next) = update(fmu, c);
+    assert_eq!((status, again), (OK, false));
+    // The first time event is the first carrier corner (Tc / 4 of the 16 Hz y carrier)
+    // or a spool movement before it.
+    let fy = fmu.get_f64(c, &[vr("y.carrier_frequency")]).1[0];
+    let next = next.expect("a time event");
+    assert!(next > 0.0 && next <= 0.25 / fy, "{next}");
+    assert_eq!(fmu.call0("fmi3EnterContinuousTimeMode", c), OK);
+    let count: unsafe extern "C" fn(Instance, *mut usize) -> Status =
+        fmu.symbol("fmi3GetNumberOfContinuousStates");
+    let mut n = 0;
+    assert_eq!(unsafe { count(c, &mut n) }, OK);
+    assert_eq!(n, STATES);
+    let get: unsafe extern "C" fn(Instance, *mut V) -> Status = fmu.symbol("fmi3GetFMUState");
+    let set: unsafe extern "C" fn(Instance, V) -> Status = fmu.symbol("fmi3SetFMUState");
+    let derivatives = |c: Instance| {
+        let f: unsafe extern "C" fn(Instance, *mut f64, usize) -> Status =
+            fmu.symbol("fmi3GetContinuousStateDerivatives");
+        let mut dx = vec![0.0; STATES];
+        assert_eq!(unsafe { f(c, dx.as_mut_ptr(), STATES) }, OK);
+        dx
+    };
+    let mut saved: V = std::ptr::null_mut();
+    assert_eq!(unsafe { get(c, &mut saved) }, OK);
+    let before = derivatives(c);
+    let set_time: unsafe extern "C" fn(Instance, f64) -> Status = fmu.symbol("fmi3SetTime");
+    assert_eq!(unsafe { set_time(c, 0.5) }, OK);
+    assert_eq!(fmu.call0("fmi3EnterEventMode", c), OK);
+    assert_eq!(unsafe { set(c, saved) }, OK);
+    assert_eq!(
+        derivatives(c),
+        before,
+        "restored Continuous-Time Mode at t = 0"
+    );
+    assert_eq!(
+        fmu.get_f64(c, &[vibratory_wrist::fmi::TIME_VALUE_REFERENCE])
+            .1[0],
+        0.0
+    );
+    let free: unsafe extern "C" fn(Instance, *mut V) -> Status = fmu.symbol("fmi3FreeFMUState");
+    unsafe { free(c, &mut saved) };
     fmu.free(c);
 }

@@ -261,3 +261,110 @@ fn the_libraries_need_only_glibc() {
         }
     }
 }
+
+/// The FMI 2.0 FMU instantiated for model exchange by fmi-rs (`instantiate_me`, its
+/// bindings of every call) and integrated through them by explicit Euler at h = 10 us,
+/// stopping on each time event the FMU announces and entering Event Mode wherever an
+/// indicator changes sign, for 0.5 s of the Fig. 7 settings: the positions stay within
+/// 0.1 mm of the native event-accurate solver's (Euler's error) and the spools switch as
+/// often on each axis as natively (a master that knows nothing of the wrist keeps the
+/// PWM). (fmi-rs's own `sim::fmi2::me::simulate` cannot run it: its Euler refuses a time
+/// event off its fixed grid, "Next time ... is too close to current time".)
+#[test]
+fn fmi2_fmu_runs_as_model_exchange_through_fmi_rs_with_the_native_switchings() {
+    let (fmu2, _) = common::fmus("importers");
+    let builder = FMU2Builder::new(&fmu2).expect("fmi-rs opens the FMU");
+    let md = &builder.model_description;
+    let (nx, nz) = (md.derivatives.len(), md.numberOfEventIndicators as usize);
+    let vr = |name: &str| md.variable_by_name(name).unwrap().valueReference;
+    let watched = ["x.position", "y.position", "x.valve1", "y.valve1"].map(vr);
+    let fmu = builder
+        .instantiate_me("wrist")
+        .expect("instantiates for model exchange");
+    let ok = fmi2Status::Ok;
+    assert_eq!(fmu.setupExperiment(None, 0.0, None), ok);
+    assert_eq!(fmu.enterInitializationMode(), ok);
+    assert_eq!(fmu.exitInitializationMode(), ok);
+    let event_iteration = || {
+        let (mut again, mut stop, mut nominals, mut values) = (true, false, false, false);
+        let mut next = None;
+        while again {
+            let status =
+                fmu.newDiscreteStates(&mut again, &mut stop, &mut nominals, &mut values, &mut next);
+            assert_eq!(status, ok);
+            assert!(!stop);
+        }
+        assert_eq!(fmu.enterContinuousTimeMode(), ok);
+        next.unwrap_or(f64::INFINITY)
+    };
+    let mut next = event_iteration();
+    let (mut x, mut dx, mut z, mut z_before) =
+        (vec![0.0; nx], vec![0.0; nx], vec![0.0; nz], vec![0.0; nz]);
+    assert_eq!(fmu.getContinuousStates(&mut x), ok);
+    assert_eq!(fmu.getEventIndicators(&mut z), ok);
+    let (h, stop) = (1e-5, 0.5);
+    let mut t: f64 = 0.0;
+    let mut rows: Vec<(f64, [f64; 4])> = Vec::new();
+    while t < stop - 1e-12 {
+        let t_next = (t + h).min(next).min(stop);
+        assert_eq!(fmu.getDerivatives(&mut dx), ok);
+        for (xi, di) in x.iter_mut().zip(&dx) {
+            *xi += (t_next - t) * di;
+        }
+        t = t_next;
+        assert_eq!(fmu.setTime(t), ok);
+        assert_eq!(fmu.setContinuousStates(&x), ok);
+        z_before.copy_from_slice(&z);
+        assert_eq!(fmu.getEventIndicators(&mut z), ok);
+        let crossed = z
+            .iter()
+            .zip(&z_before)
+            .any(|(a, b)| (*a > 0.0) != (*b > 0.0));
+        if crossed || t >= next {
+            assert_eq!(fmu.enterEventMode(), ok);
+            next = event_iteration();
+            assert_eq!(fmu.getContinuousStates(&mut x), ok);
+            assert_eq!(fmu.getEventIndicators(&mut z), ok);
+        }
+        let mut values = [0.0; 4];
+        assert_eq!(fmu.getReal(&watched, &mut values), ok);
+        rows.push((t, values));
+    }
+    assert_eq!(fmu.terminate(), ok);
+    // The native event-accurate run at the same times.
+    let c = Configuration::default();
+    let mut sim = Simulation::new(c.params, c.solver, 0.0, &Inputs::default());
+    let native: Vec<[f64; 4]> = rows
+        .iter()
+        .map(|&(t, _)| {
+            sim.advance_to(t, &Inputs::default())
+                .expect("in the domain");
+            let o = sim.outputs(&Inputs::default());
+            [
+                o.axes[0].position,
+                o.axes[1].position,
+                o.axes[0].valve1,
+                o.axes[1].valve1,
+            ]
+        })
+        .collect();
+    let switches = |column: &mut dyn Iterator<Item = f64>| {
+        let v: Vec<f64> = column.collect();
+        v.windows(2).filter(|w| w[0] != w[1]).count()
+    };
+    for axis in 0..2 {
+        let dx = rows
+            .iter()
+            .zip(&native)
+            .map(|((_, a), b)| (a[axis] - b[axis]).abs())
+            .fold(0.0, f64::max);
+        assert!(dx <= 1e-4, "axis {axis}: max |dx| = {dx} m");
+        let fmu = switches(&mut rows.iter().map(|(_, r)| r[2 + axis]));
+        let reference = switches(&mut native.iter().map(|n| n[2 + axis]));
+        assert_eq!(fmu, reference, "axis {axis}: spool 1 switchings");
+        assert!(
+            fmu >= 10,
+            "axis {axis}: the PWM runs ({fmu} switchings in {stop} s)"
+        );
+    }
+}

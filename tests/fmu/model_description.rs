@@ -43,14 +43,45 @@ fn every_variable_of_the_table_is_declared_with_its_value_reference() {
     }
 }
 
+/// The continuous states of model exchange: one per component of the wrist's state
+/// vector, each with one derivative variable naming it.
+fn states() -> usize {
+    vibratory_wrist::model::wrist::STATES
+}
+
 #[test]
-fn fmi2_lists_every_output_as_output_and_initial_unknown_by_index() {
+fn fmi2_lists_outputs_derivatives_and_initial_unknowns_by_index() {
     let xml = committed("fmi2");
     let structure = &xml[xml.find("<ModelStructure>").unwrap()..];
+    let section = |name: &str| {
+        let start = structure.find(&format!("<{name}>")).unwrap();
+        let end = structure.find(&format!("</{name}>")).unwrap();
+        structure[start..end].matches("<Unknown index=").count()
+    };
     let outputs = variables::of_causality(Causality::Output).count();
-    assert_eq!(structure.matches("<Unknown index=").count(), 2 * outputs);
+    assert_eq!(section("Outputs"), outputs);
+    assert_eq!(section("Derivatives"), states());
+    // Outputs, states and derivatives are all calculated at initialization.
+    assert_eq!(section("InitialUnknowns"), outputs + 2 * states());
+    assert_eq!(xml.matches(" derivative=\"").count(), states());
+    assert!(xml.contains("numberOfEventIndicators=\"8\""), "4 per axis");
+    // Each derivative names (by 1-based index) a state variable of the same name.
+    let table = variables::table();
+    for v in table.iter().filter(|v| v.name.starts_with("der(")) {
+        let declaration = &xml[xml.find(&format!("name=\"{}\"", v.name)).unwrap()..];
+        let at = declaration.find("derivative=\"").unwrap();
+        let index: usize = declaration[at..]
+            .split('"')
+            .nth(1)
+            .unwrap()
+            .parse()
+            .unwrap();
+        let state = &table[index - 1];
+        assert_eq!(format!("der({})", state.name), v.name);
+    }
     // Element order required by fmi2ModelDescription.xsd.
     let order = [
+        "<ModelExchange",
         "<CoSimulation",
         "<UnitDefinitions>",
         "<LogCategories>",
@@ -58,6 +89,7 @@ fn fmi2_lists_every_output_as_output_and_initial_unknown_by_index() {
         "<ModelVariables>",
         "<ModelStructure>",
         "<Outputs>",
+        "<Derivatives>",
         "<InitialUnknowns>",
     ];
     let positions: Vec<usize> = order.iter().map(|e| xml.find(e).unwrap()).collect();
@@ -68,11 +100,23 @@ fn fmi2_lists_every_output_as_output_and_initial_unknown_by_index() {
 fn fmi3_declares_the_independent_time_and_the_capabilities() {
     let xml = committed("fmi3");
     assert!(xml.contains("causality=\"independent\""));
+    // Model exchange before co-simulation (fmi3ModelDescription.xsd), and the ModelStructure
+    // of model exchange: a derivative per state, the event indicators, in the XSD's order.
+    assert!(xml.find("<ModelExchange").unwrap() < xml.find("<CoSimulation").unwrap());
+    assert_eq!(xml.matches("<ContinuousStateDerivative ").count(), states());
+    assert_eq!(xml.matches("<EventIndicator ").count(), 8);
+    let last_output = xml.rfind("<Output ").unwrap();
+    let first_derivative = xml.find("<ContinuousStateDerivative ").unwrap();
+    let first_initial = xml.find("<InitialUnknown ").unwrap();
+    let first_indicator = xml.find("<EventIndicator ").unwrap();
+    assert!(last_output < first_derivative && first_derivative < first_initial);
+    assert!(xml.rfind("<InitialUnknown ").unwrap() < first_indicator);
     for flag in [
         "canHandleVariableCommunicationStepSize=\"true\"",
         "canGetAndSetFMUState=\"true\"",
         "canSerializeFMUState=\"true\"",
         "hasEventMode=\"false\"",
+        "needsCompletedIntegratorStep=\"false\"",
     ] {
         assert!(xml.contains(flag), "{flag}");
     }
