@@ -175,9 +175,14 @@ def simulate(folder):
     f = files(folder)
     opts = read_ref_opt_file(f[f"{MODEL}_ref.opt"])
     reference = read_csv(f[f"{MODEL}_ref.csv"])
+    fmi_type = FMI_TYPE[folder.parents[3].name]
+    # Model exchange: the samples on the StepSize grid only, not the two fmpy adds at each
+    # event (before and after it), so that the result has the reference's times.
+    events = {"record_events": False} if fmi_type == "ModelExchange" else {}
     result = simulate_fmu(
         str(f[f"{MODEL}.fmu"]),
-        fmi_type=FMI_TYPE[folder.parents[3].name],
+        fmi_type=fmi_type,
+        **events,
         start_time=opts["StartTime"],
         stop_time=opts["StopTime"],
         output_interval=opts["StepSize"],

@@ -15,10 +15,10 @@ from fmpy import simulate_fmu
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
-def readme_snippet() -> str:
-    """The first ```python block of the README's fmpy section."""
+def readme_snippet(heading="### Use the FMU from Python (fmpy)") -> str:
+    """The first ```python block of the README after `heading` (the fmpy section)."""
     readme = (ROOT / "README.md").read_text()
-    section = readme[readme.index("### Use the FMU from Python (fmpy)"):]
+    section = readme[readme.index(heading):]
     match = re.search(r"```python\n(.*?)```", section, re.S)
     assert match, "no python block in the README's fmpy section"
     return match.group(1)
@@ -39,6 +39,22 @@ def test_the_readme_fmpy_snippet_runs_verbatim_without_warnings(fmu2, tmp_path):
     value = float(re.search(r"x\.position at 2 s: (\S+) m", run.stdout).group(1))
     # 1 mm reference with a 10 N load pushing +x: near 1 mm, inside the stroke.
     assert 0.5e-3 < value < 2e-3, value
+
+
+def test_the_readme_model_exchange_snippet_agrees_with_co_simulation(fmu2, tmp_path):
+    snippet = readme_snippet("**Model Exchange or co-simulation?**")
+    assert 'fmi_type="ModelExchange"' in snippet
+    (tmp_path / "out").mkdir()
+    shutil.copy(fmu2, tmp_path / "out" / "VibratoryWrist-fmi2.fmu")
+    (tmp_path / "snippet.py").write_text(snippet)
+    run = subprocess.run(
+        [sys.executable, "snippet.py"], cwd=tmp_path, capture_output=True, text=True
+    )
+    assert run.returncode == 0, run.stderr
+    assert "Warning" not in run.stdout + run.stderr, run.stdout + run.stderr
+    value = float(re.search(r"max \|x_ME - x_CS\|: (\S+) m", run.stdout).group(1))
+    # CVode at 1e-6 against the event solver at its default 1e-4: the README's "about 3e-7".
+    assert value < 1e-6, value
 
 
 @pytest.mark.parametrize("which", ["fmu2", "fmu3"])
