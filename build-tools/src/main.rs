@@ -246,9 +246,17 @@ fn test(root: &Path, python_only: bool) -> Result<(), ToolError> {
 const MEMCHECK_FUZZ_SEQUENCES: &str = "1000";
 
 /// The test binaries memcheck runs, each with its test-name filter.
-const MEMCHECK_TESTS: [(&str, &str); 3] = [
+const MEMCHECK_TESTS: [(&str, &str); 5] = [
     ("fmu", "fmi2_c_api::every_function_in_every_state"),
     ("fmu", "fmi3_c_api::every_function_in_every_state"),
+    (
+        "fmu",
+        "fmi2_c_api::every_function_in_every_model_exchange_state",
+    ),
+    (
+        "fmu",
+        "fmi3_c_api::every_function_in_every_model_exchange_state",
+    ),
     ("robustness", "random_fmi2_and_fmi3_call_sequences"),
 ];
 

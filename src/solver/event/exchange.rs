@@ -120,3 +120,41 @@ fn next_after(scheduled: f64, t: f64) -> f64 {
         f64::INFINITY
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::WristParams;
+
+    /// At the Fig. 7 start u = E(0) = 0: the comparator agrees at zero (S1 = +1), and is
+    /// handed out positive so that a master sees its crossing; just after, E(t) > u, the
+    /// indicator is negative, and the update at that instant flips S1, makes the indicator
+    /// positive again and schedules the spool movements exactly tau_on / tau_off later
+    /// (Table 1), the first time event.
+    #[test]
+    fn a_comparator_crossing_is_an_event_whose_valves_move_tau_later() {
+        let params = WristParams::default();
+        let wrist = Wrist::new(params);
+        let inputs = Inputs::default();
+        let mut state = wrist.initial_state(0.0, &inputs);
+        let mut exchange = Exchange::new(&wrist, &state, &inputs);
+        let at_start = exchange.indicators(&wrist, 0.0, &state, &inputs);
+        assert!(at_start.iter().all(|&g| g > 0.0), "{at_start:?}");
+        let t = 1e-4;
+        assert!(exchange.indicators(&wrist, t, &state, &inputs)[0] < 0.0);
+        let update = exchange.update(&wrist, t, &mut state, &inputs);
+        assert!(!state.discrete[0].s1, "S1 = -1 once E(t) > u (eq. 3)");
+        assert!(exchange.indicators(&wrist, t, &state, &inputs)[0] > 0.0);
+        assert!(!state.discrete[1].s1, "the y axis crossed too");
+        let delay = [&params.x, &params.y]
+            .iter()
+            .map(|p| p.valve_delay_on.min(p.valve_delay_off))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            (update.next_event - (t + delay)).abs() <= 1e-15,
+            "{}",
+            update.next_event
+        );
+        assert!(!update.again && !update.states_changed);
+    }
+}
