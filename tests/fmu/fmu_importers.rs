@@ -262,76 +262,80 @@ fn the_libraries_need_only_glibc() {
     }
 }
 
-/// The FMI 2.0 FMU instantiated for model exchange by fmi-rs (`instantiate_me`, its
-/// bindings of every call) and integrated through them by explicit Euler at h = 10 us,
-/// stopping on each time event the FMU announces and entering Event Mode wherever an
-/// indicator changes sign, for 0.5 s of the Fig. 7 settings: the positions stay within
-/// 0.1 mm of the native event-accurate solver's (Euler's error) and the spools switch as
-/// often on each axis as natively (a master that knows nothing of the wrist keeps the
-/// PWM). (fmi-rs's own `sim::fmi2::me::simulate` cannot run it: its Euler refuses a time
-/// event off its fixed grid, "Next time ... is too close to current time".)
-#[test]
-fn fmi2_fmu_runs_as_model_exchange_through_fmi_rs_with_the_native_switchings() {
-    let (fmu2, _) = common::fmus("importers");
-    let builder = FMU2Builder::new(&fmu2).expect("fmi-rs opens the FMU");
-    let md = &builder.model_description;
-    let (nx, nz) = (md.derivatives.len(), md.numberOfEventIndicators as usize);
-    let vr = |name: &str| md.variable_by_name(name).unwrap().valueReference;
-    let watched = ["x.position", "y.position", "x.valve1", "y.valve1"].map(vr);
-    let fmu = builder
-        .instantiate_me("wrist")
-        .expect("instantiates for model exchange");
-    let ok = fmi2Status::Ok;
-    assert_eq!(fmu.setupExperiment(None, 0.0, None), ok);
-    assert_eq!(fmu.enterInitializationMode(), ok);
-    assert_eq!(fmu.exitInitializationMode(), ok);
-    let event_iteration = || {
-        let (mut again, mut stop, mut nominals, mut values) = (true, false, false, false);
-        let mut next = None;
-        while again {
-            let status =
-                fmu.newDiscreteStates(&mut again, &mut stop, &mut nominals, &mut values, &mut next);
-            assert_eq!(status, ok);
-            assert!(!stop);
+/// The model-exchange calls an Euler master makes, over fmi-rs's bindings of either
+/// standard; each returns whether the call succeeded.
+trait ModelExchange {
+    fn states(&self, x: &mut [f64]) -> bool;
+    fn set_states(&self, x: &[f64]) -> bool;
+    fn derivatives(&self, dx: &mut [f64]) -> bool;
+    fn indicators(&self, z: &mut [f64]) -> bool;
+    fn set_time(&self, t: f64) -> bool;
+    fn enter_event_mode(&self) -> bool;
+    /// One discrete update: (another needed, next time event).
+    fn update(&self) -> (bool, Option<f64>);
+    fn enter_continuous_time_mode(&self) -> bool;
+    /// x.position, y.position, x.valve1, y.valve1.
+    fn watched(&self) -> [f64; 4];
+}
+
+const WATCHED: [&str; 4] = ["x.position", "y.position", "x.valve1", "y.valve1"];
+
+/// The event iteration: updates until none is needed, then Continuous-Time Mode; the next
+/// time event.
+fn event_iteration(fmu: &impl ModelExchange) -> f64 {
+    loop {
+        let (again, next) = fmu.update();
+        if !again {
+            assert!(fmu.enter_continuous_time_mode());
+            return next.unwrap_or(f64::INFINITY);
         }
-        assert_eq!(fmu.enterContinuousTimeMode(), ok);
-        next.unwrap_or(f64::INFINITY)
-    };
-    let mut next = event_iteration();
-    let (mut x, mut dx, mut z, mut z_before) =
-        (vec![0.0; nx], vec![0.0; nx], vec![0.0; nz], vec![0.0; nz]);
-    assert_eq!(fmu.getContinuousStates(&mut x), ok);
-    assert_eq!(fmu.getEventIndicators(&mut z), ok);
-    let (h, stop) = (1e-5, 0.5);
+    }
+}
+
+/// Explicit Euler at step `h` from 0 to `stop`, stopping on each time event the FMU
+/// announces and entering Event Mode wherever an indicator changes sign (after the initial
+/// event iteration). The watched outputs after each step.
+fn euler_master(
+    fmu: &impl ModelExchange,
+    nx: usize,
+    nz: usize,
+    h: f64,
+    stop: f64,
+) -> Vec<(f64, [f64; 4])> {
+    let mut next = event_iteration(fmu);
+    let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
+    let (mut z, mut z_before) = (vec![0.0; nz], vec![0.0; nz]);
+    assert!(fmu.states(&mut x) && fmu.indicators(&mut z));
     let mut t: f64 = 0.0;
-    let mut rows: Vec<(f64, [f64; 4])> = Vec::new();
+    let mut rows = Vec::new();
     while t < stop - 1e-12 {
         let t_next = (t + h).min(next).min(stop);
-        assert_eq!(fmu.getDerivatives(&mut dx), ok);
+        assert!(fmu.derivatives(&mut dx));
         for (xi, di) in x.iter_mut().zip(&dx) {
             *xi += (t_next - t) * di;
         }
         t = t_next;
-        assert_eq!(fmu.setTime(t), ok);
-        assert_eq!(fmu.setContinuousStates(&x), ok);
+        assert!(fmu.set_time(t) && fmu.set_states(&x));
         z_before.copy_from_slice(&z);
-        assert_eq!(fmu.getEventIndicators(&mut z), ok);
+        assert!(fmu.indicators(&mut z));
         let crossed = z
             .iter()
             .zip(&z_before)
             .any(|(a, b)| (*a > 0.0) != (*b > 0.0));
         if crossed || t >= next {
-            assert_eq!(fmu.enterEventMode(), ok);
-            next = event_iteration();
-            assert_eq!(fmu.getContinuousStates(&mut x), ok);
-            assert_eq!(fmu.getEventIndicators(&mut z), ok);
+            assert!(fmu.enter_event_mode());
+            next = event_iteration(fmu);
+            assert!(fmu.states(&mut x) && fmu.indicators(&mut z));
         }
-        let mut values = [0.0; 4];
-        assert_eq!(fmu.getReal(&watched, &mut values), ok);
-        rows.push((t, values));
+        rows.push((t, fmu.watched()));
     }
-    assert_eq!(fmu.terminate(), ok);
-    // The native event-accurate run at the same times.
+    rows
+}
+
+/// The Euler master's run against the native event-accurate solver at the same times:
+/// positions within 0.1 mm (Euler's error at h = 10 us), the same spool switchings per
+/// axis, at least 10 of them (the PWM runs).
+fn assert_keeps_the_native_switchings(rows: &[(f64, [f64; 4])]) {
     let c = Configuration::default();
     let mut sim = Simulation::new(c.params, c.solver, 0.0, &Inputs::default());
     let native: Vec<[f64; 4]> = rows
@@ -362,9 +366,142 @@ fn fmi2_fmu_runs_as_model_exchange_through_fmi_rs_with_the_native_switchings() {
         let fmu = switches(&mut rows.iter().map(|(_, r)| r[2 + axis]));
         let reference = switches(&mut native.iter().map(|n| n[2 + axis]));
         assert_eq!(fmu, reference, "axis {axis}: spool 1 switchings");
-        assert!(
-            fmu >= 10,
-            "axis {axis}: the PWM runs ({fmu} switchings in {stop} s)"
-        );
+        assert!(fmu >= 10, "axis {axis}: the PWM runs ({fmu} switchings)");
     }
+}
+
+struct Me2(
+    std::sync::Arc<fmi_rs::fmi2::FMU2<fmi_rs::fmi2::ME>>,
+    [u32; 4],
+);
+
+impl ModelExchange for Me2 {
+    fn states(&self, x: &mut [f64]) -> bool {
+        self.0.getContinuousStates(x) == fmi2Status::Ok
+    }
+    fn set_states(&self, x: &[f64]) -> bool {
+        self.0.setContinuousStates(x) == fmi2Status::Ok
+    }
+    fn derivatives(&self, dx: &mut [f64]) -> bool {
+        self.0.getDerivatives(dx) == fmi2Status::Ok
+    }
+    fn indicators(&self, z: &mut [f64]) -> bool {
+        self.0.getEventIndicators(z) == fmi2Status::Ok
+    }
+    fn set_time(&self, t: f64) -> bool {
+        self.0.setTime(t) == fmi2Status::Ok
+    }
+    fn enter_event_mode(&self) -> bool {
+        self.0.enterEventMode() == fmi2Status::Ok
+    }
+    fn update(&self) -> (bool, Option<f64>) {
+        let (mut again, mut stop, mut nominals, mut values, mut next) =
+            (false, false, false, false, None);
+        let status =
+            self.0
+                .newDiscreteStates(&mut again, &mut stop, &mut nominals, &mut values, &mut next);
+        assert_eq!(status, fmi2Status::Ok);
+        assert!(!stop);
+        (again, next)
+    }
+    fn enter_continuous_time_mode(&self) -> bool {
+        self.0.enterContinuousTimeMode() == fmi2Status::Ok
+    }
+    fn watched(&self) -> [f64; 4] {
+        let mut values = [0.0; 4];
+        assert_eq!(self.0.getReal(&self.1, &mut values), fmi2Status::Ok);
+        values
+    }
+}
+
+struct Me3(std::sync::Arc<fmi_rs::fmi3::FMU3>, [u32; 4]);
+
+impl ModelExchange for Me3 {
+    fn states(&self, x: &mut [f64]) -> bool {
+        self.0.getContinuousStates(x) == fmi3Status::Ok
+    }
+    fn set_states(&self, x: &[f64]) -> bool {
+        self.0.setContinuousStates(x) == fmi3Status::Ok
+    }
+    fn derivatives(&self, dx: &mut [f64]) -> bool {
+        self.0.getContinuousStateDerivatives(dx) == fmi3Status::Ok
+    }
+    fn indicators(&self, z: &mut [f64]) -> bool {
+        self.0.getEventIndicators(z) == fmi3Status::Ok
+    }
+    fn set_time(&self, t: f64) -> bool {
+        self.0.setTime(t) == fmi3Status::Ok
+    }
+    fn enter_event_mode(&self) -> bool {
+        self.0.enterEventMode() == fmi3Status::Ok
+    }
+    fn update(&self) -> (bool, Option<f64>) {
+        let (mut again, mut stop, mut nominals, mut values, mut next) =
+            (false, false, false, false, None);
+        let status = self.0.updateDiscreteStates(
+            &mut again,
+            &mut stop,
+            &mut nominals,
+            &mut values,
+            &mut next,
+        );
+        assert_eq!(status, fmi3Status::Ok);
+        assert!(!stop);
+        (again, next)
+    }
+    fn enter_continuous_time_mode(&self) -> bool {
+        self.0.enterContinuousTimeMode() == fmi3Status::Ok
+    }
+    fn watched(&self) -> [f64; 4] {
+        let mut values = [0.0; 4];
+        assert_eq!(self.0.getFloat64(&self.1, &mut values), fmi3Status::Ok);
+        values
+    }
+}
+
+/// The FMI 2.0 FMU instantiated for model exchange by fmi-rs (`instantiate_me`, its
+/// bindings of every call) and integrated through them by explicit Euler at h = 10 us for
+/// 0.5 s of the Fig. 7 settings (`euler_master`): a master that knows nothing of the wrist
+/// keeps its PWM (`assert_keeps_the_native_switchings`). (fmi-rs's own
+/// `sim::fmi2::me::simulate` cannot run it: its Euler refuses a time event off its fixed
+/// grid, "Next time ... is too close to current time".)
+#[test]
+fn fmi2_fmu_runs_as_model_exchange_through_fmi_rs_with_the_native_switchings() {
+    let (fmu2, _) = common::fmus("importers");
+    let builder = FMU2Builder::new(&fmu2).expect("fmi-rs opens the FMU");
+    let md = &builder.model_description;
+    let (nx, nz) = (md.derivatives.len(), md.numberOfEventIndicators as usize);
+    let watched = WATCHED.map(|name| md.variable_by_name(name).unwrap().valueReference);
+    let fmu = builder
+        .instantiate_me("wrist")
+        .expect("instantiates for model exchange");
+    assert_eq!(fmu.setupExperiment(None, 0.0, None), fmi2Status::Ok);
+    assert_eq!(fmu.enterInitializationMode(), fmi2Status::Ok);
+    assert_eq!(fmu.exitInitializationMode(), fmi2Status::Ok);
+    let me = Me2(fmu, watched);
+    let rows = euler_master(&me, nx, nz, 1e-5, 0.5);
+    assert_eq!(me.0.terminate(), fmi2Status::Ok);
+    assert_keeps_the_native_switchings(&rows);
+}
+
+/// The same through fmi-rs's FMI 3.0 bindings (`FMU3Builder::instantiate_me`).
+#[test]
+fn fmi3_fmu_runs_as_model_exchange_through_fmi_rs_with_the_native_switchings() {
+    let (_, fmu3) = common::fmus("importers");
+    let builder = FMU3Builder::new(&fmu3).expect("fmi-rs opens the FMU");
+    let md = &builder.model_description;
+    let vr = |name: &str| md.variable_by_name(name).unwrap().valueReference;
+    let watched = WATCHED.map(vr);
+    let fmu = builder
+        .instantiate_me("wrist")
+        .expect("instantiates for model exchange");
+    assert_eq!(fmu.enterInitializationMode(None, 0.0, None), fmi3Status::Ok);
+    assert_eq!(fmu.exitInitializationMode(), fmi3Status::Ok);
+    let (mut nx, mut nz) = (0, 0);
+    assert_eq!(fmu.getNumberOfContinuousStates(&mut nx), fmi3Status::Ok);
+    assert_eq!(fmu.getNumberOfEventIndicators(&mut nz), fmi3Status::Ok);
+    let me = Me3(fmu, watched);
+    let rows = euler_master(&me, nx, nz, 1e-5, 0.5);
+    assert_eq!(me.0.terminate(), fmi3Status::Ok);
+    assert_keeps_the_native_switchings(&rows);
 }
