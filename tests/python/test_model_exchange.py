@@ -138,3 +138,27 @@ def test_a_fixed_step_euler_that_ignores_the_events_timing_keeps_the_vibration(w
         dx = np.abs(position - cs[f"{axis}.position"]).max()
         print(f"{which} Euler {axis}: max |dx| = {dx:.2e} m")
         assert dx <= 2e-5, "Euler's first-order error, far below the 1 mm swing"
+
+
+# Effects beyond the paper whose states the master then integrates too (the states past
+# the paper's five of each axis, and the supply pressure shared by the axes).
+EFFECTS = {
+    "sensor_lag_and_valve_dynamics": {"x.sensor_time_constant": 0.002, "x.valve_time_constant": 0.001},
+    "supply_dynamics": {"supply_volume": 1e-4, "supply_orifice_area": 5e-7},
+    "tube_dynamics_and_wall_heat": {"x.tube_volume": 5e-7, "x.tube_time_constant": 0.002,
+                                    "y.wall_heat_conductance": 0.05},
+    "leakage_and_pressure_friction": {"x.internal_leakage": 1e-10,
+                                      "y.friction_pressure_coefficient": 1e-5},
+}
+
+
+@pytest.mark.parametrize("effects", EFFECTS.values(), ids=EFFECTS.keys())
+def test_cvode_reproduces_the_co_simulation_with_effects_on(fmu2, effects):
+    stop = 1.0
+    me = model_exchange(fmu2, stop=stop, relative_tolerance=1e-6, start_values=effects)
+    cs = simulate_fmu(str(fmu2), stop_time=stop, output_interval=INTERVAL, output=OUTPUTS,
+                      start_values=dict(effects, tolerance=1e-9))
+    for axis in AXES:
+        name = f"{axis}.position"
+        assert np.abs(me[name] - cs[name]).max() <= 10e-6, name
+        assert np.ptp(cs[name]) > 3e-4, f"{name} vibrates"
