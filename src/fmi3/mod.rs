@@ -236,7 +236,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
             logMessage,
             instanceEnvironment,
             "fmi3InstantiateScheduledExecution",
-            "this FMU offers co-simulation only",
+            "this FMU offers co-simulation and model exchange only",
         )
     })
     .unwrap_or(std::ptr::null_mut())
