@@ -142,9 +142,8 @@ pub(super) struct Selection {
 /// reported as screened out, with their scores.
 const FIRST_SCREENED: usize = 6;
 
-/// The best-scoring candidates fitted in each round after the first, beside every other
-/// effect's best form: a later round asks what the current model still lacks, and only
-/// the effects it does not have yet compete.
+/// Candidates fitted in each round after the first: a later round asks what the current
+/// model still lacks, and only the effects it does not have yet compete.
 const SCREENED: usize = 3;
 
 /// The library candidates a round fits on `current`, by the round's `scores`, and (first
@@ -152,13 +151,10 @@ const SCREENED: usize = 3;
 ///
 /// - The best-scoring forms of the effects the model does not have: [`FIRST_SCREENED`] in
 ///   the first round, [`SCREENED`] after it.
-/// - Every round also fits every effect's best-ranked form: an effect no form of which is
-///   fitted cannot stand as a rival, nor be found, and the score test, linearised at one
-///   probe, ranks some effects low that fit well (a wall heat exchange seen from the
-///   position alone ranked below every leak form and the record was named a seal leak; on
-///   survey records of a tilt and a wall heat exchange, or a tilt and a supply sag, the
-///   second round's three best scores were of other effects and the second was never
-///   fitted).
+/// - The first round also fits every effect's best-ranked form: an effect no form of which
+///   is fitted cannot stand as a rival, and the score test, linearised at one probe, ranks
+///   some effects low that fit well (a wall heat exchange seen from the position alone
+///   ranked below every leak form and the record was named a seal leak).
 /// - The best-scoring refinement of each effect the model has: a new effect must explain
 ///   what another form of one already named cannot (a ramped valve fitted as a first-order
 ///   spool left a residual that the charging/discharging heat exchange took, 22 % lower
@@ -180,12 +176,12 @@ fn round_candidates(
     };
     let mut fits: Vec<usize> = new.iter().copied().take(kept).collect();
     let mut screened_out = Vec::new();
-    for &i in &new {
-        if !fits.iter().any(|&j| LIBRARY[j].effect == LIBRARY[i].effect) {
-            fits.push(i);
-        }
-    }
     if first_round {
+        for &i in &new {
+            if !fits.iter().any(|&j| LIBRARY[j].effect == LIBRARY[i].effect) {
+                fits.push(i);
+            }
+        }
         screened_out = new
             .iter()
             .filter(|i| !fits.contains(i))
