@@ -275,14 +275,20 @@ fn outputs() -> impl Iterator<Item = &'static Variable> {
     variables::of_causality(Causality::Output)
 }
 
+/// The variables that have an index `of` (a state's, a derivative's, an indicator's), in
+/// the order of that index.
+fn in_order(of: fn(&Variable) -> Option<usize>) -> Vec<&'static Variable> {
+    let mut found: Vec<_> = variables::table()
+        .iter()
+        .filter(|v| of(v).is_some())
+        .collect();
+    found.sort_by_key(|v| of(v));
+    found
+}
+
 /// The state derivatives in state-vector order.
 fn derivatives() -> Vec<&'static Variable> {
-    let mut derivatives: Vec<_> = variables::table()
-        .iter()
-        .filter(|v| v.derivative_of().is_some())
-        .collect();
-    derivatives.sort_by_key(|v| v.derivative_of());
-    derivatives
+    in_order(Variable::derivative_of)
 }
 
 /// The state variable whose derivative `v` is.
@@ -305,12 +311,7 @@ fn initial_unknowns() -> impl Iterator<Item = &'static Variable> {
 
 /// The event indicators in indicator order.
 fn event_indicators() -> Vec<&'static Variable> {
-    let mut indicators: Vec<_> = variables::table()
-        .iter()
-        .filter(|v| v.indicator_index().is_some())
-        .collect();
-    indicators.sort_by_key(|v| v.indicator_index());
-    indicators
+    in_order(Variable::indicator_index)
 }
 
 // ---------------------------------------------------------------- FMI 2.0
