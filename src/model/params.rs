@@ -53,7 +53,8 @@ pub struct AxisParams {
     /// Effective orifice area Ae of the flow control valve, m^2. Assumption: the GRO-M5
     /// throttles both directions, so the same Ae acts on the supply path and on the exhaust
     /// path of both valves of the axis. Uncertain on another rig (a throttle set by hand):
-    /// `wrist identify --calibrate-extras` calibrates it within +-30 %.
+    /// `wrist identify` calibrates it within its declared uncertainty (default +-10 %, a
+    /// rig TOML's `[uncertainty]` table, docs/identification.md).
     pub orifice_area: f64,
     /// Viscous friction B, N s/m (Table 1: Bx = 0.075, By = 0.085 kgf/(cm/s)).
     pub viscous_friction: f64,
@@ -65,8 +66,8 @@ pub struct AxisParams {
     pub stribeck_rate: f64,
     /// fv of Fig. 4, m/s (0.54 cm/s).
     pub stribeck_velocity: f64,
-    /// tau_on, s (Table 1). Uncertain for another batch of valves: `wrist identify
-    /// --calibrate-extras` calibrates both delays within 0.5-2 times their values.
+    /// tau_on, s (Table 1). Uncertain for another batch of valves: `wrist identify`
+    /// calibrates it within its declared uncertainty (a rig TOML's `[uncertainty]` table).
     pub valve_delay_on: f64,
     /// tau_off, s (Table 1).
     pub valve_delay_off: f64,

@@ -445,6 +445,31 @@ fn an_orifice_set_tighter_than_declared_is_a_setting_outside_its_uncertainty_not
     }
 }
 
+/// The supply regulator set 5 % below its declared gauge pressure (4.2 % of the absolute
+/// Ps), nothing else, two axes with pressures, 8 s, the rig TOML declaring the supply
+/// pressure uncertain by +-5 % (`[uncertainty]`): the chambers never reach the declared Ps,
+/// which a drooping supply volume would also explain. The setting is calibrated within its
+/// uncertainty to the rig's value and reported, and no effect is named.
+#[test]
+fn a_supply_set_lower_than_declared_uncertain_is_calibrated_not_named_supply_dynamics() {
+    let mut case = eight_seconds(Case::new(None, 2, true, 416));
+    case.name = "supply-low-xy-pressures".into();
+    case.supply_scale = 0.95;
+    case.uncertainty = vec![("supply_pressure".into(), 0.05)];
+    let (report, _, _) = assert_none(&case);
+    let setting = report["settings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["name"] == "supply_pressure")
+        .unwrap_or_else(|| panic!("no supply_pressure in {}", report["settings"]));
+    assert_eq!(setting["outside"], false, "{setting}");
+    // The truth: Patm + 0.95 (Ps - Patm) over Ps, Table 1's 1 and 6 kgf/cm^2.
+    let truth = (1.0 + 0.95 * 5.0) / 6.0;
+    let ratio = setting["ratio"].as_f64().unwrap();
+    assert!((ratio - truth).abs() < 0.01, "{setting}");
+}
+
 /// A leak out of chamber 1 alone (a worn fitting, ISO 6358), one axis, position only: the
 /// leak is named external_leakage in a form of chamber 1 alone (laminar or eq. 8), not the
 /// load its one-sidedness resembles. On the

@@ -187,6 +187,12 @@ pub struct Case {
     /// The rig's true flow-control orifice over the declared one (a needle valve set
     /// otherwise than the experimenter wrote down): a setting that is off, not an effect.
     pub orifice_scale: f64,
+    /// The rig's true supply gauge pressure over the declared one (a regulator set by a
+    /// gauge read otherwise): a setting, not an effect.
+    pub supply_scale: f64,
+    /// Relative uncertainties the experimenter declares in the rig TOML's `[uncertainty]`
+    /// table, by FMU name.
+    pub uncertainty: Vec<(String, f64)>,
     /// The true effects' strength over the nominal of [`truth`]: leak areas, wall
     /// conductance, line time constant, valve ramp and closing delay, tilt and spring and the
     /// friction growth scale with it; the sensor's bandwidth and the regulator's area with
@@ -217,6 +223,8 @@ impl Case {
             friction_drift: if effect.is_none() { 0.03 } else { 0.0 },
             second: None,
             orifice_scale: 1.0,
+            supply_scale: 1.0,
+            uncertainty: Vec::new(),
             strength: 1.0,
             carrier_frequency: None,
         }
@@ -239,12 +247,22 @@ impl Case {
                 "\"x.carrier_frequency\" = {f}\n\"y.carrier_frequency\" = {f}"
             );
         }
+        if !self.uncertainty.is_empty() {
+            text.push_str("\n[uncertainty]\n");
+            for (name, u) in &self.uncertainty {
+                let _ = writeln!(text, "\"{name}\" = {u}");
+            }
+        }
         text
     }
 
     /// The case's true parameters: `baseline` with the carrier it runs and the flow-control
-    /// orifice it really has.
+    /// orifice and supply pressure it really has.
     fn true_params(&self, mut params: WristParams) -> WristParams {
+        if self.supply_scale != 1.0 {
+            params.supply_pressure = params.atmospheric_pressure
+                + self.supply_scale * (params.supply_pressure - params.atmospheric_pressure);
+        }
         for a in [&mut params.x, &mut params.y] {
             a.orifice_area *= self.orifice_scale;
             if let Some(f) = self.carrier_frequency {
