@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{51ab232c-1fa9-5b57-88a2-97b00af89d77}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
-  <ModelExchange modelIdentifier="VibratoryWrist" completedIntegratorStepNotNeeded="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <ModelExchange modelIdentifier="VibratoryWrist" completedIntegratorStepNotNeeded="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">

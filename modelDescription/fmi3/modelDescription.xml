@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{51ab232c-1fa9-5b57-88a2-97b00af89d77}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
-  <ModelExchange modelIdentifier="VibratoryWrist" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true"/>
+  <ModelExchange modelIdentifier="VibratoryWrist" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
     <Unit name="m">

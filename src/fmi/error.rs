@@ -59,6 +59,17 @@ pub enum Refusal {
     Value(#[from] BadValue),
     #[error("{0} is not an input")]
     NotAnInput(String),
+    #[error("{what} = {given} but {of} = {expected}: one value each")]
+    LengthMismatch {
+        what: &'static str,
+        given: usize,
+        of: &'static str,
+        expected: usize,
+    },
+    #[error("{name} (value reference {vr}) is not the derivative of a continuous state: directional derivatives are of the der(...) variables")]
+    NotAnUnknown { name: String, vr: u32 },
+    #[error("{name} (value reference {vr}) is neither a continuous state nor a real input: directional derivatives are with respect to those")]
+    NotAKnown { name: String, vr: u32 },
     #[error("input derivatives of order {0} are not supported (maxOrder is 1)")]
     DerivativeOrder(i32),
     #[error("derivative of {name} must be finite, got {value}")]

@@ -7,8 +7,8 @@ use super::{Instance, Interface, Refusal};
 use crate::model::wrist::{INDICATORS, STATES};
 use crate::model::Wrist;
 use crate::simulation::Simulation;
-use crate::solver::event::{Exchange, Update};
-use crate::variables::{self, Locals};
+use crate::solver::event::{Exchange, Seed, Update};
+use crate::variables::{self, Locals, Variable};
 
 /// The model-exchange quantities of one instant, owned (see [`Locals`]).
 pub struct LocalValues {
@@ -44,6 +44,62 @@ fn check_count(
             of,
         })
     }
+}
+
+/// `Err` unless the array `what` has as many values (`given`) as the array `of`.
+fn same_length(
+    what: &'static str,
+    given: usize,
+    of: &'static str,
+    expected: usize,
+) -> Result<(), Refusal> {
+    if given == expected {
+        Ok(())
+    } else {
+        Err(Refusal::LengthMismatch {
+            what,
+            given,
+            of,
+            expected,
+        })
+    }
+}
+
+/// The variable of value reference `vr`.
+fn variable(vr: u32) -> Result<&'static Variable, Refusal> {
+    variables::by_value_reference(vr).ok_or(Refusal::UnknownValueReference(vr))
+}
+
+/// The direction of a directional derivative: `seed[k]` along the state or input `knowns[k]`
+/// (a known listed twice counts twice).
+fn seed_of(knowns: &[u32], seed: &[f64]) -> Result<Seed, Refusal> {
+    let mut direction = Seed::default();
+    for (&vr, &s) in knowns.iter().zip(seed) {
+        let v = variable(vr)?;
+        if let Some(i) = v.state_index() {
+            direction.states[i] += s;
+        } else if let Some(now) = v.input(&direction.inputs) {
+            v.set_input(&mut direction.inputs, now + s);
+        } else {
+            let name = v.name.clone();
+            return Err(Refusal::NotAKnown { name, vr });
+        }
+    }
+    Ok(direction)
+}
+
+/// The state index of the derivative each unknown is.
+fn derivative_indices(unknowns: &[u32]) -> Result<Vec<usize>, Refusal> {
+    unknowns
+        .iter()
+        .map(|&vr| {
+            let v = variable(vr)?;
+            v.derivative_of().ok_or_else(|| Refusal::NotAnUnknown {
+                name: v.name.clone(),
+                vr,
+            })
+        })
+        .collect()
 }
 
 impl Instance {
@@ -129,6 +185,34 @@ impl Instance {
         check_count("nx", nominals.len(), STATES, "continuous states")?;
         let wrist = Wrist::new(self.configuration.params);
         nominals.copy_from_slice(&Exchange::nominals(&wrist));
+        Ok(())
+    }
+
+    /// `getDirectionalDerivative`: `sensitivity = J seed` for the derivatives `unknowns` of
+    /// the continuous states and the `knowns` among the states and the inputs, on the held
+    /// discrete state ([`Exchange::directional_derivative`]).
+    pub fn directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        sensitivity: &mut [f64],
+    ) -> Result<(), Refusal> {
+        same_length("nSeed", seed.len(), "nKnowns", knowns.len())?;
+        same_length(
+            "nSensitivity",
+            sensitivity.len(),
+            "nUnknowns",
+            unknowns.len(),
+        )?;
+        let rows = derivative_indices(unknowns)?;
+        let direction = seed_of(knowns, seed)?;
+        let jvp = self.with_model(|s, exchange| {
+            exchange.directional_derivative(&s.wrist, &s.state, &self.inputs, &direction)
+        });
+        for (out, row) in sensitivity.iter_mut().zip(rows) {
+            *out = jvp[row];
+        }
         Ok(())
     }
 

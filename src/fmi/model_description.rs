@@ -523,7 +523,9 @@ pub fn fmi2(configuration: &Configuration) -> Result<String, DescriptionError> {
             completed_step_not_needed: true,
             get_set_state: true,
             serialize_state: true,
-            directional_derivative: false,
+            // Of the derivatives with respect to the states and the real inputs, exact
+            // (dual numbers on the held right-hand side, `solver::event::exchange`).
+            directional_derivative: true,
         },
         co_simulation: fmi2::CoSimulation {
             model_identifier: MODEL_IDENTIFIER,
@@ -600,6 +602,8 @@ mod fmi3 {
         pub get_set_state: bool,
         #[serde(rename = "@canSerializeFMUState")]
         pub serialize_state: bool,
+        #[serde(rename = "@providesDirectionalDerivative")]
+        pub directional_derivative: bool,
     }
 
     #[derive(Serialize)]
@@ -788,6 +792,9 @@ pub fn fmi3(configuration: &Configuration) -> Result<String, DescriptionError> {
             needs_completed_step: false,
             get_set_state: true,
             serialize_state: true,
+            // Of the derivatives with respect to the states and the real inputs, exact
+            // (dual numbers on the held right-hand side, `solver::event::exchange`).
+            directional_derivative: true,
         },
         co_simulation: fmi3::CoSimulation {
             model_identifier: MODEL_IDENTIFIER,

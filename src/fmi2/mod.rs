@@ -86,11 +86,23 @@ fn code(status: Status) -> fmi2Status {
 
 // States in which each group of calls is allowed: the common sets, and FMI 2.0's own ones.
 use crate::fmi::allowed::{
-    ANY, CONTINUOUS, EVENT, GET, INIT, MODEL, NOMINALS, SET, SETUP, STEP, TERMINATE, TIME,
+    ANY, CONTINUOUS, EVENT, GET, INIT, MODEL, SET, SETUP, STEP, TERMINATE, TIME,
 };
 use State::{ContinuousTimeMode, EventMode, InitializationMode, StepMode, Terminated};
 /// fmi2Get*Status (section 4.2.4).
 const STATUS: &[State] = &[StepMode, Terminated];
+/// fmi2GetDerivatives (section 3.2.3): not in Initialization Mode, unlike the states and
+/// the event indicators.
+const DERIVATIVES: &[State] = &[EventMode, ContinuousTimeMode, Terminated, State::Error];
+/// fmi2GetNominalsOfContinuousStates (section 3.2.3): from instantiation on, but not in
+/// Initialization Mode.
+const STATE_NOMINALS: &[State] = &[
+    State::Instantiated,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    State::Error,
+];
 /// Calls of capabilities this FMU does not offer: allowed nowhere.
 const NEVER: &[State] = &[];
 
@@ -118,7 +130,7 @@ unsafe fn call_of(
     })
 }
 
-/// Calls of capabilities this FMU does not offer (directional and output derivatives).
+/// Calls of capabilities this FMU does not offer (output derivatives).
 unsafe fn unsupported(c: fmi2Component, name: &str, what: &str) -> fmi2Status {
     call(c, name, ANY, |_| {
         Err(Refusal::Unsupported {
@@ -554,21 +566,28 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     })
 }
 
+/// Model exchange only (`providesDirectionalDerivative` of `<ModelExchange>`), in the
+/// states of section 3.2.3: Initialization, Event and Continuous-Time Mode, after
+/// termination and after an error.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    unsupported(
-        c,
-        "fmi2GetDirectionalDerivative",
-        "providesDirectionalDerivative",
-    )
+    me_call(c, "fmi2GetDirectionalDerivative", MODEL, |component| {
+        component.core.directional_derivative(
+            slice(vUnknown_ref, nUnknown, "vUnknown_ref")?,
+            slice(vKnown_ref, nKnown, "vKnown_ref")?,
+            slice(dvKnown, nKnown, "dvKnown")?,
+            slice_mut(dvUnknown, nUnknown, "dvUnknown")?,
+        )?;
+        Ok(Status::Ok)
+    })
 }
 
 // ------------------------------------------------------------------------ model exchange
@@ -684,7 +703,7 @@ pub unsafe extern "C" fn fmi2GetDerivatives(
     me_get(
         c,
         "fmi2GetDerivatives",
-        MODEL,
+        DERIVATIVES,
         derivatives,
         nx,
         "derivatives",
@@ -735,7 +754,7 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     me_get(
         c,
         "fmi2GetNominalsOfContinuousStates",
-        NOMINALS,
+        STATE_NOMINALS,
         x_nominal,
         nx,
         "x_nominal",

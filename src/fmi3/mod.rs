@@ -50,6 +50,14 @@ use crate::fmi::allowed::{
     ANY, CONTINUOUS, EVENT, GET, INIT, MODEL, NOMINALS, SET, SETUP, STEP, TERMINATE, TIME,
 };
 use State::{ContinuousTimeMode, EventMode, InitializationMode, StepMode, Terminated};
+/// fmi3GetDirectionalDerivative of model exchange (section 3.2): Initialization, Event and
+/// Continuous-Time Mode, and after termination.
+const DIRECTIONAL: &[State] = &[
+    InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+];
 
 /// [`crate::ffi::call`] with this standard's status codes.
 unsafe fn call(
@@ -356,23 +364,29 @@ pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
     })
 }
 
+/// Model exchange only (`providesDirectionalDerivative` of `<ModelExchange>`).
 #[no_mangle]
 pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     instance: fmi3Instance,
-    _unknowns: *const fmi3ValueReference,
-    _nUnknowns: usize,
-    _knowns: *const fmi3ValueReference,
-    _nKnowns: usize,
-    _seed: *const fmi3Float64,
-    _nSeed: usize,
-    _sensitivity: *mut fmi3Float64,
-    _nSensitivity: usize,
+    unknowns: *const fmi3ValueReference,
+    nUnknowns: usize,
+    knowns: *const fmi3ValueReference,
+    nKnowns: usize,
+    seed: *const fmi3Float64,
+    nSeed: usize,
+    sensitivity: *mut fmi3Float64,
+    nSensitivity: usize,
 ) -> fmi3Status {
-    unsupported(
-        instance,
-        "fmi3GetDirectionalDerivative",
-        "directional derivatives",
-    )
+    let name = "fmi3GetDirectionalDerivative";
+    me_call(instance, name, DIRECTIONAL, |component| {
+        component.core.directional_derivative(
+            slice(unknowns, nUnknowns, "unknowns")?,
+            slice(knowns, nKnowns, "knowns")?,
+            slice(seed, nSeed, "seed")?,
+            slice_mut(sensitivity, nSensitivity, "sensitivity")?,
+        )?;
+        Ok(Status::Ok)
+    })
 }
 
 #[no_mangle]

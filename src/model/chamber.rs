@@ -6,11 +6,13 @@
 //! As in the paper, the inflowing and the outflowing air both carry the stagnation
 //! temperature Ts (one temperature for the energy term, whatever the flow direction).
 
+use super::dual::Real;
+
 /// Volume of a chamber (m^3) at piston position `x`, with `side` +1 for chamber 1 and -1 for
 /// chamber 2 (eq. 7's `V0 +- A x`).
 #[inline]
-pub fn volume(dead_volume: f64, piston_area: f64, side: f64, x: f64) -> f64 {
-    dead_volume + side * piston_area * x
+pub fn volume<S: Real>(dead_volume: f64, piston_area: f64, side: f64, x: S) -> S {
+    x * (side * piston_area) + dead_volume
 }
 
 /// Eq. (7): rate of change of the chamber pressure (Pa/s).
@@ -19,13 +21,13 @@ pub fn volume(dead_volume: f64, piston_area: f64, side: f64, x: f64) -> f64 {
 /// `volume_rate` the chamber volume and its time derivative, `mass_flow` the net mass flow
 /// into the chamber.
 #[inline]
-pub fn pressure_rate(
+pub fn pressure_rate<S: Real>(
     k: f64,
     k_r_ts: f64,
-    pressure: f64,
-    volume: f64,
-    volume_rate: f64,
-    mass_flow: f64,
-) -> f64 {
-    (k_r_ts * mass_flow - k * pressure * volume_rate) / volume
+    pressure: S,
+    volume: S,
+    volume_rate: S,
+    mass_flow: S,
+) -> S {
+    (mass_flow * k_r_ts - pressure * k * volume_rate) / volume
 }

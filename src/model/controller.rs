@@ -2,6 +2,8 @@
 //! `u = Kp Ks (xd - x) + (Ki / tau_i) * integral_0^t Ks (xd - x) dt`.
 //! The integral `I = integral Ks (xd - x) dt` (V s) is a continuous state of the axis.
 
+use super::dual::Real;
+
 /// Gains of eq. (1).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PiController {
@@ -22,7 +24,7 @@ impl PiController {
 
     /// Time derivative of the integral state, `Ks (xd - x)`.
     #[inline]
-    pub fn integral_rate(&self, xd: f64, x: f64) -> f64 {
-        self.sensor_gain * (xd - x)
+    pub fn integral_rate<S: Real>(&self, xd: S, x: S) -> S {
+        (xd - x) * self.sensor_gain
     }
 }

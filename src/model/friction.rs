@@ -9,26 +9,31 @@
 //! acting against the velocity. While the piston sticks (see `piston.rs`) the friction is
 //! whatever holds it, up to the breakaway force `Fcoul + Fstic`.
 
-/// Parameters of the Fig. 4 law, SI.
+use super::dual::Real;
+
+/// Parameters of the Fig. 4 law, SI. The levels are of the model's scalar: under
+/// `pressure_dependent_friction` they follow the chamber pressures (states).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FrictionLaw {
+pub struct FrictionLaw<S = f64> {
     /// Fcoul, N.
-    pub coulomb: f64,
+    pub coulomb: S,
     /// Fstic, N.
-    pub stiction: f64,
+    pub stiction: S,
     /// fs, s/m (the paper's 3.5 s/cm is 350 s/m).
     pub decay_rate: f64,
     /// fv, m/s: below this speed the full breakaway force acts.
     pub plateau_velocity: f64,
 }
 
-impl FrictionLaw {
+impl<S: Real> FrictionLaw<S> {
     /// The breakaway force `Fcoul + Fstic`: the largest force static friction holds.
     #[inline]
-    pub fn breakaway(&self) -> f64 {
+    pub fn breakaway(&self) -> S {
         self.coulomb + self.stiction
     }
+}
 
+impl FrictionLaw {
     /// Magnitude of the sliding friction at speed `speed >= 0` (Fig. 4).
     #[inline]
     pub fn magnitude(&self, speed: f64) -> f64 {
@@ -72,16 +77,28 @@ impl FrictionLaw {
     /// stiction excess by `stiction_coefficient * gauge_sum`, where `gauge_sum` is the sum of
     /// the (non-negative) gauge pressures of both chambers, Pa.
     #[inline]
-    pub fn pressure_loaded(
+    pub fn pressure_loaded<S: Real>(
         self,
         coulomb_coefficient: f64,
         stiction_coefficient: f64,
-        gauge_sum: f64,
-    ) -> Self {
-        Self {
-            coulomb: self.coulomb + coulomb_coefficient * gauge_sum,
-            stiction: self.stiction + stiction_coefficient * gauge_sum,
-            ..self
+        gauge_sum: S,
+    ) -> FrictionLaw<S> {
+        FrictionLaw {
+            coulomb: S::constant(self.coulomb) + gauge_sum * coulomb_coefficient,
+            stiction: S::constant(self.stiction) + gauge_sum * stiction_coefficient,
+            decay_rate: self.decay_rate,
+            plateau_velocity: self.plateau_velocity,
+        }
+    }
+
+    /// The law with its levels as constants of the scalar `S`.
+    #[inline]
+    pub fn constant<S: Real>(self) -> FrictionLaw<S> {
+        FrictionLaw {
+            coulomb: S::constant(self.coulomb),
+            stiction: S::constant(self.stiction),
+            decay_rate: self.decay_rate,
+            plateau_velocity: self.plateau_velocity,
         }
     }
 }
@@ -91,11 +108,11 @@ impl FrictionLaw {
 /// under the power-law form `(g1^m + g2^m) P_ref^(1-m)` with `P_ref` = 1 bar
 /// (`WristParams::friction_pressure_exponent`), equal to the sum at 1 bar each.
 #[inline]
-pub fn gauge_load(g1: f64, g2: f64, exponent: f64) -> f64 {
+pub fn gauge_load<S: Real>(g1: S, g2: S, exponent: f64) -> S {
     let (g1, g2) = (g1.max(0.0), g2.max(0.0));
     if exponent == 1.0 {
         return g1 + g2;
     }
     const P_REF: f64 = 1e5;
-    P_REF * ((g1 / P_REF).powf(exponent) + (g2 / P_REF).powf(exponent))
+    ((g1 / P_REF).powf(exponent) + (g2 / P_REF).powf(exponent)) * P_REF
 }

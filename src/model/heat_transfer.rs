@@ -30,6 +30,8 @@
 //! chamber's net flow m as in their model ([`flow_coefficient`]). The third form, wall heat
 //! flow with a chamber temperature state, is [`wall_rates`].
 
+use super::dual::Real;
+
 /// The exponent of eq. (7): `polytropic_exponent` when given (> 0), else the adiabatic `k`.
 #[inline]
 pub fn exponent(polytropic_exponent: f64, heat_capacity_ratio: f64) -> f64 {
@@ -44,8 +46,8 @@ pub fn exponent(polytropic_exponent: f64, heat_capacity_ratio: f64) -> f64 {
 /// `flow_r_ts[0]` (charging) for an inflow, `flow_r_ts[1]` (discharging) for an outflow.
 /// Continuous in the pressure rate, whose flow term is 0 where the choice changes.
 #[inline]
-pub fn flow_coefficient(flow_r_ts: [f64; 2], mass_flow: f64) -> f64 {
-    if mass_flow > 0.0 {
+pub fn flow_coefficient<S: Real>(flow_r_ts: [f64; 2], mass_flow: S) -> f64 {
+    if mass_flow.value() > 0.0 {
         flow_r_ts[0]
     } else {
         flow_r_ts[1]
@@ -67,27 +69,27 @@ pub fn flow_coefficient(flow_r_ts: [f64; 2], mass_flow: f64) -> f64 {
 /// With hA = 0 and T = Ts this is eq. (7). Returns `(dP/dt, dT/dt)`.
 #[allow(clippy::too_many_arguments)]
 #[inline]
-pub fn wall_rates(
+pub fn wall_rates<S: Real>(
     k: f64,
     gas_constant: f64,
     wall_temperature: f64,
     conductance: f64,
-    pressure: f64,
-    temperature: f64,
-    volume: f64,
-    volume_rate: f64,
-    mass_flow: f64,
-) -> (f64, f64) {
-    let carried = if mass_flow > 0.0 {
-        wall_temperature
+    pressure: S,
+    temperature: S,
+    volume: S,
+    volume_rate: S,
+    mass_flow: S,
+) -> (S, S) {
+    let carried = if mass_flow.value() > 0.0 {
+        S::constant(wall_temperature)
     } else {
         temperature
     };
-    let heat = conductance * (wall_temperature - temperature);
-    let dp = (k * gas_constant * carried * mass_flow + (k - 1.0) * heat
-        - k * pressure * volume_rate)
+    let heat = (S::constant(wall_temperature) - temperature) * conductance;
+    let dp = (carried * (k * gas_constant) * mass_flow + heat * (k - 1.0)
+        - pressure * k * volume_rate)
         / volume;
-    let mass = pressure * volume / (gas_constant * temperature);
+    let mass = pressure * volume / (temperature * gas_constant);
     let dt = temperature * (dp / pressure + volume_rate / volume - mass_flow / mass);
     (dp, dt)
 }

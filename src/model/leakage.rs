@@ -19,6 +19,7 @@
 //! ([`orifice_flow`], the orifice form of both effects). A coefficient or area of 0 is the
 //! paper's sealed chamber.
 
+use super::dual::Real;
 use super::orifice::OrificeLaw;
 
 /// Orifice form. A leak through a short passage rather than a long thin gap (a scored
@@ -28,17 +29,17 @@ use super::orifice::OrificeLaw;
 /// from `p_from` to `p_to` through such a leak of effective area `area` (m^2); zero, with no
 /// evaluation of eq. (8), for a leak that is not there.
 #[inline]
-pub fn orifice_flow(law: &OrificeLaw, area: f64, p_from: f64, p_to: f64) -> f64 {
+pub fn orifice_flow<S: Real>(law: &OrificeLaw, area: f64, p_from: S, p_to: S) -> S {
     if area > 0.0 {
-        law.mass_flow(area, p_from, p_to)
+        law.mass_flow(S::constant(area), p_from, p_to)
     } else {
-        0.0
+        S::constant(0.0)
     }
 }
 
 /// Mass flow (kg/s) through a laminar leak of conductance `conductance` (kg/(s Pa)) from the
 /// side at `p_from` to the side at `p_to`; negative when the flow goes the other way.
 #[inline]
-pub fn laminar_flow(conductance: f64, p_from: f64, p_to: f64) -> f64 {
-    conductance * (p_from - p_to)
+pub fn laminar_flow<S: Real>(conductance: f64, p_from: S, p_to: S) -> S {
+    (p_from - p_to) * conductance
 }

@@ -8,12 +8,14 @@
 //! displacement: the `spring` form adds -k_l x (k_l in N/m, about the stroke's centre,
 //! where the paper's x = 0 is). `F_c = 0`, `k_l = 0` is the paper's model.
 
+use super::dual::Real;
+
 /// The external force on the piston at position `x`: the declared load plus the
 /// undeclared constant one and the spring's pull.
 #[inline]
-pub fn total(declared: f64, constant: f64, stiffness: f64, x: f64) -> f64 {
+pub fn total<S: Real>(declared: S, constant: f64, stiffness: f64, x: S) -> S {
     if constant != 0.0 || stiffness != 0.0 {
-        declared + constant - stiffness * x
+        declared + constant - x * stiffness
     } else {
         // Kept apart so that the paper's model sees its load unchanged, sign of zero and all.
         declared

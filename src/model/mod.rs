@@ -5,6 +5,7 @@
 pub mod axis;
 pub mod chamber;
 pub mod controller;
+pub mod dual;
 pub mod effects;
 pub mod friction;
 pub mod heat_transfer;

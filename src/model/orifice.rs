@@ -8,6 +8,7 @@
 //! are `sqrt(2k / (R (k-1)))` and its value at the critical ratio; the paper's constants come
 //! back by multiplying with `g * 1e-4 * 98066.5 / g = 9.80665` (tested in `tests/model/paper_equations.rs`).
 
+use super::dual::Real;
 use super::params::Gas;
 
 /// Constants of eq. (8) for one gas, computed once per parameter set.
@@ -46,8 +47,8 @@ impl OrificeLaw {
     /// upstream and downstream swapped (back-flow). Both sides are taken at the stagnation
     /// temperature Ts, as the paper does.
     #[inline]
-    pub fn mass_flow(&self, ae: f64, p_a: f64, p_b: f64) -> f64 {
-        if p_a >= p_b {
+    pub fn mass_flow<S: Real>(&self, ae: S, p_a: S, p_b: S) -> S {
+        if p_a.value() >= p_b.value() {
             self.forward_flow(ae, p_a, p_b)
         } else {
             -self.forward_flow(ae, p_b, p_a)
@@ -56,15 +57,15 @@ impl OrificeLaw {
 
     /// Eq. (8) for `pu >= pd`.
     #[inline]
-    fn forward_flow(&self, ae: f64, pu: f64, pd: f64) -> f64 {
-        if pu <= 0.0 {
-            return 0.0;
+    fn forward_flow<S: Real>(&self, ae: S, pu: S, pd: S) -> S {
+        if pu.value() <= 0.0 {
+            return S::constant(0.0);
         }
         let ratio = pd / pu;
-        let coefficient = if ratio < self.critical_ratio {
-            self.choked
+        let coefficient = if ratio.value() < self.critical_ratio {
+            S::constant(self.choked)
         } else {
-            self.subsonic * self.shape.eval(ratio)
+            self.shape.eval(ratio) * self.subsonic
         };
         coefficient * ae * pu * self.inv_sqrt_ts
     }
@@ -153,14 +154,14 @@ impl ShapePolynomial {
 
     /// The shape at `ratio` in `[critical ratio, 1]`.
     #[inline]
-    fn eval(&self, ratio: f64) -> f64 {
+    fn eval<S: Real>(&self, ratio: S) -> S {
         let t = (ratio - self.centre) * self.inv_half_width;
         let q = self
             .coefficients
             .iter()
             .rev()
-            .fold(0.0, |acc, &a| acc * t + a);
-        q * (1.0 - ratio).max(0.0).sqrt()
+            .fold(S::constant(0.0), |acc, &a| acc * t + a);
+        q * (S::constant(1.0) - ratio).max(0.0).sqrt()
     }
 }
 

@@ -10,6 +10,7 @@
 //!   points away from the stop);
 //! - reaching an end stop (|x| = stroke / 2) is a fully inelastic impact: v = 0, stuck.
 
+use super::dual::Real;
 use super::friction::FrictionLaw;
 
 /// Whether the piston slides or is held (by static friction or an end stop).
@@ -34,8 +35,8 @@ pub struct Piston {
 impl Piston {
     /// Driving force `A (P1 - P2) + Fl` of eq. (9), N.
     #[inline]
-    pub fn drive(&self, p1: f64, p2: f64, load: f64) -> f64 {
-        self.area * (p1 - p2) + load
+    pub fn drive<S: Real>(&self, p1: S, p2: S, load: S) -> S {
+        (p1 - p2) * self.area + load
     }
 
     /// Acceleration of eq. (9) in slip mode.

@@ -20,9 +20,11 @@
 //! dx_f/dt = (x - x_f) / tau_f        dx_s/dt = (x_f - x_s) / tau_s
 //! ```
 
+use super::dual::Real;
+
 /// Rate of the sensor reading `reading` following the position `x` with time constant
 /// `time_constant` (> 0), m/s.
 #[inline]
-pub fn reading_rate(time_constant: f64, x: f64, reading: f64) -> f64 {
+pub fn reading_rate<S: Real>(time_constant: f64, x: S, reading: S) -> S {
     (x - reading) / time_constant
 }

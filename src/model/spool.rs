@@ -20,13 +20,15 @@
 //! and the chamber air, and data sheets give different switching times for the two
 //! (tau_v while s = 1, tau_c while s = 0).
 
+use super::dual::Real;
+
 /// Rate of the spool opening `opening` towards the delayed valve state `open`, 1/s: with
 /// the opening's time constant `opening_time` while the valve is on, the closing's
 /// `closing_time` while it is off.
 #[inline]
-pub fn opening_rate(opening_time: f64, closing_time: f64, open: bool, opening: f64) -> f64 {
+pub fn opening_rate<S: Real>(opening_time: f64, closing_time: f64, open: bool, opening: S) -> S {
     if open {
-        (1.0 - opening) / opening_time
+        (S::constant(1.0) - opening) / opening_time
     } else {
         -opening / closing_time
     }

@@ -22,6 +22,7 @@
 //! m_regulator = W(A_r, Ps, P_sup) + G_r (Ps - P_sup)           (A_r = 0 in this form)
 //! ```
 
+use super::dual::Real;
 use super::orifice::OrificeLaw;
 
 /// The supply volume and its regulator orifice, precomputed.
@@ -67,11 +68,12 @@ impl Supply {
 
     /// Rate of the supply pressure `p` when the valves draw `drawn` kg/s, Pa/s.
     #[inline]
-    pub fn pressure_rate(&self, p: f64, drawn: f64) -> f64 {
+    pub fn pressure_rate<S: Real>(&self, p: S, drawn: S) -> S {
+        let regulated = S::constant(self.regulated_pressure);
         let refill = self
             .orifice
-            .mass_flow(self.orifice_area, self.regulated_pressure, p)
-            + self.regulator_conductance * (self.regulated_pressure - p);
-        self.gain * (refill - drawn)
+            .mass_flow(S::constant(self.orifice_area), regulated, p)
+            + (regulated - p) * self.regulator_conductance;
+        (refill - drawn) * self.gain
     }
 }

@@ -18,6 +18,8 @@
 //! RC time of the line volume against its resistance: it plays the part of the delay).
 //! `tube_volume = 0` is the paper's lumped volume.
 
+use super::dual::Real;
+
 /// Line constants of one axis, precomputed.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Line {
@@ -39,7 +41,7 @@ impl Line {
 
     /// Mass flow from the line at `p_line` into the chamber at `p_chamber`, kg/s.
     #[inline]
-    pub fn flow(&self, p_line: f64, p_chamber: f64) -> f64 {
-        self.conductance * (p_line - p_chamber)
+    pub fn flow<S: Real>(&self, p_line: S, p_chamber: S) -> S {
+        (p_line - p_chamber) * self.conductance
     }
 }

@@ -6,6 +6,7 @@
 use super::axis::{
     AxisDiscrete, AxisInput, AxisModel, AxisSignals, AxisState, SlipHold, AXIS_STATES,
 };
+use super::dual::Real;
 use super::orifice::OrificeLaw;
 use super::params::WristParams;
 use super::supply::Supply;
@@ -23,10 +24,10 @@ pub const SUPPLY: usize = AXES * AXIS_STATES;
 /// [`SUPPLY`].
 pub type ContinuousState = [f64; STATES];
 
-/// Inputs of the wrist, per axis (index 0 = x, 1 = y).
+/// Inputs of the wrist, per axis (index 0 = x, 1 = y), in the model's scalar.
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-pub struct Inputs {
-    pub axes: [AxisInput; AXES],
+pub struct Inputs<S = f64> {
+    pub axes: [AxisInput<S>; AXES],
 }
 
 /// Full state: continuous and discrete. Plain data, so a snapshot is a copy.
@@ -46,14 +47,14 @@ impl WristState {
 
 /// The continuous state of axis `i` within a wrist state vector.
 #[inline]
-pub fn axis_slice(y: &ContinuousState, i: usize) -> &AxisState {
+pub fn axis_slice<S>(y: &[S; STATES], i: usize) -> &[S; AXIS_STATES] {
     y[i * AXIS_STATES..(i + 1) * AXIS_STATES]
         .try_into()
         .expect("axis slice has AXIS_STATES elements")
 }
 
 #[inline]
-fn axis_slice_mut(y: &mut ContinuousState, i: usize) -> &mut AxisState {
+fn axis_slice_mut<S>(y: &mut [S; STATES], i: usize) -> &mut [S; AXIS_STATES] {
     (&mut y[i * AXIS_STATES..(i + 1) * AXIS_STATES])
         .try_into()
         .expect("axis slice has AXIS_STATES elements")
@@ -132,11 +133,11 @@ impl Wrist {
     /// The pressure at the valves' supply ports, Pa: Ps, or the supply volume's pressure
     /// under `supply_dynamics`.
     #[inline]
-    pub fn supply_pressure_of(&self, y: &ContinuousState) -> f64 {
+    pub fn supply_pressure_of<S: Real>(&self, y: &[S; STATES]) -> S {
         if self.supply.is_dynamic() {
             y[SUPPLY]
         } else {
-            self.params.supply_pressure
+            S::constant(self.params.supply_pressure)
         }
     }
 
@@ -208,26 +209,27 @@ impl Wrist {
     /// Right-hand side with the discrete state and the friction branches held: the model's
     /// `derivatives` (every effect that is on included), with the sliding acceleration of
     /// each axis taken on its held branch of the Fig. 4 law.
+    /// In the scalar `S`: `f64`, or a dual number for a directional derivative.
     #[inline]
-    pub fn derivatives_held(
+    pub fn derivatives_held<S: Real>(
         &self,
-        y: &ContinuousState,
+        y: &[S; STATES],
         discrete: &[AxisDiscrete; AXES],
-        inputs: &Inputs,
+        inputs: &Inputs<S>,
         holds: &[SlipHold; AXES],
-        dy: &mut ContinuousState,
+        dy: &mut [S; STATES],
     ) {
         let supply = self.supply_pressure_of(y);
-        let mut drawn = 0.0;
+        let mut drawn = S::constant(0.0);
         for (i, axis) in self.axes.iter().enumerate() {
             let da = axis_slice_mut(dy, i);
             let (ya, input) = (axis_slice(y, i), inputs.axes[i]);
-            drawn += axis.derivatives_held(ya, &discrete[i], input, supply, &holds[i], da);
+            drawn = drawn + axis.derivatives_held(ya, &discrete[i], input, supply, &holds[i], da);
         }
         dy[SUPPLY] = if self.supply.is_dynamic() {
             self.supply.pressure_rate(y[SUPPLY], drawn)
         } else {
-            0.0
+            S::constant(0.0)
         };
     }
 

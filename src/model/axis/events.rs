@@ -46,41 +46,41 @@ impl AxisModel {
     /// the analytic continuation of that branch, so a step that overshoots a branch change
     /// by a little stays smooth until the event.
     #[inline]
-    pub(super) fn held_friction(law: &FrictionLaw, v: f64, hold: &SlipHold) -> f64 {
+    pub(super) fn held_friction<S: Real>(law: &FrictionLaw<S>, v: S, hold: &SlipHold) -> S {
         let magnitude = if hold.plateau {
             law.breakaway()
         } else {
             // Below fv (past the event, before the solver has found it) the exponential is
             // continued by its 2nd-order Taylor polynomial: C2 at fv, but bounded, where
             // exp(+fs |v|) would overflow on a long step through v = 0.
-            let z = -law.decay_rate * (v * hold.direction - law.plateau_velocity);
-            let decay = if z <= 0.0 {
+            let z = (v * hold.direction - law.plateau_velocity) * -law.decay_rate;
+            let decay = if z.value() <= 0.0 {
                 z.exp()
             } else {
-                1.0 + z * (1.0 + 0.5 * z)
+                z * (z * 0.5 + 1.0) + 1.0
             };
             law.coulomb + law.stiction * decay
         };
-        hold.direction * magnitude
+        magnitude * hold.direction
     }
 
     /// The acceleration of eq. (9) on the held friction branch while sliding (`None` while
     /// stuck: the model's zero stands).
     #[inline]
-    pub fn held_acceleration(
+    pub fn held_acceleration<S: Real>(
         &self,
-        y: &AxisState,
+        y: &[S; AXIS_STATES],
         d: &AxisDiscrete,
-        input: AxisInput,
+        input: AxisInput<S>,
         hold: &SlipHold,
-    ) -> Option<f64> {
+    ) -> Option<S> {
         if d.mode == Mode::Stick {
             return None;
         }
-        let p = self.piston_at(y);
+        let p = &self.piston;
         let v = y[V];
-        let friction = Self::held_friction(&p.friction, v, hold);
-        Some((self.drive(y, input) - p.viscous * v - friction) / p.mass)
+        let friction = Self::held_friction(&self.friction_at(y), v, hold);
+        Some((self.drive(y, input) - v * p.viscous - friction) / p.mass)
     }
 
     /// Event indicators at `(t, y)` for the discrete state `d` and the branch `hold` of the

@@ -15,6 +15,7 @@
 
 use super::chamber;
 use super::controller::PiController;
+use super::dual::Real;
 use super::effects::AxisEffects;
 use super::friction::{self, FrictionLaw};
 use super::orifice::OrificeLaw;
@@ -62,13 +63,14 @@ pub const T2: usize = 12;
 /// Continuous state of one axis.
 pub type AxisState = [f64; AXIS_STATES];
 
-/// What the outside world applies to an axis.
+/// What the outside world applies to an axis, in the model's scalar (`f64`, or a dual
+/// number for derivatives with respect to the inputs).
 #[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-pub struct AxisInput {
+pub struct AxisInput<S = f64> {
     /// Reference position x_d, m.
-    pub reference: f64,
+    pub reference: S,
     /// External load F_l of eq. (9), N, positive pushes towards +x.
-    pub load: f64,
+    pub load: S,
 }
 
 /// Discrete state of one axis: plain data, copied by value.
@@ -210,7 +212,7 @@ impl AxisModel {
     /// The position the gap sensor reports and the PI controller sees, m: x itself, or the
     /// lagging reading x_s under `sensor_lag`.
     #[inline]
-    pub fn sensed_position(&self, y: &AxisState) -> f64 {
+    pub fn sensed_position<S: Real>(&self, y: &[S; AXIS_STATES]) -> S {
         if self.effects.sensor_time_constant > 0.0 {
             y[SENSOR]
         } else {
@@ -220,7 +222,7 @@ impl AxisModel {
 
     /// Driving force `A (P1 - P2) + Fl` of eq. (9), N (with `constant_load` in Fl).
     #[inline]
-    pub fn drive(&self, y: &AxisState, input: AxisInput) -> f64 {
+    pub fn drive<S: Real>(&self, y: &[S; AXIS_STATES], input: AxisInput<S>) -> S {
         let e = &self.effects;
         let load = load::total(input.load, e.constant_load, e.load_stiffness, y[X]);
         self.piston.drive(y[P1], y[P2], load)
@@ -230,20 +232,26 @@ impl AxisModel {
     /// pressure-loaded one under `pressure_dependent_friction`.
     #[inline(always)]
     pub fn piston_at(&self, y: &AxisState) -> Piston {
+        Piston {
+            friction: self.friction_at(y),
+            ..self.piston
+        }
+    }
+
+    /// The Fig. 4 friction law at the chamber pressures in `y` (see `piston_at`).
+    #[inline(always)]
+    pub fn friction_at<S: Real>(&self, y: &[S; AXIS_STATES]) -> FrictionLaw<S> {
         let c = self.effects.friction_pressure_coefficient;
         let s = self.effects.stiction_pressure_coefficient;
         if c == 0.0 && s == 0.0 {
-            return self.piston;
+            return self.piston.friction.constant();
         }
         let gauge = friction::gauge_load(
             y[P1] - self.atmospheric_pressure,
             y[P2] - self.atmospheric_pressure,
             self.effects.friction_pressure_exponent,
         );
-        Piston {
-            friction: self.piston.friction.pressure_loaded(c, s, gauge),
-            ..self.piston
-        }
+        self.piston.friction.pressure_loaded(c, s, gauge)
     }
 
     /// Signals that are not states: control input, mass flows, friction force.

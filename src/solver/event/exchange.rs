@@ -8,9 +8,13 @@
 //!
 //! Between events the friction branches stay held, as over a step of the event solver,
 //! so the right-hand side the master integrates is smooth; leaving a branch is an event
-//! of its indicator.
+//! of its indicator. The directional derivatives of that right-hand side are exact: the
+//! same `derivatives_held` in dual numbers (`model::dual`), the discrete state and the
+//! branches held.
 
 use super::*;
+use crate::model::axis::AxisInput;
+use crate::model::dual::Dual;
 
 /// The wrist as its event model (the whole wrist: one state vector, both axes).
 fn model(
@@ -25,6 +29,14 @@ fn state_of(state: &WristState) -> State<STATES, AXES> {
         y: state.y,
         discrete: state.discrete,
     }
+}
+
+/// A direction in the knowns of a directional derivative: the continuous states and the
+/// inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Seed {
+    pub states: [f64; STATES],
+    pub inputs: Inputs,
 }
 
 /// What an event update did, for `fmi2NewDiscreteStates` / `fmi3UpdateDiscreteStates`.
@@ -58,6 +70,31 @@ impl Exchange {
         let mut dy = [0.0; STATES];
         model(wrist).derivatives_held(&state.y, &state.discrete, inputs, &self.holds, &mut dy);
         dy
+    }
+
+    /// The directional derivative `J seed` of the right-hand side on the held branches
+    /// (`derivatives`), `J` its Jacobian with respect to the states and the inputs: one
+    /// forward pass in dual numbers, each known carrying its seed component as tangent.
+    pub fn directional_derivative(
+        &self,
+        wrist: &Wrist,
+        state: &WristState,
+        inputs: &Inputs,
+        seed: &Seed,
+    ) -> [f64; STATES] {
+        let y = std::array::from_fn(|i| Dual::new(state.y[i], seed.states[i]));
+        let inputs = Inputs {
+            axes: std::array::from_fn(|i| {
+                let (value, tangent) = (inputs.axes[i], seed.inputs.axes[i]);
+                AxisInput {
+                    reference: Dual::new(value.reference, tangent.reference),
+                    load: Dual::new(value.load, tangent.load),
+                }
+            }),
+        };
+        let mut dy = [Dual::default(); STATES];
+        Wrist::derivatives_held(wrist, &y, &state.discrete, &inputs, &self.holds, &mut dy);
+        dy.map(|d| d.eps)
     }
 
     /// The event indicators at `t`: each positive while the discrete state and the held

@@ -75,7 +75,7 @@ mod wrist;
 mod zeno;
 
 use self::core::*;
-pub use exchange::{Exchange, Update};
+pub use exchange::{Exchange, Seed, Update};
 use model::*;
 use roots::*;
 pub use wrist::EventIntegrator;
