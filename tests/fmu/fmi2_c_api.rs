@@ -49,8 +49,8 @@ type Call = state_walk::Call<Fmu>;
 
 /// Every function of fmi2Functions.h that takes an instance, with valid arguments, and the
 /// states in which FMI 2.0 (section 4.2.4) allows it for a co-simulation FMU. Functions of
-/// capabilities this FMU does not declare (model exchange, directional and output
-/// derivatives, asynchronous steps) are allowed nowhere.
+/// capabilities this FMU does not declare for co-simulation (model exchange, directional
+/// and output derivatives, asynchronous steps) are allowed nowhere.
 fn calls() -> Vec<(&'static str, &'static [S], Call)> {
     use S::*;
     let input = [vr("x.ref")];
@@ -278,7 +278,7 @@ fn calls() -> Vec<(&'static str, &'static [S], Call)> {
             "fmi2GetDirectionalDerivative",
             none,
             Box::new(|fmu: &Fmu, c: Component| {
-                let (u, k) = ([vr("x.position")], [vr("x.ref")]);
+                let (u, k) = ([vr("der(x.state.position)")], [vr("x.state.position")]);
                 let (dk, mut du) = ([1.0], [0.0]);
                 unsafe {
                     f!(
@@ -984,10 +984,11 @@ fn me_allowed(name: &str) -> &'static [S] {
         "fmi2Terminate" => &[Event, Continuous],
         "fmi2GetReal" | "fmi2GetInteger" | "fmi2GetBoolean" | "fmi2GetString" => GET,
         "fmi2SetReal" | "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString" => SET,
-        "fmi2GetDerivatives" | "fmi2GetEventIndicators" | "fmi2GetContinuousStates" => GET,
-        "fmi2GetNominalsOfContinuousStates" => {
-            &[Instantiated, Initialization, Event, Continuous, Terminated]
-        }
+        "fmi2GetEventIndicators" | "fmi2GetContinuousStates" => GET,
+        "fmi2GetDirectionalDerivative" => GET,
+        // Neither before initialization ends (the Reference FMUs' masks agree).
+        "fmi2GetDerivatives" => &[Event, Continuous, Terminated],
+        "fmi2GetNominalsOfContinuousStates" => &[Instantiated, Event, Continuous, Terminated],
         "fmi2SetTime" => &[Event, Continuous],
         "fmi2EnterEventMode" | "fmi2SetContinuousStates" | "fmi2CompletedIntegratorStep" => {
             &[Continuous]
@@ -1006,8 +1007,8 @@ fn every_function_in_every_model_exchange_state_is_accepted_or_refused() {
         .collect();
     let allowed_somewhere = calls.iter().filter(|(_, a, _)| !a.is_empty()).count();
     assert_eq!(
-        allowed_somewhere, 30,
-        "all but the co-simulation and derivative calls"
+        allowed_somewhere, 31,
+        "all but the co-simulation and output-derivative calls"
     );
     state_walk::every_call_in_each_of(state_walk::ME_ALL, fmu, &calls, reach_me, |f, c| f.free(c));
 }
@@ -1149,6 +1150,7 @@ fn model_exchange_derivatives_follow_the_papers_equations_and_bad_arrays_are_ref
     assert_eq!(fmu.setup(c, None), OK);
     assert_eq!(fmu.call0("fmi2EnterInitializationMode", c), OK);
     let stroke = fmu.get_real(c, &[vr("x.stroke")]).1[0];
+    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
     let mut nominals = vec![0.0; STATES];
     assert_eq!(
         me_array(fmu, c, "fmi2GetNominalsOfContinuousStates", &mut nominals),
@@ -1156,7 +1158,6 @@ fn model_exchange_derivatives_follow_the_papers_equations_and_bad_arrays_are_ref
     );
     assert_eq!(nominals[0], stroke / 2.0, "x is scaled by the half stroke");
     assert!(nominals.iter().all(|&n| n > 0.0));
-    assert_eq!(fmu.call0("fmi2ExitInitializationMode", c), OK);
     event_iteration(fmu, c);
     // Move the piston to 0 while the reference stays at 1 mm: eq. 1's integral grows at
     // Ks (x_d - x).

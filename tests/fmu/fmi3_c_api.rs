@@ -513,6 +513,34 @@ fn me_call(name: &'static str) -> Option<Call> {
             unsafe { f(c, true, &mut event, &mut terminate) }
         }),
         "fmi3UpdateDiscreteStates" => Box::new(|fmu: &Fmu, c: Instance| update(fmu, c).0),
+        "fmi3GetDirectionalDerivative" => Box::new(|fmu: &Fmu, c: Instance| {
+            let f: unsafe extern "C" fn(
+                Instance,
+                *const u32,
+                usize,
+                *const u32,
+                usize,
+                *const f64,
+                usize,
+                *mut f64,
+                usize,
+            ) -> Status = fmu.symbol("fmi3GetDirectionalDerivative");
+            let (u, k) = ([vr("der(x.state.position)")], [vr("x.state.velocity")]);
+            let (seed, mut sensitivity) = ([1.0], [0.0]);
+            unsafe {
+                f(
+                    c,
+                    u.as_ptr(),
+                    1,
+                    k.as_ptr(),
+                    1,
+                    seed.as_ptr(),
+                    1,
+                    sensitivity.as_mut_ptr(),
+                    1,
+                )
+            }
+        }),
         _ => return None,
     })
 }
@@ -577,6 +605,7 @@ fn me_allowed(name: &str) -> &'static [S] {
             &[Continuous]
         }
         "fmi3UpdateDiscreteStates" | "fmi3EnterContinuousTimeMode" => &[Event],
+        "fmi3GetDirectionalDerivative" => GET,
         n if n.starts_with("fmi3Get")
             && n != "fmi3GetClock"
             && !n.contains("Interval")

@@ -3,6 +3,7 @@
 
 #[path = "../common/mod.rs"]
 mod common;
+mod directional;
 mod fmi2_c_api;
 mod fmi3_c_api;
 mod fmu_importers;
