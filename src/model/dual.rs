@@ -221,6 +221,9 @@ impl Real for Dual {
 mod tests {
     use super::*;
 
+    /// A function in dual numbers and the same in `f64`.
+    type Case = (fn(Dual) -> Dual, fn(f64) -> f64);
+
     /// Each elementary rule against a central difference of the `f64` function.
     #[test]
     fn the_elementary_rules_match_central_differences() {
@@ -228,7 +231,7 @@ mod tests {
         let h = 1e-6;
         let d = Dual::new(x, 1.0);
         let c = Dual::constant(1.3);
-        let cases: [(fn(Dual) -> Dual, fn(f64) -> f64); 7] = [
+        let cases: [Case; 7] = [
             (|u| u * u / (u + 2.0), |u| u * u / (u + 2.0)),
             (|u| (u - 0.1).sqrt(), |u| (u - 0.1).sqrt()),
             (|u| (-u * 3.0).exp(), |u| (-u * 3.0).exp()),
