@@ -70,6 +70,8 @@ pub enum Refusal {
     NotAnUnknown { name: String, vr: u32 },
     #[error("{name} (value reference {vr}) is neither a continuous state nor a real input: directional derivatives are with respect to those")]
     NotAKnown { name: String, vr: u32 },
+    #[error("the seed of {name} must be finite, got {value}")]
+    SeedNotFinite { name: String, value: f64 },
     #[error("input derivatives of order {0} are not supported (maxOrder is 1)")]
     DerivativeOrder(i32),
     #[error("derivative of {name} must be finite, got {value}")]

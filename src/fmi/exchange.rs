@@ -76,6 +76,10 @@ fn seed_of(knowns: &[u32], seed: &[f64]) -> Result<Seed, Refusal> {
     let mut direction = Seed::default();
     for (&vr, &s) in knowns.iter().zip(seed) {
         let v = variable(vr)?;
+        if !s.is_finite() {
+            let name = v.name.clone();
+            return Err(Refusal::SeedNotFinite { name, value: s });
+        }
         if let Some(i) = v.state_index() {
             direction.states[i] += s;
         } else if let Some(now) = v.input(&direction.inputs) {

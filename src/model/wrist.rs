@@ -210,7 +210,7 @@ impl Wrist {
     /// `derivatives` (every effect that is on included), with the sliding acceleration of
     /// each axis taken on its held branch of the Fig. 4 law.
     /// In the scalar `S`: `f64`, or a dual number for a directional derivative. Inlined into
-    /// its callers, as it was before it was generic: 4 % fewer instructions per evaluation
+    /// its callers, as it was before it was generic: 2 % fewer instructions per evaluation
     /// than an outlined copy (`wrist bench --rhs-only` under callgrind).
     #[inline(always)]
     pub fn derivatives_held<S: Real>(

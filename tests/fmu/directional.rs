@@ -4,7 +4,8 @@
 //! `GetDerivatives` at random states in each friction mode (stuck at the start, sliding
 //! forwards after a breakaway, sliding backwards after a reversal), with every effect off
 //! and with effects on; value references that are no derivative or no state or input,
-//! NULL arrays and (FMI 3.0) wrong lengths are refused with a message naming them.
+//! non-finite seeds, NULL arrays and (FMI 3.0) wrong lengths are refused with a message
+//! naming them.
 //!
 //! `unsafe` is needed to call a C library.
 
@@ -619,6 +620,15 @@ fn check_refusals(me: &dyn Exchange, label: &str) {
     }
     let mass = format!("x.mass (value reference {})", vr("x.mass"));
     assert!(me.messages().iter().any(|t| t.contains(&mass)), "{label}");
+    let (status, _) = me.directional(&d, &[vr("x.load")], &[f64::NAN], 1);
+    assert_eq!(status, ERROR, "{label}: a NaN seed");
+    let texts = me.messages();
+    assert!(
+        texts
+            .iter()
+            .any(|t| t.contains("seed of x.load must be finite")),
+        "{label}: {texts:#?}"
+    );
 }
 
 #[test]
