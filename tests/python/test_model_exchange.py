@@ -91,30 +91,51 @@ def test_comparator_events_per_carrier_period_equal_the_co_simulations(which, re
             assert set(per_cs[2:]) <= {1, 2, 3} and per_cs[2:].mean() == pytest.approx(2, abs=0.2)
 
 
+def start_value(fmu, name):
+    variables = {v.name: v for v in read_model_description(str(fmu)).modelVariables}
+    return float(variables[name].start)
+
+
 @pytest.mark.parametrize("which", ["fmu2", "fmu3"])
-def test_stick_slip_reversals_cost_a_bounded_number_of_events(which, request):
-    # Every event fmpy handles is a time event (a spool movement, a carrier corner) or a
-    # state event; the state events besides the comparator's are the friction law's at a
-    # reversal (velocity through 0 and sticking, breaking loose, the plateau |v| <= fv left
-    # and reached). Chattering at stick/slip would multiply them.
+def test_each_stick_slip_reversal_costs_a_bounded_number_of_events(which, request):
+    # Every event fmpy handles is a time event (a spool movement tau_on or tau_off after a
+    # comparator crossing, a carrier corner) or a state event: the comparator's, or the
+    # friction law's at a reversal (the plateau |v| <= fv reached, velocity through 0 and
+    # sticking, breaking loose, the plateau left: four). Each event is classified by its
+    # time: a valve output changes at a spool movement, the comparator crossing is the
+    # delay before one, a corner is at an odd multiple of a quarter carrier period. What
+    # is left are the friction law's events, counted around each reversal of either axis
+    # (between the midpoints to the reversals before and after it). Chattering at
+    # stick/slip would give dozens at one reversal.
     fmu = request.getfixturevalue(which)
     me = model_exchange(fmu, relative_tolerance=1e-6, record_events=True)
     t = me["time"]
-    events = np.count_nonzero(np.diff(t) == 0)
-    regular = me[np.concatenate([[True], np.diff(t) != 0])]
-    budget = 0
+    event = np.nonzero(np.diff(t) == 0)[0]  # rows event (before) and event + 1 (after)
+    times = t[event]
+    valves = [f"{a}.valve{k}" for a in AXES for k in (1, 2)]
+    spool = np.any([me[v][event] != me[v][event + 1] for v in valves], axis=0)
+    delays = {start_value(fmu, f"{a}.valve_delay_{d}") for a in AXES for d in ("on", "off")}
+    timed = spool.copy()
+    for d in delays:
+        timed |= np.isclose(times[:, None] + d, times[spool][None, :], rtol=0, atol=1e-9).any(1)
     for axis in AXES:
-        f = carrier_frequency(fmu, axis)
-        corners = int(np.floor(2 * STOP * f - 0.5)) + 1
-        spools = switchings(regular[f"{axis}.valve1"]) + switchings(regular[f"{axis}.valve2"])
-        comparator = switchings(regular[f"{axis}.valve1"])
-        v = regular[f"{axis}.velocity"]
-        signs = np.sign(v[v != 0])
-        reversals = np.count_nonzero(np.diff(signs))
-        assert reversals >= 2 * STOP * f - 4, f"{axis} reverses twice a period"
-        budget += corners + spools + comparator + 4 * reversals
-    print(f"{which}: {events} events, bound {budget}")
-    assert 0 < events <= budget
+        phase = 2 * carrier_frequency(fmu, axis) * times - 0.5
+        timed |= np.abs(phase - np.round(phase)) < 1e-6
+    regular = me[np.concatenate([[True], np.diff(t) != 0])]
+    reversals = []
+    for axis in AXES:
+        moving = regular[f"{axis}.velocity"] != 0
+        signs, at = np.sign(regular[f"{axis}.velocity"][moving]), regular["time"][moving]
+        k = np.nonzero(np.diff(signs))[0]
+        reversals.extend(0.5 * (at[k] + at[k + 1]))
+        assert len(k) >= 2 * STOP * carrier_frequency(fmu, axis) - 4, f"{axis} reverses twice a period"
+    reversals = np.sort(reversals)
+    edges = np.concatenate([[0.0], 0.5 * (reversals[1:] + reversals[:-1]), [np.inf]])
+    friction = np.histogram(times[~timed], bins=edges)[0]
+    print(f"{which}: {len(times)} events, {np.count_nonzero(~timed)} of the friction law at "
+          f"{len(reversals)} reversals: {friction.mean():.2f} per reversal, at most {friction.max()}")
+    assert friction.max() <= 8, "twice the friction law's four transitions"
+    assert friction.mean() <= 4.5
 
 
 @pytest.mark.parametrize("which", ["fmu2", "fmu3"])
