@@ -421,6 +421,55 @@ fn directional_heat_exchange_is_named_heat_transfer_in_its_charging_discharging_
     }
 }
 
+/// `report`'s first effect must be `heat_transfer` in its `polytropic` form, with the
+/// exponent on each of `axes` between isothermal (1) and 1.35, short of the adiabatic
+/// k = 1.4, and their mean within 0.1 of the truth's 1.2: the model's form takes the
+/// inflow at the supply's temperature, the truth's at the chamber's, so the fitted n is
+/// the truth's only to within the forms' difference (and the orifice area, calibrated
+/// with it, takes part of the flow's).
+fn assert_polytropic(report: &Value, axes: &[&str]) {
+    let first = &report["effects"][0];
+    assert_eq!(first["effect"], "heat_transfer", "{first}");
+    assert_eq!(first["form"], "polytropic", "{first}");
+    let exponents: Vec<f64> = axes
+        .iter()
+        .map(|axis| {
+            first["parameters"][format!("{axis}.polytropic_exponent")]
+                .as_f64()
+                .unwrap()
+        })
+        .collect();
+    let mean = exponents.iter().sum::<f64>() / exponents.len() as f64;
+    assert!(
+        exponents.iter().all(|n| (1.0..=1.35).contains(n)) && (mean - 1.2).abs() <= 0.1,
+        "{axes:?}: n = {exponents:?}"
+    );
+}
+
+/// One polytropic process of the chamber air, n = 1.2, in the textbook form (the air at
+/// the temperature the polytropic relation gives at its pressure, the inflow's energy
+/// too): heat_transfer in its polytropic form with the exponent near 1.2, from two axes
+/// with the pressures, 8 s (at 4 s the baseline's friction barely leaves the paper's, which
+/// `assert_found` refuses: the viscous friction is weakly seen in a short record).
+#[test]
+fn a_polytropic_process_is_named_heat_transfer_in_its_polytropic_form_with_pressures() {
+    let case = eight_seconds(Case::new(Some(TrueEffect::PolytropicProcess), 2, true, 410));
+    assert_polytropic(&assert_found(&case), &["x", "y"]);
+}
+
+/// The same polytropic process seen from the two positions alone, 8 s: named, in the
+/// same form, with the exponent near 1.2.
+#[test]
+fn a_polytropic_process_is_named_heat_transfer_from_two_positions_only() {
+    let case = eight_seconds(Case::new(
+        Some(TrueEffect::PolytropicProcess),
+        2,
+        false,
+        410,
+    ));
+    assert_polytropic(&assert_found(&case), &["x", "y"]);
+}
+
 /// The flow-control orifice set 20 % tighter than declared, nothing else: a setting that
 /// is off is calibrated and reported outside its +-10 % uncertainty, and no effect is named
 /// for it.

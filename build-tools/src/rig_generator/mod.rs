@@ -20,6 +20,7 @@
 //! | Coulomb ~ gauge^0.8 and stiction ~ gauge, per chamber | `pressure_dependent_friction`: Coulomb linear in the gauge sum |
 //! | exponents 1.3 for each flow in, 1.1 for each flow out, their mean for the volume work | `heat_transfer`: one polytropic n, or charging/discharging exponents on the net flow with a free volume-work exponent |
 //! | a leak by ISO 6358 from chamber 1 to the atmosphere | `external_leakage` `chamber_1`: laminar, or an orifice by eq. 8 |
+//! | one polytropic process, n = 1.2: the air at `T = Ts (P / Ps)^((n-1)/n)` (at the supply pressure the supply's temperature), so `dP/dt = n (R T m - P dV/dt) / V` | `heat_transfer` `polytropic`: n in place of k in eq. 7, the flow at Ts |
 //!
 //! Every case also has the baseline parameters off the paper's defaults (Coulomb +12 %,
 //! stiction -10 %, viscous +25 %), position noise 2 um and pressure noise 500 Pa (seeded),
@@ -69,6 +70,10 @@ pub enum TrueEffect {
     DirectionalPolytropic,
     /// A leak by ISO 6358 from chamber 1 alone to the atmosphere: a worn fitting.
     OneChamberOrificeLeak,
+    /// Heat exchange as one polytropic process of the chamber's air, `T = Ts (P /
+    /// Ps)^((n-1)/n)`: the textbook reduced model, with the inflow's energy at the chamber's
+    /// temperature that relation gives, not at the supply's.
+    PolytropicProcess,
 }
 
 impl TrueEffect {
@@ -111,6 +116,7 @@ impl TrueEffect {
             TrueEffect::NonlinearPressureFriction => "pressure_dependent_friction",
             TrueEffect::DirectionalPolytropic => "heat_transfer",
             TrueEffect::OneChamberOrificeLeak => "external_leakage",
+            TrueEffect::PolytropicProcess => "heat_transfer",
         }
     }
 }
@@ -159,6 +165,9 @@ pub mod truth {
     pub const EXHAUST_EXPONENT: f64 = 1.1;
     /// The one-chamber leak's orifice, m^2.
     pub const ONE_CHAMBER_LEAK_AREA: f64 = 4e-9;
+    /// Exponent of the polytropic process: the middle of the 1.1-1.3 that fast-cycling
+    /// cylinders are reported with, between isothermal (1) and adiabatic (k = 1.4).
+    pub const POLYTROPIC_EXPONENT: f64 = 1.2;
 }
 
 /// One synthetic record.

@@ -81,6 +81,13 @@ impl TrueWrist {
         (n(truth::FILLING_EXPONENT), n(truth::EXHAUST_EXPONENT))
     }
 
+    /// The exponent of [`TrueEffect::PolytropicProcess`]: its departure from k scaled by the
+    /// strength, never below 1.
+    fn polytropic_exponent(&self) -> f64 {
+        let k = self.params.gas.heat_capacity_ratio;
+        (k - self.strength * (k - truth::POLYTROPIC_EXPONENT)).max(1.0)
+    }
+
     fn is(&self, effect: TrueEffect) -> bool {
         self.effects.contains(&effect)
     }
@@ -366,6 +373,14 @@ impl TrueWrist {
                     })
                     .sum();
                 dy[pi] = (mass_term - n_work * y[pi] * volume_rate) / volume;
+                dy[ti] = 0.0;
+            } else if self.is(TrueEffect::PolytropicProcess) {
+                // m = P V / (R T(P)) with T(P) = Ts (P / Ps)^((n-1)/n): differentiated,
+                // dP/dt = n (R T(P) m_dot - P dV/dt) / V, every flow at the chamber's T(P).
+                let n = self.polytropic_exponent();
+                let ps = self.params.supply_pressure;
+                let temperature = g.supply_temperature * (y[pi].max(1.0) / ps).powf((n - 1.0) / n);
+                dy[pi] = n * (g.gas_constant * temperature * m - y[pi] * volume_rate) / volume;
                 dy[ti] = 0.0;
             } else {
                 let k = g.heat_capacity_ratio;
