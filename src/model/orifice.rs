@@ -122,18 +122,26 @@ impl ShapePolynomial {
             subsonic_shape(r, inv_k) / (1.0 - r).sqrt()
         });
         // Chebyshev coefficients c_n = (2/N) sum_j q_j T_n(t_j) (c_0 halved), and the sum
-        // c_n T_n(t) in powers of t: T_0 = 1, T_1 = t, T_{n+1} = 2 t T_n - T_{n-1}.
+        // c_n T_n(t) in powers of t: T_0 = 1, T_1 = t, T_{n+1} = 2 t T_n - T_{n-1}, the
+        // same recurrence for the values at the nodes (`at_nodes`) and for the powers
+        // (`t_n`): a parameter set is made at every restart of a multiple-shooting fit, and
+        // the 196 `cos(n acos t_j)` this took were a tenth of an identification's time.
         let mut coefficients = [0.0; N];
         let (mut t_previous, mut t_n) = ([0.0; N], [0.0; N]);
         t_n[0] = 1.0;
+        // (T_{-1} = T_1 makes the recurrence give T_1 = t from T_0 = 1.)
+        let (mut at_nodes_previous, mut at_nodes) = (nodes, [1.0; N]);
         for n in 0..N {
             let weight = if n == 0 { 1.0 } else { 2.0 } / N as f64;
             let c_n = weight
-                * nodes
+                * at_nodes
                     .iter()
                     .zip(&values)
-                    .map(|(&t, q)| q * (n as f64 * t.acos()).cos())
+                    .map(|(a, q)| a * q)
                     .sum::<f64>();
+            let following: [f64; N] =
+                std::array::from_fn(|j| 2.0 * nodes[j] * at_nodes[j] - at_nodes_previous[j]);
+            (at_nodes_previous, at_nodes) = (at_nodes, following);
             for (a, power) in coefficients.iter_mut().zip(&t_n) {
                 *a += c_n * power;
             }

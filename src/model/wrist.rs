@@ -70,22 +70,24 @@ pub struct Wrist {
 
 impl Wrist {
     pub fn new(params: WristParams) -> Self {
+        let gas = &params.gas;
+        let orifice = OrificeLaw::new(gas);
         let axis = |p| {
             AxisModel::new(
                 p,
-                &params.gas,
+                gas,
+                orifice,
                 params.supply_pressure,
                 params.atmospheric_pressure,
             )
         };
-        let gas = &params.gas;
         let supply = Supply::new(
             params.supply_pressure,
             params.supply_volume,
             params.supply_orifice_area,
             params.supply_regulator_conductance,
             gas.heat_capacity_ratio * gas.gas_constant * gas.supply_temperature,
-            OrificeLaw::new(gas),
+            orifice,
         );
         Self {
             axes: [axis(&params.x), axis(&params.y)],

@@ -125,7 +125,15 @@ pub struct AxisModel {
 }
 
 impl AxisModel {
-    pub fn new(p: &AxisParams, gas: &Gas, supply_pressure: f64, atmospheric_pressure: f64) -> Self {
+    /// The axis of `p`, its valves' flow by `orifice` (eq. 8 for `gas`, made once for the
+    /// wrist).
+    pub fn new(
+        p: &AxisParams,
+        gas: &Gas,
+        orifice: OrificeLaw,
+        supply_pressure: f64,
+        atmospheric_pressure: f64,
+    ) -> Self {
         // Effect `heat_transfer`: a polytropic exponent replaces k in eq. (7), once, here.
         let n = heat_transfer::exponent(p.polytropic_exponent, gas.heat_capacity_ratio);
         let n_r_ts = n * gas.gas_constant * gas.supply_temperature;
@@ -151,7 +159,7 @@ impl AxisModel {
                 tau_i: p.tau_i,
                 sensor_gain: p.sensor_gain,
             },
-            orifice: OrificeLaw::new(gas),
+            orifice,
             orifice_area: p.orifice_area,
             // V0 of the chamber itself: V0 less the line volume when the line is modelled.
             dead_volume: p.dead_volume - effects.line.map_or(0.0, |line| line.volume),
