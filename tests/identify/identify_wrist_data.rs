@@ -519,6 +519,32 @@ fn a_supply_set_lower_than_declared_uncertain_is_calibrated_not_named_supply_dyn
     assert!((ratio - truth).abs() < 0.01, "{setting}");
 }
 
+/// A payload half as heavy again as the rig TOML's moving mass (a gripper and its part),
+/// nothing else, two axes with the pressures, the masses declared uncertain by +-20 %:
+/// calibrated to the rig's (within 10 % of the true 1.5), reported outside their
+/// uncertainty, and no effect named. Held at the declared mass the same record is named
+/// `sensor_lag` (docs/identification.md): a heavier piston lags its drive as a slow
+/// sensor lags the piston.
+#[test]
+fn a_payload_heavier_than_declared_uncertain_is_calibrated_not_named_an_effect() {
+    let mut case = eight_seconds(Case::new(None, 2, true, 420));
+    case.name = "payload-xy-pressures".into();
+    case.mass_scale = 1.5;
+    case.uncertainty = vec![("x.mass".into(), 0.2), ("y.mass".into(), 0.2)];
+    let (report, _, _) = assert_none(&case);
+    for name in ["x.mass", "y.mass"] {
+        let setting = report["settings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s["name"] == name)
+            .unwrap_or_else(|| panic!("no {name} in {}", report["settings"]));
+        assert_eq!(setting["outside"], true, "{setting}");
+        let ratio = setting["ratio"].as_f64().unwrap();
+        assert!((ratio / 1.5 - 1.0).abs() < 0.1, "{setting}");
+    }
+}
+
 /// A leak out of chamber 1 alone (a worn fitting, ISO 6358), one axis, position only: the
 /// leak is named external_leakage in a form of chamber 1 alone (laminar or eq. 8), not the
 /// load its one-sidedness resembles. On the

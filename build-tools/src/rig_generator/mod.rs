@@ -199,6 +199,9 @@ pub struct Case {
     /// The rig's true supply gauge pressure over the declared one (a regulator set by a
     /// gauge read otherwise): a setting, not an effect.
     pub supply_scale: f64,
+    /// The rig's true moving mass over the declared one (a gripper or payload heavier than
+    /// the rig TOML says): a setting, not an effect of the vocabulary.
+    pub mass_scale: f64,
     /// Relative uncertainties the experimenter declares in the rig TOML's `[uncertainty]`
     /// table, by FMU name.
     pub uncertainty: Vec<(String, f64)>,
@@ -233,6 +236,7 @@ impl Case {
             second: None,
             orifice_scale: 1.0,
             supply_scale: 1.0,
+            mass_scale: 1.0,
             uncertainty: Vec::new(),
             strength: 1.0,
             carrier_frequency: None,
@@ -266,7 +270,7 @@ impl Case {
     }
 
     /// The case's true parameters: `baseline` with the carrier it runs and the flow-control
-    /// orifice and supply pressure it really has.
+    /// orifice, supply pressure and moving mass it really has.
     fn true_params(&self, mut params: WristParams) -> WristParams {
         if self.supply_scale != 1.0 {
             params.supply_pressure = params.atmospheric_pressure
@@ -274,6 +278,7 @@ impl Case {
         }
         for a in [&mut params.x, &mut params.y] {
             a.orifice_area *= self.orifice_scale;
+            a.mass *= self.mass_scale;
             if let Some(f) = self.carrier_frequency {
                 a.carrier_frequency = f;
             }
