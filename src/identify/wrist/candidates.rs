@@ -28,6 +28,8 @@ pub struct Candidate {
     /// Which of the effect's forms (the report's `form`): an effect name of the vocabulary
     /// covers the forms engineers meet, each its own entry here.
     pub form: &'static str,
+    /// What the form adds, in words (the report's `description`).
+    pub description: &'static str,
     /// Parameter name without the axis prefix (`internal_leakage`) or a wrist-wide one.
     pub parameter: &'static str,
     pub per_axis: bool,
@@ -57,6 +59,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "supply_dynamics",
         form: "refill_orifice",
+        description: "supply volume Vs refilled from Ps through a regulator orifice (eq. 8): the supply sags under demand",
         parameter: "supply_orifice_area",
         per_axis: false,
         range: (1e-9, 1e-6),
@@ -78,6 +81,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "supply_dynamics",
         form: "pressure_regulator",
+        description: "supply volume Vs refilled by a proportional regulator, G_r (Ps - Psup): the supply sags under demand",
         // A regulator's droop characteristic (`supply.rs`): its delivery grows in proportion
         // to the supply's pressure error, where a fixed orifice's grows with its square
         // root and saturates when choked. At the two axes' mean demand of some 1.2e-4
@@ -101,6 +105,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "internal_leakage",
         form: "laminar",
+        description: "laminar leak across the piston seal, m = C_i (P1 - P2)",
         parameter: "internal_leakage",
         per_axis: true,
         range: (1e-13, 1e-9),
@@ -111,6 +116,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "external_leakage",
         form: "laminar_both_chambers",
+        description: "laminar leak of each chamber to the atmosphere, m = C_e (P - Patm)",
         parameter: "external_leakage",
         per_axis: true,
         range: (1e-13, 1e-9),
@@ -121,6 +127,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "internal_leakage",
         form: "orifice",
+        description: "leak across the piston seal through an orifice by eq. (8), effective area A_i",
         // A short passage across the piston (a scored seal, a cracked piston): eq. (8) with
         // the leak's effective area, choked at a large pressure difference. From a
         // hundredth to some ten times the area of a 0.1 mm hole: 1e-10 to 3e-8 m^2.
@@ -134,6 +141,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "external_leakage",
         form: "orifice_both_chambers",
+        description: "leak of each chamber to the atmosphere through an orifice by eq. (8), effective area A_e",
         // A loose fitting or a worn rod seal on each side, flowing as eq. (8).
         parameter: "external_leak_area",
         per_axis: true,
@@ -145,6 +153,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "external_leakage",
         form: "chamber_1",
+        description: "laminar leak of chamber 1 alone to the atmosphere, m = C_e1 (P1 - Patm)",
         // A worn fitting or a cracked port leaks out of one chamber only.
         parameter: "external_leakage_1",
         per_axis: true,
@@ -156,6 +165,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "external_leakage",
         form: "chamber_2",
+        description: "laminar leak of chamber 2 alone to the atmosphere, m = C_e2 (P2 - Patm)",
         parameter: "external_leakage_2",
         per_axis: true,
         range: (1e-13, 1e-9),
@@ -166,6 +176,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "external_leakage",
         form: "orifice_chamber_1",
+        description: "leak of chamber 1 alone to the atmosphere through an orifice by eq. (8), effective area A_e1",
         // A worn fitting on one port, flowing as eq. (8): choked, its flow grows with the
         // chamber's absolute pressure, not with its gauge pressure as the laminar leak's.
         parameter: "external_leak_area_1",
@@ -178,6 +189,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "external_leakage",
         form: "orifice_chamber_2",
+        description: "leak of chamber 2 alone to the atmosphere through an orifice by eq. (8), effective area A_e2",
         parameter: "external_leak_area_2",
         per_axis: true,
         range: (1e-10, 3e-8),
@@ -188,6 +200,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "heat_transfer",
         form: "wall_conductance",
+        description: "wall heat flow h A (Ts - T) into each chamber's air (a temperature state per chamber)",
         parameter: "wall_heat_conductance",
         per_axis: true,
         range: (1e-3, 1.0),
@@ -198,6 +211,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "heat_transfer",
         form: "polytropic",
+        description: "a polytropic exponent n in place of k in eq. (7)",
         // n between 1 (isothermal) and k (adiabatic, the paper's): the classical reduced
         // model of heat exchange in a pneumatic chamber (`heat_transfer.rs`).
         parameter: "polytropic_exponent",
@@ -210,6 +224,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "heat_transfer",
         form: "charging_discharging",
+        description: "exponents of their own for the air let in and the air let out, on the net flow, and for the volume work (eq. 7)",
         // Richer & Hurmuzlu's coefficients (`heat_transfer.rs`): the air let out at its own
         // exponent (the strength, off at k), the air let in and the volume work at theirs.
         parameter: "discharging_exponent",
@@ -233,6 +248,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "tube_dynamics",
         form: "lumped_line",
+        description: "a lumped line between valve and chamber: volume V_t and time constant tau_t",
         parameter: "tube_volume",
         per_axis: true,
         // The line switches itself practically off through its time constant: at 0.3 ms,
@@ -255,6 +271,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "valve_dynamics",
         form: "first_order_spool",
+        description: "first-order spool travel after the delay, time constant tau_v",
         parameter: "valve_time_constant",
         per_axis: true,
         range: (1e-4, 2e-2),
@@ -265,6 +282,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "valve_dynamics",
         form: "opening_closing",
+        description: "first-order spool travel after the delay, its own closing time constant",
         // A spool whose return spring closes it in another time than the solenoid opens
         // it (`spool.rs`): the closing's time constant beside the first-order spool's,
         // which the model has when this form refines it.
@@ -278,6 +296,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "valve_dynamics",
         form: "delays",
+        description: "valve delays other than Table 1's, tau_on and tau_off",
         // Valve delays other than the declared (Table 1's 5 ms on, 10 ms off): a spool whose
         // return spring works against the chamber air closes later than its data sheet
         // says, a worn coil opens later. Both delays per axis, from 2 to 30 ms off and 1 to
@@ -297,6 +316,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "sensor_lag",
         form: "first_order",
+        description: "first-order gap sensor, time constant tau_s",
         parameter: "sensor_time_constant",
         per_axis: true,
         range: (1e-4, 2e-2),
@@ -307,6 +327,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "sensor_lag",
         form: "second_order",
+        description: "gap sensor with a second real pole, a filter stage after the first-order lag",
         // A sensor lag and a filter stage before it (its conditioning's anti-alias filter):
         // two real poles (`sensor.rs`): the filter's time constant, in the first-order
         // form's range, beside the sensor's own lag, which the model has when this form
@@ -321,6 +342,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "constant_load",
         form: "constant",
+        description: "an undeclared steady force F_c added to the load of eq. (9)",
         parameter: "constant_load",
         per_axis: true,
         range: (-20.0, 20.0),
@@ -331,6 +353,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "constant_load",
         form: "spring",
+        description: "an undeclared spring k x added to the load of eq. (9)",
         // A hose or cable that pulls back with the displacement (`load.rs`): up to some
         // 3 kN/m either way (a 4 mm hose bent over the stroke is some 0.1-1 kN/m).
         parameter: "load_stiffness",
@@ -343,6 +366,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "constant_load",
         form: "preloaded_spring",
+        description: "an undeclared preloaded spring F_c + k x added to the load of eq. (9)",
         // A force with a pull-back about it (`load.rs`): gravity on a tilted axis with a
         // hose or cable bending with the stroke, or a spring that does not sit at rest at
         // the centre. Neither the constant nor the spring alone fits it, and each lost to a
@@ -362,6 +386,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "pressure_dependent_friction",
         form: "linear",
+        description: "Fcoul + c_p (gauge P1 + gauge P2) and Fstic + c_s (gauge P1 + gauge P2) in the Fig. 4 law",
         parameter: "friction_pressure_coefficient",
         per_axis: true,
         range: (1e-8, 1e-4),
@@ -379,6 +404,7 @@ pub const LIBRARY: [Candidate; 24] = [
     Candidate {
         effect: "pressure_dependent_friction",
         form: "power_law",
+        description: "Fcoul + c_p (g1^m + g2^m) P_ref^(1-m) and Fstic + c_s (g1^m + g2^m) P_ref^(1-m) in the Fig. 4 law, g the chambers' gauge pressures, P_ref 1 bar",
         // Each chamber's gauge pressure to a power of its own (`friction.rs`,
         // `gauge_load`): with the linear form the sum of two chambers that fill as the
         // other empties barely moves, so a seal that loads less than in proportion

@@ -48,7 +48,7 @@ impl Identification {
                 Candidate {
                     effect: f.candidate.effect.to_string(),
                     form: f.candidate.form.to_string(),
-                    description: description(f.candidate.effect).to_string(),
+                    description: f.candidate.description.to_string(),
                     parameters: summary.parameters,
                     standard_errors: summary.standard_errors,
                     rmse: summary.rmse,
@@ -173,23 +173,6 @@ fn summary(s: &Scored, lags: usize) -> ModelSummary {
         residual_autocorrelation_mean_square: mean_square,
         residual_autocorrelation: acf,
         bic: crate::identify::fit::bic(s.fit_sum_of_squares, n, s.fitted_count),
-    }
-}
-
-/// What each candidate adds, in words (`docs/formats.md` section 3; `params.rs` has the
-/// equations and sources).
-pub fn description(effect: &str) -> &'static str {
-    match effect {
-        "supply_dynamics" => "supply volume Vs refilled from Ps through a regulator orifice (eq. 8) or a proportional regulator G_r (Ps - Psup): the supply sags under demand",
-        "internal_leakage" => "laminar leak across the piston seal, m = C_i (P1 - P2)",
-        "external_leakage" => "laminar leak of each chamber to the atmosphere, m = C_e (P - Patm)",
-        "heat_transfer" => "wall heat flow h A (Ts - T) into each chamber's air (a temperature state per chamber)",
-        "tube_dynamics" => "a lumped line between valve and chamber: volume V_t and time constant tau_t",
-        "valve_dynamics" => "first-order spool travel after the delay, time constant tau_v",
-        "sensor_lag" => "first-order gap sensor, time constant tau_s",
-        "constant_load" => "an undeclared steady force F_c added to the load of eq. (9)",
-        "pressure_dependent_friction" => "Fcoul + c_p (gauge P1 + gauge P2) and Fstic + c_s (gauge P1 + gauge P2) in the Fig. 4 law",
-        _ => "",
     }
 }
 
