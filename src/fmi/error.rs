@@ -148,7 +148,7 @@ impl std::fmt::Display for Panic {
     }
 }
 
-/// Why a model description or SSP file cannot be written or read (`model_description.rs`,
+/// Why a model description or SSP file cannot be written or read (`model_description/`,
 /// `ssp/`).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DescriptionError {
