@@ -14,9 +14,9 @@ use std::sync::OnceLock;
 use crate::model::axis::{self, AXIS_INDICATORS, AXIS_STATES};
 use crate::model::params::AxisParams;
 use crate::model::wrist;
-use crate::model::{AxisInput, Inputs};
+use crate::model::{AxisInput, Inputs, WristParams};
 use crate::simulation::{AxisOutputs, Configuration, Outputs};
-use crate::solver::SolverKind;
+use crate::solver::{SolverKind, SolverSettings};
 
 /// FMI causality.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,12 +49,18 @@ pub enum ValueKind {
 }
 
 /// Where a variable's value lives. Per-axis variables carry the axis index (0 = x, 1 = y)
-/// and a field accessor of the axis; wrist-wide ones an accessor of the configuration.
+/// and a field accessor of the axis; wrist-wide ones an accessor of the model's parameters
+/// or of the solver's settings.
 #[derive(Clone, Copy)]
 pub enum Access {
     Parameter {
-        get: fn(&Configuration) -> f64,
-        set: fn(&mut Configuration, f64),
+        get: fn(&WristParams) -> f64,
+        set: fn(&mut WristParams, f64),
+    },
+    /// A setting of the integrator: a parameter of the FMU, but not of the model.
+    Solver {
+        get: fn(&SolverSettings) -> f64,
+        set: fn(&mut SolverSettings, f64),
     },
     AxisParameter {
         axis: usize,
@@ -106,7 +112,9 @@ pub struct Variable {
 impl Variable {
     pub fn causality(&self) -> Causality {
         match self.access {
-            Access::Parameter { .. } | Access::AxisParameter { .. } => Causality::Parameter,
+            Access::Parameter { .. } | Access::Solver { .. } | Access::AxisParameter { .. } => {
+                Causality::Parameter
+            }
             Access::Input { .. } => Causality::Input,
             Access::Output { .. } => Causality::Output,
             Access::State { .. } | Access::Derivative { .. } | Access::Indicator { .. } => {
@@ -165,9 +173,8 @@ impl Variable {
     /// The value of a parameter in `c`; `None` for inputs and outputs.
     pub fn parameter(&self, c: &Configuration) -> Option<f64> {
         match self.access {
-            Access::Parameter { get, .. } => Some(get(c)),
-            Access::AxisParameter { axis, get, .. } => Some(get(c.params.axis(axis))),
-            _ => None,
+            Access::Solver { get, .. } => Some(get(&c.solver)),
+            _ => self.model_parameter(&c.params),
         }
     }
 
@@ -175,8 +182,30 @@ impl Variable {
     /// parameter.
     pub fn set_parameter(&self, c: &mut Configuration, value: f64) -> bool {
         match self.access {
-            Access::Parameter { set, .. } => set(c, value),
-            Access::AxisParameter { axis, set, .. } => set(c.params.axis_mut(axis), value),
+            Access::Solver { set, .. } => {
+                set(&mut c.solver, value);
+                true
+            }
+            _ => self.set_model_parameter(&mut c.params, value),
+        }
+    }
+
+    /// The value of a parameter of the model in `p`; `None` for the solver's settings,
+    /// inputs and outputs.
+    pub fn model_parameter(&self, p: &WristParams) -> Option<f64> {
+        match self.access {
+            Access::Parameter { get, .. } => Some(get(p)),
+            Access::AxisParameter { axis, get, .. } => Some(get(p.axis(axis))),
+            _ => None,
+        }
+    }
+
+    /// Sets a parameter of the model in `p` (unchecked: see [`Variable::check`]); `false`
+    /// when this is no parameter of the model.
+    pub fn set_model_parameter(&self, p: &mut WristParams, value: f64) -> bool {
+        match self.access {
+            Access::Parameter { set, .. } => set(p, value),
+            Access::AxisParameter { axis, set, .. } => set(p.axis_mut(axis), value),
             _ => return false,
         }
         true
@@ -251,13 +280,18 @@ pub enum BadValue {
 
 const INF: f64 = f64::INFINITY;
 
-/// Where a row's value lives: an accessor of the configuration (wrist-wide) or, for the
-/// rows of both axes, a field accessor of one axis, applied to the axis of each variable.
+/// Where a row's value lives: an accessor of the model's parameters or of the solver's
+/// settings (wrist-wide) or, for the rows of both axes, a field accessor of one axis,
+/// applied to the axis of each variable.
 #[derive(Clone, Copy)]
 enum Place {
     Parameter {
-        get: fn(&Configuration) -> f64,
-        set: fn(&mut Configuration, f64),
+        get: fn(&WristParams) -> f64,
+        set: fn(&mut WristParams, f64),
+    },
+    Solver {
+        get: fn(&SolverSettings) -> f64,
+        set: fn(&mut SolverSettings, f64),
     },
     AxisParameter {
         get: fn(&AxisParams) -> f64,
@@ -304,9 +338,10 @@ struct Row {
     place: Place,
 }
 
-/// A wrist-wide parameter: value reference, name, unit, range, description, accessors.
+/// A wrist-wide parameter: value reference, name, unit, range, description, accessors of
+/// `WristParams`.
 macro_rules! parameter {
-    ($vr:literal, $name:literal, $unit:literal, [$min:expr, $max:expr], $description:literal, $get:expr, $set:expr) => {
+    (@$place:ident $vr:literal, $name:literal, $unit:literal, [$min:expr, $max:expr], $description:literal, $get:expr, $set:expr) => {
         Row {
             name: $name,
             references: References::Wrist($vr),
@@ -315,20 +350,30 @@ macro_rules! parameter {
             unit: $unit,
             description: $description,
             range: ($min, $max),
-            place: Place::Parameter {
+            place: Place::$place {
                 get: $get,
                 set: $set,
             },
         }
     };
+    ($($row:tt)*) => {
+        parameter!(@Parameter $($row)*)
+    };
 }
 
-/// A wrist-wide parameter of FMI type Integer, held as `f64` with an integral value.
-macro_rules! integer_parameter {
+/// A setting of the solver, as `parameter!` with accessors of `SolverSettings`.
+macro_rules! solver_setting {
+    ($($row:tt)*) => {
+        parameter!(@Solver $($row)*)
+    };
+}
+
+/// A setting of the solver of FMI type Integer, held as `f64` with an integral value.
+macro_rules! integer_solver_setting {
     ($($row:tt)*) => {
         Row {
             kind: ValueKind::Integer,
-            ..parameter!($($row)*)
+            ..solver_setting!($($row)*)
         }
     };
 }
@@ -478,14 +523,14 @@ static ROWS: &[Row] = &[
     output!([68, 70], sensor_position, "m", Continuous, "gap sensor reading: the position, lagging under sensor_lag (what a rig records)"),
     output!([69, 71], p_supply, "Pa", Continuous, "absolute pressure at the valves' supply ports: supply_pressure, or the supply volume's under supply_dynamics"),
     // The air, the supply and the solver (Table 1, section 3).
-    parameter!(20, "supply_pressure", "Pa", [1.0, 1e8], "supply pressure Ps, absolute (Table 1)", |c| c.params.supply_pressure, |c, v| c.params.supply_pressure = v),
-    parameter!(21, "atmospheric_pressure", "Pa", [1.0, 1e8], "atmospheric pressure Patm, absolute (Table 1)", |c| c.params.atmospheric_pressure, |c, v| c.params.atmospheric_pressure = v),
-    parameter!(22, "supply_temperature", "K", [1.0, 1e4], "stagnation temperature Ts of the air (section 3)", |c| c.params.gas.supply_temperature, |c, v| c.params.gas.supply_temperature = v),
-    parameter!(23, "heat_capacity_ratio", "1", [1.0001, 2.0], "specific heat ratio k of the air (section 3)", |c| c.params.gas.heat_capacity_ratio, |c, v| c.params.gas.heat_capacity_ratio = v),
-    parameter!(24, "gas_constant", "J/(kg.K)", [1.0, 1e5], "gas constant R of the air", |c| c.params.gas.gas_constant, |c, v| c.params.gas.gas_constant = v),
-    parameter!(25, "step_size", "s", [1e-7, 1e-1], "step of the paper's fixed-step RK4 (section 3: 0.2 ms)", |c| c.solver.step_size, |c, v| c.solver.step_size = v),
-    integer_parameter!(26, "solver", "1", [0.0, 1.0], "integrator: 0 = event-accurate Dormand-Prince 5(4) (default), 1 = the paper's fixed-step RK4", |c| c.solver.kind.code(), |c, v| c.solver.kind = SolverKind::from_code(v)),
-    parameter!(27, "tolerance", "1", [1e-14, 1e-1], "relative tolerance of the event-accurate solver (default 1e-4)", |c| c.solver.tolerance, |c, v| c.solver.tolerance = v),
+    parameter!(20, "supply_pressure", "Pa", [1.0, 1e8], "supply pressure Ps, absolute (Table 1)", |p| p.supply_pressure, |p, v| p.supply_pressure = v),
+    parameter!(21, "atmospheric_pressure", "Pa", [1.0, 1e8], "atmospheric pressure Patm, absolute (Table 1)", |p| p.atmospheric_pressure, |p, v| p.atmospheric_pressure = v),
+    parameter!(22, "supply_temperature", "K", [1.0, 1e4], "stagnation temperature Ts of the air (section 3)", |p| p.gas.supply_temperature, |p, v| p.gas.supply_temperature = v),
+    parameter!(23, "heat_capacity_ratio", "1", [1.0001, 2.0], "specific heat ratio k of the air (section 3)", |p| p.gas.heat_capacity_ratio, |p, v| p.gas.heat_capacity_ratio = v),
+    parameter!(24, "gas_constant", "J/(kg.K)", [1.0, 1e5], "gas constant R of the air", |p| p.gas.gas_constant, |p, v| p.gas.gas_constant = v),
+    solver_setting!(25, "step_size", "s", [1e-7, 1e-1], "step of the paper's fixed-step RK4 (section 3: 0.2 ms)", |s| s.step_size, |s, v| s.step_size = v),
+    integer_solver_setting!(26, "solver", "1", [0.0, 1.0], "integrator: 0 = event-accurate Dormand-Prince 5(4) (default), 1 = the paper's fixed-step RK4", |s| s.kind.code(), |s, v| s.kind = SolverKind::from_code(v)),
+    solver_setting!(27, "tolerance", "1", [1e-14, 1e-1], "relative tolerance of the event-accurate solver (default 1e-4)", |s| s.tolerance, |s, v| s.tolerance = v),
     // Each axis: the paper's parameters (eqs. 1-9, Fig. 4, Table 1).
     axis_parameter!([28, 48], mass, "kg", [1e-3, 1e3], "moving mass M (eq. 9, Fig. 4)"),
     axis_parameter!([29, 49], orifice_area, "m2", [0.0, 1e-4], "effective orifice area Ae of the flow control valve, supply and exhaust paths (eq. 8)"),
@@ -508,9 +553,9 @@ static ROWS: &[Row] = &[
     axis_parameter!([46, 66], p1_initial, "Pa", [1.0, 1e8], "initial absolute pressure of chamber 1"),
     axis_parameter!([47, 67], p2_initial, "Pa", [1.0, 1e8], "initial absolute pressure of chamber 2"),
     // Effect supply_dynamics (wrist-wide).
-    parameter!(72, "supply_volume", "m3", [0.0, 1.0], "effect supply_dynamics: volume behind the regulator shared by all valves (0: ideal supply)", |c| c.params.supply_volume, |c, v| c.params.supply_volume = v),
-    parameter!(73, "supply_orifice_area", "m2", [0.0, 1e-6], "effect supply_dynamics: effective orifice area of the regulator refilling the supply volume", |c| c.params.supply_orifice_area, |c, v| c.params.supply_orifice_area = v),
-    parameter!(108, "supply_regulator_conductance", "kg/(s.Pa)", [0.0, crate::model::params::MAX_SUPPLY_REGULATOR_CONDUCTANCE], "effect supply_dynamics, pressure-regulator form: delivery per Pa of the supply volume's droop below Ps (0: none; with supply_orifice_area 0)", |c| c.params.supply_regulator_conductance, |c, v| c.params.supply_regulator_conductance = v),
+    parameter!(72, "supply_volume", "m3", [0.0, 1.0], "effect supply_dynamics: volume behind the regulator shared by all valves (0: ideal supply)", |p| p.supply_volume, |p, v| p.supply_volume = v),
+    parameter!(73, "supply_orifice_area", "m2", [0.0, 1e-6], "effect supply_dynamics: effective orifice area of the regulator refilling the supply volume", |p| p.supply_orifice_area, |p, v| p.supply_orifice_area = v),
+    parameter!(108, "supply_regulator_conductance", "kg/(s.Pa)", [0.0, crate::model::params::MAX_SUPPLY_REGULATOR_CONDUCTANCE], "effect supply_dynamics, pressure-regulator form: delivery per Pa of the supply volume's droop below Ps (0: none; with supply_orifice_area 0)", |p| p.supply_regulator_conductance, |p, v| p.supply_regulator_conductance = v),
     // Effect internal_leakage.
     axis_parameter!([74, 84], internal_leakage, "kg/(s.Pa)", [0.0, 1e-8], "effect internal_leakage: laminar conductance of the piston seal, chamber 1 to 2 (0: sealed)"),
     // Effect external_leakage.
@@ -603,6 +648,13 @@ impl Row {
                     Access::Parameter { get, set },
                 )]
             }
+            (References::Wrist(vr), Place::Solver { get, set }) => {
+                vec![variable(
+                    self.name.to_string(),
+                    vr,
+                    Access::Solver { get, set },
+                )]
+            }
             (References::Wrist(vr), Place::State { index }) => {
                 vec![variable(self.name.to_string(), vr, Access::State { index })]
             }
@@ -649,7 +701,9 @@ impl Row {
                     index: axis * AXIS_INDICATORS + index,
                 },
             ),
-            Place::Parameter { .. } => unreachable!("a wrist-wide accessor on axis row {name}"),
+            Place::Parameter { .. } | Place::Solver { .. } => {
+                unreachable!("a wrist-wide accessor on axis row {name}")
+            }
         }
     }
 }
@@ -683,6 +737,18 @@ pub fn by_value_reference(vr: u32) -> Option<&'static Variable> {
 /// The variable with this name.
 pub fn by_name(name: &str) -> Option<&'static Variable> {
     table().iter().find(|v| v.name == name)
+}
+
+/// The value of the model parameter `name` (wrist-wide or `x.`/`y.`, not a solver setting)
+/// in `params`; `None` when `name` is none.
+pub fn parameter(params: &WristParams, name: &str) -> Option<f64> {
+    by_name(name)?.model_parameter(params)
+}
+
+/// Sets the model parameter `name` in `params` (unchecked: see [`Variable::check`]);
+/// `false` when `name` is no parameter of the model.
+pub fn set_parameter(params: &mut WristParams, name: &str, value: f64) -> bool {
+    by_name(name).is_some_and(|v| v.set_model_parameter(params, value))
 }
 
 /// The name of the variable (among those `keep` accepts) nearest to `name`, when it is near

@@ -11,7 +11,6 @@
 //! [`shooting`]: super::shooting
 
 use crate::model::WristParams;
-use crate::solver::SolverSettings;
 
 /// How a candidate's parameter is searched.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -454,10 +453,7 @@ impl Candidate {
     /// `params` with this candidate at `value` (and its fixed companions), through the
     /// variable table, on every axis.
     pub fn apply(&self, params: &WristParams, value: f64) -> WristParams {
-        let mut c = crate::simulation::Configuration {
-            params: *params,
-            solver: SolverSettings::default(),
-        };
+        let mut params = *params;
         let mut set = |name: &str, per_axis: bool, v: f64| {
             let names: Vec<String> = if per_axis {
                 crate::variables::AXIS_NAMES
@@ -469,13 +465,13 @@ impl Candidate {
             };
             for n in names {
                 let variable = crate::variables::by_name(&n).expect("a parameter of the table");
-                variable.set_parameter(&mut c, v);
+                variable.set_model_parameter(&mut params, v);
             }
         };
         for &(name, per_axis, v) in self.fixed {
             set(name, per_axis, v);
         }
         set(self.parameter, self.per_axis, value);
-        c.params
+        params
     }
 }

@@ -17,7 +17,6 @@
 use super::candidates::LIBRARY;
 use crate::identify::report::Values;
 use crate::model::WristParams;
-use crate::simulation::Configuration;
 use crate::variables;
 
 /// Second start of every candidate's fit on a position-only record: the calibrated
@@ -27,14 +26,10 @@ pub fn rig_starts(
     rig: &WristParams,
     names: &[String],
 ) -> std::collections::BTreeMap<&'static str, Values> {
-    let c = Configuration {
-        params: *rig,
-        ..Configuration::default()
-    };
     let values: Values = names
         .iter()
         .filter_map(|n| {
-            let v = variables::by_name(n)?.parameter(&c)?;
+            let v = variables::parameter(rig, n)?;
             Some((n.clone(), v))
         })
         .collect();

@@ -22,7 +22,6 @@ use std::ops::Range;
 use super::shooting::Prediction;
 use crate::io::data::Record;
 use crate::model::WristParams;
-use crate::simulation::Configuration;
 use crate::variables::{self, Causality};
 
 /// One record in a joint identification.
@@ -49,14 +48,9 @@ impl Part<'_> {
 
 /// The parameters (FMU names and values) in which `rig` differs from `first`.
 pub fn overrides(first: &WristParams, rig: &WristParams) -> Vec<(String, f64)> {
-    let of = |p: &WristParams| Configuration {
-        params: *p,
-        ..Configuration::default()
-    };
-    let (a, b) = (of(first), of(rig));
     variables::of_causality(Causality::Parameter)
         .filter_map(|v| {
-            let (x, y) = (v.parameter(&a)?, v.parameter(&b)?);
+            let (x, y) = (v.model_parameter(first)?, v.model_parameter(rig)?);
             (x != y).then(|| (v.name.clone(), y))
         })
         .collect()

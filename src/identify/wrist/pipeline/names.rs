@@ -3,31 +3,21 @@
 
 use crate::identify::wrist::candidates::{Candidate, Scale, LIBRARY};
 use crate::model::WristParams;
-use crate::simulation::Configuration;
 use crate::variables::{self, AXIS_NAMES};
 
 /// The parameters `names` (FMU names) of `base` set to `values`.
 pub fn with_values(base: &WristParams, names: &[String], values: &[f64]) -> WristParams {
-    let mut c = Configuration {
-        params: *base,
-        ..Configuration::default()
-    };
+    let mut params = *base;
     for (name, &v) in names.iter().zip(values) {
         variables::by_name(name)
             .expect("a parameter of the table")
-            .set_parameter(&mut c, v);
+            .set_model_parameter(&mut params, v);
     }
-    c.params
+    params
 }
 
 pub(crate) fn value_of(params: &WristParams, name: &str) -> f64 {
-    let c = Configuration {
-        params: *params,
-        ..Configuration::default()
-    };
-    variables::by_name(name)
-        .and_then(|v| v.parameter(&c))
-        .unwrap_or(f64::NAN)
+    variables::parameter(params, name).unwrap_or(f64::NAN)
 }
 
 /// The names of `candidate`'s strength parameter on the measured axes.
