@@ -2,7 +2,7 @@
 //! geometric facts, the paper's conclusion (2) and independent brute-force counts.
 
 use clap::Parser;
-use vibratory_wrist::cli::{run, Cli};
+use vibratory_wrist::cli::{run, Cli, CliError};
 use vibratory_wrist::search::geometry::first_hit_brute_force;
 use vibratory_wrist::search::{
     self, coverage_map, offsets, peak_to_peak, search_path, summarise, times_to_find, SampledPath,
@@ -48,10 +48,20 @@ fn temp_dir(name: &str) -> tempfile::TempDir {
         .expect("a scratch directory")
 }
 
-fn wrist(args: &[&str]) -> Result<(), String> {
+/// Why a `wrist` command line failed: clap refused its arguments, or the command failed;
+/// its text is the message the user reads.
+#[derive(Debug, thiserror::Error)]
+enum WristError {
+    #[error(transparent)]
+    Arguments(#[from] clap::Error),
+    #[error(transparent)]
+    Command(#[from] CliError),
+}
+
+fn wrist(args: &[&str]) -> Result<(), WristError> {
     let mut all = vec!["wrist"];
     all.extend_from_slice(args);
-    run(Cli::try_parse_from(all).map_err(|e| e.to_string())?).map_err(|e| e.to_string())
+    Ok(run(Cli::try_parse_from(all)?)?)
 }
 
 fn read_json(path: &std::path::Path) -> serde_json::Value {
@@ -525,7 +535,7 @@ fn bad_arguments_and_files_give_clear_errors() {
     let scratch = temp_dir("bad");
     let dir = scratch.path();
     let check = |args: &[&str], needle: &str| {
-        let e = wrist(args).expect_err("must fail");
+        let e = wrist(args).expect_err("must fail").to_string();
         assert!(e.contains(needle), "{e:?} lacks {needle:?}");
     };
     check(
