@@ -433,52 +433,60 @@ macro_rules! output {
     };
 }
 
-/// A continuous state of each axis, component `$index` of the axis layout (`axis/mod.rs`),
-/// for model exchange: `x.state.{name}`.
-macro_rules! state {
-    ([$x:literal, $y:literal], $name:literal, $index:expr, $unit:literal, $description:literal) => {
+/// A model-exchange variable of each axis (a state, its derivative or an event indicator)
+/// at `$place`: continuous, unbounded, computed (never set by value).
+macro_rules! local {
+    ([$x:literal, $y:literal], $name:expr, $unit:literal, $description:expr, $place:expr) => {
         Row {
-            name: concat!("state.", $name),
+            name: $name,
             references: References::Axes([$x, $y]),
             variability: Variability::Continuous,
             kind: ValueKind::Real,
             unit: $unit,
             description: $description,
             range: (-INF, INF),
-            place: Place::State { index: $index },
+            place: $place,
         }
+    };
+}
+
+/// A continuous state of each axis, component `$index` of the axis layout (`axis/mod.rs`),
+/// for model exchange: `x.state.{name}`.
+macro_rules! state {
+    ([$x:literal, $y:literal], $name:literal, $index:expr, $unit:literal, $description:literal) => {
+        local!(
+            [$x, $y],
+            concat!("state.", $name),
+            $unit,
+            $description,
+            Place::State { index: $index }
+        )
     };
 }
 
 /// The time derivative of each axis's state `$index`: `der(x.state.{name})`.
 macro_rules! derivative {
     ([$x:literal, $y:literal], $name:literal, $index:expr, $unit:literal) => {
-        Row {
-            name: concat!("state.", $name),
-            references: References::Axes([$x, $y]),
-            variability: Variability::Continuous,
-            kind: ValueKind::Real,
-            unit: $unit,
-            description: "time derivative of the state of the same name (model exchange)",
-            range: (-INF, INF),
-            place: Place::Derivative { index: $index },
-        }
+        local!(
+            [$x, $y],
+            concat!("state.", $name),
+            $unit,
+            "time derivative of the state of the same name (model exchange)",
+            Place::Derivative { index: $index }
+        )
     };
 }
 
 /// Event indicator `$index` of each axis: `x.indicator.{name}`.
 macro_rules! indicator {
     ([$x:literal, $y:literal], $name:literal, $index:expr, $description:literal) => {
-        Row {
-            name: concat!("indicator.", $name),
-            references: References::Axes([$x, $y]),
-            variability: Variability::Continuous,
-            kind: ValueKind::Real,
-            unit: "1",
-            description: $description,
-            range: (-INF, INF),
-            place: Place::Indicator { index: $index },
-        }
+        local!(
+            [$x, $y],
+            concat!("indicator.", $name),
+            "1",
+            $description,
+            Place::Indicator { index: $index }
+        )
     };
 }
 
