@@ -45,8 +45,8 @@ enum Task {
         #[arg(long)]
         python_only: bool,
     },
-    /// Run the FMUs' C-API walks (every function in every state, tests/fmu/fmi2_c_api.rs and
-    /// tests/fmu/fmi3_c_api.rs) and the call-sequence fuzzer (tests/robustness.rs, fewer
+    /// Run the FMUs' C-API walks (every function in every state, tests/fmu/fmi2_c_api/ and
+    /// tests/fmu/fmi3_c_api.rs) and the call-sequence fuzzer (tests/robustness/, fewer
     /// sequences) under valgrind memcheck;
     /// any memcheck error fails the run. CI runs it after the tests.
     Memcheck,
@@ -247,11 +247,14 @@ const MEMCHECK_FUZZ_SEQUENCES: &str = "1000";
 
 /// The test binaries memcheck runs, each with its test-name filter.
 const MEMCHECK_TESTS: [(&str, &str); 5] = [
-    ("fmu", "fmi2_c_api::every_function_in_every_state"),
+    (
+        "fmu",
+        "fmi2_c_api::co_simulation::every_function_in_every_state",
+    ),
     ("fmu", "fmi3_c_api::every_function_in_every_state"),
     (
         "fmu",
-        "fmi2_c_api::every_function_in_every_model_exchange_state",
+        "fmi2_c_api::model_exchange::every_function_in_every_model_exchange_state",
     ),
     (
         "fmu",
@@ -262,7 +265,7 @@ const MEMCHECK_TESTS: [(&str, &str); 5] = [
 
 /// The C-API walks and the fuzzer under valgrind memcheck (`--error-exitcode`: an invalid
 /// read or write, a use of uninitialised memory or a bad free fails the test binary). Leaks
-/// are left to the resident-set tests of tests/robustness.rs: the harness leaks on purpose
+/// are left to the resident-set tests of tests/robustness/: the harness leaks on purpose
 /// (callbacks of refused instantiations). The FMUs are built first and handed to the tests
 /// (`WRIST_TEST_FMUS`), and the test binaries run directly: no cargo inside valgrind, and
 /// the library is built once for the FMUs and once for the tests.

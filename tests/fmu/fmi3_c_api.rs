@@ -4,7 +4,7 @@
 //! interface types, state round trips, resource paths and the logger's environment.
 //!
 //! Behaviour that lives in the shared core (values, steps, reset, several instances) is
-//! tested through FMI 2.0 in `fmi2_c_api.rs`.
+//! tested through FMI 2.0 in `fmi2_c_api/`.
 
 use crate::common;
 
