@@ -8,6 +8,7 @@ pub mod controller;
 pub mod dual;
 pub mod effects;
 pub mod friction;
+pub mod gas;
 pub mod heat_transfer;
 pub mod leakage;
 pub mod load;

@@ -9,7 +9,7 @@
 //! back by multiplying with `g * 1e-4 * 98066.5 / g = 9.80665` (tested in `tests/model/paper_equations.rs`).
 
 use super::dual::Real;
-use super::params::Gas;
+use super::gas::Gas;
 
 /// Constants of eq. (8) for one gas, computed once per parameter set.
 #[derive(Debug, Clone, Copy, PartialEq)]

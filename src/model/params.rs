@@ -1,30 +1,11 @@
 //! Parameters of the wrist, SI, with the paper's values as defaults (Table 1, the table of
 //! Fig. 4, the captions of Figs. 6 and 7). Every assumption the paper leaves open is written
-//! here, once, next to the parameter it concerns.
+//! here (the air's in `gas.rs`), once, next to the parameter it concerns.
 
+// The air is its own module, which orifice.rs reads without the parameters (the consistency
+// check below uses the orifice law).
+pub use super::gas::Gas;
 use super::units::{CM, CM2, CM3, KGF, KGF_PER_CM2};
-
-/// Properties of the air (section 3, "Simulation Procedure").
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Gas {
-    /// k, the paper's nominal 1.4.
-    pub heat_capacity_ratio: f64,
-    /// R, J/(kg K). The paper gives no value; 287.05 is dry air, which with k = 1.4
-    /// reproduces eq. (8)'s constants 0.3965 and 1.532.
-    pub gas_constant: f64,
-    /// Ts, K: stagnation temperature of all air, 298.15 K as in the paper.
-    pub supply_temperature: f64,
-}
-
-impl Default for Gas {
-    fn default() -> Self {
-        Self {
-            heat_capacity_ratio: 1.4,
-            gas_constant: 287.05,
-            supply_temperature: 298.15,
-        }
-    }
-}
 
 /// Which row of the Fig. 4 table an axis uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
