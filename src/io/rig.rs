@@ -49,11 +49,20 @@ pub fn uncertainties(path: &Path) -> Result<Vec<(String, f64)>, FileError> {
         .iter()
         .map(|(key, value)| {
             let fail = |m: String| FileError::new(path, Location::Key(key.clone()), m);
-            variables::by_name(key)
+            let variable = variables::by_name(key)
                 .filter(|v| v.causality() == Causality::Parameter)
                 .ok_or_else(|| {
                     fail("unknown parameter (`wrist parameters` lists them all)".into())
                 })?;
+            // The solver's settings are the user's choice, not the rig's: nothing to calibrate.
+            if variable
+                .model_parameter(&crate::model::WristParams::default())
+                .is_none()
+            {
+                return Err(fail(
+                    "a solver setting, not a rig setting: it cannot be uncertain".into(),
+                ));
+            }
             let u = match value {
                 toml::Value::Float(f) => *f,
                 toml::Value::Integer(i) => *i as f64,
@@ -252,5 +261,48 @@ mod tests {
         );
         let back = parse(&text, Path::new("best.toml"), Configuration::default()).unwrap();
         assert_eq!(back, configuration);
+    }
+
+    /// `[uncertainty]` read from `text` in a scratch file: the table, or the error's text.
+    fn uncertainty_of(text: &str) -> Result<Vec<(String, f64)>, String> {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("rig.toml");
+        std::fs::write(&path, text).unwrap();
+        uncertainties(&path).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn declared_uncertainties_are_read_and_bad_ones_name_their_key() {
+        let good = uncertainty_of("[uncertainty]\n\"x.mass\" = 0.2\n\"supply_pressure\" = 0\n");
+        assert_eq!(
+            good.unwrap(),
+            [
+                ("supply_pressure".to_string(), 0.0),
+                ("x.mass".to_string(), 0.2)
+            ]
+        );
+        for (text, key, says) in [
+            ("\"x.nass\" = 0.2", "x.nass", "unknown parameter"),
+            (
+                "\"x.mass\" = \"a lot\"",
+                "x.mass",
+                "expected a number, found string",
+            ),
+            ("\"x.mass\" = 1.5", "x.mass", "must be between 0 and 1"),
+            (
+                "\"tolerance\" = 0.1",
+                "tolerance",
+                "a solver setting, not a rig setting",
+            ),
+            ("\"x.position\" = 0.1", "x.position", "unknown parameter"),
+        ] {
+            let e = uncertainty_of(&format!("[uncertainty]\n{text}\n")).unwrap_err();
+            assert!(
+                e.contains("rig.toml") && e.contains(key) && e.contains(says),
+                "{e}"
+            );
+        }
+        let e = uncertainty_of("uncertainty = 3\n").unwrap_err();
+        assert!(e.contains("must be a table"), "{e}");
     }
 }
