@@ -36,7 +36,7 @@ pub struct Candidate {
     pub scale: Scale,
     /// Fixed companions: (name, per_axis, value).
     pub fixed: &'static [(&'static str, bool, f64)],
-    /// Companions freed in the joint fit of the pipeline (`candidate_fit.rs`), with their start
+    /// Companions freed in the joint fit of the pipeline (`pipeline/candidate_fit.rs`), with their start
     /// values and ranges ([`Candidate::apply`] leaves them as they are); per axis like the
     /// candidate's own parameter, or wrist-wide when that is.
     pub free: &'static [Free],

@@ -46,7 +46,7 @@ pub fn suggest(
     position_noise: f64,
     pressures: bool,
 ) -> Option<Suggestion> {
-    let (axes, _) = super::pipeline::measured_axes(record);
+    let (axes, _) = super::measured_axes(record);
     let keep = |_: &mut WristParams| {};
     let same = |_: &mut Inputs| {};
     let alternatives = [

@@ -38,12 +38,12 @@
 //! the position supports.
 
 pub mod axis_cache;
-pub mod candidate_fit;
 pub mod candidates;
 pub mod equation_error;
 pub mod estimate;
 pub mod experiment;
 pub mod initial_pressures;
+pub mod names;
 pub mod noise;
 pub mod output;
 pub mod pipeline;
@@ -71,4 +71,24 @@ impl Observation {
     pub fn pressures(self) -> bool {
         self == Observation::PositionAndPressures
     }
+}
+
+/// The axes of `record` with a measured position, and whether all have pressures.
+pub(crate) fn measured_axes(record: &crate::io::data::Record) -> (Vec<usize>, Observation) {
+    let axes: Vec<usize> = (0..2)
+        .filter(|&i| {
+            record
+                .column(&format!("{}.position", crate::variables::AXIS_NAMES[i]))
+                .is_some()
+        })
+        .collect();
+    let observation = if axes
+        .iter()
+        .all(|&i| equation_error::AxisSignals::from_record(record, i).is_some())
+    {
+        Observation::PositionAndPressures
+    } else {
+        Observation::PositionOnly
+    };
+    (axes, observation)
 }

@@ -133,7 +133,7 @@ impl Identification {
                 .map(|step| {
                     let s = summary(&step.scored, lags);
                     let all: Vec<String> = s.parameters.keys().cloned().collect();
-                    let own = super::pipeline::own_names(&step.candidate, &all);
+                    let own = super::names::own_names(&step.candidate, &all);
                     EffectStep {
                         effect: step.candidate.effect.to_string(),
                         form: step.candidate.form.to_string(),

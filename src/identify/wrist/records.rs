@@ -42,7 +42,7 @@ impl Part<'_> {
     pub fn params(&self, params: &WristParams) -> WristParams {
         let names: Vec<String> = self.overrides.iter().map(|o| o.0.clone()).collect();
         let values: Vec<f64> = self.overrides.iter().map(|o| o.1).collect();
-        super::pipeline::with_values(params, &names, &values)
+        super::names::with_values(params, &names, &values)
     }
 }
 

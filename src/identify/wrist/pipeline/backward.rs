@@ -2,12 +2,12 @@
 //! place against the final model refitted without it.
 
 use super::decide::validation_blocks;
-use super::names::{own_names, value_of, with_values};
 use super::problem::{Problem, Scored, PATIENCE};
 use super::select::{Current, Step};
 use crate::identify::evidence::{Evidence, Rule};
 use crate::identify::report::Values;
 use crate::identify::wrist::candidates::Candidate;
+use crate::identify::wrist::names::{own_names, value_of, with_values};
 
 /// Drops from `steps` each effect the model without it explains as well: the final
 /// model's parameters less the effect's (back at their "off" defaults), refitted, must

@@ -2,11 +2,11 @@
 //! friction of Fig. 4 and the rig settings declared uncertain, and the rival "no effect, a
 //! setting is off" that every effect must beat.
 
-use super::names::value_of;
 use super::problem::{Bounds, Problem, Scored};
 use super::starts::{equation_error_start, mean_start};
 use super::{IdentifyError, Options};
 use crate::identify::report::Values;
+use crate::identify::wrist::names::value_of;
 use crate::model::WristParams;
 use crate::variables::AXIS_NAMES;
 
@@ -266,7 +266,8 @@ pub(super) fn polished(
     let (start, ss) = starts
         .par_iter()
         .map(|s| {
-            let params = super::names::with_values(&base.scored.params, &base.names, s);
+            let params =
+                crate::identify::wrist::names::with_values(&base.scored.params, &base.names, s);
             (s, problem.sum_of_squares(&params))
         })
         .filter(|(_, ss)| ss.is_finite())

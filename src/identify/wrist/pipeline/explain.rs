@@ -2,7 +2,6 @@
 //! candidate fitted, the experiment that would separate rivals, and the residual
 //! diagnostics (RMSE, whiteness).
 
-use super::names::value_of;
 use super::problem::{Problem, Scored};
 use super::select::{FittedCandidate, Selection, MAX_EFFECTS};
 use super::setup::OBSERVER_WARM_UP;
@@ -11,6 +10,7 @@ use crate::identify::evidence::Rule;
 use crate::identify::report::Values;
 use crate::identify::residual;
 use crate::identify::wrist::candidates::{Candidate, LIBRARY};
+use crate::identify::wrist::names::value_of;
 use crate::identify::wrist::shooting::Prediction;
 use crate::io::data::Record;
 use crate::model::WristParams;

@@ -24,10 +24,10 @@
 
 mod backward;
 mod calibrate;
+mod candidate_fit;
 mod decide;
 pub mod error;
 mod explain;
-mod names;
 mod problem;
 mod rank;
 mod select;
@@ -37,16 +37,15 @@ mod starts;
 pub use calibrate::{CALIBRATED, DEFAULT_UNCERTAINTY, SETTING_REACH};
 pub use decide::{criteria_for, validation_blocks};
 pub use explain::{rmse, whiteness};
-pub(crate) use names::{candidate_names, own_names, range_of, with_fixed, with_values};
+pub(crate) use problem::Problem;
 pub use problem::{noise_level, Scored};
-pub(crate) use problem::{Problem, PATIENCE, PATIENCE_POSITION_ONLY, STEP, TOLERANCE};
 pub use select::{FittedCandidate, Step, MAX_EFFECTS};
-pub(crate) use setup::measured_axes;
 pub use setup::OBSERVER_WARM_UP;
 
 use crate::identify::evidence::Evidence;
 use crate::identify::report::Criteria;
 use crate::identify::wrist::candidates::Candidate;
+use crate::identify::wrist::measured_axes;
 use crate::identify::wrist::shooting::Settings;
 pub use crate::identify::wrist::Observation;
 use crate::io::data::Record;
@@ -300,7 +299,7 @@ fn from_settings_rival(
     problem.declared = base
         .rival_settings
         .iter()
-        .map(|(n, _)| (n.clone(), names::value_of(rig, n)))
+        .map(|(n, _)| (n.clone(), crate::identify::wrist::names::value_of(rig, n)))
         .collect();
     let current = Current::of(wide.clone(), Vec::new(), Vec::new());
     let scores = rank::residual_scores(problem, axes, &current, &[]);

@@ -5,12 +5,12 @@
 
 use rayon::prelude::*;
 
-use super::names::{range_of, with_values};
 use super::setup;
 use super::{IdentifyError, Options};
 use crate::identify::fit::{self, least_squares_with, Parameter};
 use crate::identify::report::Values;
 use crate::identify::wrist::axis_cache::AxisCache;
+use crate::identify::wrist::names::{range_of, with_values};
 use crate::identify::wrist::records::Part;
 use crate::identify::wrist::shooting::{Observed, Prediction};
 use crate::identify::wrist::Observation;

@@ -3,11 +3,11 @@
 
 use rayon::prelude::*;
 
-use super::names::{candidate_names, probe, with_fixed, with_values};
 use super::problem::{Problem, STEP};
 use super::select::Current;
 use crate::identify::residual;
 use crate::identify::wrist::candidates::LIBRARY;
+use crate::identify::wrist::names::{candidate_names, probe, with_fixed, with_values};
 use crate::model::WristParams;
 
 /// Each library candidate's rank (1 = the highest residual score).

@@ -6,13 +6,13 @@ use rayon::prelude::*;
 
 use super::backward::backward_check;
 use super::decide::{best_of, rivals_of, untried_forms, validation_blocks};
-use super::names::{own_names, probe};
 use super::problem::{Problem, Scored};
 use super::rank::residual_scores;
 use super::starts::Starts;
 use crate::identify::evidence::{Evidence, Rule};
 use crate::identify::wrist::candidates::{Candidate, Scale, LIBRARY};
 use crate::identify::wrist::estimate::POSITION_LAGS;
+use crate::identify::wrist::names::{own_names, probe};
 use crate::identify::wrist::Observation;
 
 /// A fitted candidate with its scores.
@@ -213,7 +213,7 @@ fn fit_candidates(
         .par_iter()
         .filter_map(|&i| {
             let c = &LIBRARY[i];
-            let (scored, fit_note) = crate::identify::wrist::candidate_fit::fit_candidate(
+            let (scored, fit_note) = super::candidate_fit::fit_candidate(
                 problem,
                 c,
                 axes,

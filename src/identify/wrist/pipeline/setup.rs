@@ -4,13 +4,11 @@
 use super::calibrate::{CALIBRATED, DEFAULT_UNCERTAINTY};
 use super::{IdentifyError, Options, RecordProblem};
 use crate::identify::wrist::candidates::LIBRARY;
-use crate::identify::wrist::equation_error::AxisSignals;
 use crate::identify::wrist::records::Part;
 use crate::identify::wrist::shooting::predict;
 use crate::identify::wrist::Observation;
 use crate::io::data::Record;
 use crate::model::WristParams;
-use crate::variables::AXIS_NAMES;
 
 /// The start of the record the fit window leaves out, s: its restarts are wrong for every
 /// model alike, and their squares would set the calibration.
@@ -30,26 +28,6 @@ pub const OBSERVER_WARM_UP: f64 = 0.3;
 /// Sample index of the first time at or after `t`.
 fn index_at(times: &[f64], t: f64) -> usize {
     times.partition_point(|&s| s < t)
-}
-
-/// The axes of `record` with a measured position, and whether all have pressures.
-pub(crate) fn measured_axes(record: &Record) -> (Vec<usize>, Observation) {
-    let axes: Vec<usize> = (0..2)
-        .filter(|&i| {
-            record
-                .column(&format!("{}.position", AXIS_NAMES[i]))
-                .is_some()
-        })
-        .collect();
-    let observation = if axes
-        .iter()
-        .all(|&i| AxisSignals::from_record(record, i).is_some())
-    {
-        Observation::PositionAndPressures
-    } else {
-        Observation::PositionOnly
-    };
-    (axes, observation)
 }
 
 /// Each record's part of the identification (`records.rs`): its settings beyond the first

@@ -3,7 +3,7 @@
 //! whose terms equation error sees.
 
 use super::calibrate::{BOUND_HIGH, BOUND_LOW, CALIBRATED};
-use super::names::value_of;
+use crate::identify::wrist::names::value_of;
 use crate::identify::wrist::records::Part;
 use std::collections::BTreeMap;
 

@@ -33,7 +33,7 @@ pub(crate) fn candidate_names(candidate: &Candidate, axes: &[usize]) -> Vec<Stri
 
 /// A moderate strength of the candidate, where its sensitivity is taken for the ranking:
 /// the geometric (or arithmetic) middle of its range, a tenth of the way for rates.
-pub(super) fn probe(candidate: &Candidate) -> f64 {
+pub(crate) fn probe(candidate: &Candidate) -> f64 {
     let (lo, hi) = candidate.range;
     match candidate.scale {
         Scale::Logarithmic => (lo * hi).sqrt(),

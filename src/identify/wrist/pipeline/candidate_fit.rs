@@ -1,16 +1,14 @@
 //! One candidate fitted on top of the current model (the forward selection's unit of
-//! work, `pipeline/select.rs`): a grid over its strength and companions for the start, then
+//! work, `select.rs`): a grid over its strength and companions for the start, then
 //! Levenberg-Marquardt on its parameters and every parameter fitted so far together.
 
 use rayon::prelude::*;
 
-use super::candidates::{Candidate, Free, Scale};
-use super::pipeline::{
-    candidate_names, range_of, with_fixed, with_values, Problem, Scored, PATIENCE,
-    PATIENCE_POSITION_ONLY, STEP, TOLERANCE,
-};
+use super::problem::{Problem, Scored, PATIENCE, PATIENCE_POSITION_ONLY, STEP, TOLERANCE};
 use crate::identify::fit::{least_squares_with, Parameter};
 use crate::identify::report::Values;
+use crate::identify::wrist::candidates::{Candidate, Free, Scale};
+use crate::identify::wrist::names::{candidate_names, range_of, with_fixed, with_values};
 use crate::model::WristParams;
 use crate::variables::AXIS_NAMES;
 
