@@ -3,7 +3,7 @@
 
 use super::decide::validation_blocks;
 use super::problem::{Problem, Scored, PATIENCE};
-use super::select::{Current, Step};
+use super::state::{Current, Step};
 use crate::identify::evidence::{Evidence, Rule};
 use crate::identify::report::Values;
 use crate::identify::wrist::candidates::Candidate;

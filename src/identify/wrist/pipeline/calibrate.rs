@@ -2,6 +2,7 @@
 //! friction of Fig. 4 and the rig settings declared uncertain, and the rival "no effect, a
 //! setting is off" that every effect must beat.
 
+use super::calibrated::{BOUND_HIGH, BOUND_LOW, CALIBRATED, DEFAULT_UNCERTAINTY, SETTING_REACH};
 use super::problem::{Bounds, Problem, Scored};
 use super::starts::{equation_error_start, mean_start};
 use super::{IdentifyError, Options};
@@ -9,30 +10,6 @@ use crate::identify::report::Values;
 use crate::identify::wrist::names::value_of;
 use crate::model::WristParams;
 use crate::variables::AXIS_NAMES;
-
-/// The baseline parameters calibrated on each measured axis.
-pub const CALIBRATED: [&str; 3] = ["coulomb_friction", "stiction_friction", "viscous_friction"];
-
-/// Rig settings a rig may not match as declared, with the relative uncertainty each is
-/// taken to have unless the rig TOML's `[uncertainty]` table says otherwise: the flow
-/// control valve's effective orifice area (a needle valve set by hand and read off a scale;
-/// +-10 %). Table 1's valve delays, the sensor gain and the supply pressure are taken as
-/// declared by default: a user who doubts them declares an uncertainty and they are
-/// calibrated too. A setting calibrated outside its uncertainty is reported as such, never
-/// as an effect (`Identification::settings`).
-pub const DEFAULT_UNCERTAINTY: [(&str, f64); 1] = [("orifice_area", 0.10)];
-
-/// How far beyond its declared uncertainty a setting may be calibrated to explain a record
-/// no effect explains better, in units of the uncertainty. The baseline and every
-/// candidate calibrate the settings within their uncertainty (a setting free over a wider
-/// range stands in for the effects that act on the same flows: an orifice area at 0.8
-/// of declared took a line's restriction and most of a leak); when the baseline leaves a
-/// setting at the edge of its uncertainty, the settings are calibrated again within this
-/// many uncertainties, and that model (no effect, settings off) is a rival every effect
-/// must beat significantly (`settings_rival`). When the rival explains the record as well
-/// as the first effect named, the selection runs again with the rival as its baseline, so
-/// that a setting that is off and an effect can both be found.
-pub const SETTING_REACH: f64 = 3.0;
 
 /// The settings calibrated on the measured `axes`: the per-axis defaults of
 /// [`DEFAULT_UNCERTAINTY`] (with `defaults`) and every declared one, by FMU name, with
@@ -88,13 +65,26 @@ pub(super) fn setting_bounds<'s>(
     })
 }
 
-/// The calibrated baseline parameters stay within these factors of the rig's values: Fig. 4
-/// measured the friction on this rig, so a factor 2 either way is generous for another
-/// unit, and unbounded the friction and viscous coefficients trade against an undeclared
-/// load or leak (a Coulomb level of 0 and a viscous one 8 times the paper's on a tilted
-/// record), which the candidate fits then cannot undo.
-pub(super) const BOUND_LOW: f64 = 0.5;
-pub(super) const BOUND_HIGH: f64 = 2.0;
+/// The calibrated baseline: the paper's model with the uncertain friction of each measured
+/// axis and the settings declared uncertain fitted to the fit window.
+pub(super) struct Baseline {
+    pub scored: Scored,
+    /// The parameters calibrated, by FMU name, and their values.
+    pub names: Vec<String>,
+    pub values: Vec<f64>,
+    /// Those of them that ended at a bound of the calibration.
+    pub at_bound: Vec<String>,
+    /// The settings calibrated as uncertain (name, relative uncertainty), and those the
+    /// settings' rival calibrates (from the position alone also the defaults the baseline
+    /// holds).
+    pub settings: Vec<(String, f64)>,
+    pub rival_settings: Vec<(String, f64)>,
+    /// The calibration's second start (with pressures the equation error of eq. 9), by
+    /// name.
+    pub second_start: Values,
+    /// What the calibration did, for the report's method.
+    pub note: String,
+}
 
 /// The calibrated baseline with its uncertain `settings` (name, relative uncertainty) free
 /// within [`SETTING_REACH`] uncertainties instead of one, from the baseline's `values` of
@@ -140,27 +130,6 @@ pub(super) fn settings_rival(
         });
     let wide = std::mem::replace(&mut problem.bounds, narrow);
     scored.map(|s| (s, wide))
-}
-
-/// The calibrated baseline: the paper's model with the uncertain friction of each measured
-/// axis and the settings declared uncertain fitted to the fit window.
-pub(super) struct Baseline {
-    pub scored: Scored,
-    /// The parameters calibrated, by FMU name, and their values.
-    pub names: Vec<String>,
-    pub values: Vec<f64>,
-    /// Those of them that ended at a bound of the calibration.
-    pub at_bound: Vec<String>,
-    /// The settings calibrated as uncertain (name, relative uncertainty), and those the
-    /// settings' rival calibrates (from the position alone also the defaults the baseline
-    /// holds).
-    pub settings: Vec<(String, f64)>,
-    pub rival_settings: Vec<(String, f64)>,
-    /// The calibration's second start (with pressures the equation error of eq. 9), by
-    /// name.
-    pub second_start: Values,
-    /// What the calibration did, for the report's method.
-    pub note: String,
 }
 
 /// Calibrates the baseline on `axes` (Levenberg-Marquardt from the rig's values and a
@@ -249,7 +218,7 @@ pub(super) fn polished(
     problem: &Problem,
     rig: &WristParams,
     base: &Baseline,
-    fits: &[super::select::FittedCandidate],
+    fits: &[super::state::FittedCandidate],
 ) -> Option<Baseline> {
     use rayon::prelude::*;
     let reference = base.scored.fit_sum_of_squares;

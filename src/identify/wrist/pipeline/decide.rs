@@ -3,7 +3,7 @@
 //! before it is.
 
 use super::problem::{Problem, Scored};
-use super::select::FittedCandidate;
+use super::state::FittedCandidate;
 use crate::identify::evidence::{Evidence, Rule};
 use crate::identify::report::Criteria;
 use crate::identify::wrist::candidates::LIBRARY;

@@ -3,8 +3,9 @@
 //! diagnostics (RMSE, whiteness).
 
 use super::problem::{Problem, Scored};
-use super::select::{FittedCandidate, Selection, MAX_EFFECTS};
+use super::select::{Selection, MAX_EFFECTS};
 use super::setup::OBSERVER_WARM_UP;
+use super::state::FittedCandidate;
 use super::{Identification, Options};
 use crate::identify::evidence::Rule;
 use crate::identify::report::Values;

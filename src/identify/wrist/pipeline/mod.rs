@@ -24,6 +24,7 @@
 
 mod backward;
 mod calibrate;
+mod calibrated;
 mod candidate_fit;
 mod decide;
 pub mod error;
@@ -33,14 +34,16 @@ mod rank;
 mod select;
 mod setup;
 mod starts;
+mod state;
 
-pub use calibrate::{CALIBRATED, DEFAULT_UNCERTAINTY, SETTING_REACH};
+pub use calibrated::{CALIBRATED, DEFAULT_UNCERTAINTY, SETTING_REACH};
 pub use decide::{criteria_for, validation_blocks};
 pub use explain::{rmse, whiteness};
 pub(crate) use problem::Problem;
 pub use problem::{noise_level, Scored};
-pub use select::{FittedCandidate, Step, MAX_EFFECTS};
+pub use select::MAX_EFFECTS;
 pub use setup::OBSERVER_WARM_UP;
+pub use state::{FittedCandidate, Step};
 
 use crate::identify::evidence::Evidence;
 use crate::identify::report::Criteria;
@@ -52,7 +55,8 @@ use crate::io::data::Record;
 use crate::model::WristParams;
 use calibrate::Baseline;
 pub use error::{IdentifyError, RecordProblem};
-use select::{Current, Selection};
+use select::Selection;
+use state::Current;
 
 /// Settings of a wrist identification.
 #[derive(Debug, Clone, PartialEq)]
@@ -211,7 +215,13 @@ fn select_from(
         forms: Vec::new(),
     };
     let scores = rank::residual_scores(problem, axes, &current, &[]);
-    let (starts, notes) = starts::for_candidates(problem, rig, base);
+    let (starts, notes) = starts::for_candidates(
+        problem,
+        rig,
+        &base.names,
+        &base.at_bound,
+        &base.second_start,
+    );
     method.extend(notes.into_iter().map(|n| format!("{prefix}{n}")));
     let selection = select::select(problem, axes, current, &starts, &scores, rule);
     method.extend(selection.notes.iter().map(|n| format!("{prefix}{n}")));

@@ -4,7 +4,7 @@
 use rayon::prelude::*;
 
 use super::problem::{Problem, STEP};
-use super::select::Current;
+use super::state::Current;
 use crate::identify::residual;
 use crate::identify::wrist::candidates::LIBRARY;
 use crate::identify::wrist::names::{candidate_names, probe, with_fixed, with_values};

@@ -1,7 +1,7 @@
 //! What the records give the identification: the measured axes, each record's fit and
 //! validation windows (`records.rs`), and the checks that records fitted together agree.
 
-use super::calibrate::{CALIBRATED, DEFAULT_UNCERTAINTY};
+use super::calibrated::{CALIBRATED, DEFAULT_UNCERTAINTY};
 use super::{IdentifyError, Options, RecordProblem};
 use crate::identify::wrist::candidates::LIBRARY;
 use crate::identify::wrist::records::Part;

@@ -2,12 +2,11 @@
 //! where the pressures are measured) for the baseline friction and for the candidates
 //! whose terms equation error sees.
 
-use super::calibrate::{BOUND_HIGH, BOUND_LOW, CALIBRATED};
+use super::calibrated::{BOUND_HIGH, BOUND_LOW, CALIBRATED};
 use crate::identify::wrist::names::value_of;
 use crate::identify::wrist::records::Part;
 use std::collections::BTreeMap;
 
-use super::calibrate::Baseline;
 use super::problem::Problem;
 use crate::identify::report::Values;
 use crate::identify::wrist::candidates::LIBRARY;
@@ -189,19 +188,22 @@ fn candidate_starts(parts: &[Part], shared: &WristParams) -> Starts {
 /// Start values of the candidate fits by effect, by FMU name.
 pub(super) type Starts = BTreeMap<&'static str, Values>;
 
-/// The starts of every candidate's fit beside the calibrated baseline, and what they are
-/// for the report's method: with pressures the equation-error estimates
+/// The starts of every candidate's fit beside the calibrated baseline (its parameters
+/// `names`, those of them calibrated `at_bound`, and its `second_start`), and what they
+/// are for the report's method: with pressures the equation-error estimates
 /// ([`candidate_starts`]), from the position alone the rig's friction (`estimate.rs`).
 pub(super) fn for_candidates(
     problem: &Problem,
     rig: &WristParams,
-    base: &Baseline,
+    names: &[String],
+    at_bound: &[String],
+    second_start: &Values,
 ) -> (Starts, Vec<String>) {
     if !problem.observation.pressures() {
         let note = "candidate fits: Levenberg-Marquardt from the calibrated baseline and from \
                     the rig's friction (estimate.rs); best kept";
         return (
-            crate::identify::wrist::estimate::rig_starts(rig, &base.names),
+            crate::identify::wrist::estimate::rig_starts(rig, names),
             vec![note.to_string()],
         );
     }
@@ -213,16 +215,16 @@ pub(super) fn for_candidates(
     // residual is flat beyond the bound). The candidates without an equation-error start
     // of their own then also start from the baseline's equation-error estimate, which no
     // prediction error has traded.
-    if !base.at_bound.is_empty() {
+    if !at_bound.is_empty() {
         notes.push(format!(
             "calibrated at a bound: {}; candidates without an equation-error start also \
              start from the baseline's equation-error estimate",
-            base.at_bound.join(", ")
+            at_bound.join(", ")
         ));
         for c in &LIBRARY {
             starts
                 .entry(c.effect)
-                .or_insert_with(|| base.second_start.clone());
+                .or_insert_with(|| second_start.clone());
         }
     }
     if !starts.is_empty() {
