@@ -183,9 +183,9 @@ pub enum DescriptionError {
     OtherType {
         component: String,
         name: String,
-        theirs: crate::fmi::ssp::Type,
+        theirs: crate::fmi::value_type::Type,
         ours_name: String,
-        ours: crate::fmi::ssp::Type,
+        ours: crate::fmi::value_type::Type,
     },
     #[error("`{component}.{name}` is in {theirs}, the wrist's `{ours_name}` in {ours}: give it in {ours} (the SSP engines here convert no units)")]
     OtherUnit {

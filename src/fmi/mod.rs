@@ -13,6 +13,7 @@ pub mod model_description;
 pub mod resources;
 pub mod snapshot;
 pub mod ssp;
+pub mod value_type;
 
 use crate::model::Inputs;
 use crate::simulation::{Configuration, InputSignal, Outputs, Simulation};

@@ -39,14 +39,7 @@ pub enum Kind {
     Output,
 }
 
-/// Type of a connector's value.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Type {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
+pub use crate::fmi::value_type::Type;
 
 /// One connector of a component: a variable of its FMU.
 #[derive(Debug, Clone, PartialEq)]
