@@ -1,4 +1,4 @@
-//! The command and the repository as a user meets them: first-contact mistakes, rig and data files, and the documentation.
+//! The command and the repository as a user meets them: first-contact mistakes, rig and data files, the documentation, and the source tree's layering.
 //! One test binary, a module per file.
 
 #[path = "../common/mod.rs"]
@@ -6,3 +6,4 @@ mod common;
 mod docs;
 mod files;
 mod first_contact;
+mod structure;

@@ -109,7 +109,7 @@ fn assert_found(case: &Case) -> Value {
 }
 
 /// No effect named.
-fn assert_none(case: &Case) -> (Value, f64, PathBuf) {
+pub(crate) fn assert_none(case: &Case) -> (Value, f64, PathBuf) {
     let (report, elapsed, dir) = identify(case);
     assert!(
         report["effect"].is_null(),
@@ -291,7 +291,7 @@ fn ramped_valve_from_position_only_is_not_named_sensor_lag() {
 /// validation blocks of 60 samples, too few for the blocked rule (a leak lower in 6 of 7
 /// blocks, 42 % lower in all, is not significant at p < 0.01: t = -1.2, one block far off
 /// where the observer's pressures were).
-fn eight_seconds(mut case: Case) -> Case {
+pub(crate) fn eight_seconds(mut case: Case) -> Case {
     case.duration = 2.0 * case.duration + 0.002;
     case.name = format!("{}-8s", case.name);
     case
@@ -468,81 +468,6 @@ fn a_polytropic_process_is_named_heat_transfer_from_two_positions_only() {
         410,
     ));
     assert_polytropic(&assert_found(&case), &["x", "y"]);
-}
-
-/// The flow-control orifice set 20 % tighter than declared, nothing else: a setting that
-/// is off is calibrated and reported outside its +-10 % uncertainty, and no effect is named
-/// for it.
-#[test]
-fn an_orifice_set_tighter_than_declared_is_a_setting_outside_its_uncertainty_not_an_effect() {
-    let mut case = Case::new(None, 2, true, 411);
-    case.name = "orifice-off-xy-pressures".into();
-    case.friction_drift = 0.0;
-    case.orifice_scale = 0.8;
-    let (report, _, _) = assert_none(&case);
-    for axis in ["x", "y"] {
-        let name = format!("{axis}.orifice_area");
-        let setting = report["settings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|s| s["name"] == name.as_str())
-            .unwrap_or_else(|| panic!("no {name} in {}", report["settings"]));
-        assert_eq!(setting["outside"], true, "{setting}");
-        let ratio = setting["ratio"].as_f64().unwrap();
-        assert!((0.72..0.88).contains(&ratio), "{setting}");
-    }
-}
-
-/// The supply regulator set 5 % below its declared gauge pressure (4.2 % of the absolute
-/// Ps), nothing else, two axes with pressures, 8 s, the rig TOML declaring the supply
-/// pressure uncertain by +-5 % (`[uncertainty]`): the chambers never reach the declared Ps,
-/// which a drooping supply volume would also explain. The setting is calibrated within its
-/// uncertainty to the rig's value and reported, and no effect is named.
-#[test]
-fn a_supply_set_lower_than_declared_uncertain_is_calibrated_not_named_supply_dynamics() {
-    let mut case = eight_seconds(Case::new(None, 2, true, 416));
-    case.name = "supply-low-xy-pressures".into();
-    case.supply_scale = 0.95;
-    case.uncertainty = vec![("supply_pressure".into(), 0.05)];
-    let (report, _, _) = assert_none(&case);
-    let setting = report["settings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|s| s["name"] == "supply_pressure")
-        .unwrap_or_else(|| panic!("no supply_pressure in {}", report["settings"]));
-    assert_eq!(setting["outside"], false, "{setting}");
-    // The truth: Patm + 0.95 (Ps - Patm) over Ps, Table 1's 1 and 6 kgf/cm^2.
-    let truth = (1.0 + 0.95 * 5.0) / 6.0;
-    let ratio = setting["ratio"].as_f64().unwrap();
-    assert!((ratio - truth).abs() < 0.01, "{setting}");
-}
-
-/// A payload half as heavy again as the rig TOML's moving mass (a gripper and its part),
-/// nothing else, two axes with the pressures, the masses declared uncertain by +-20 %:
-/// calibrated to the rig's (within 10 % of the true 1.5), reported outside their
-/// uncertainty, and no effect named. Held at the declared mass the same record is named
-/// `sensor_lag` (docs/identification.md): a heavier piston lags its drive as a slow
-/// sensor lags the piston.
-#[test]
-fn a_payload_heavier_than_declared_uncertain_is_calibrated_not_named_an_effect() {
-    let mut case = eight_seconds(Case::new(None, 2, true, 420));
-    case.name = "payload-xy-pressures".into();
-    case.mass_scale = 1.5;
-    case.uncertainty = vec![("x.mass".into(), 0.2), ("y.mass".into(), 0.2)];
-    let (report, _, _) = assert_none(&case);
-    for name in ["x.mass", "y.mass"] {
-        let setting = report["settings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|s| s["name"] == name)
-            .unwrap_or_else(|| panic!("no {name} in {}", report["settings"]));
-        assert_eq!(setting["outside"], true, "{setting}");
-        let ratio = setting["ratio"].as_f64().unwrap();
-        assert!((ratio / 1.5 - 1.0).abs() < 0.1, "{setting}");
-    }
 }
 
 /// A leak out of chamber 1 alone (a worn fitting, ISO 6358), one axis, position only: the

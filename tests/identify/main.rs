@@ -8,4 +8,5 @@ mod identify_wrist;
 mod identify_wrist_data;
 mod identify_wrist_pressures;
 mod identify_wrist_records;
+mod identify_wrist_settings;
 mod rig_generator;
