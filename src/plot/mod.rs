@@ -28,7 +28,8 @@ pub const PALETTE: [RGBColor; 6] = [
     RGBColor(140, 86, 75),
 ];
 
-fn plot_error(path: &Path, e: impl std::fmt::Display) -> FileError {
+/// A plot that could not be drawn, as the error of its file.
+pub(crate) fn plot_error(path: &Path, e: impl std::fmt::Display) -> FileError {
     FileError::new(path, Location::File, format!("cannot draw the plot: {e}"))
 }
 

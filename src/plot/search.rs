@@ -5,14 +5,10 @@ use std::path::Path;
 
 use plotters::prelude::*;
 
-use crate::io::{FileError, Location};
-use crate::plot::{padded_range, PALETTE};
+use crate::io::FileError;
+use crate::plot::{padded_range, plot_error, PALETTE};
 use crate::search::design::Candidate;
 use crate::search::{CoverageMap, Point, SampledPath};
-
-fn plot_error(path: &Path, e: impl std::fmt::Display) -> FileError {
-    FileError::new(path, Location::File, format!("cannot draw the plot: {e}"))
-}
 
 /// A colour for `s` in [0, 1] (dark blue -> green -> yellow, after viridis).
 pub fn colour(s: f64) -> RGBColor {
