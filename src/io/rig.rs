@@ -263,12 +263,12 @@ mod tests {
         assert_eq!(back, configuration);
     }
 
-    /// `[uncertainty]` read from `text` in a scratch file: the table, or the error's text.
-    fn uncertainty_of(text: &str) -> Result<Vec<(String, f64)>, String> {
+    /// `[uncertainty]` read from `text` in a scratch file named `rig.toml`.
+    fn uncertainty_of(text: &str) -> Result<Vec<(String, f64)>, FileError> {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("rig.toml");
         std::fs::write(&path, text).unwrap();
-        uncertainties(&path).map_err(|e| e.to_string())
+        uncertainties(&path)
     }
 
     #[test]
@@ -296,13 +296,15 @@ mod tests {
             ),
             ("\"x.position\" = 0.1", "x.position", "unknown parameter"),
         ] {
-            let e = uncertainty_of(&format!("[uncertainty]\n{text}\n")).unwrap_err();
+            let e = uncertainty_of(&format!("[uncertainty]\n{text}\n"))
+                .unwrap_err()
+                .to_string();
             assert!(
                 e.contains("rig.toml") && e.contains(key) && e.contains(says),
                 "{e}"
             );
         }
-        let e = uncertainty_of("uncertainty = 3\n").unwrap_err();
+        let e = uncertainty_of("uncertainty = 3\n").unwrap_err().to_string();
         assert!(e.contains("must be a table"), "{e}");
     }
 }

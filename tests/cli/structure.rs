@@ -1,6 +1,7 @@
 //! The source tree as a newcomer walks it: no module imports a sibling that imports it back
-//! (each folder's files form a layering, read from the bottom up), and no source file grows
-//! past 800 lines without its reason written at its top.
+//! (each folder's files form a layering, read from the bottom up), no source file grows
+//! past 800 lines without its reason written at its top, and errors are typed: no
+//! `Result` carries a bare `String`.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -198,4 +199,55 @@ fn no_source_file_is_over_800_lines_without_its_reason_at_the_top() {
         })
         .collect();
     assert!(long.is_empty(), "over {MOST_LINES} lines: {long:?}");
+}
+
+/// Whether `line` declares a `Result` whose error is a bare `String`.
+fn string_error(line: &str) -> bool {
+    line.match_indices("Result<").any(|(at, _)| {
+        let rest = &line[at + "Result<".len()..];
+        // The error type: after the last top-level comma of the generic arguments.
+        let mut depth = 0;
+        let mut last_comma = None;
+        for (i, c) in rest.char_indices() {
+            match c {
+                '<' | '(' | '[' => depth += 1,
+                '>' | ')' | ']' if depth == 0 => {
+                    return last_comma.is_some_and(|k| rest[k + 1..i].trim() == "String");
+                }
+                '>' | ')' | ']' => depth -= 1,
+                ',' if depth == 0 => last_comma = Some(i),
+                _ => {}
+            }
+        }
+        false
+    })
+}
+
+#[test]
+fn no_result_carries_a_bare_string_error() {
+    assert!(string_error("fn f() -> Result<(), String> {"));
+    assert!(string_error(
+        "let r: Result<Vec<(String, f64)>, String> = x;"
+    ));
+    assert!(!string_error(
+        "fn f() -> Result<Vec<(String, f64)>, FileError> {"
+    ));
+    assert!(!string_error("fn f() -> Result<String, ToolError> {"));
+    let mut files = Vec::new();
+    for dir in ["src", "tests", "build-tools/src", "benches", "examples"] {
+        rust_files(&root().join(dir), &mut files);
+    }
+    let found: Vec<String> = files
+        .iter()
+        .filter(|f| !f.ends_with("tests/cli/structure.rs"))
+        .flat_map(|file| {
+            let text = std::fs::read_to_string(file).unwrap();
+            text.lines()
+                .enumerate()
+                .filter(|(_, l)| string_error(l))
+                .map(|(i, _)| format!("{}:{}", file.display(), i + 1))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert!(found.is_empty(), "String errors at {found:?}");
 }
