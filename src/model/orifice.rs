@@ -124,8 +124,8 @@ impl ShapePolynomial {
         // Chebyshev coefficients c_n = (2/N) sum_j q_j T_n(t_j) (c_0 halved), and the sum
         // c_n T_n(t) in powers of t: T_0 = 1, T_1 = t, T_{n+1} = 2 t T_n - T_{n-1}, the
         // same recurrence for the values at the nodes (`at_nodes`) and for the powers
-        // (`t_n`): a parameter set is made at every restart of a multiple-shooting fit, and
-        // the 196 `cos(n acos t_j)` this took were a tenth of an identification's time.
+        // (`t_n`): a parameter set is made at every restart of a multiple-shooting fit, so
+        // the fit takes no trigonometry beyond the nodes' own cosines.
         let mut coefficients = [0.0; N];
         let (mut t_previous, mut t_n) = ([0.0; N], [0.0; N]);
         t_n[0] = 1.0;

@@ -5,6 +5,17 @@
 
 use super::identify_wrist_data::{assert_none, eight_seconds};
 use build_tools::rig_generator::Case;
+use serde_json::Value;
+
+/// The entry of the report's `settings` list for the setting `name`.
+fn setting<'r>(report: &'r Value, name: &str) -> &'r Value {
+    report["settings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|s| s["name"] == name)
+        .unwrap_or_else(|| panic!("no {name} in {}", report["settings"]))
+}
 
 /// The flow-control orifice set 20 % tighter than declared, nothing else: a setting that
 /// is off is calibrated and reported outside its +-10 % uncertainty, and no effect is named
@@ -17,13 +28,7 @@ fn an_orifice_set_tighter_than_declared_is_a_setting_outside_its_uncertainty_not
     case.orifice_scale = 0.8;
     let (report, _, _) = assert_none(&case);
     for axis in ["x", "y"] {
-        let name = format!("{axis}.orifice_area");
-        let setting = report["settings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|s| s["name"] == name.as_str())
-            .unwrap_or_else(|| panic!("no {name} in {}", report["settings"]));
+        let setting = setting(&report, &format!("{axis}.orifice_area"));
         assert_eq!(setting["outside"], true, "{setting}");
         let ratio = setting["ratio"].as_f64().unwrap();
         assert!((0.72..0.88).contains(&ratio), "{setting}");
@@ -42,12 +47,7 @@ fn a_supply_set_lower_than_declared_uncertain_is_calibrated_not_named_supply_dyn
     case.supply_scale = 0.95;
     case.uncertainty = vec![("supply_pressure".into(), 0.05)];
     let (report, _, _) = assert_none(&case);
-    let setting = report["settings"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|s| s["name"] == "supply_pressure")
-        .unwrap_or_else(|| panic!("no supply_pressure in {}", report["settings"]));
+    let setting = setting(&report, "supply_pressure");
     assert_eq!(setting["outside"], false, "{setting}");
     // The truth: Patm + 0.95 (Ps - Patm) over Ps, Table 1's 1 and 6 kgf/cm^2.
     let truth = (1.0 + 0.95 * 5.0) / 6.0;
@@ -69,12 +69,7 @@ fn a_payload_heavier_than_declared_uncertain_is_calibrated_not_named_an_effect()
     case.uncertainty = vec![("x.mass".into(), 0.2), ("y.mass".into(), 0.2)];
     let (report, _, _) = assert_none(&case);
     for name in ["x.mass", "y.mass"] {
-        let setting = report["settings"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .find(|s| s["name"] == name)
-            .unwrap_or_else(|| panic!("no {name} in {}", report["settings"]));
+        let setting = setting(&report, name);
         assert_eq!(setting["outside"], true, "{setting}");
         let ratio = setting["ratio"].as_f64().unwrap();
         assert!((ratio / 1.5 - 1.0).abs() < 0.1, "{setting}");

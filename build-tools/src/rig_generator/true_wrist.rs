@@ -76,16 +76,22 @@ impl TrueWrist {
     /// The filling and exhaust exponents of [`TrueEffect::DirectionalPolytropic`]: their
     /// departures from k scaled by the strength, never below 1 (isothermal).
     fn directional_exponents(&self) -> (f64, f64) {
-        let k = self.params.gas.heat_capacity_ratio;
-        let n = |nominal: f64| (k - self.strength * (k - nominal)).max(1.0);
-        (n(truth::FILLING_EXPONENT), n(truth::EXHAUST_EXPONENT))
+        (
+            self.exponent_at_strength(truth::FILLING_EXPONENT),
+            self.exponent_at_strength(truth::EXHAUST_EXPONENT),
+        )
     }
 
-    /// The exponent of [`TrueEffect::PolytropicProcess`]: its departure from k scaled by the
-    /// strength, never below 1.
+    /// The exponent of [`TrueEffect::PolytropicProcess`], scaled as the others.
     fn polytropic_exponent(&self) -> f64 {
+        self.exponent_at_strength(truth::POLYTROPIC_EXPONENT)
+    }
+
+    /// A heat exponent whose `nominal` departure from k is scaled by the strength, never
+    /// below 1 (isothermal).
+    fn exponent_at_strength(&self, nominal: f64) -> f64 {
         let k = self.params.gas.heat_capacity_ratio;
-        (k - self.strength * (k - truth::POLYTROPIC_EXPONENT)).max(1.0)
+        (k - self.strength * (k - nominal)).max(1.0)
     }
 
     fn is(&self, effect: TrueEffect) -> bool {
