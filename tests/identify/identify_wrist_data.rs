@@ -69,7 +69,7 @@ fn validation(summary: &Value, c: &str) -> f64 {
 /// effect over the baseline's (with pressures an effect on the air shows mostly in them: an
 /// external leak lowers the chamber pressures' error by 90 %, the position's by 18 %), and no
 /// column more than 10 % worse.
-fn assert_found(case: &Case) -> Value {
+pub(crate) fn assert_found(case: &Case) -> Value {
     let (report, _, _) = identify(case);
     let want = case.effect.unwrap().candidate();
     assert_eq!(report["effect"], want, "{}", case.name);

@@ -1,10 +1,10 @@
 //! `wrist identify --data` on synthetic rig records whose settings are off their declared
-//! values (the flow-control orifice, the supply pressure, the moving mass) and no effect:
-//! a setting is calibrated within its declared uncertainty and reported, never named as an
-//! effect (the helpers are those of `identify_wrist_data.rs`).
+//! values (the flow-control orifice, the supply pressure, the moving mass), with no effect
+//! or one beside them: a setting is calibrated within its declared uncertainty and
+//! reported, never named as an effect (the helpers are those of `identify_wrist_data.rs`).
 
-use super::identify_wrist_data::{assert_none, eight_seconds};
-use build_tools::rig_generator::Case;
+use super::identify_wrist_data::{assert_found, assert_none, eight_seconds};
+use build_tools::rig_generator::{Case, TrueEffect};
 use serde_json::Value;
 
 /// The entry of the report's `settings` list for the setting `name`.
@@ -73,5 +73,33 @@ fn a_payload_heavier_than_declared_uncertain_is_calibrated_not_named_an_effect()
         assert_eq!(setting["outside"], true, "{setting}");
         let ratio = setting["ratio"].as_f64().unwrap();
         assert!((ratio / 1.5 - 1.0).abs() < 0.1, "{setting}");
+    }
+}
+
+/// Survey record 3-162 (`build-tools survey --seed 3 --first 162 --cases 1`): a leak out of
+/// chamber 1 alone (ISO 6358, a worn fitting, 0.57 of the generator's nominal area) on both
+/// axes, seen from the two positions alone, 12.2 s, both orifices set at 0.815 of their
+/// declared areas. With the orifices held at their declared areas the preloaded spring
+/// validated best (78.6 % lower, the leak 73.7 %) and `constant_load` was named; from the
+/// settings' rival the leak is named in a form of chamber 1 alone and the orifices are
+/// reported off, near their true 0.815.
+#[test]
+fn survey_record_of_a_one_chamber_leak_beside_tight_orifices_is_named_from_two_positions() {
+    let mut case = build_tools::survey::draw(3, 162);
+    assert_eq!(case.effect, Some(TrueEffect::OneChamberOrificeLeak));
+    assert_eq!((case.axes, case.pressures, case.second), (2, false, None));
+    case.name = "survey-3-162-one-chamber-leak-tight-orifices".into();
+    let report = assert_found(&case);
+    let form = &report["effects"][0]["form"];
+    assert!(
+        form == "chamber_1" || form == "orifice_chamber_1",
+        "a leak of chamber 1 alone: {}",
+        report["effects"]
+    );
+    for axis in ["x", "y"] {
+        let setting = setting(&report, &format!("{axis}.orifice_area"));
+        assert_eq!(setting["outside"], true, "{setting}");
+        let ratio = setting["ratio"].as_f64().unwrap();
+        assert!((ratio - 0.815).abs() < 0.05, "{setting}");
     }
 }

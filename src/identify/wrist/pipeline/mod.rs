@@ -12,6 +12,8 @@
 //! - [`rank`]: the score test that screens the candidates;
 //! - [`select`] and [`backward`]: the forward selection and its backward check;
 //! - [`decide`]: the decision rule of a round;
+//! - [`from_rival`]: the selection again from the settings' rival, and which of the two
+//!   stands;
 //! - [`explain`]: the verdicts, the suggested experiment and the residual diagnostics.
 //!
 //! Every model is scored by multiple shooting ([`crate::identify::wrist::shooting::predict`]):
@@ -29,6 +31,7 @@ mod candidate_fit;
 mod decide;
 pub mod error;
 mod explain;
+mod from_rival;
 mod problem;
 mod rank;
 mod select;
@@ -45,7 +48,7 @@ pub use select::MAX_EFFECTS;
 pub use setup::OBSERVER_WARM_UP;
 pub use state::{FittedCandidate, Step};
 
-use crate::identify::evidence::Evidence;
+use crate::identify::evidence::Rule;
 use crate::identify::report::Criteria;
 use crate::identify::wrist::candidates::Candidate;
 use crate::identify::wrist::measured_axes;
@@ -178,7 +181,7 @@ pub fn identify_records(
     let mut baseline = base.scored.clone();
     let mut settings = base.settings.clone();
     let mut ranks = rank::ranks_of(&scores);
-    if let Some(retry) = from_settings_rival(
+    if let Some(retry) = from_rival::from_settings_rival(
         &mut problem,
         rig,
         &axes,
@@ -203,7 +206,7 @@ fn select_from(
     rig: &WristParams,
     axes: &[usize],
     base: &Baseline,
-    rule: &crate::identify::evidence::Rule,
+    rule: &Rule,
     method: &mut Vec<String>,
     prefix: &str,
 ) -> (Selection, Vec<f64>, starts::Starts) {
@@ -226,99 +229,4 @@ fn select_from(
     let selection = select::select(problem, axes, current, &starts, &scores, rule);
     method.extend(selection.notes.iter().map(|n| format!("{prefix}{n}")));
     (selection, scores, starts)
-}
-
-/// The selection again from the settings' rival (`calibrate::settings_rival`), when the
-/// baseline left a setting at the edge of its uncertainty (or held one, from the position
-/// alone) and the first effect named does not pass the decision rule against the rival
-/// (with the rule's own effect-size floor; or the rival passes the rule against the
-/// baseline, when none was named): the rival is a
-/// baseline, which an effect must beat as it must beat the declared one (on a record of
-/// an orifice 20 % tight, a heat exchange of three exponents an axis validated 7.8 %
-/// better than the orifice at 0.80, significant at p = 0.0099 over 14 blocks, below the
-/// 10 % an effect must gain). A setting that is off and an effect may both be
-/// there, and every effect must now explain what the settings calibrated within their
-/// reach cannot. The problem keeps the rival's bounds and settings; returns the selection,
-/// its baseline and the candidates' ranks there.
-#[allow(clippy::too_many_arguments)]
-fn from_settings_rival(
-    problem: &mut Problem,
-    rig: &WristParams,
-    axes: &[usize],
-    base: &Baseline,
-    selection: &Selection,
-    starts: &starts::Starts,
-    options: &Options,
-    method: &mut Vec<String>,
-) -> Option<(Selection, Scored, Vec<usize>)> {
-    let settings_at_bound = base.settings.iter().any(|(n, _)| base.at_bound.contains(n));
-    let held = base.rival_settings.len() > base.settings.len();
-    if !settings_at_bound && !held {
-        return None;
-    }
-    let (wide, wide_bounds) = calibrate::settings_rival(
-        problem,
-        rig,
-        &base.names,
-        &base.values,
-        &base.rival_settings,
-    )?;
-    let rule = criteria_for(&options.criteria, problem.observation).rule;
-    let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
-    // Against the rival the effect size is the rule's own floor, not the position-only
-    // one: that guards the baseline against the slack of the observer's pressures, which
-    // the rival has as much of as the effect (with the 30 % floor, a strong wall heat
-    // exchange seen from the position, right against the baseline, was reported as an
-    // orifice 1.11 of declared).
-    let against_rival = options.criteria.rule;
-    let (wins, against) = match selection.steps.first() {
-        Some(first) => (
-            !Evidence::between(&blocks(&wide), &blocks(&first.scored))
-                .verdict(&against_rival)
-                .passes(),
-            format!("{} ({})", first.candidate.effect, first.candidate.form),
-        ),
-        None => (
-            Evidence::between(&blocks(&base.scored), &blocks(&wide))
-                .verdict(&rule)
-                .passes(),
-            "the baseline".to_string(),
-        ),
-    };
-    method.push(format!(
-        "{}: the settings calibrated within {SETTING_REACH} uncertainties, as a rival \
-         without effect: {}",
-        if settings_at_bound {
-            "a setting calibrated at the edge of its uncertainty"
-        } else {
-            "position only, the orifice areas held at their declared values"
-        },
-        if wins {
-            format!(
-                "it explains the record as well as {against}: the settings reported, \
-                 and the selection run again with it as the baseline"
-            )
-        } else {
-            format!("{against} passes the decision rule against it")
-        }
-    ));
-    if !wins {
-        return None;
-    }
-    problem.bounds = wide_bounds;
-    problem.declared = base
-        .rival_settings
-        .iter()
-        .map(|(n, _)| (n.clone(), crate::identify::wrist::names::value_of(rig, n)))
-        .collect();
-    let current = Current::of(wide.clone(), Vec::new(), Vec::new());
-    let scores = rank::residual_scores(problem, axes, &current, &[]);
-    let selection = select::select(problem, axes, current, starts, &scores, &rule);
-    method.extend(
-        selection
-            .notes
-            .iter()
-            .map(|n| format!("from the settings' rival: {n}")),
-    );
-    Some((selection, wide, rank::ranks_of(&scores)))
 }
