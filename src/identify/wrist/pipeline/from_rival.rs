@@ -5,7 +5,7 @@
 
 use super::calibrate::{self, Baseline};
 use super::calibrated::SETTING_REACH;
-use super::decide::{self, criteria_for, validation_blocks};
+use super::decide::{criteria_for, validation_blocks};
 use super::problem::{Problem, Scored};
 use super::select::{self, Selection};
 use super::state::Current;
@@ -28,8 +28,7 @@ use crate::model::WristParams;
 ///   passed the rule in the first round too (the decision was contested), or the rival
 ///   passes the rule against the baseline with the rule's own effect-size floor (the
 ///   settings are off), when the selection from the rival names another first effect
-///   that validates better by the rule, or leaves the record undecided with the settings
-///   within their declared uncertainty ([`better_from_rival`]). An effect fitted
+///   that validates better by the rule ([`better_from_rival`]). An effect fitted
 ///   with the settings held where they are not takes up what they leave as well as what it
 ///   explains itself, and a flexible form of another effect may do that better than the
 ///   rig's own: a leak out of one chamber on two axes, seen from the positions with the
@@ -139,13 +138,7 @@ pub(super) fn from_settings_rival(
         method.extend(notes);
         return Some((retry, wide, rank::ranks_of(&scores)));
     }
-    let adopted = better_from_rival(
-        problem,
-        selection,
-        (&retry, &wide),
-        &base.rival_settings,
-        (&rule, &against_rival),
-    );
+    let adopted = better_from_rival(problem, selection, &retry, &against_rival);
     method.push(format!(
         "{what}{against} passes the decision rule against it, but {}: the selection run \
          again with it as the baseline; {}",
@@ -175,96 +168,45 @@ enum Choice {
     Kept(String),
 }
 
-/// Whether the selection from the settings' rival (`retry`, from `wide`) changes what the
-/// selection from the baseline (`selection`) named first, both run by `selection_rule`.
+/// Whether the selection from the settings' rival (`retry`) changes what the selection from
+/// the baseline (`selection`) named first: adopted when the rival's first effect is another
+/// effect and with it the model passes `rule` against the baseline's first (3-162: the
+/// one-chamber leak with the orifices calibrated, against the preloaded spring with them
+/// held).
+///
 /// Only the first effect is compared, one model against one: a later step of the rival's
 /// selection has the settings' freedom on top of the first effect, and from the position
 /// alone a seal leak passed there (31.5 % lower) on a survey record of a tilt and a wall
-/// heat exchange whose first effect, the tilt, both selections had named. Adopted when
-///
-/// - the rival's first effect is another effect, and with it the model passes `rule`
-///   against the baseline's first (3-162: the one-chamber leak with the orifices
-///   calibrated, against the preloaded spring with them held);
-/// - or the rival's first round was undecided, the best of the rivals it could not tell
-///   apart is not significantly worse by `rule` than the baseline's first effect, and the
-///   `settings` (name, relative uncertainty) stay within their declared uncertainty, in
-///   that best and in the rival the record is then answered with: what the settings
-///   explain within what the rig declares leaves the record undecided (a one-chamber leak
-///   and a spring, from two positions with a line). Within three uncertainties instead,
-///   an orifice calibrated at 0.89 of declared left two lags in the loop level on a
-///   position-only record of a line that the orifice held had named right.
+/// heat exchange whose first effect, the tilt, both selections had named. A rival's
+/// selection that stays undecided is not adopted either, even with its settings within
+/// their declared uncertainty: the freedom of three uncertainties leaves rivals level that
+/// the declared settings tell apart, and on a survey record of an external leak seen from
+/// two positions (31.5 s) the leak, named right with the orifices held (66.5 % lower), was
+/// left undecided against a wall heat exchange.
 fn better_from_rival(
     problem: &Problem,
     selection: &Selection,
-    (retry, wide): (&Selection, &Scored),
-    settings: &[(String, f64)],
-    (selection_rule, rule): (&Rule, &Rule),
+    retry: &Selection,
+    rule: &Rule,
 ) -> Choice {
     use Choice::{Adopted, Kept};
-    let Some(held) = selection.steps.first() else {
-        return Kept("the baseline's selection named nothing".into());
+    let (Some(held), Some(freed)) = (selection.steps.first(), retry.steps.first()) else {
+        return Kept("the rival's selection named nothing".into());
     };
+    if freed.candidate.effect == held.candidate.effect {
+        return Kept(format!("the same first effect, {}", held.candidate.effect));
+    }
     let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
     let named = format!("{} with the settings held", held.candidate.effect);
-    if let Some(freed) = retry.steps.first() {
-        if freed.candidate.effect == held.candidate.effect {
-            return Kept(format!("the same first effect, {}", held.candidate.effect));
-        }
-        let verdict =
-            Evidence::between(&blocks(&held.scored), &blocks(&freed.scored)).verdict(rule);
-        return match verdict.reasons() {
-            None => Adopted(format!(
-                "{} with the settings calibrated validates better by the rule than {named}",
-                freed.candidate.effect
-            )),
-            Some(why) => Kept(format!(
-                "{} with the settings calibrated, against {named}: {why}",
-                freed.candidate.effect
-            )),
-        };
+    let verdict = Evidence::between(&blocks(&held.scored), &blocks(&freed.scored)).verdict(rule);
+    match verdict.reasons() {
+        None => Adopted(format!(
+            "{} with the settings calibrated validates better by the rule than {named}",
+            freed.candidate.effect
+        )),
+        Some(why) => Kept(format!(
+            "{} with the settings calibrated, against {named}: {why}",
+            freed.candidate.effect
+        )),
     }
-    let undecided = retry.not_distinguishable.join(", ");
-    let Some(best) = decide::best_of(&retry.first_round, &[], selection_rule, problem.observation)
-        .filter(|_| !retry.not_distinguishable.is_empty())
-    else {
-        return Kept("no effect passed the rule with the settings calibrated".into());
-    };
-    if Evidence::between(&blocks(&best.scored), &blocks(&held.scored))
-        .verdict(rule)
-        .passes()
-    {
-        return Kept(format!(
-            "{named} validates better by the rule than {undecided}, which the settings \
-             calibrated leave undecided"
-        ));
-    }
-    // The record would then be answered with the rival's settings: they too must be within.
-    let within = |s: &Scored| within_declared(s, settings, &problem.declared);
-    if !within(&best.scored) || !within(wide) {
-        return Kept(format!(
-            "{undecided} undecided with the settings calibrated beyond their declared \
-             uncertainty"
-        ));
-    }
-    Adopted(format!(
-        "with the settings calibrated within their declared uncertainty {undecided} are not \
-         distinguishable, and validate as well as {named}"
-    ))
-}
-
-/// Whether every one of `settings` (name, relative uncertainty) in `scored` is within its
-/// uncertainty of its `declared` value.
-fn within_declared(
-    scored: &Scored,
-    settings: &[(String, f64)],
-    declared: &[(String, f64)],
-) -> bool {
-    settings.iter().all(|(name, u)| {
-        let value = scored.values.get(name);
-        let at = declared.iter().find(|(n, _)| n == name).map(|d| d.1);
-        match (value, at) {
-            (Some(v), Some(d)) if d != 0.0 => (v / d - 1.0).abs() <= u * (1.0 + 1e-9),
-            _ => true,
-        }
-    })
 }
