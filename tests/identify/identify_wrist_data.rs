@@ -481,7 +481,11 @@ fn a_leak_out_of_one_chamber_is_named_external_leakage_from_one_position_only() 
     let mut case = Case::new(Some(TrueEffect::OneChamberOrificeLeak), 1, false, 412);
     case.duration = 3.0 * case.duration + 0.002;
     case.name = "one-chamber-leak-x-position-12s".into();
-    let report = assert_found(&case);
+    assert_leak_of_chamber_1(&assert_found(&case));
+}
+
+/// The first effect of `report` is a leak of chamber 1 alone (laminar or eq. 8).
+pub(crate) fn assert_leak_of_chamber_1(report: &Value) {
     let form = &report["effects"][0]["form"];
     assert!(
         form == "chamber_1" || form == "orifice_chamber_1",

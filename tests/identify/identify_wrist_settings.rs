@@ -3,7 +3,9 @@
 //! or one beside them: a setting is calibrated within its declared uncertainty and
 //! reported, never named as an effect (the helpers are those of `identify_wrist_data.rs`).
 
-use super::identify_wrist_data::{assert_found, assert_none, eight_seconds};
+use super::identify_wrist_data::{
+    assert_found, assert_leak_of_chamber_1, assert_none, eight_seconds,
+};
 use build_tools::rig_generator::{Case, TrueEffect};
 use serde_json::Value;
 
@@ -90,12 +92,7 @@ fn survey_record_of_a_one_chamber_leak_beside_tight_orifices_is_named_from_two_p
     assert_eq!((case.axes, case.pressures, case.second), (2, false, None));
     case.name = "survey-3-162-one-chamber-leak-tight-orifices".into();
     let report = assert_found(&case);
-    let form = &report["effects"][0]["form"];
-    assert!(
-        form == "chamber_1" || form == "orifice_chamber_1",
-        "a leak of chamber 1 alone: {}",
-        report["effects"]
-    );
+    assert_leak_of_chamber_1(&report);
     for axis in ["x", "y"] {
         let setting = setting(&report, &format!("{axis}.orifice_area"));
         assert_eq!(setting["outside"], true, "{setting}");
