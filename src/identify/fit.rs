@@ -37,6 +37,18 @@ impl Parameter {
         }
     }
 
+    /// `parameters` with their starts at `start` (one value each, in order).
+    pub fn started_at(parameters: &[Parameter], start: &[f64]) -> Vec<Parameter> {
+        parameters
+            .iter()
+            .zip(start)
+            .map(|(p, &s)| Parameter {
+                start: s,
+                ..p.clone()
+            })
+            .collect()
+    }
+
     fn to_internal(&self, theta: f64) -> f64 {
         if self.non_negative {
             (theta.max(0.0) / self.scale).sqrt()
@@ -221,14 +233,7 @@ where
     starts
         .par_iter()
         .map(|start| {
-            let with_start: Vec<Parameter> = parameters
-                .iter()
-                .zip(start)
-                .map(|(p, &s)| Parameter {
-                    start: s,
-                    ..p.clone()
-                })
-                .collect();
+            let with_start = Parameter::started_at(parameters, start);
             least_squares(residual, n_residuals, &with_start)
         })
         .min_by(|a, b| a.sum_of_squares.total_cmp(&b.sum_of_squares))

@@ -195,14 +195,7 @@ pub(super) fn fit_candidate(
         .par_iter()
         .enumerate()
         .map(|(k, s)| {
-            let parameters: Vec<Parameter> = parameters
-                .iter()
-                .zip(s)
-                .map(|(p, &v)| Parameter {
-                    start: v,
-                    ..p.clone()
-                })
-                .collect();
+            let parameters = Parameter::started_at(&parameters, s);
             let patience = if problem.observation.pressures() {
                 PATIENCE
             } else {

@@ -11,6 +11,7 @@ use super::select::{self, Selection};
 use super::state::Current;
 use super::{rank, starts, Options};
 use crate::identify::evidence::{Evidence, Rule};
+use crate::identify::wrist::names::value_of;
 use crate::model::WristParams;
 
 /// The selection again from the settings' rival (`calibrate::settings_rival`), when the
@@ -69,11 +70,8 @@ pub(super) fn from_settings_rival(
     // exchange seen from the position, right against the baseline, was reported as an
     // orifice 1.11 of declared).
     let against_rival = options.criteria.rule;
-    let rival_passes = |rule: &Rule| {
-        Evidence::between(&blocks(&base.scored), &blocks(&wide))
-            .verdict(rule)
-            .passes()
-    };
+    let rival_evidence = Evidence::between(&blocks(&base.scored), &blocks(&wide));
+    let rival_passes = |rule: &Rule| rival_evidence.verdict(rule).passes();
     let (wins, against) = match selection.steps.first() {
         Some(first) => (
             !Evidence::between(&blocks(&wide), &blocks(&first.scored))
@@ -112,7 +110,7 @@ pub(super) fn from_settings_rival(
             "{what}{against} passes the decision rule against it, no candidate of another \
              effect passed the rule, and the rival does not pass it against the baseline \
              ({})",
-            Evidence::between(&blocks(&base.scored), &blocks(&wide)).describe()
+            rival_evidence.describe()
         ));
         return None;
     }
@@ -121,7 +119,7 @@ pub(super) fn from_settings_rival(
     problem.declared = base
         .rival_settings
         .iter()
-        .map(|(n, _)| (n.clone(), crate::identify::wrist::names::value_of(rig, n)))
+        .map(|(n, _)| (n.clone(), value_of(rig, n)))
         .collect();
     let current = Current::of(wide.clone(), Vec::new(), Vec::new());
     let scores = rank::residual_scores(problem, axes, &current, &[]);
