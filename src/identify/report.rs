@@ -61,6 +61,12 @@ pub struct ModelSummary {
     pub residual_autocorrelation: BTreeMap<String, Vec<f64>>,
     /// BIC on the fit part, n ln(RSS/n) + k ln n (lower is better).
     pub bic: f64,
+    /// What the two axes' residuals share: |mean Fisher z| of the correlation between the
+    /// two axes' chamber pressure residuals over the fit and validation blocks (wrist
+    /// records with both axes' pressures; `identify::wrist::cross_axis`). A model without
+    /// an effect both axes share (the supply) leaves it high.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub residual_cross_axis: Option<f64>,
 }
 
 /// One candidate effect, fitted together with the baseline parameters.

@@ -158,6 +158,35 @@ fn regulator_sag_is_named_as_supply_dynamics_with_pressures_on_two_axes() {
     assert_found(&Case::new(Some(TrueEffect::RegulatorSupply), 2, true, 200));
 }
 
+/// Survey record 3-146 (`build-tools survey --seed 3 --first 146 --cases 1`): a weak
+/// regulator's sag (0.35 of the generator's nominal) shared by two axes, with pressures,
+/// 3.6 s. The supply and a lumped line on each axis validate alike (75.5 % and 75.2 %
+/// lower, not significantly apart), but only the supply is shared: the line leaves a
+/// common part between the two axes' pressure residuals (`cross_axis.rs`) that the supply
+/// does not, and the tie is settled by it. The method says so.
+#[test]
+fn weak_regulator_sag_on_two_axes_is_told_from_a_line_by_what_the_axes_share() {
+    let case = survey_record(3, 146, TrueEffect::RegulatorSupply, (2, true));
+    let report = assert_found(&case);
+    assert_one_effect(&report);
+    let method = report["method"].as_array().unwrap();
+    assert!(
+        method.iter().any(|m| {
+            let m = m.as_str().unwrap();
+            m.contains("residual structure") && m.contains("tube_dynamics")
+        }),
+        "{method:?}"
+    );
+    // The baseline leaves the sag in both axes' pressures; the supply takes it out.
+    let shared = |model: &str| report[model]["residual_cross_axis"].as_f64().unwrap();
+    assert!(
+        shared("baseline") > 1.0 && shared("after") < 0.3,
+        "common part {} -> {}",
+        shared("baseline"),
+        shared("after")
+    );
+}
+
 /// A 15 degree tilt plus a hose spring on both axes, with pressures: the calibration alone
 /// trades friction against the load; the candidate's fit from the equation-error estimate
 /// of eq. (9) with the load (`pipeline/starts.rs`) undoes it on both axes.
@@ -482,6 +511,31 @@ fn a_leak_out_of_one_chamber_is_named_external_leakage_from_one_position_only() 
     case.duration = 3.0 * case.duration + 0.002;
     case.name = "one-chamber-leak-x-position-12s".into();
     assert_leak_of_chamber_1(&assert_found(&case));
+}
+
+/// Record `index` of the survey of `seed` (`build-tools survey --seed S --first K --cases
+/// 1`), checked to be the one-effect record of `effect` on `axes` axes, with the pressures
+/// or not, that its test describes, and named after it.
+pub(crate) fn survey_record(
+    seed: u64,
+    index: usize,
+    effect: TrueEffect,
+    (axes, pressures): (usize, bool),
+) -> Case {
+    let mut case = build_tools::survey::draw(seed, index);
+    assert_eq!(case.effect, Some(effect));
+    assert_eq!(
+        (case.axes, case.pressures, case.second),
+        (axes, pressures, None)
+    );
+    case.name = format!("survey-{seed}-{index:03}");
+    case
+}
+
+/// That the report names exactly one effect (one step of `effects`).
+pub(crate) fn assert_one_effect(report: &Value) {
+    let effects = report["effects"].as_array().unwrap();
+    assert_eq!(effects.len(), 1, "{effects:?}");
 }
 
 /// The first effect of `report` is a leak of chamber 1 alone (laminar or eq. 8).

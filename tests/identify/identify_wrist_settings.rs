@@ -4,7 +4,8 @@
 //! reported, never named as an effect (the helpers are those of `identify_wrist_data.rs`).
 
 use super::identify_wrist_data::{
-    assert_found, assert_leak_of_chamber_1, assert_none, eight_seconds,
+    assert_found, assert_leak_of_chamber_1, assert_none, assert_one_effect, eight_seconds,
+    survey_record,
 };
 use build_tools::rig_generator::{Case, TrueEffect};
 use serde_json::Value;
@@ -87,10 +88,7 @@ fn a_payload_heavier_than_declared_uncertain_is_calibrated_not_named_an_effect()
 /// reported off, near their true 0.815.
 #[test]
 fn survey_record_of_a_one_chamber_leak_beside_tight_orifices_is_named_from_two_positions() {
-    let mut case = build_tools::survey::draw(3, 162);
-    assert_eq!(case.effect, Some(TrueEffect::OneChamberOrificeLeak));
-    assert_eq!((case.axes, case.pressures, case.second), (2, false, None));
-    case.name = "survey-3-162-one-chamber-leak-tight-orifices".into();
+    let case = survey_record(3, 162, TrueEffect::OneChamberOrificeLeak, (2, false));
     let report = assert_found(&case);
     assert_leak_of_chamber_1(&report);
     for axis in ["x", "y"] {
@@ -99,4 +97,22 @@ fn survey_record_of_a_one_chamber_leak_beside_tight_orifices_is_named_from_two_p
         let ratio = setting["ratio"].as_f64().unwrap();
         assert!((ratio - 0.815).abs() < 0.05, "{setting}");
     }
+}
+
+/// Survey record 3-186 (`build-tools survey --seed 3 --first 186 --cases 1`): a leak out of
+/// chamber 1 alone on one axis with the pressures, 6.8 s, the orifice at 0.82 of its
+/// declared area. With the orifice calibrated at the 0.90 edge of its +-10 %, the leak was
+/// named, then a sensor lag and a seal leak on top of it, neither in the rig. From the
+/// settings' rival the same leak alone validates as well: it is the one effect named, and
+/// the orifice is reported off, near its true 0.82.
+#[test]
+fn survey_record_of_a_one_chamber_leak_beside_a_tight_orifice_names_the_leak_alone() {
+    let case = survey_record(3, 186, TrueEffect::OneChamberOrificeLeak, (1, true));
+    let report = assert_found(&case);
+    assert_one_effect(&report);
+    assert_leak_of_chamber_1(&report);
+    let setting = setting(&report, "x.orifice_area");
+    assert_eq!(setting["outside"], true, "{setting}");
+    let ratio = setting["ratio"].as_f64().unwrap();
+    assert!((ratio - case.orifice_scale).abs() < 0.05, "{setting}");
 }

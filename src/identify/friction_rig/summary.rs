@@ -50,6 +50,7 @@ pub(super) fn summary(m: &Fitted, samples: &[Sample], lags: usize) -> ModelSumma
     let w = residual::whiteness(&validation, lags);
     let r = residual::autocorrelation(&validation, lags);
     ModelSummary {
+        residual_cross_axis: None,
         parameters: m
             .names
             .iter()

@@ -39,6 +39,7 @@
 
 pub mod axis_cache;
 pub mod candidates;
+pub mod cross_axis;
 pub mod equation_error;
 pub mod estimate;
 pub mod experiment;

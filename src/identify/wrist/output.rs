@@ -44,7 +44,7 @@ impl Identification {
             .iter()
             .enumerate()
             .map(|(i, f)| {
-                let summary = summary(&f.scored, lags);
+                let summary = summary(&f.scored, lags, &self.noise);
                 Candidate {
                     effect: f.candidate.effect.to_string(),
                     form: f.candidate.form.to_string(),
@@ -97,7 +97,7 @@ impl Identification {
             fit_window: self.window(0),
             validation_window: self.window(1),
             method: self.method.clone(),
-            baseline: summary(&self.baseline, lags),
+            baseline: summary(&self.baseline, lags, &self.noise),
             settings: self
                 .settings
                 .iter()
@@ -131,7 +131,7 @@ impl Identification {
                 .steps
                 .iter()
                 .map(|step| {
-                    let s = summary(&step.scored, lags);
+                    let s = summary(&step.scored, lags, &self.noise);
                     let all: Vec<String> = s.parameters.keys().cloned().collect();
                     let own = super::names::own_names(&step.candidate, &all);
                     EffectStep {
@@ -143,7 +143,7 @@ impl Identification {
                     }
                 })
                 .collect(),
-            after: summary(self.after(), lags),
+            after: summary(self.after(), lags, &self.noise),
             confidence: Confidence {
                 statement,
                 best_improvement: chosen.unwrap_or(best),
@@ -161,7 +161,7 @@ impl Identification {
     }
 }
 
-fn summary(s: &Scored, lags: usize) -> ModelSummary {
+fn summary(s: &Scored, lags: usize, noise: &[f64]) -> ModelSummary {
     let (fraction, mean_square, acf) = whiteness(&s.validation, lags);
     let n: usize = s.fit.residuals.iter().map(Vec::len).sum();
     ModelSummary {
@@ -173,6 +173,8 @@ fn summary(s: &Scored, lags: usize) -> ModelSummary {
         residual_autocorrelation_mean_square: mean_square,
         residual_autocorrelation: acf,
         bic: crate::identify::fit::bic(s.fit_sum_of_squares, n, s.fitted_count),
+        residual_cross_axis: super::cross_axis::of_model(&s.fit, &s.validation, noise)
+            .map(|z| super::cross_axis::common_part(&z)),
     }
 }
 

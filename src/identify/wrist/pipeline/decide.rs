@@ -7,6 +7,7 @@ use super::state::FittedCandidate;
 use crate::identify::evidence::{Evidence, Rule};
 use crate::identify::report::Criteria;
 use crate::identify::wrist::candidates::LIBRARY;
+use crate::identify::wrist::cross_axis;
 use crate::identify::wrist::estimate::POSITION_LAGS;
 use crate::identify::wrist::shooting::Prediction;
 use crate::identify::wrist::Observation;
@@ -142,4 +143,104 @@ pub(super) fn rivals_of(
         }
     }
     rivals
+}
+
+/// Effects that act on both axes at once: one supply feeds both (the paper's Fig. 2).
+const SHARED: &[&str] = &["supply_dynamics"];
+
+/// Least common part (|mean Fisher z| of the two axes' residual correlation over the
+/// blocks, `cross_axis.rs`) for which a model is ruled out by its structure. The rig's own
+/// per-axis effect, fitted in the candidates' forms, left 0.08-0.18 between the two axes'
+/// pressure residuals on the survey's two-axis leak records with pressures (3-000, 3-060,
+/// 3-064, 3-118, 3-145, 3-148, 3-168, 3-179: the shared reference and the carrier's timing
+/// make part of any misfit common), and a line's own form 0.41 on a 3.3 s record of a line
+/// (5-038), where the supply fitted instead left 0.89; a per-axis line fitted to a
+/// regulator's sag left 0.70 (3-146), and a supply fitted to a record of a line and a
+/// ramped valve 0.19-0.40 against the line's 0.12 (3-126). The floor keeps the paired test
+/// from ruling out a model whose residuals are each axis's own.
+const COMMON_PART: f64 = 0.3;
+
+/// A tie between an effect of the shared supply and effects of each axis, settled by what
+/// the two axes' residuals share: with both axes' pressures measured, a model that lacks a
+/// shared effect leaves a common part in both axes' residuals, and one that has a shared
+/// effect it does not need leaves one too. A contender (the best and the best passing form
+/// of each rival effect) is ruled out when its common part is at least [`COMMON_PART`] and
+/// significantly more (paired, block by block, p < the rule's alpha) than that of a
+/// contender on the other side of the line between shared and per-axis effects. Settled
+/// when one effect is left and every rival of its own ([`rivals_of`]) is ruled out: that
+/// candidate, with the note saying why.
+///
+/// The blocks are the multiple-shooting predictions of the fit window and of the
+/// validation window: the fit lowers each axis's errors, not their correlation, so the
+/// fit window tests the structure as the validation window does (the cross-correlation
+/// tests of system identification are taken on the estimation data). On a 3.6 s record
+/// the validation window alone had 11 blocks, where a line's 0.61 against the supply's
+/// 0.11 gave p = 0.014.
+pub(super) fn settled_by_structure<'f>(
+    best: &'f FittedCandidate,
+    rivals: &[&'static str],
+    fitted: &'f [FittedCandidate],
+    rule: &Rule,
+    problem: &Problem,
+) -> Option<(&'f FittedCandidate, String)> {
+    let mut contenders = vec![best];
+    contenders.extend(rivals.iter().filter_map(|&r| {
+        fitted
+            .iter()
+            .filter(|f| f.candidate.effect == r && f.passes(rule))
+            .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
+    }));
+    let shared = |f: &FittedCandidate| SHARED.contains(&f.candidate.effect);
+    if contenders.iter().all(|f| shared(f)) || !contenders.iter().any(|f| shared(f)) {
+        return None;
+    }
+    let z: Vec<Vec<f64>> = contenders
+        .iter()
+        .map(|f| cross_axis::of_model(&f.scored.fit, &f.scored.validation, &problem.noise))
+        .collect::<Option<_>>()?;
+    let ruled_out = |a: usize| {
+        cross_axis::common_part(&z[a]) >= COMMON_PART
+            && (0..contenders.len()).any(|b| {
+                let test = cross_axis::leaves_more(&z[a], &z[b]);
+                shared(contenders[a]) != shared(contenders[b])
+                    && test.blocks >= rule.min_blocks
+                    && test.p < rule.alpha
+            })
+    };
+    let left: Vec<usize> = (0..contenders.len()).filter(|&a| !ruled_out(a)).collect();
+    let &[winner] = left.as_slice() else {
+        return None;
+    };
+    let out: Vec<&str> = (0..contenders.len())
+        .filter(|&a| a != winner)
+        .map(|a| contenders[a].candidate.effect)
+        .collect();
+    let chosen = contenders[winner];
+    if rivals_of(chosen, fitted, rule, problem)
+        .iter()
+        .any(|r| !out.contains(r))
+    {
+        return None;
+    }
+    let parts: Vec<String> = (0..contenders.len())
+        .map(|a| {
+            format!(
+                "{} ({}) {:.2}",
+                contenders[a].candidate.effect,
+                contenders[a].candidate.form,
+                cross_axis::common_part(&z[a])
+            )
+        })
+        .collect();
+    let note = format!(
+        "{} ({}) settles the tie by the two axes' residual structure: the common part each \
+         leaves between the axes' pressure residuals (|mean Fisher z| over {} blocks) {}; \
+         {} left at least {COMMON_PART} and significantly more",
+        chosen.candidate.effect,
+        chosen.candidate.form,
+        z[winner].len(),
+        parts.join(", "),
+        out.join(", ")
+    );
+    Some((chosen, note))
 }

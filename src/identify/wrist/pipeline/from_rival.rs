@@ -29,7 +29,9 @@ use crate::model::WristParams;
 ///   passed the rule in the first round too (the decision was contested), or the rival
 ///   passes the rule against the baseline with the rule's own effect-size floor (the
 ///   settings are off), when the selection from the rival names another first effect
-///   that validates better by the rule ([`better_from_rival`]). An effect fitted
+///   that validates better by the rule ([`better_from_rival`]), or the same first effect
+///   and fewer effects, none of them new, whose model validates as well
+///   ([`fewer_from_rival`]). An effect fitted
 ///   with the settings held where they are not takes up what they leave as well as what it
 ///   explains itself, and a flexible form of another effect may do that better than the
 ///   rig's own: a leak out of one chamber on two axes, seen from the positions with the
@@ -166,6 +168,51 @@ enum Choice {
     Kept(String),
 }
 
+/// Both selections name the same first effect: the rival's stands when it names fewer
+/// effects, each of them named from the baseline too, and its final model does not
+/// validate significantly worse than the baseline selection's (`rule`'s t test, one model
+/// against one). The effects it lacks took up what the settings held at the edge of their
+/// uncertainty left: on survey record 3-186 (a leak out of chamber 1, one axis with
+/// pressures, the orifice at 0.82 of declared and calibrated at the 0.90 edge) the leak was
+/// named 53.3 % lower, then a sensor lag (34.4 %) and a seal leak (53.4 %) on top; from
+/// the rival the leak alone was 91.7 % lower, with the orifice at 0.82.
+fn fewer_from_rival(
+    selection: &Selection,
+    retry: &Selection,
+    rule: &Rule,
+    blocks: &dyn Fn(&Scored) -> Vec<f64>,
+) -> Choice {
+    use Choice::{Adopted, Kept};
+    let effects =
+        |s: &Selection| -> Vec<&str> { s.steps.iter().map(|s| s.candidate.effect).collect() };
+    let (held, freed) = (effects(selection), effects(retry));
+    let same = format!("the same first effect, {}", held[0]);
+    let fewer = freed.iter().all(|e| held.contains(e)) && held.iter().any(|e| !freed.contains(e));
+    let (Some(last_held), Some(last_freed)) = (selection.steps.last(), retry.steps.last()) else {
+        return Kept(same);
+    };
+    if !fewer {
+        return Kept(same);
+    }
+    let evidence = Evidence::between(&blocks(&last_held.scored), &blocks(&last_freed.scored));
+    let models = format!(
+        "{} with the settings calibrated, against {} with them held",
+        freed.join(", "),
+        held.join(", ")
+    );
+    if evidence.significantly_higher(rule) {
+        Kept(format!(
+            "{same}; {models}: significantly worse ({})",
+            evidence.describe()
+        ))
+    } else {
+        Adopted(format!(
+            "{same}, and fewer effects: {models}: not significantly worse ({})",
+            evidence.describe()
+        ))
+    }
+}
+
 /// Whether the selection from the settings' rival (`retry`) changes what the selection from
 /// the baseline (`selection`) named first: adopted when the rival's first effect is another
 /// effect and with it the model passes `rule` against the baseline's first (3-162: the
@@ -191,10 +238,10 @@ fn better_from_rival(
     let (Some(held), Some(freed)) = (selection.steps.first(), retry.steps.first()) else {
         return Kept("the rival's selection named nothing".into());
     };
-    if freed.candidate.effect == held.candidate.effect {
-        return Kept(format!("the same first effect, {}", held.candidate.effect));
-    }
     let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
+    if freed.candidate.effect == held.candidate.effect {
+        return fewer_from_rival(selection, retry, rule, &blocks);
+    }
     let named = format!("{} with the settings held", held.candidate.effect);
     let verdict = Evidence::between(&blocks(&held.scored), &blocks(&freed.scored)).verdict(rule);
     match verdict.reasons() {

@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 
 use super::backward::backward_check;
-use super::decide::{best_of, rivals_of, untried_forms, validation_blocks};
+use super::decide::{best_of, rivals_of, settled_by_structure, untried_forms, validation_blocks};
 use super::problem::{Problem, Scored};
 use super::rank::residual_scores;
 use super::starts::Starts;
@@ -225,24 +225,34 @@ fn forward(
             break;
         };
         let rivals = rivals_of(best, &fitted, rule, problem);
-        if !rivals.is_empty() {
-            notes.push(format!(
-                "step {round}: {} validates best but not significantly better than {}: stopped",
-                best.candidate.effect,
-                rivals.join(", ")
-            ));
-            if steps.is_empty() {
-                not_distinguishable.push(best.candidate.effect);
-                for r in &rivals {
-                    if !not_distinguishable.contains(r) {
-                        not_distinguishable.push(r);
-                    }
-                }
-                // Only a first round's tie is settled (`settle`).
-                tie = contenders(best, &rivals, &fitted, rule);
+        let settled = (!rivals.is_empty())
+            .then(|| settled_by_structure(best, &rivals, &fitted, rule, problem))
+            .flatten();
+        let best = match settled {
+            Some((winner, note)) => {
+                notes.push(format!("step {round}: {note}"));
+                winner
             }
-            break;
-        }
+            None if rivals.is_empty() => best,
+            None => {
+                notes.push(format!(
+                    "step {round}: {} validates best but not significantly better than {}: stopped",
+                    best.candidate.effect,
+                    rivals.join(", ")
+                ));
+                if steps.is_empty() {
+                    not_distinguishable.push(best.candidate.effect);
+                    for r in &rivals {
+                        if !not_distinguishable.contains(r) {
+                            not_distinguishable.push(r);
+                        }
+                    }
+                    // Only a first round's tie is settled (`settle`).
+                    tie = contenders(best, &rivals, &fitted, rule);
+                }
+                break;
+            }
+        };
         notes.push(format!(
             "step {round}: {} ({}) added: {}",
             best.candidate.effect,
