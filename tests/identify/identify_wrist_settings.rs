@@ -20,6 +20,17 @@ fn setting<'r>(report: &'r Value, name: &str) -> &'r Value {
         .unwrap_or_else(|| panic!("no {name} in {}", report["settings"]))
 }
 
+/// That the orifice of each of `axes` is reported outside its uncertainty, within 0.05
+/// of `ratio` times its declared area.
+fn assert_orifices_reported_off(report: &Value, axes: &[&str], ratio: f64) {
+    for axis in axes {
+        let setting = setting(report, &format!("{axis}.orifice_area"));
+        assert_eq!(setting["outside"], true, "{setting}");
+        let calibrated = setting["ratio"].as_f64().unwrap();
+        assert!((calibrated - ratio).abs() < 0.05, "{setting}");
+    }
+}
+
 /// The flow-control orifice set 20 % tighter than declared, nothing else: a setting that
 /// is off is calibrated and reported outside its +-10 % uncertainty, and no effect is named
 /// for it.
@@ -91,12 +102,7 @@ fn survey_record_of_a_one_chamber_leak_beside_tight_orifices_is_named_from_two_p
     let case = survey_record(3, 162, TrueEffect::OneChamberOrificeLeak, (2, false));
     let report = assert_found(&case);
     assert_leak_of_chamber_1(&report);
-    for axis in ["x", "y"] {
-        let setting = setting(&report, &format!("{axis}.orifice_area"));
-        assert_eq!(setting["outside"], true, "{setting}");
-        let ratio = setting["ratio"].as_f64().unwrap();
-        assert!((ratio - 0.815).abs() < 0.05, "{setting}");
-    }
+    assert_orifices_reported_off(&report, &["x", "y"], 0.815);
 }
 
 /// Survey record 3-186 (`build-tools survey --seed 3 --first 186 --cases 1`): a leak out of
@@ -111,8 +117,20 @@ fn survey_record_of_a_one_chamber_leak_beside_a_tight_orifice_names_the_leak_alo
     let report = assert_found(&case);
     assert_one_effect(&report);
     assert_leak_of_chamber_1(&report);
-    let setting = setting(&report, "x.orifice_area");
-    assert_eq!(setting["outside"], true, "{setting}");
-    let ratio = setting["ratio"].as_f64().unwrap();
-    assert!((ratio - case.orifice_scale).abs() < 0.05, "{setting}");
+    assert_orifices_reported_off(&report, &["x"], case.orifice_scale);
+}
+
+/// A line of four segments on both axes with pressures, 4 s, both orifices 1.2 times their
+/// declared areas. The baseline left the orifices inside their +-10 %, and the fits with
+/// the line and an external leak took them to the 1.10 edge: the line and the leak were
+/// named. The final model's settings at their edge call for the settings' rival too, and
+/// from it the line alone is named, with the orifices reported off, near their true 1.2.
+#[test]
+fn a_line_beside_wide_orifices_is_named_alone_with_the_orifices_reported() {
+    let mut case = Case::new(Some(TrueEffect::SegmentedLine), 2, true, 904);
+    case.name = "line-wide-orifices-xy-pressures".into();
+    case.orifice_scale = 1.2;
+    let report = assert_found(&case);
+    assert_one_effect(&report);
+    assert_orifices_reported_off(&report, &["x", "y"], 1.2);
 }

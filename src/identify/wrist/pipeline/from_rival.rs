@@ -15,8 +15,10 @@ use crate::identify::wrist::names::value_of;
 use crate::model::WristParams;
 
 /// The selection again from the settings' rival (`calibrate::settings_rival`), when the
-/// baseline left a setting at the edge of its uncertainty (or held one, from the position
-/// alone). A setting that is off and an effect may both be there, and every effect must
+/// baseline or the selection's final model left a setting at the edge of its uncertainty
+/// (the effects' fits refit the settings: on a record of a line beside orifices 1.2 times
+/// their declared areas the baseline left them inside +-10 % and the line and a leak took
+/// them to the 1.10 edge), or held one, from the position alone. A setting that is off and an effect may both be there, and every effect must
 /// explain what the settings calibrated within their reach cannot. Adopted
 ///
 /// - when the first effect named does not pass the decision rule against the rival (with
@@ -52,7 +54,16 @@ pub(super) fn from_settings_rival(
     options: &Options,
     method: &mut Vec<String>,
 ) -> Option<(Selection, Scored, Vec<usize>)> {
-    let settings_at_bound = base.settings.iter().any(|(n, _)| base.at_bound.contains(n));
+    let final_at_bound = selection.steps.last().is_some_and(|s| {
+        let (names, values): (Vec<String>, Vec<f64>) = base
+            .settings
+            .iter()
+            .filter_map(|(n, _)| s.scored.values.get(n).map(|v| (n.clone(), *v)))
+            .unzip();
+        !problem.at_bound(&names, &values).is_empty()
+    });
+    let settings_at_bound =
+        final_at_bound || base.settings.iter().any(|(n, _)| base.at_bound.contains(n));
     let held = base.rival_settings.len() > base.settings.len();
     if !settings_at_bound && !held {
         return None;
