@@ -134,7 +134,9 @@ fn fit_candidates(
 /// model does not have yet on top of the current model (its strength, companions and every
 /// parameter fitted so far together), and adds the one with the lowest validation error
 /// among those the rule accepts against the current model, provided every passing
-/// candidate of another effect validates significantly worse than it; it stops when none
+/// candidate of another effect validates significantly worse than it (or, in a tie of the
+/// shared supply with per-axis effects, the two axes' residual structure rules the others
+/// out: [`settled_by_structure`]); it stops when none
 /// passes, when rivals stay, or at [`MAX_EFFECTS`]. Forms of one effect compete inside
 /// the round; the best one is the form reported. A backward check then refits the model
 /// without each effect in turn and drops an effect the others made redundant.
