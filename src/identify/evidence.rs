@@ -88,17 +88,7 @@ impl Evidence {
             .collect();
         let blocks = pairs.len();
         let d: Vec<f64> = pairs.iter().map(|(r, m)| (m / r).ln()).collect();
-        let mean = d.iter().sum::<f64>() / blocks.max(1) as f64;
-        let variance =
-            d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (blocks.max(2) - 1) as f64;
-        let standard_error = (variance / blocks.max(1) as f64).sqrt();
-        let t = if standard_error > 0.0 {
-            mean / standard_error
-        } else if mean == 0.0 {
-            0.0
-        } else {
-            mean.signum() * f64::INFINITY
-        };
+        let (mean, standard_error, t) = mean_and_t(&d);
         let sum = |f: fn(&(f64, f64)) -> f64| pairs.iter().map(f).sum::<f64>();
         let gain = if blocks > 0 {
             1.0 - (sum(|p| p.1) / sum(|p| p.0)).sqrt()
@@ -252,9 +242,26 @@ impl Verdict {
     }
 }
 
+/// The mean of the paired observations `d`, its standard error and its Student t (0 for
+/// a mean of 0, infinite for a nonzero mean without scatter).
+pub(crate) fn mean_and_t(d: &[f64]) -> (f64, f64, f64) {
+    let n = d.len();
+    let mean = d.iter().sum::<f64>() / n.max(1) as f64;
+    let variance = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n.max(2) - 1) as f64;
+    let standard_error = (variance / n.max(1) as f64).sqrt();
+    let t = if standard_error > 0.0 {
+        mean / standard_error
+    } else if mean == 0.0 {
+        0.0
+    } else {
+        mean.signum() * f64::INFINITY
+    };
+    (mean, standard_error, t)
+}
+
 /// One-sided p value of a t statistic over `blocks` paired observations: the probability
 /// of a statistic this low or lower if the two models were equally good.
-fn p_lower(t: f64, blocks: usize) -> f64 {
+pub(crate) fn p_lower(t: f64, blocks: usize) -> f64 {
     if blocks < 2 || t.is_nan() {
         return 1.0;
     }

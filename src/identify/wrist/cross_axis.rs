@@ -8,7 +8,7 @@
 //! pressures of whichever chambers are filling, on both axes at once: a model that
 //! explains it per axis (a line, a leak) leaves a common part in both residuals.
 //!
-//! The statistic is the blocked test of `evidence.rs` applied to it: per multiple-shooting
+//! The statistic is the blocked test of `evidence.rs` (`mean_and_t`, `p_lower`) applied to it: per multiple-shooting
 //! prediction of the validation window (each restarted from the measured state, so each
 //! has its own error), the correlation of the two axes' residuals, Fisher-transformed
 //! (`z = atanh r`, about normal whatever the residuals' own colour within a block); the
@@ -16,9 +16,8 @@
 //! residual is the sum of the axis's noise-normalised chamber pressure residuals: a supply
 //! deficit lowers the filling chamber and leaves the exhausting one.
 
-use statrs::distribution::{ContinuousCDF, StudentsT};
-
 use super::shooting::Prediction;
+use crate::identify::evidence::{mean_and_t, p_lower};
 
 /// Per block, Fisher's z of the correlation between the two axes' residuals of `p`
 /// (`noise`: each column's noise level); `None` unless both axes' chamber pressures are
@@ -71,21 +70,12 @@ pub struct Paired {
 pub fn leaves_more(a: &[f64], b: &[f64]) -> Paired {
     let (sa, sb) = (mean(a).signum(), mean(b).signum());
     let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| sa * x - sb * y).collect();
-    let n = d.len();
-    let m = mean(&d);
-    let variance = d.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n.max(2) - 1) as f64;
-    let se = (variance / n.max(1) as f64).sqrt();
-    let t = if se > 0.0 { m / se } else { 0.0 };
-    let p = if n < 2 {
-        1.0
-    } else {
-        StudentsT::new(0.0, 1.0, (n - 1) as f64)
-            .map(|dist| 1.0 - dist.cdf(t))
-            .unwrap_or(1.0)
-    };
+    let (mean, _, t) = mean_and_t(&d);
+    // The upper tail: "more" is a positive mean of `d`.
+    let p = p_lower(-t, d.len());
     Paired {
-        blocks: n,
-        mean: m,
+        blocks: d.len(),
+        mean,
         t,
         p,
     }

@@ -145,6 +145,25 @@ pub(super) fn rivals_of(
     rivals
 }
 
+/// The candidates of a round that stopped undecided: `best` and the best passing form of
+/// each of its `rivals`.
+pub(super) fn contenders<'f>(
+    best: &'f FittedCandidate,
+    rivals: &[&'static str],
+    fitted: &'f [FittedCandidate],
+    rule: &Rule,
+) -> Vec<&'f FittedCandidate> {
+    let best_form = |effect: &str| {
+        fitted
+            .iter()
+            .filter(|f| f.candidate.effect == effect && f.passes(rule))
+            .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
+    };
+    std::iter::once(best)
+        .chain(rivals.iter().filter_map(|r| best_form(r)))
+        .collect()
+}
+
 /// Effects that act on both axes at once: one supply feeds both (the paper's Fig. 2).
 const SHARED: &[&str] = &["supply_dynamics"];
 
@@ -183,13 +202,7 @@ pub(super) fn settled_by_structure<'f>(
     rule: &Rule,
     problem: &Problem,
 ) -> Option<(&'f FittedCandidate, String)> {
-    let mut contenders = vec![best];
-    contenders.extend(rivals.iter().filter_map(|&r| {
-        fitted
-            .iter()
-            .filter(|f| f.candidate.effect == r && f.passes(rule))
-            .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
-    }));
+    let contenders = contenders(best, rivals, fitted, rule);
     let shared = |f: &FittedCandidate| SHARED.contains(&f.candidate.effect);
     if contenders.iter().all(|f| shared(f)) || !contenders.iter().any(|f| shared(f)) {
         return None;
@@ -200,12 +213,12 @@ pub(super) fn settled_by_structure<'f>(
         .collect::<Option<_>>()?;
     let ruled_out = |a: usize| {
         cross_axis::common_part(&z[a]) >= COMMON_PART
-            && (0..contenders.len()).any(|b| {
-                let test = cross_axis::leaves_more(&z[a], &z[b]);
-                shared(contenders[a]) != shared(contenders[b])
-                    && test.blocks >= rule.min_blocks
-                    && test.p < rule.alpha
-            })
+            && (0..contenders.len())
+                .filter(|&b| shared(contenders[a]) != shared(contenders[b]))
+                .any(|b| {
+                    let test = cross_axis::leaves_more(&z[a], &z[b]);
+                    test.blocks >= rule.min_blocks && test.p < rule.alpha
+                })
     };
     let left: Vec<usize> = (0..contenders.len()).filter(|&a| !ruled_out(a)).collect();
     let &[winner] = left.as_slice() else {

@@ -18,8 +18,9 @@ use crate::model::WristParams;
 /// baseline or the selection's final model left a setting at the edge of its uncertainty
 /// (the effects' fits refit the settings: on a record of a line beside orifices 1.2 times
 /// their declared areas the baseline left them inside +-10 % and the line and a leak took
-/// them to the 1.10 edge), or held one, from the position alone. A setting that is off and an effect may both be there, and every effect must
-/// explain what the settings calibrated within their reach cannot. Adopted
+/// them to the 1.10 edge), or held one, from the position alone. A setting that is off and
+/// an effect may both be there, and every effect must explain what the settings calibrated
+/// within their reach cannot. Adopted
 ///
 /// - when the first effect named does not pass the decision rule against the rival (with
 ///   the rule's own effect-size floor; or the rival passes the rule against the baseline,
@@ -199,12 +200,11 @@ fn fewer_from_rival(
     let (held, freed) = (effects(selection), effects(retry));
     let same = format!("the same first effect, {}", held[0]);
     let fewer = freed.iter().all(|e| held.contains(e)) && held.iter().any(|e| !freed.contains(e));
-    let (Some(last_held), Some(last_freed)) = (selection.steps.last(), retry.steps.last()) else {
+    let (true, Some(last_held), Some(last_freed)) =
+        (fewer, selection.steps.last(), retry.steps.last())
+    else {
         return Kept(same);
     };
-    if !fewer {
-        return Kept(same);
-    }
     let evidence = Evidence::between(&blocks(&last_held.scored), &blocks(&last_freed.scored));
     let models = format!(
         "{} with the settings calibrated, against {} with them held",

@@ -5,7 +5,9 @@
 use rayon::prelude::*;
 
 use super::backward::backward_check;
-use super::decide::{best_of, rivals_of, settled_by_structure, untried_forms, validation_blocks};
+use super::decide::{
+    best_of, contenders, rivals_of, settled_by_structure, untried_forms, validation_blocks,
+};
 use super::problem::{Problem, Scored};
 use super::rank::residual_scores;
 use super::starts::Starts;
@@ -250,7 +252,10 @@ fn forward(
                         }
                     }
                     // Only a first round's tie is settled (`settle`).
-                    tie = contenders(best, &rivals, &fitted, rule);
+                    tie = contenders(best, &rivals, &fitted, rule)
+                        .into_iter()
+                        .cloned()
+                        .collect();
                 }
                 break;
             }
@@ -288,26 +293,6 @@ struct Run {
     selection: Selection,
     current: Current,
     tie: Vec<FittedCandidate>,
-}
-
-/// The candidates of a round that stopped undecided: `best` and the best passing form of
-/// each of its `rivals`.
-fn contenders(
-    best: &FittedCandidate,
-    rivals: &[&'static str],
-    fitted: &[FittedCandidate],
-    rule: &Rule,
-) -> Vec<FittedCandidate> {
-    let best_form = |effect: &str| {
-        fitted
-            .iter()
-            .filter(|f| f.candidate.effect == effect && f.passes(rule))
-            .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
-            .cloned()
-    };
-    std::iter::once(best.clone())
-        .chain(rivals.iter().filter_map(|r| best_form(r)))
-        .collect()
 }
 
 /// Forward selection ([`forward`]) from the calibrated `baseline`, a tie settled by the
