@@ -23,7 +23,7 @@ fn scratch(name: &str) -> PathBuf {
 
 /// Runs `wrist identify` on `case`; returns the report, the elapsed time and the paths of
 /// the scratch directory.
-fn identify(case: &Case) -> (Value, f64, PathBuf) {
+pub(crate) fn identify(case: &Case) -> (Value, f64, PathBuf) {
     let dir = scratch(&case.name);
     let (csv, toml) = write_case(case, &dir).unwrap();
     let report = dir.join("report.json");
@@ -185,6 +185,20 @@ fn weak_regulator_sag_on_two_axes_is_told_from_a_line_by_what_the_axes_share() {
         shared("baseline"),
         shared("after")
     );
+}
+
+/// A supply behind a hose without volume (at the valves `Ps - R m`, m what both axes draw;
+/// twice the nominal R, some 0.4 bar at the mean demand), two axes with pressures, 16 s:
+/// no form has it (both refill a volume); the regulator form, its volume at the 10 cm^3
+/// floor (`MIN_SUPPLY_VOLUME`) and its conductance 1 / R, is named (82.8 % lower), not the
+/// external leak (61.9 %) that also lowers the chambers.
+#[test]
+fn a_supply_hose_without_volume_on_two_axes_is_named_supply_dynamics() {
+    let mut case = Case::new(Some(TrueEffect::SupplyHoseDrop), 2, true, 935);
+    case.strength = 2.0;
+    case.duration = 15.999;
+    case.name = "supply-hose-xy-pressures-16s".into();
+    assert_found(&case);
 }
 
 /// A 15 degree tilt plus a hose spring on both axes, with pressures: the calibration alone

@@ -5,8 +5,9 @@
 
 use super::identify_wrist_data::{
     assert_found, assert_leak_of_chamber_1, assert_none, assert_one_effect, eight_seconds,
-    survey_record,
+    identify, survey_record,
 };
+use crate::common;
 use build_tools::rig_generator::{Case, TrueEffect};
 use serde_json::Value;
 
@@ -133,4 +134,52 @@ fn a_line_beside_wide_orifices_is_named_alone_with_the_orifices_reported() {
     let report = assert_found(&case);
     assert_one_effect(&report);
     assert_orifices_reported_off(&report, &["x", "y"], 1.2);
+}
+
+/// A tilt with a stiffening hose spring on one axis seen from the position, behind a sensor
+/// filter of four equal stages (6 ms in all), 8 s, the orifice as declared. The load is
+/// named first; the lag then stays undecided between the sensor and the valves. The
+/// settings' rival (the orifice free within three uncertainties) named a leak out of
+/// chamber 1 with the orifice at 0.77 of declared: the orifice's freedom took up the lag,
+/// and the leak validated better than the load without it. Against the load with the
+/// lag its selection needs, the rival's model is far worse: the load stands, no leak is
+/// named and no setting is reported off.
+#[test]
+fn a_tilt_behind_a_lagging_sensor_is_named_a_load_not_a_leak_with_the_orifice_off() {
+    let mut case = eight_seconds(Case::new(Some(TrueEffect::TiltAndSpring), 1, false, 936));
+    case.second = Some(TrueEffect::SensorFilterChain);
+    case.name = "tilt-sensor-filter-x-position".into();
+    let (report, _, _) = identify(&case);
+    assert_eq!(
+        report["effect"], "constant_load",
+        "{}",
+        report["confidence"]
+    );
+    let names = common::effect_names(&report);
+    assert!(!names.contains(&"external_leakage"), "{names:?}");
+    // With the orifice held (position only) the report has no settings list.
+    for s in report["settings"].as_array().into_iter().flatten() {
+        assert_eq!(s["outside"], false, "{s}");
+    }
+}
+
+/// An isothermal process (the polytropic process at twice its strength: n = 1), two axes
+/// with the pressures, 4 s: named heat_transfer in its polytropic form, the exponent at
+/// the isothermal end. The settings' rival explained it as well with both orifices at
+/// 0.70 of declared, the edge of the three uncertainties it may use, and nothing was
+/// named: a rival that needs its settings at the edge of its reach is not used.
+#[test]
+fn an_isothermal_process_is_named_heat_transfer_not_orifices_at_the_edge_of_their_reach() {
+    let mut case = Case::new(Some(TrueEffect::PolytropicProcess), 2, true, 973);
+    case.strength = 2.0;
+    case.name = "isothermal-xy-pressures".into();
+    let report = assert_found(&case);
+    let first = &report["effects"][0];
+    assert_eq!(first["form"], "polytropic", "{first}");
+    for axis in ["x", "y"] {
+        let n = first["parameters"][format!("{axis}.polytropic_exponent")]
+            .as_f64()
+            .unwrap();
+        assert!(n <= 1.1, "{axis}: n = {n}");
+    }
 }

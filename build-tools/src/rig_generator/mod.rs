@@ -21,6 +21,8 @@
 //! | exponents 1.3 for each flow in, 1.1 for each flow out, their mean for the volume work | `heat_transfer`: one polytropic n, or charging/discharging exponents on the net flow with a free volume-work exponent |
 //! | a leak by ISO 6358 from chamber 1 to the atmosphere | `external_leakage` `chamber_1`: laminar, or an orifice by eq. 8 |
 //! | one polytropic process, n = 1.2: the air at `T = Ts (P / Ps)^((n-1)/n)` (at the supply pressure the supply's temperature), so `dP/dt = n (R T m - P dV/dt) / V` | `heat_transfer` `polytropic`: n in place of k in eq. 7, the flow at Ts |
+//! | a supply hose without volume: the pressure at the valves `Ps - R m` with m the flow both axes draw | `supply_dynamics`: a supply volume refilled through an orifice or a regulator |
+//! | a sensor filter of four equal first-order stages (6 ms in all) | `sensor_lag`: first-order, or two real poles |
 //!
 //! Every case also has the baseline parameters off the paper's defaults (Coulomb +12 %,
 //! stiction -10 %, viscous +25 %), position noise 2 um and pressure noise 500 Pa (seeded),
@@ -74,6 +76,13 @@ pub enum TrueEffect {
     /// Ps)^((n-1)/n)`: the textbook reduced model, with the inflow's energy at the chamber's
     /// temperature that relation gives, not at the supply's.
     PolytropicProcess,
+    /// The supply reached through a long hose: a resistance without volume, so that the
+    /// pressure at the valves drops in proportion to the flow both axes draw at each
+    /// instant (no state, no time constant).
+    SupplyHoseDrop,
+    /// A position sensor behind a filter of four equal first-order stages (a
+    /// converter's and a conditioning amplifier's filters in series): nearly a delay.
+    SensorFilterChain,
 }
 
 impl TrueEffect {
@@ -117,6 +126,8 @@ impl TrueEffect {
             TrueEffect::DirectionalPolytropic => "heat_transfer",
             TrueEffect::OneChamberOrificeLeak => "external_leakage",
             TrueEffect::PolytropicProcess => "heat_transfer",
+            TrueEffect::SupplyHoseDrop => "supply_dynamics",
+            TrueEffect::SensorFilterChain => "sensor_lag",
         }
     }
 }
@@ -168,6 +179,11 @@ pub mod truth {
     /// Exponent of the polytropic process: the middle of the 1.1-1.3 that fast-cycling
     /// cylinders are reported with, between isothermal (1) and adiabatic (k = 1.4).
     pub const POLYTROPIC_EXPONENT: f64 = 1.2;
+    /// The supply hose's resistance, Pa per kg/s: some 0.2 bar at the 1e-4 kg/s both
+    /// axes draw on average (a few metres of a 4 mm hose).
+    pub const SUPPLY_HOSE_RESISTANCE: f64 = 2e8;
+    /// Each of the sensor filter's four stages, s: 6 ms of lag in all, as the 40 Hz pair.
+    pub const SENSOR_STAGE_TIME_CONSTANT: f64 = 1.5e-3;
 }
 
 /// One synthetic record.

@@ -16,9 +16,12 @@ const T1: usize = 5;
 const T2: usize = 6;
 const SENSOR: usize = 7;
 const SENSOR_RATE: usize = 8;
+/// The stages of [`TrueEffect::SensorFilterChain`], the last one the reading.
+const CHAIN: usize = 9;
+const CHAIN_STAGES: usize = 4;
 /// Line segment pressures: chamber 1's line at `LINE..LINE + SEG`, chamber 2's after it;
 /// segment 0 is at the valve.
-const LINE: usize = 9;
+const LINE: usize = CHAIN + CHAIN_STAGES;
 const PER_AXIS: usize = LINE + 2 * SEG;
 const SUPPLY: usize = 2 * PER_AXIS;
 const N: usize = SUPPLY + 1;
@@ -160,6 +163,8 @@ impl TrueWrist {
         let o = i * PER_AXIS;
         if self.is(TrueEffect::SecondOrderSensor) {
             y[o + SENSOR]
+        } else if self.is(TrueEffect::SensorFilterChain) {
+            y[o + CHAIN + CHAIN_STAGES - 1]
         } else {
             y[o + X]
         }
@@ -195,6 +200,9 @@ impl TrueWrist {
             let x0 = inputs.axes[i].reference;
             y[o + X] = x0;
             y[o + SENSOR] = x0;
+            for k in 0..CHAIN_STAGES {
+                y[o + CHAIN + k] = x0;
+            }
             (y[o + P1], y[o + P2]) = (a.p1_initial, a.p2_initial);
             let ts = self.params.gas.supply_temperature;
             (y[o + T1], y[o + T2]) = (ts, ts);
@@ -271,11 +279,12 @@ impl TrueWrist {
         )
     }
 
-    /// Derivatives of one axis; returns the mass flow drawn from the supply.
+    /// Derivatives of one axis at time `t` with the supply pressure `supply` at its
+    /// valves; returns the mass flow drawn from the supply.
     fn axis_rhs(
         &self,
         i: usize,
-        t: f64,
+        (t, supply): (f64, f64),
         y: &[f64; N],
         d: &AxisDiscrete,
         input: AxisInput,
@@ -285,7 +294,6 @@ impl TrueWrist {
         let o = i * PER_AXIS;
         let g = &self.params.gas;
         let patm = self.params.atmospheric_pressure;
-        let supply = self.supply(y);
         let (x, v) = (y[o + X], y[o + V]);
         let piston = self.piston(i, t, y);
         let (acceleration, velocity) = match d.mode {
@@ -407,6 +415,17 @@ impl TrueWrist {
         } else {
             (dy[o + SENSOR], dy[o + SENSOR_RATE]) = (0.0, 0.0);
         }
+        let stage_rate = 1.0 / (self.strength * truth::SENSOR_STAGE_TIME_CONSTANT);
+        let mut into = x;
+        for k in 0..CHAIN_STAGES {
+            let s = y[o + CHAIN + k];
+            dy[o + CHAIN + k] = if self.is(TrueEffect::SensorFilterChain) {
+                stage_rate * (into - s)
+            } else {
+                0.0
+            };
+            into = s;
+        }
         drawn
     }
 
@@ -436,11 +455,59 @@ impl TrueWrist {
         (dp, dt)
     }
 
-    fn rhs(&self, t: f64, y: &[f64; N], d: &[AxisDiscrete; 2], inputs: &Inputs, dy: &mut [f64; N]) {
+    /// The mass flow the valves of both axes draw from a supply at `supply`.
+    fn drawn_at(&self, t: f64, y: &[f64; N], d: &[AxisDiscrete; 2], supply: f64) -> f64 {
+        let lined = self.is(TrueEffect::SegmentedLine);
         let mut drawn = 0.0;
         for i in 0..2 {
-            drawn += self.axis_rhs(i, t, y, &d[i], inputs.axes[i], dy);
+            for side in 0..2 {
+                let o = i * PER_AXIS;
+                let port = if lined {
+                    y[o + LINE + side * SEG]
+                } else {
+                    y[o + P1 + side]
+                };
+                drawn += self.valve_flow(i, t, &d[i].spools[side], supply, port).1;
+            }
         }
+        drawn
+    }
+
+    /// The pressure behind the supply hose of [`TrueEffect::SupplyHoseDrop`]: the root of
+    /// `P - Ps + R drawn(P)`, which rises with P (the valves draw more from a higher
+    /// pressure), bracketed by the atmosphere (every open valve flows back) and the
+    /// highest of Ps and the ports (none does). Bisection: near a port's pressure the flow
+    /// is steep in P (eq. 8's subsonic branch), where a fixed-point iteration oscillates.
+    fn hose_outlet(&self, t: f64, y: &[f64; N], d: &[AxisDiscrete; 2]) -> f64 {
+        let ps = self.params.supply_pressure;
+        let r = self.strength * truth::SUPPLY_HOSE_RESISTANCE;
+        let ports = (0..2).flat_map(|i| [y[i * PER_AXIS + P1], y[i * PER_AXIS + P2]]);
+        let (mut low, mut high) = (
+            self.params.atmospheric_pressure,
+            ports.fold(ps, f64::max) + 1.0,
+        );
+        for _ in 0..60 {
+            let mid = 0.5 * (low + high);
+            if mid - ps + r * self.drawn_at(t, y, d, mid) > 0.0 {
+                high = mid;
+            } else {
+                low = mid;
+            }
+        }
+        0.5 * (low + high)
+    }
+
+    /// The derivatives of the whole wrist, both axes drawing from the supply state, from
+    /// Ps, or from behind the hose of [`TrueEffect::SupplyHoseDrop`].
+    fn rhs(&self, t: f64, y: &[f64; N], d: &[AxisDiscrete; 2], inputs: &Inputs, dy: &mut [f64; N]) {
+        let supply = if self.is(TrueEffect::SupplyHoseDrop) {
+            self.hose_outlet(t, y, d)
+        } else {
+            self.supply(y)
+        };
+        let drawn: f64 = (0..2)
+            .map(|i| self.axis_rhs(i, (t, supply), y, &d[i], inputs.axes[i], dy))
+            .sum();
         dy[SUPPLY] = if self.is(TrueEffect::RegulatorSupply) {
             let error = (self.params.supply_pressure - y[SUPPLY]) / truth::REGULATOR_BAND;
             let area = truth::REGULATOR_AREA / self.strength * error.clamp(0.0, 1.0);

@@ -113,16 +113,16 @@ fn extreme_legal_parameters_stay_physical() {
         p.x.friction_pressure_coefficient = max("x.friction_pressure_coefficient")
     });
     add("smallest supply, widest regulator", &|p| {
-        p.supply_volume = 1e-5;
+        p.supply_volume = vibratory_wrist::model::params::MIN_SUPPLY_VOLUME;
         p.supply_orifice_area = max("supply_orifice_area");
     });
     add("smallest supply, stiffest proportional regulator", &|p| {
-        p.supply_volume = 1e-5;
+        p.supply_volume = vibratory_wrist::model::params::MIN_SUPPLY_VOLUME;
         p.supply_orifice_area = 0.0;
         p.supply_regulator_conductance = max("supply_regulator_conductance");
     });
     add("supply without regulator", &|p| {
-        p.supply_volume = 1e-5;
+        p.supply_volume = vibratory_wrist::model::params::MIN_SUPPLY_VOLUME;
         p.supply_orifice_area = 0.0;
     });
     add("largest supply", &|p| p.supply_volume = 1.0);

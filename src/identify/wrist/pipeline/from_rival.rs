@@ -6,7 +6,7 @@
 use super::calibrate::{self, Baseline};
 use super::calibrated::SETTING_REACH;
 use super::decide::{criteria_for, validation_blocks};
-use super::problem::{Problem, Scored};
+use super::problem::{at_bounds, Bounds, Problem, Scored};
 use super::select::{self, Selection};
 use super::state::Current;
 use super::{rank, starts, Options};
@@ -42,6 +42,8 @@ use crate::model::WristParams;
 ///   73.7 %), and with the orifices at their true areas the leak validated best (92.7 %,
 ///   the spring 91.2 %).
 ///
+/// A rival whose settings end at the edge of their reach is not used ([`at_reach`]).
+///
 /// The problem keeps the rival's bounds and settings when adopted; returns the selection,
 /// its baseline and the candidates' ranks there.
 #[allow(clippy::too_many_arguments)]
@@ -76,6 +78,24 @@ pub(super) fn from_settings_rival(
         &base.values,
         &base.rival_settings,
     )?;
+    let what = format!(
+        "{}: the settings calibrated within {SETTING_REACH} uncertainties, as a rival \
+         without effect: ",
+        if settings_at_bound {
+            "a setting calibrated at the edge of its uncertainty"
+        } else {
+            "position only, the orifice areas held at their declared values"
+        }
+    );
+    let at_reach = at_reach(base, &wide, &wide_bounds);
+    if !at_reach.is_empty() {
+        method.push(format!(
+            "{what}{} calibrated at the edge of that reach: the settings do not explain the \
+             record within it, and the rival is not used",
+            at_reach.join(", ")
+        ));
+        return None;
+    }
     let rule = criteria_for(&options.criteria, problem.observation).rule;
     let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
     // Against the rival the effect size is the rule's own floor, not the position-only
@@ -95,15 +115,6 @@ pub(super) fn from_settings_rival(
         ),
         None => (rival_passes(&rule), "the baseline".to_string()),
     };
-    let what = format!(
-        "{}: the settings calibrated within {SETTING_REACH} uncertainties, as a rival \
-         without effect: ",
-        if settings_at_bound {
-            "a setting calibrated at the edge of its uncertainty"
-        } else {
-            "position only, the orifice areas held at their declared values"
-        }
-    );
     // The settings are off when calibrating them lowers the error by the rule's own floor,
     // as an effect must lower it against the rival; the decision was contested when a
     // candidate of another effect passed the rule in the first round as well.
@@ -172,6 +183,23 @@ pub(super) fn from_settings_rival(
     Some((retry, wide, rank::ranks_of(&scores)))
 }
 
+/// The rival's settings calibrated at the edge of their reach ([`SETTING_REACH`]
+/// uncertainties). Such a rival explains the record only with a setting off by more than
+/// the declared uncertainty makes plausible, and it would have it further off if it could:
+/// it is not an explanation within the prior, and it does not stand against an effect. On
+/// a two-axis record with pressures of an isothermal process (a polytropic exponent of
+/// 1), named `heat_transfer` in its polytropic form 69.1 % lower, the rival with both
+/// orifices at 0.70 of declared (the 3-uncertainty edge) explained it as well, and no
+/// effect was named.
+fn at_reach(base: &Baseline, rival: &Scored, bounds: &Bounds) -> Vec<String> {
+    let (names, values): (Vec<String>, Vec<f64>) = base
+        .rival_settings
+        .iter()
+        .filter_map(|(n, _)| rival.values.get(n).map(|v| (n.clone(), *v)))
+        .unzip();
+    at_bounds(bounds, &names, &values)
+}
+
 /// Which selection stands, and why in words.
 enum Choice {
     /// The selection from the settings' rival.
@@ -230,10 +258,18 @@ fn fewer_from_rival(
 /// one-chamber leak with the orifices calibrated, against the preloaded spring with them
 /// held).
 ///
-/// Only the first effect is compared, one model against one: a later step of the rival's
-/// selection has the settings' freedom on top of the first effect, and from the position
-/// alone a seal leak passed there (31.5 % lower) on a survey record of a tilt and a wall
-/// heat exchange whose first effect, the tilt, both selections had named. A rival's
+/// One model is compared against one, as far as the baseline's selection goes past its
+/// first effect and no further: its model with its second effect (named, or the best of
+/// its second round's tie) when it has one, against the rival's with its own second
+/// effect if it has one; otherwise the first effects' models. The rival's second step
+/// alone is never set against the baseline's first: it has the settings' freedom on top
+/// of its first effect, and from the position alone a seal leak passed there (31.5 %
+/// lower) on a survey record of a tilt and a wall heat exchange whose first effect, the
+/// tilt, both selections had named. The baseline's lag left undecided, on the other hand,
+/// is part of what its selection explains: a tilt seen behind a lagging sensor, named a
+/// load and then undecided between the sensor and the valves, lost to the rival's leak
+/// with the orifice at 0.77 (the orifice's freedom took up the lag) when only the first
+/// effects were compared; with the lag, the rival is 143 % worse. A rival's
 /// selection that stays undecided is not adopted either, even with its settings within
 /// their declared uncertainty: the freedom of three uncertainties leaves rivals level that
 /// the declared settings tell apart, and on a survey record of an external leak seen from
@@ -253,15 +289,25 @@ fn better_from_rival(
     if freed.candidate.effect == held.candidate.effect {
         return fewer_from_rival(selection, retry, rule, &blocks);
     }
-    let named = format!("{} with the settings held", held.candidate.effect);
-    let verdict = Evidence::between(&blocks(&held.scored), &blocks(&freed.scored)).verdict(rule);
+    let (held_model, freed_model, held_second, freed_second) = match selection.second_slot() {
+        Some(h) => match retry.second_slot() {
+            Some(f) => (h, f, " and its second effect", " and its second effect"),
+            None => (h, &freed.scored, " and its second effect", ""),
+        },
+        None => (&held.scored, &freed.scored, "", ""),
+    };
+    let named = format!(
+        "{}{held_second} with the settings held",
+        held.candidate.effect
+    );
+    let verdict = Evidence::between(&blocks(held_model), &blocks(freed_model)).verdict(rule);
     match verdict.reasons() {
         None => Adopted(format!(
-            "{} with the settings calibrated validates better by the rule than {named}",
+            "{}{freed_second} with the settings calibrated validates better by the rule than {named}",
             freed.candidate.effect
         )),
         Some(why) => Kept(format!(
-            "{} with the settings calibrated, against {named}: {why}",
+            "{}{freed_second} with the settings calibrated, against {named}: {why}",
             freed.candidate.effect
         )),
     }

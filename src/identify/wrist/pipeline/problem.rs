@@ -60,6 +60,20 @@ pub fn noise_level(values: &[f64]) -> f64 {
 /// Bounds of parameters by name: (name, lowest, highest).
 pub(super) type Bounds = Vec<(String, f64, f64)>;
 
+/// The parameters of `names` whose `values` sit at one of `bounds`.
+pub(super) fn at_bounds(bounds: &Bounds, names: &[String], values: &[f64]) -> Vec<String> {
+    names
+        .iter()
+        .zip(values)
+        .filter(|(n, &v)| {
+            bounds
+                .iter()
+                .any(|b| b.0 == **n && (v <= b.1 * (1.0 + 1e-9) || v >= b.2 * (1.0 - 1e-9)))
+        })
+        .map(|(n, _)| n.clone())
+        .collect()
+}
+
 /// The records, their windows and noise levels, and the bounds of the calibrated
 /// parameters: what every fit and score of the identification runs on.
 pub(crate) struct Problem<'a> {
@@ -145,16 +159,7 @@ impl Problem<'_> {
 
     /// The parameters of `names` whose `values` sit at a bound.
     pub(super) fn at_bound(&self, names: &[String], values: &[f64]) -> Vec<String> {
-        names
-            .iter()
-            .zip(values)
-            .filter(|(n, &v)| {
-                self.bounds
-                    .iter()
-                    .any(|b| b.0 == **n && (v <= b.1 * (1.0 + 1e-9) || v >= b.2 * (1.0 - 1e-9)))
-            })
-            .map(|(n, _)| n.clone())
-            .collect()
+        at_bounds(&self.bounds, names, values)
     }
 
     /// `theta` clamped to the bounds, the upper ones scaled by `upper`.

@@ -30,7 +30,22 @@ pub(super) struct Selection {
     /// The best candidate of a round and the rivals of other effects it was not
     /// significantly better than, when that stopped the selection in its first round.
     pub not_distinguishable: Vec<&'static str>,
+    /// The best candidate's model of a round after the first that stopped on a tie: the
+    /// record needs one more effect there, and the round cannot say which.
+    pub undecided: Option<Scored>,
     pub notes: Vec<String>,
+}
+
+impl Selection {
+    /// The model after the selection's second effect, or the best of its second round's
+    /// tie: what it explains with two effects, if it names or needs two.
+    pub fn second_slot(&self) -> Option<&Scored> {
+        match self.steps.len() {
+            1 => self.undecided.as_ref(),
+            n if n >= 2 => Some(&self.steps[1].scored),
+            _ => None,
+        }
+    }
 }
 
 /// Candidates fitted in the first round: the best of the score test at the calibrated
@@ -156,6 +171,7 @@ fn forward(
     let mut notes = Vec::new();
     let mut screened_out = Vec::new();
     let mut tie = Vec::new();
+    let mut undecided = None;
     while steps.len() < MAX_EFFECTS {
         let round = steps.len() + 1;
         let round_scores = if steps.is_empty() {
@@ -256,6 +272,8 @@ fn forward(
                         .into_iter()
                         .cloned()
                         .collect();
+                } else {
+                    undecided = Some(best.scored.clone());
                 }
                 break;
             }
@@ -280,6 +298,7 @@ fn forward(
             first_round,
             screened_out,
             not_distinguishable,
+            undecided,
             notes,
         },
         current,
@@ -315,6 +334,7 @@ pub(super) fn select(
         rule,
     );
     let mut selection = settle(problem, axes, run, starts, scores, rule);
+    let named = selection.steps.len();
     backward_check(
         problem,
         &baseline,
@@ -322,6 +342,10 @@ pub(super) fn select(
         &mut selection.notes,
         rule,
     );
+    if selection.steps.len() < named {
+        // The tie's model had the effect dropped.
+        selection.undecided = None;
+    }
     selection
 }
 
@@ -437,6 +461,7 @@ fn settle(
         );
     }
     selection.steps = own.selection.steps.clone();
+    selection.undecided = own.selection.undecided.clone();
     selection.not_distinguishable.clear();
     selection
 }
