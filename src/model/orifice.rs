@@ -84,6 +84,8 @@ fn subsonic_shape(ratio: f64, inv_k: f64) -> f64 {
 /// Degree of [`ShapePolynomial`]: the least for which the shape meets
 /// [`SHAPE_TOLERANCE`] over the subsonic range for every k from 1.05 to 1.67 (test).
 const SHAPE_DEGREE: usize = 13;
+// `ShapePolynomial::eval` groups the fourteen coefficients for this degree.
+const _: () = assert!(SHAPE_DEGREE == 13);
 
 /// Largest relative error of [`ShapePolynomial`] against [`subsonic_shape`] on
 /// `[critical ratio, 1]`: far below the event solver's tolerances (1e-4 by default, 1e-9 the
@@ -164,11 +166,17 @@ impl ShapePolynomial {
     #[inline]
     fn eval<S: Real>(&self, ratio: S) -> S {
         let t = (ratio - self.centre) * self.inv_half_width;
-        let q = self
-            .coefficients
-            .iter()
-            .rev()
-            .fold(S::constant(0.0), |acc, &a| acc * t + a);
+        // Estrin's scheme: pairs, then pairs of pairs in t^2, t^4 and t^8, a chain of five
+        // dependent multiply-adds where Horner's has fourteen (the evaluation's latency is
+        // most of eq. 8's cost, four flows of it in every right-hand side).
+        let c = &self.coefficients;
+        let pair = |k: usize| t * c[k + 1] + c[k];
+        let t2 = t * t;
+        let t4 = t2 * t2;
+        let quad = |k: usize| pair(k + 2) * t2 + pair(k);
+        let low = quad(4) * t4 + quad(0);
+        let high = pair(12) * t4 + quad(8);
+        let q = high * (t4 * t4) + low;
         q * (S::constant(1.0) - ratio).max(0.0).sqrt()
     }
 }
