@@ -308,7 +308,7 @@ impl TrueWrist {
         for side in 0..2 {
             let chamber_p = y[o + P1 + side];
             let line = o + LINE + side * SEG;
-            let port = if lined { y[line] } else { chamber_p };
+            let port = self.port(i, side, y);
             let (valve, from_supply) = self.valve_flow(i, t, &d.spools[side], supply, port);
             drawn += from_supply;
             if lined {
@@ -455,22 +455,26 @@ impl TrueWrist {
         (dp, dt)
     }
 
+    /// The pressure at the port of axis `i`'s valve of chamber `side`: the chamber's, or
+    /// with the segmented line its first segment's.
+    fn port(&self, i: usize, side: usize, y: &[f64; N]) -> f64 {
+        let o = i * PER_AXIS;
+        if self.is(TrueEffect::SegmentedLine) {
+            y[o + LINE + side * SEG]
+        } else {
+            y[o + P1 + side]
+        }
+    }
+
     /// The mass flow the valves of both axes draw from a supply at `supply`.
     fn drawn_at(&self, t: f64, y: &[f64; N], d: &[AxisDiscrete; 2], supply: f64) -> f64 {
-        let lined = self.is(TrueEffect::SegmentedLine);
-        let mut drawn = 0.0;
-        for i in 0..2 {
-            for side in 0..2 {
-                let o = i * PER_AXIS;
-                let port = if lined {
-                    y[o + LINE + side * SEG]
-                } else {
-                    y[o + P1 + side]
-                };
-                drawn += self.valve_flow(i, t, &d[i].spools[side], supply, port).1;
-            }
-        }
-        drawn
+        (0..2)
+            .flat_map(|i| (0..2).map(move |side| (i, side)))
+            .map(|(i, side)| {
+                let port = self.port(i, side, y);
+                self.valve_flow(i, t, &d[i].spools[side], supply, port).1
+            })
+            .sum()
     }
 
     /// The pressure behind the supply hose of [`TrueEffect::SupplyHoseDrop`]: the root of
@@ -481,7 +485,7 @@ impl TrueWrist {
     fn hose_outlet(&self, t: f64, y: &[f64; N], d: &[AxisDiscrete; 2]) -> f64 {
         let ps = self.params.supply_pressure;
         let r = self.strength * truth::SUPPLY_HOSE_RESISTANCE;
-        let ports = (0..2).flat_map(|i| [y[i * PER_AXIS + P1], y[i * PER_AXIS + P2]]);
+        let ports = (0..2).flat_map(|i| [self.port(i, 0, y), self.port(i, 1, y)]);
         let (mut low, mut high) = (
             self.params.atmospheric_pressure,
             ports.fold(ps, f64::max) + 1.0,

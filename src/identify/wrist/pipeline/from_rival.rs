@@ -42,7 +42,7 @@ use crate::model::WristParams;
 ///   73.7 %), and with the orifices at their true areas the leak validated best (92.7 %,
 ///   the spring 91.2 %).
 ///
-/// A rival whose settings end at the edge of their reach is not used ([`at_reach`]).
+/// A rival whose settings end at the edge of their reach is not used ([`at_edge`]).
 ///
 /// The problem keeps the rival's bounds and settings when adopted; returns the selection,
 /// its baseline and the candidates' ranks there.
@@ -57,14 +57,10 @@ pub(super) fn from_settings_rival(
     options: &Options,
     method: &mut Vec<String>,
 ) -> Option<(Selection, Scored, Vec<usize>)> {
-    let final_at_bound = selection.steps.last().is_some_and(|s| {
-        let (names, values): (Vec<String>, Vec<f64>) = base
-            .settings
-            .iter()
-            .filter_map(|(n, _)| s.scored.values.get(n).map(|v| (n.clone(), *v)))
-            .unzip();
-        !problem.at_bound(&names, &values).is_empty()
-    });
+    let final_at_bound = selection
+        .steps
+        .last()
+        .is_some_and(|s| !at_edge(&base.settings, &s.scored, &problem.bounds).is_empty());
     let settings_at_bound =
         final_at_bound || base.settings.iter().any(|(n, _)| base.at_bound.contains(n));
     let held = base.rival_settings.len() > base.settings.len();
@@ -87,7 +83,7 @@ pub(super) fn from_settings_rival(
             "position only, the orifice areas held at their declared values"
         }
     );
-    let at_reach = at_reach(base, &wide, &wide_bounds);
+    let at_reach = at_edge(&base.rival_settings, &wide, &wide_bounds);
     if !at_reach.is_empty() {
         method.push(format!(
             "{what}{} calibrated at the edge of that reach: the settings do not explain the \
@@ -183,19 +179,19 @@ pub(super) fn from_settings_rival(
     Some((retry, wide, rank::ranks_of(&scores)))
 }
 
-/// The rival's settings calibrated at the edge of their reach ([`SETTING_REACH`]
-/// uncertainties). Such a rival explains the record only with a setting off by more than
+/// The `settings` that `scored` has at one of `bounds`: the baseline's at the edge of
+/// their uncertainty, or the rival's at the edge of their reach ([`SETTING_REACH`]
+/// uncertainties). A rival at the edge of its reach explains the record only with a setting off by more than
 /// the declared uncertainty makes plausible, and it would have it further off if it could:
 /// it is not an explanation within the prior, and it does not stand against an effect. On
 /// a two-axis record with pressures of an isothermal process (a polytropic exponent of
 /// 1), named `heat_transfer` in its polytropic form 69.1 % lower, the rival with both
 /// orifices at 0.70 of declared (the 3-uncertainty edge) explained it as well, and no
 /// effect was named.
-fn at_reach(base: &Baseline, rival: &Scored, bounds: &Bounds) -> Vec<String> {
-    let (names, values): (Vec<String>, Vec<f64>) = base
-        .rival_settings
+fn at_edge(settings: &[(String, f64)], scored: &Scored, bounds: &Bounds) -> Vec<String> {
+    let (names, values): (Vec<String>, Vec<f64>) = settings
         .iter()
-        .filter_map(|(n, _)| rival.values.get(n).map(|v| (n.clone(), *v)))
+        .filter_map(|(n, _)| scored.values.get(n).map(|v| (n.clone(), *v)))
         .unzip();
     at_bounds(bounds, &names, &values)
 }
