@@ -1,6 +1,8 @@
 //! The one table of every variable of the wrist: parameters, inputs and outputs, with name,
 //! value reference, causality, variability, unit, range and description.
 //!
+//! Long file: the table is one list by design (nothing else lists variables), a row a line.
+//!
 //! Both FMI layers get and set through this table, the model-description generator writes
 //! it, the rig-settings TOML is keyed by it and the output CSV takes its columns from it.
 //! Nothing else lists variables. The table is [`ROWS`], one row per variable or per pair of
@@ -547,6 +549,8 @@ static ROWS: &[Row] = &[
     axis_parameter!([32, 52], ki, "1", [0.0, 1e3], "integral gain Ki (eq. 1)"),
     axis_parameter!([33, 53], tau_i, "s", [1e-6, 1e6], "integral time constant tau_i (eq. 1)"),
     axis_parameter!([34, 54], sensor_gain, "V/m", [1e-3, 1e7], "gap sensor gain Ks (eq. 1; not in the paper, 10 V/cm assumed)"),
+    axis_parameter!([183, 184], sensor_scale, "1", [0.5, 2.0], "position sensor's reading per metre of piston travel over the declared Ks: the reading is sensor_scale x + sensor_offset (1: as declared)"),
+    axis_parameter!([185, 186], sensor_offset, "m", [-5e-3, 5e-3], "position sensor's reading with the piston at mid-stroke (0: zeroed at the stroke's centre)"),
     axis_parameter!([35, 55], piston_area, "m2", [1e-7, 1e-1], "piston area A (eqs. 7, 9; Table 1)"),
     axis_parameter!([36, 56], dead_volume, "m3", [1e-9, 1e-1], "chamber volume at mid-stroke V0, line included (eq. 7; Table 1)"),
     axis_parameter!([37, 57], stroke, "m", [1e-4, 1.0], "stroke; end stops at +-stroke/2 (ADV-12-10: 10 mm)"),
@@ -740,6 +744,18 @@ pub fn table() -> &'static [Variable] {
 /// The variable with this value reference.
 pub fn by_value_reference(vr: u32) -> Option<&'static Variable> {
     table().get(vr as usize)
+}
+
+/// Parameters whose uncertainty (a rig TOML's `[uncertainty]`, `wrist identify`) is
+/// absolute, in the parameter's own unit, not relative: a sensor zeroed at the stroke's
+/// centre is declared 0, which no relative uncertainty moves (`"x.sensor_offset" = 5e-4`:
+/// +-0.5 mm).
+const ABSOLUTE_UNCERTAINTY: [&str; 1] = ["sensor_offset"];
+
+/// Whether the parameter `name` (`x.sensor_offset`) has an absolute uncertainty.
+pub fn uncertainty_is_absolute(name: &str) -> bool {
+    let base = name.split_once('.').map_or(name, |(_, b)| b);
+    ABSOLUTE_UNCERTAINTY.contains(&base)
 }
 
 /// The variable with this name.

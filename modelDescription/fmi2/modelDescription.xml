@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{51ab232c-1fa9-5b57-88a2-97b00af89d77}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
+<fmiModelDescription fmiVersion="2.0" modelName="VibratoryWrist" guid="{8ee1332d-ba20-5100-88fc-d87e0ce985d8}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="8">
   <ModelExchange modelIdentifier="VibratoryWrist" completedIntegratorStepNotNeeded="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -633,6 +633,18 @@
     </ScalarVariable>
     <ScalarVariable name="y.indicator.plateau" valueReference="182" description="event indicator: sliding: distance of |v| from the plateau velocity fv of Fig. 4 on the held side; stuck: 1" causality="local" variability="continuous">
       <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="x.sensor_scale" valueReference="183" description="position sensor's reading per metre of piston travel over the declared Ks: the reading is sensor_scale x + sensor_offset (1: as declared)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.sensor_scale" valueReference="184" description="position sensor's reading per metre of piston travel over the declared Ks: the reading is sensor_scale x + sensor_offset (1: as declared)" causality="parameter" variability="fixed" initial="exact">
+      <Real min="0.5" max="2" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="x.sensor_offset" valueReference="185" description="position sensor's reading with the piston at mid-stroke (0: zeroed at the stroke's centre)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-5e-3" max="5e-3" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="y.sensor_offset" valueReference="186" description="position sensor's reading with the piston at mid-stroke (0: zeroed at the stroke's centre)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-5e-3" max="5e-3" start="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{51ab232c-1fa9-5b57-88a2-97b00af89d77}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
+<fmiModelDescription fmiVersion="3.0" modelName="VibratoryWrist" instantiationToken="{8ee1332d-ba20-5100-88fc-d87e0ce985d8}" description="PWM-controlled pneumatic vibratory wrist for robotic assembly (two axes: PI controller, PWM modulator, 3-way solenoid valves with delays, chambers, piston with friction)" version="0.1.0" generationTool="vibratory-wrist 0.1.0" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="VibratoryWrist" needsCompletedIntegratorStep="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="VibratoryWrist" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" hasEventMode="false" providesIntermediateUpdate="false" canReturnEarlyAfterIntermediateUpdate="false"/>
   <UnitDefinitions>
@@ -269,6 +269,10 @@
     <Float64 name="y.indicator.motion" valueReference="180" description="event indicator: sliding: v in the direction of the held friction branch (stick or reversal, Fig. 4); stuck: breakaway force minus the freeing force" causality="local" variability="continuous"/>
     <Float64 name="y.indicator.end_stop" valueReference="181" description="event indicator: sliding: half stroke minus |x| (end stop); stuck: 1" causality="local" variability="continuous"/>
     <Float64 name="y.indicator.plateau" valueReference="182" description="event indicator: sliding: distance of |v| from the plateau velocity fv of Fig. 4 on the held side; stuck: 1" causality="local" variability="continuous"/>
+    <Float64 name="x.sensor_scale" valueReference="183" description="position sensor's reading per metre of piston travel over the declared Ks: the reading is sensor_scale x + sensor_offset (1: as declared)" causality="parameter" variability="fixed" initial="exact" min="0.5" max="2" start="1"/>
+    <Float64 name="y.sensor_scale" valueReference="184" description="position sensor's reading per metre of piston travel over the declared Ks: the reading is sensor_scale x + sensor_offset (1: as declared)" causality="parameter" variability="fixed" initial="exact" min="0.5" max="2" start="1"/>
+    <Float64 name="x.sensor_offset" valueReference="185" description="position sensor's reading with the piston at mid-stroke (0: zeroed at the stroke's centre)" causality="parameter" variability="fixed" initial="exact" unit="m" min="-5e-3" max="5e-3" start="0"/>
+    <Float64 name="y.sensor_offset" valueReference="186" description="position sensor's reading with the piston at mid-stroke (0: zeroed at the stroke's centre)" causality="parameter" variability="fixed" initial="exact" unit="m" min="-5e-3" max="5e-3" start="0"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="4"/>

@@ -125,18 +125,21 @@ pub struct Setting {
     pub declared: f64,
     /// The value of the recommended model.
     pub calibrated: f64,
-    /// Relative uncertainty it was declared with (0.1: +-10 %).
+    /// Uncertainty it was declared with: relative (0.1: +-10 %), or absolute in the
+    /// parameter's unit where `ratio` is null (a sensor's offset, declared 0).
     pub uncertainty: f64,
-    /// `calibrated / declared`.
-    pub ratio: f64,
+    /// `calibrated / declared`; null for a setting of absolute uncertainty.
+    pub ratio: Option<f64>,
     /// Whether the calibration left the declared uncertainty.
     pub outside: bool,
-    /// In words: "x.orifice_area 0.79 of declared, outside +-10 %".
+    /// In words: "x.orifice_area 0.79 of declared, outside +-10 %", or
+    /// "x.sensor_offset +0.00148 m from declared, outside +-0.0005 m".
     pub statement: String,
 }
 
 impl Setting {
-    pub fn new(name: &str, declared: f64, calibrated: f64, uncertainty: f64) -> Self {
+    /// The setting `name` declared with a relative uncertainty.
+    pub fn relative(name: &str, declared: f64, calibrated: f64, uncertainty: f64) -> Self {
         let ratio = calibrated / declared;
         let outside = (ratio - 1.0).abs() > uncertainty;
         Self {
@@ -144,14 +147,46 @@ impl Setting {
             declared,
             calibrated,
             uncertainty,
-            ratio,
+            ratio: Some(ratio),
             outside,
             statement: format!(
                 "{name} {ratio:.2} of declared, {} +-{:.0} %",
-                if outside { "outside" } else { "within" },
+                within(outside),
                 100.0 * uncertainty
             ),
         }
+    }
+
+    /// The setting `name` (in `unit`) declared with an absolute uncertainty.
+    pub fn absolute(
+        name: &str,
+        unit: &str,
+        declared: f64,
+        calibrated: f64,
+        uncertainty: f64,
+    ) -> Self {
+        let change = calibrated - declared;
+        let outside = change.abs() > uncertainty;
+        Self {
+            name: name.to_string(),
+            declared,
+            calibrated,
+            uncertainty,
+            ratio: None,
+            outside,
+            statement: format!(
+                "{name} {change:+.3e} {unit} from declared, {} +-{uncertainty:.3e} {unit}",
+                within(outside)
+            ),
+        }
+    }
+}
+
+fn within(outside: bool) -> &'static str {
+    if outside {
+        "outside"
+    } else {
+        "within"
     }
 }
 

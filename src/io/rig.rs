@@ -73,7 +73,16 @@ pub fn uncertainties(path: &Path) -> Result<Vec<(String, f64)>, FileError> {
                     )))
                 }
             };
-            if !(0.0..=1.0).contains(&u) {
+            if variables::uncertainty_is_absolute(key) {
+                let span = 0.5 * (variable.max - variable.min);
+                if !(0.0..=span).contains(&u) {
+                    return Err(fail(format!(
+                        "absolute uncertainty {u} {} must be between 0 and {span} \
+                         (half the parameter's range)",
+                        variable.unit
+                    )));
+                }
+            } else if !(0.0..=1.0).contains(&u) {
                 return Err(fail(format!(
                     "relative uncertainty {u} must be between 0 and 1 (0.1: +-10 %)"
                 )));

@@ -65,6 +65,15 @@ pub struct AxisParams {
     /// Ks, V/m. Not in the paper: 10 V/cm, which maps the +-5 mm stroke onto +-5 V, inside
     /// the +-10 V range of the carrier.
     pub sensor_gain: f64,
+    /// The position sensor's reading per metre of the piston's travel, over the declared
+    /// Ks: the reading the PI controller (eq. 1) and a rig see is `sensor_scale x +
+    /// sensor_offset` (`sensor.rs`). Not in the paper, whose sensor is ideal. Default 1: a
+    /// gap sensor's gain depends on its target's material and is calibrated on the rig; a
+    /// rig whose calibration is doubtful declares it uncertain.
+    pub sensor_scale: f64,
+    /// The sensor's reading with the piston at mid-stroke, m (a sensor zeroed by hand).
+    /// Default 0: zeroed at the stroke's centre, the paper's origin.
+    pub sensor_offset: f64,
     /// Initial pressure of chamber 1, Pa absolute. Not in the paper: (Ps + Patm)/2 for the
     /// default supply, the pressure both chambers settle at under a 50 % duty cycle.
     pub p1_initial: f64,
@@ -212,6 +221,8 @@ impl AxisParams {
             ki: 0.0,
             tau_i: 0.25,
             sensor_gain: 10.0 / CM,
+            sensor_scale: 1.0,
+            sensor_offset: 0.0,
             p1_initial: mid_pressure,
             p2_initial: mid_pressure,
             internal_leakage: 0.0,

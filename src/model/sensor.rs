@@ -20,7 +20,33 @@
 //! dx_f/dt = (x - x_f) / tau_f        dx_s/dt = (x_f - x_s) / tau_s
 //! ```
 
+//!
+//! Its reading is `scale x_s + offset` ([`Reading`]): a sensor whose gain or zero differs
+//! from what the rig declares (a gap sensor's gain depends on its target's material; its
+//! zero is set by hand). The controller closes the loop on the reading, so the piston
+//! settles where the reading meets the reference, not at the reference.
+
 use super::dual::Real;
+
+/// The reading of the position sensor, m: `scale x_s + offset` of the position it senses.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reading {
+    pub scale: f64,
+    pub offset: f64,
+}
+
+impl Reading {
+    /// The reading of the sensed position `x`.
+    #[inline]
+    pub fn of<S: Real>(&self, x: S) -> S {
+        x * self.scale + self.offset
+    }
+
+    /// The sensed position whose reading is `reading`.
+    pub fn position(&self, reading: f64) -> f64 {
+        (reading - self.offset) / self.scale
+    }
+}
 
 /// Rate of the sensor reading `reading` following the position `x` with time constant
 /// `time_constant` (> 0), m/s.

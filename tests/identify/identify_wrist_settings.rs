@@ -183,3 +183,51 @@ fn an_isothermal_process_is_named_heat_transfer_not_orifices_at_the_edge_of_thei
         assert!(n <= 1.1, "{axis}: n = {n}");
     }
 }
+
+/// A position sensor zeroed 1.2 mm off the stroke's centre on both axes, nothing else, two
+/// axes with the pressures, 8 s, the rig TOML declaring the offsets uncertain by +-0.5 mm
+/// (an absolute uncertainty: the declared offset is 0): the piston runs 1.2 mm off where
+/// the reading says, its chambers' volumes with it. The offsets are calibrated within 0.1
+/// mm of the truth, reported outside their uncertainty, and no effect is named. Held at
+/// the declared zero the same record is named `external_leakage` (docs/identification.md).
+#[test]
+fn a_sensor_zeroed_off_centre_declared_uncertain_is_calibrated_not_named_an_effect() {
+    let mut case = eight_seconds(Case::new(None, 2, true, 609));
+    case.name = "sensor-offset-xy-pressures".into();
+    case.sensor_offset = 1.2e-3;
+    case.uncertainty = vec![
+        ("x.sensor_offset".into(), 5e-4),
+        ("y.sensor_offset".into(), 5e-4),
+    ];
+    let (report, _, _) = assert_none(&case);
+    for name in ["x.sensor_offset", "y.sensor_offset"] {
+        let setting = setting(&report, name);
+        assert_eq!(setting["outside"], true, "{setting}");
+        assert!(setting["ratio"].is_null(), "{setting}");
+        let offset = setting["calibrated"].as_f64().unwrap();
+        assert!((offset - 1.2e-3).abs() < 1e-4, "{setting}");
+    }
+}
+
+/// A position sensor reading 10 % more per metre than declared on both axes (a gap
+/// sensor calibrated on another target), nothing else, two axes with the pressures, 8 s,
+/// declared uncertain by +-5 %: calibrated and reported outside its uncertainty on the
+/// axis the record shows it best, above declared on both, and no effect named. Held as
+/// declared the same record is named `heat_transfer` (docs/identification.md).
+#[test]
+fn a_sensor_reading_more_than_declared_uncertain_is_calibrated_not_named_an_effect() {
+    let mut case = eight_seconds(Case::new(None, 2, true, 610));
+    case.name = "sensor-scale-xy-pressures".into();
+    case.sensor_scale = 1.1;
+    case.uncertainty = vec![
+        ("x.sensor_scale".into(), 0.05),
+        ("y.sensor_scale".into(), 0.05),
+    ];
+    let (report, _, _) = assert_none(&case);
+    let ratios: Vec<f64> = ["x.sensor_scale", "y.sensor_scale"]
+        .iter()
+        .map(|n| setting(&report, n)["ratio"].as_f64().unwrap())
+        .collect();
+    assert!(ratios.iter().all(|r| *r > 1.03), "{ratios:?}");
+    assert!(ratios.iter().any(|r| (r - 1.1).abs() < 0.02), "{ratios:?}");
+}

@@ -218,6 +218,11 @@ pub struct Case {
     /// The rig's true moving mass over the declared one (a gripper or payload heavier than
     /// the rig TOML says): a setting, not an effect of the vocabulary.
     pub mass_scale: f64,
+    /// The rig's position sensor against the declared one: its reading is
+    /// `sensor_scale x + sensor_offset` (a gain calibrated otherwise, a sensor zeroed off
+    /// the stroke's centre); the loop closes on that reading. Settings, not effects.
+    pub sensor_scale: f64,
+    pub sensor_offset: f64,
     /// Relative uncertainties the experimenter declares in the rig TOML's `[uncertainty]`
     /// table, by FMU name.
     pub uncertainty: Vec<(String, f64)>,
@@ -253,6 +258,8 @@ impl Case {
             orifice_scale: 1.0,
             supply_scale: 1.0,
             mass_scale: 1.0,
+            sensor_scale: 1.0,
+            sensor_offset: 0.0,
             uncertainty: Vec::new(),
             strength: 1.0,
             carrier_frequency: None,

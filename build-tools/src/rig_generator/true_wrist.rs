@@ -69,6 +69,8 @@ struct TrueWrist {
     duration: f64,
     /// [`Case::strength`].
     strength: f64,
+    /// [`Case::sensor_scale`], [`Case::sensor_offset`].
+    sensor: (f64, f64),
 }
 
 impl TrueWrist {
@@ -160,6 +162,12 @@ impl TrueWrist {
     }
 
     fn sensed(&self, i: usize, y: &[f64; N]) -> f64 {
+        let (scale, offset) = self.sensor;
+        scale * self.sensor_input(i, y) + offset
+    }
+
+    /// What the sensor measures: the piston, or its own filter's output.
+    fn sensor_input(&self, i: usize, y: &[f64; N]) -> f64 {
         let o = i * PER_AXIS;
         if self.is(TrueEffect::SecondOrderSensor) {
             y[o + SENSOR]
@@ -647,6 +655,7 @@ pub fn simulate_truth(case: &Case, mut params: WristParams, drift: bool) -> Trut
         effects: case.effects(),
         drift: if drift { case.friction_drift } else { 0.0 },
         duration: case.duration,
+        sensor: (case.sensor_scale, case.sensor_offset),
     };
     let (mut y, mut d) = wrist.initial(0.0, &table.at(0.0));
     let mut truth = Truth {

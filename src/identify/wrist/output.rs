@@ -103,7 +103,12 @@ impl Identification {
                 .iter()
                 .map(|(name, declared, u)| {
                     let calibrated = self.after().values.get(name).copied().unwrap_or(*declared);
-                    Setting::new(name, *declared, calibrated, *u)
+                    if crate::variables::uncertainty_is_absolute(name) {
+                        let unit = crate::variables::by_name(name).map_or("", |v| v.unit);
+                        Setting::absolute(name, unit, *declared, calibrated, *u)
+                    } else {
+                        Setting::relative(name, *declared, calibrated, *u)
+                    }
                 })
                 .collect(),
             residual_correlations: correlations(self),

@@ -514,7 +514,9 @@ fn velocity_offsets(
             let a = params.axis(axis.index);
             let tau = a.mass / a.viscous_friction.max(f64::MIN_POSITIVE);
             let g = tau * (1.0 - (-(t - t0) / tau).exp());
-            let r = o.axes[axis.index].sensor_position - axis.signals.position[k];
+            // The reading's error as a position error (the sensor's scale).
+            let r =
+                (o.axes[axis.index].sensor_position - axis.signals.position[k]) / a.sensor_scale;
             sum.0 += r * g;
             sum.1 += g * g;
         }
@@ -590,8 +592,15 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     let snapshot = axis.valves.snapshots[k];
     let o = axis.index * AXIS_STATES;
     let y = &mut sim.state.y;
+    // The rig records the sensor's reading, `scale x_s + offset` of the sensed position.
+    let reading = model.reading;
     let measured = axis.x[k];
-    // The rig records the sensor reading; under a first-order sensor lag the piston runs
+    let measured = super::smoothing::Local {
+        value: reading.position(measured.value),
+        rate: measured.rate / reading.scale,
+        curvature: measured.curvature / reading.scale,
+    };
+    // Under a first-order sensor lag the piston runs
     // ahead of it: x = x_s + tau dx_s/dt (and v likewise); under the second-order form
     // x_f = x_s + tau dx_s/dt and x = x_s + (tau + tau_f) dx_s/dt + tau tau_f d2x_s/dt2.
     let tau = model.effects.sensor_time_constant;

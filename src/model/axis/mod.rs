@@ -21,6 +21,7 @@ use super::friction::{self, FrictionLaw};
 use super::orifice::OrificeLaw;
 use super::params::{AxisParams, Gas};
 use super::piston::{Mode, Piston};
+use super::sensor::Reading;
 use super::valve::Valve;
 use super::{heat_transfer, leakage, load, pwm, sensor, spool};
 
@@ -103,6 +104,8 @@ pub struct AxisSignals {
 pub struct AxisModel {
     pub piston: Piston,
     pub controller: PiController,
+    /// The sensor's reading of the position it senses (`sensor.rs`).
+    pub reading: Reading,
     orifice: OrificeLaw,
     orifice_area: f64,
     dead_volume: f64,
@@ -159,6 +162,10 @@ impl AxisModel {
                 tau_i: p.tau_i,
                 sensor_gain: p.sensor_gain,
             },
+            reading: Reading {
+                scale: p.sensor_scale,
+                offset: p.sensor_offset,
+            },
             orifice,
             orifice_area: p.orifice_area,
             // V0 of the chamber itself: V0 less the line volume when the line is modelled.
@@ -183,8 +190,9 @@ impl AxisModel {
     /// Initial state: x at the reference, at rest, chambers at their initial pressures, PI
     /// integral zero, valves settled in the state the comparator asks for at `t0`.
     pub fn initial_state(&self, t0: f64, input: AxisInput) -> (AxisState, AxisDiscrete) {
-        let x0 = input
-            .reference
+        let x0 = self
+            .reading
+            .position(input.reference)
             .clamp(-self.piston.half_stroke, self.piston.half_stroke);
         let (p1, p2) = (self.p1_initial, self.p2_initial);
         let ts = self.temperature;
@@ -217,15 +225,16 @@ impl AxisModel {
             .output(input.reference, self.sensed_position(y), y[INTEGRAL])
     }
 
-    /// The position the gap sensor reports and the PI controller sees, m: x itself, or the
-    /// lagging reading x_s under `sensor_lag`.
+    /// The position the gap sensor reports and the PI controller sees, m: the reading
+    /// ([`Reading`]) of x itself, or of the lagging x_s under `sensor_lag`.
     #[inline]
     pub fn sensed_position<S: Real>(&self, y: &[S; AXIS_STATES]) -> S {
-        if self.effects.sensor_time_constant > 0.0 {
+        let sensed = if self.effects.sensor_time_constant > 0.0 {
             y[SENSOR]
         } else {
             y[X]
-        }
+        };
+        self.reading.of(sensed)
     }
 
     /// Driving force `A (P1 - P2) + Fl` of eq. (9), N (with `constant_load` in Fl).

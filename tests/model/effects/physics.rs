@@ -387,6 +387,56 @@ fn sensor_lag_delays_what_the_controller_sees() {
     assert!(lag > 0.3 * tau && lag < 1.5 * tau, "lag {lag} s");
 }
 
+/// Axis x's sensor reading of `p` under the constant reference `reference`, and its
+/// position, every 1 ms for 0.5 s, by the paper's RK4 (a fixed step: two runs of one
+/// equation differ by rounding alone, as the event solver's tolerances would not).
+fn reading_and_position(p: WristParams, reference: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut inputs = rest();
+    inputs.axes[0].reference = reference;
+    let t = simulate(p, SolverSettings::paper(), &constant(inputs), 0.5, 1e-3)
+        .expect("stays in the model's domain");
+    (
+        t.signal(0, |o| o.sensor_position),
+        t.signal(0, |o| o.position),
+    )
+}
+
+/// The controller of eq. (1) closes the loop on the sensor's reading `s x + o`: with the
+/// sensor zeroed `o` off the centre and reading `s` per metre, the reading under a
+/// reference `xd` is `s` times the position of an ideal sensor's loop of gain `s Ks`
+/// under the reference `(xd - o) / s`, plus `o` (eq. 1 with x replaced by the reading;
+/// the chambers see the piston, eq. 7).
+#[test]
+fn the_loop_closes_on_the_sensors_reading_with_its_gain_and_offset() {
+    let (s, o, xd) = (1.1, 1.2e-3, 0.5e-3);
+    let mut sensor = WristParams::default();
+    sensor.x.sensor_scale = s;
+    sensor.x.sensor_offset = o;
+    let (reading, position) = reading_and_position(sensor, xd);
+    let mut ideal = WristParams::default();
+    ideal.x.sensor_gain *= s;
+    let (_, equivalent) = reading_and_position(ideal, (xd - o) / s);
+    let worst = reading
+        .iter()
+        .zip(&equivalent)
+        .map(|(r, x)| (r - (s * x + o)).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1e-9,
+        "reading against the equivalent loop: {worst:e} m"
+    );
+    // The piston itself settles where the reading meets the reference: about (xd - o) / s,
+    // 1.14 mm behind where an ideal sensor's loop holds it, near xd.
+    let settled = |v: &[f64]| v[300..].iter().sum::<f64>() / v[300..].len() as f64;
+    let (_, at_reference) = reading_and_position(WristParams::default(), xd);
+    let shift = settled(&at_reference) - settled(&position);
+    let expected = xd - (xd - o) / s;
+    assert!(
+        (shift - expected).abs() < 0.1 * expected,
+        "piston {shift:e} m off the ideal sensor's, expected about {expected:e} m"
+    );
+}
+
 #[test]
 fn a_second_order_sensor_is_a_first_order_lag_of_a_filtered_position() {
     let mut p = WristParams::default();

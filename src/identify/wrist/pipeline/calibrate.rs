@@ -51,8 +51,9 @@ pub(super) fn uncertain_settings(
     out
 }
 
-/// The bounds of the uncertain `settings` (name, relative uncertainty): `reach` times the
-/// uncertainty either side of the rig's value.
+/// The bounds of the uncertain `settings` (name, uncertainty): `reach` times the
+/// uncertainty either side of the rig's value (relative, or absolute for
+/// settings whose uncertainty is absolute, `variables::uncertainty_is_absolute`).
 pub(super) fn setting_bounds<'s>(
     rig: &'s WristParams,
     settings: &'s [(String, f64)],
@@ -61,7 +62,11 @@ pub(super) fn setting_bounds<'s>(
     settings.iter().map(move |(n, u)| {
         let v = value_of(rig, n);
         let r = reach * u;
-        (n.clone(), v * (1.0 - r).max(0.05), v * (1.0 + r))
+        if crate::variables::uncertainty_is_absolute(n) {
+            (n.clone(), v - r, v + r)
+        } else {
+            (n.clone(), v * (1.0 - r).max(0.05), v * (1.0 + r))
+        }
     })
 }
 

@@ -8,10 +8,11 @@ pub const CALIBRATED: [&str; 3] = ["coulomb_friction", "stiction_friction", "vis
 /// Rig settings a rig may not match as declared, with the relative uncertainty each is
 /// taken to have unless the rig TOML's `[uncertainty]` table says otherwise: the flow
 /// control valve's effective orifice area (a needle valve set by hand and read off a scale;
-/// +-10 %). Table 1's valve delays, the sensor gain, the supply pressure and the moving
-/// masses are taken as declared by default (docs/identification.md says why): a user who doubts them declares an uncertainty and they are
-/// calibrated too. A setting calibrated outside its uncertainty is reported as such, never
-/// as an effect (`Identification::settings`).
+/// +-10 %). Table 1's valve delays, the sensor gain, the position sensor's scale and
+/// offset, the supply pressure and the moving masses are taken as declared by default
+/// (docs/identification.md says why): a user who doubts them declares an uncertainty and
+/// they are calibrated too. A setting calibrated outside its uncertainty is reported as
+/// such, never as an effect (`Identification::settings`).
 pub const DEFAULT_UNCERTAINTY: [(&str, f64); 1] = [("orifice_area", 0.10)];
 
 /// How far beyond its declared uncertainty a setting may be calibrated to explain a record
