@@ -34,8 +34,9 @@ fn read(path: &Path) -> Result<String, FileError> {
         .map_err(|e| FileError::new(path, Location::File, format!("cannot read: {e}")))
 }
 
-/// The `[uncertainty]` table of a rig-settings file: relative uncertainties (>= 0) by
-/// parameter name, in file order; empty when the file has none.
+/// The `[uncertainty]` table of a rig-settings file: relative uncertainties (>= 0; absolute
+/// for `variables::uncertainty_is_absolute` ones) by parameter name, in file order; empty
+/// when the file has none.
 pub fn uncertainties(path: &Path) -> Result<Vec<(String, f64)>, FileError> {
     let text = read(path)?;
     let document = document(&text, path)?;
@@ -282,12 +283,15 @@ mod tests {
 
     #[test]
     fn declared_uncertainties_are_read_and_bad_ones_name_their_key() {
-        let good = uncertainty_of("[uncertainty]\n\"x.mass\" = 0.2\n\"supply_pressure\" = 0\n");
+        let good = uncertainty_of(
+            "[uncertainty]\n\"x.mass\" = 0.2\n\"supply_pressure\" = 0\n\"y.sensor_offset\" = 5e-4\n",
+        );
         assert_eq!(
             good.unwrap(),
             [
                 ("supply_pressure".to_string(), 0.0),
-                ("x.mass".to_string(), 0.2)
+                ("x.mass".to_string(), 0.2),
+                ("y.sensor_offset".to_string(), 5e-4)
             ]
         );
         for (text, key, says) in [
@@ -298,6 +302,12 @@ mod tests {
                 "expected a number, found string",
             ),
             ("\"x.mass\" = 1.5", "x.mass", "must be between 0 and 1"),
+            // An offset's uncertainty is absolute, in metres: at most half its range.
+            (
+                "\"x.sensor_offset\" = 0.01",
+                "x.sensor_offset",
+                "absolute uncertainty 0.01 m must be between 0 and 0.005",
+            ),
             (
                 "\"tolerance\" = 0.1",
                 "tolerance",
