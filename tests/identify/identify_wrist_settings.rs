@@ -1,7 +1,9 @@
 //! `wrist identify --data` on synthetic rig records whose settings are off their declared
-//! values (the flow-control orifice, the supply pressure, the moving mass), with no effect
-//! or one beside them: a setting is calibrated within its declared uncertainty and
-//! reported, never named as an effect (the helpers are those of `identify_wrist_data.rs`).
+//! values (the flow-control orifice, the supply pressure, the moving mass, the position
+//! sensor), with no effect or one beside them: a setting is calibrated within its declared
+//! uncertainty and reported, never named as an effect; and a rig whose seal friction
+//! follows another law than Fig. 4's, which the calibrated baseline takes up (the helpers
+//! are those of `identify_wrist_data.rs`).
 
 use super::identify_wrist_data::{
     assert_found, assert_leak_of_chamber_1, assert_none, assert_one_effect, eight_seconds,
@@ -230,4 +232,18 @@ fn a_sensor_reading_more_than_declared_uncertain_is_calibrated_not_named_an_effe
         .collect();
     assert!(ratios.iter().all(|r| *r > 1.03), "{ratios:?}");
     assert!(ratios.iter().any(|r| (r - 1.1).abs() < 0.02), "{ratios:?}");
+}
+
+/// The truth's seal friction by a smooth law without a stick phase (Simscape's
+/// translational friction, the generator's `smooth_friction`), as a simulator written
+/// elsewhere would have it, nothing else, two axes with the pressures, 8 s: the model's
+/// Fig. 4 law sticks at every reversal where the truth creeps through, and the calibrated
+/// Coulomb, stiction and viscous levels take the difference up: no effect is named.
+#[test]
+fn a_smooth_friction_law_without_a_stick_phase_is_not_named_an_effect() {
+    let mut case = eight_seconds(Case::new(None, 2, true, 701));
+    case.name = "smooth-friction-xy-pressures".into();
+    case.friction_drift = 0.0;
+    case.smooth_friction = true;
+    assert_none(&case);
 }

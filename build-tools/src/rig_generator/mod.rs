@@ -184,6 +184,9 @@ pub mod truth {
     pub const SUPPLY_HOSE_RESISTANCE: f64 = 2e8;
     /// Each of the sensor filter's four stages, s: 6 ms of lag in all, as the 40 Hz pair.
     pub const SENSOR_STAGE_TIME_CONSTANT: f64 = 1.5e-3;
+    /// The smooth friction law's breakaway velocity, m/s: the Fig. 4 plateau velocity,
+    /// near where the paper's stiction has decayed.
+    pub const SMOOTH_BREAKAWAY_VELOCITY: f64 = 5e-3;
 }
 
 /// One synthetic record.
@@ -223,6 +226,10 @@ pub struct Case {
     /// the stroke's centre); the loop closes on that reading. Settings, not effects.
     pub sensor_scale: f64,
     pub sensor_offset: f64,
+    /// The truth's seal friction as a smooth law of the velocity without a stick phase
+    /// (`true_wrist::smooth_friction`, as a simulator written elsewhere would have it), not
+    /// the model's Fig. 4 law with stick and slip: the baseline's form, not an effect.
+    pub smooth_friction: bool,
     /// Relative uncertainties the experimenter declares in the rig TOML's `[uncertainty]`
     /// table, by FMU name.
     pub uncertainty: Vec<(String, f64)>,
@@ -260,6 +267,7 @@ impl Case {
             mass_scale: 1.0,
             sensor_scale: 1.0,
             sensor_offset: 0.0,
+            smooth_friction: false,
             uncertainty: Vec::new(),
             strength: 1.0,
             carrier_frequency: None,

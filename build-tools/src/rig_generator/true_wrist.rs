@@ -71,6 +71,8 @@ struct TrueWrist {
     strength: f64,
     /// [`Case::sensor_scale`], [`Case::sensor_offset`].
     sensor: (f64, f64),
+    /// [`Case::smooth_friction`].
+    smooth_friction: bool,
 }
 
 impl TrueWrist {
@@ -306,6 +308,11 @@ impl TrueWrist {
         let piston = self.piston(i, t, y);
         let (acceleration, velocity) = match d.mode {
             Mode::Stick => (0.0, 0.0),
+            Mode::Slip if self.smooth_friction => {
+                let drive = self.drive(i, t, y, input);
+                let friction = piston.viscous * v + smooth_friction(&piston.friction, v);
+                ((drive - friction) / piston.mass, v)
+            }
             Mode::Slip => (piston.acceleration(v, self.drive(i, t, y, input)), v),
         };
         let lined = self.is(TrueEffect::SegmentedLine);
@@ -597,12 +604,28 @@ impl TrueWrist {
                 continue;
             }
             let drive = self.drive(i, t, y, inputs.axes[i]);
-            if self.piston(i, t, y).sticks(before[o + V], y[o + V], drive) {
+            if !self.smooth_friction && self.piston(i, t, y).sticks(before[o + V], y[o + V], drive)
+            {
                 y[o + V] = 0.0;
                 d[i].mode = Mode::Stick;
             }
         }
     }
+}
+
+/// The seal friction of a smooth law, N, signed with `v`: Simscape's translational
+/// friction (MathWorks, "Translational Friction"), `sqrt(2e) (Fbrk - Fc) exp(-(v/v_st)^2)
+/// v/v_st + Fc tanh(v/v_c)` with `v_st = sqrt(2) v_brk` and `v_c = v_brk / 10`, the
+/// breakaway `Fbrk - Fc` the Fig. 4 stiction and `v_brk`
+/// [`truth::SMOOTH_BREAKAWAY_VELOCITY`]: no stick phase, the force continuous through
+/// v = 0 (the viscous term is the piston's own).
+fn smooth_friction(law: &FrictionLaw, v: f64) -> f64 {
+    let breakaway = truth::SMOOTH_BREAKAWAY_VELOCITY;
+    let stribeck = std::f64::consts::SQRT_2 * breakaway;
+    let coulomb = 0.1 * breakaway;
+    let r = v / stribeck;
+    (2.0 * std::f64::consts::E).sqrt() * law.stiction * (-r * r).exp() * r
+        + law.coulomb * (v / coulomb).tanh()
 }
 
 /// What the rig recorded: the sampled truth, without noise, per axis (sensor reading,
@@ -656,6 +679,7 @@ pub fn simulate_truth(case: &Case, mut params: WristParams, drift: bool) -> Trut
         drift: if drift { case.friction_drift } else { 0.0 },
         duration: case.duration,
         sensor: (case.sensor_scale, case.sensor_offset),
+        smooth_friction: case.smooth_friction,
     };
     let (mut y, mut d) = wrist.initial(0.0, &table.at(0.0));
     let mut truth = Truth {
