@@ -147,6 +147,34 @@ fn fit_candidates(
         .collect()
 }
 
+/// The note of a round that adds nothing: the candidate that validates best against the
+/// model before it, and what it falls short of (a user who expects a
+/// second effect sees how near it came).
+fn stopped_short(round: usize, fitted: &[FittedCandidate], rule: &Rule) -> String {
+    let best = fitted
+        .iter()
+        .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain));
+    match best {
+        Some(f) => format!(
+            "step {round}: none added; the best, {} ({}): {}",
+            f.candidate.effect,
+            f.candidate.form,
+            if f.at_floor {
+                "fitted to where its effect vanishes".to_string()
+            } else {
+                f.evidence.verdict(rule).reasons().unwrap_or_else(|| {
+                    format!(
+                        "{}, but not a form to name here (a refinement, or named only with \
+                         the pressures)",
+                        f.evidence.describe()
+                    )
+                })
+            }
+        ),
+        None => format!("step {round}: no candidate could be fitted"),
+    }
+}
+
 /// Forward selection over the library from `current` (the model after `steps`): each round fits every candidate whose effect the
 /// model does not have yet on top of the current model (its strength, companions and every
 /// parameter fitted so far together), and adds the one with the lowest validation error
@@ -242,6 +270,7 @@ fn forward(
             first_round = fitted.clone();
         }
         let Some(best) = best_of(&fitted, &current.effects, rule, problem.observation) else {
+            notes.push(stopped_short(round, &fitted, rule));
             break;
         };
         let rivals = rivals_of(best, &fitted, rule, problem);
