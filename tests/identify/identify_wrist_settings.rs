@@ -238,12 +238,25 @@ fn a_sensor_reading_more_than_declared_uncertain_is_calibrated_not_named_an_effe
 /// translational friction, the generator's `smooth_friction`), as a simulator written
 /// elsewhere would have it, nothing else, two axes with the pressures, 8 s: the model's
 /// Fig. 4 law sticks at every reversal where the truth creeps through, and the calibrated
-/// Coulomb, stiction and viscous levels take the difference up: no effect is named.
+/// Coulomb, stiction and viscous levels take the difference up: no effect is named, and
+/// the report's method says which candidate came nearest and what it fell short of.
 #[test]
 fn a_smooth_friction_law_without_a_stick_phase_is_not_named_an_effect() {
     let mut case = eight_seconds(Case::new(None, 2, true, 701));
     case.name = "smooth-friction-xy-pressures".into();
     case.friction_drift = 0.0;
     case.smooth_friction = true;
-    assert_none(&case);
+    let (report, _, _) = assert_none(&case);
+    let method: Vec<&str> = report["method"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    assert!(
+        method
+            .iter()
+            .any(|m| m.starts_with("step 1: none added; the best, ") && m.contains("needs")),
+        "{method:#?}"
+    );
 }

@@ -151,27 +151,26 @@ fn fit_candidates(
 /// model before it, and what it falls short of (a user who expects a
 /// second effect sees how near it came).
 fn stopped_short(round: usize, fitted: &[FittedCandidate], rule: &Rule) -> String {
+    // A candidate fitted to where its effect vanishes gained only through the parameters
+    // refitted with it: not a near miss.
     let best = fitted
         .iter()
+        .filter(|f| !f.at_floor)
         .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain));
     match best {
         Some(f) => format!(
             "step {round}: none added; the best, {} ({}): {}",
             f.candidate.effect,
             f.candidate.form,
-            if f.at_floor {
-                "fitted to where its effect vanishes".to_string()
-            } else {
-                f.evidence.verdict(rule).reasons().unwrap_or_else(|| {
-                    format!(
-                        "{}, but not a form to name here (a refinement, or named only with \
-                         the pressures)",
-                        f.evidence.describe()
-                    )
-                })
-            }
+            f.evidence.verdict(rule).reasons().unwrap_or_else(|| {
+                format!(
+                    "{}, but not a form to name here (a refinement, or named only with the \
+                     pressures)",
+                    f.evidence.describe()
+                )
+            })
         ),
-        None => format!("step {round}: no candidate could be fitted"),
+        None => format!("step {round}: none added; every candidate fitted to where it vanishes"),
     }
 }
 
