@@ -1,6 +1,6 @@
 //! Wrist records with measured pressures (issue 4): the report's certainty figures
 //! (standard errors of every fitted parameter), the initial pressures taken from the data,
-//! and a sensor lag found on both axes.
+//! a sensor lag found on both axes, and a weak wall heat exchange told from a seal leak.
 
 use crate::common;
 
@@ -137,4 +137,41 @@ fn second_order_sensor_is_named_as_sensor_lag_on_both_axes_with_pressures() {
             "{column}: {before:.3e} -> {after:.3e}"
         );
     }
+}
+
+/// Survey record 17-023 (`build-tools survey --seed 17 --first 23 --cases 1`): a weak wall
+/// heat exchange (a third of the generator's conductance, which grows with the flow), one
+/// axis with pressures, 4.2 s. The calibration takes most of it up with the
+/// friction and the orifice together, so from the calibrated baseline alone the wall
+/// conductance's best is its floor and a seal leak, fitted with the friction back near the
+/// rig's, validated 53 % lower and was named (survey record 17-023). Each candidate's fit
+/// also starts from the settings at their declared values where that grid's best point is
+/// another (`pipeline/candidate_fit.rs`): the heat exchange is named, and validates better
+/// than the leak.
+#[test]
+fn a_weak_wall_heat_exchange_is_named_heat_transfer_not_a_seal_leak() {
+    let case = build_tools::survey::draw(17, 23);
+    assert_eq!(case.effects(), [TrueEffect::WallHeatTransfer]);
+    let (report, _) = identify(&case);
+    assert_eq!(
+        common::effect_names(&report),
+        ["heat_transfer"],
+        "{}",
+        report["confidence"]
+    );
+    let gain = |effect: &str| {
+        report["candidates"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|c| c["effect"] == effect)
+            .map(|c| c["evidence"]["gain"].as_f64().unwrap())
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    assert!(
+        gain("heat_transfer") > gain("internal_leakage"),
+        "heat {} against the leak {}",
+        gain("heat_transfer"),
+        gain("internal_leakage")
+    );
 }

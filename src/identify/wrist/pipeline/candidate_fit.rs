@@ -13,9 +13,10 @@ use crate::model::WristParams;
 use crate::variables::AXIS_NAMES;
 
 /// Candidate `c`: a grid over its strength with the baseline held, then Levenberg-Marquardt
-/// on its strength and the baseline parameters together, from the best grid point and, if
-/// given, from the equation-error start `from` (values by name; the others as at the grid
-/// point), in parallel; the lower fit-window error is kept. `baseline`: the calibrated
+/// on its strength and the baseline parameters together, from the best grid point, from
+/// the best grid point of the settings at their declared values where the first is the
+/// strength's floor and that one is not, and, if given, from the equation-error start `from` (values by name; the
+/// others as at the grid point), in parallel; the lowest fit-window error is kept. `baseline`: the calibrated
 /// parameters, the names of the calibrated ones and their values.
 pub(super) fn fit_candidate(
     problem: &Problem,
@@ -76,10 +77,16 @@ pub(super) fn fit_candidate(
         })
         .collect();
     let declared_base = with_values(calibrated, names, &declared_values);
-    let bases: Vec<(&WristParams, &[f64])> = if declared_values.as_slice() == values {
-        vec![(calibrated, values)]
-    } else {
-        vec![(calibrated, values), (&declared_base, &declared_values)]
+    let mut bases: Vec<(&WristParams, &[f64])> = vec![(calibrated, values)];
+    if declared_values.as_slice() != values {
+        bases.push((&declared_base, &declared_values));
+    }
+    let label = |b: usize| {
+        if b == 0 {
+            "calibrated-baseline"
+        } else {
+            "declared-settings"
+        }
     };
     let at = |v: f64, combo: &[f64], base: &WristParams| -> WristParams {
         let per_axis: Vec<f64> = combo
@@ -98,14 +105,37 @@ pub(super) fn fit_candidate(
             points.extend(grid.iter().map(|&v| (v, combo.clone(), b)));
         }
     }
-    let (best, best_combo, base) = points
+    let scored_points: Vec<(f64, Vec<f64>, usize, f64)> = points
         .into_iter()
         .map(|(v, combo, b)| {
             let ss = problem.sum_of_squares(&at(v, &combo, bases[b].0));
             (v, combo, b, ss)
         })
-        .min_by(|a, b| a.3.total_cmp(&b.3))
-        .map(|(v, combo, b, _)| (v, combo, b))?;
+        .collect();
+    let lowest = |of_base: Option<usize>| {
+        scored_points
+            .iter()
+            .filter(|p| of_base.is_none_or(|b| p.2 == b))
+            .min_by(|a, b| a.3.total_cmp(&b.3))
+            .map(|(v, combo, b, _)| (*v, combo.clone(), *b))
+    };
+    let (best, best_combo, base) = lowest(None)?;
+    // Where the best of all leaves the effect nothing (a strength on a logarithmic scale
+    // at its floor, where the effect vanishes), the other base's own best point starts a
+    // fit of its own if it is another: a calibration that took the effect up with the
+    // friction and the settings together leaves the effect nothing to gain from the
+    // current model, and Levenberg-Marquardt from there stays in that basin (survey
+    // record 17-023, a weak wall heat exchange with pressures: from the calibrated
+    // baseline the conductance's best was its floor, 8 % lower, and a seal leak was
+    // named at 53 %; from the declared orifice its best was 0.03 W/K, and fitted from
+    // there it validated 62 % lower). Only there: from the declared orifice of a record
+    // whose orifice is 20 % tight, the heat exponents' fit took up the setting.
+    let vanishes = c.scale == Scale::Logarithmic && best <= lo * (1.0 + 1e-9);
+    let other_starts: Vec<(f64, Vec<f64>, usize)> = (0..bases.len())
+        .filter(|&b| vanishes && b != base)
+        .filter_map(|b| lowest(Some(b)))
+        .filter(|(v, combo, _)| *v != best || *combo != best_combo)
+        .collect();
     let (base_params, base_values) = bases[base];
     let start_params = at(best, &best_combo, base_params);
     // A strength or companion at the upper end of its range (the polytropic exponent at
@@ -122,14 +152,18 @@ pub(super) fn fit_candidate(
     let mut all_names: Vec<String> = cnames.clone();
     all_names.extend(companions.iter().map(|c| c.0.clone()));
     all_names.extend(names.iter().cloned());
-    let mut start = vec![below_top(best, (lo, hi)); cnames.len()];
-    start.extend(
-        best_combo
-            .iter()
-            .zip(c.free)
-            .flat_map(|(&u, f)| std::iter::repeat_n(below_top(u, f.range), prefixes.len())),
-    );
-    start.extend_from_slice(base_values);
+    let start_at = |v: f64, combo: &[f64], base_values: &[f64]| {
+        let mut start = vec![below_top(v, (lo, hi)); cnames.len()];
+        start.extend(
+            combo
+                .iter()
+                .zip(c.free)
+                .flat_map(|(&u, f)| std::iter::repeat_n(below_top(u, f.range), prefixes.len())),
+        );
+        start.extend_from_slice(base_values);
+        start
+    };
+    let start = start_at(best, &best_combo, base_values);
     // The candidate's strength and its free companions stay in their plausible ranges (a
     // line volume beyond the dead volume has no meaning, and the model would not run; a
     // line time constant near the solver's floor makes it crawl).
@@ -177,20 +211,24 @@ pub(super) fn fit_candidate(
             }
         })
         .collect();
-    let mut starts = vec![start.clone()];
+    let mut starts = vec![(label(base), start.clone())];
     if let Some(from) = from {
-        starts.push(
+        starts.push((
+            "equation-error",
             all_names
                 .iter()
                 .zip(&start)
                 .map(|(n, &s)| from.get(n).copied().unwrap_or(s))
                 .collect(),
-        );
+        ));
     }
-    let starts: Vec<Vec<f64>> = starts
-        .iter()
-        .map(|s| problem.interior(&all_names, s))
-        .collect();
+    for (v, combo, b) in &other_starts {
+        starts.push((label(*b), start_at(*v, combo, bases[*b].1)));
+    }
+    let (labels, starts): (Vec<&str>, Vec<Vec<f64>>) = starts
+        .into_iter()
+        .map(|(label, s)| (label, problem.interior(&all_names, &s)))
+        .unzip();
     let (which, fit) = starts
         .par_iter()
         .enumerate()
@@ -219,11 +257,7 @@ pub(super) fn fit_candidate(
         "{} fit: {} parameters, from the {} start, {} evaluations, {}",
         c.effect,
         all_names.len(),
-        if which == 0 {
-            "calibrated-baseline"
-        } else {
-            "equation-error"
-        },
+        labels[which],
         fit.evaluations,
         if fit.termination == "LostPatience" {
             "stopped at the evaluation budget".to_string()

@@ -49,6 +49,17 @@ pub(super) fn best_of<'f>(
         .max_by(|a, b| a.evidence.gain.total_cmp(&b.evidence.gain))
 }
 
+/// Effects every form of which is fitted before a leak is named: a heat exchange with the
+/// walls relaxes each chamber's pressure after a valve switch as a leak does (the air let
+/// in cools and loses pressure, the air left after an exhaust warms and gains it), and the
+/// score test, linearised at one probe value, may rank its best form below its others. On
+/// survey record 17-047 (a weak wall heat exchange, one axis with pressures) only the
+/// polytropic form was fitted in the first round, and a seal leak was named.
+const LEAK_LOOKALIKES: [(&str, &str); 2] = [
+    ("internal_leakage", "heat_transfer"),
+    ("external_leakage", "heat_transfer"),
+];
+
 /// The library forms not in `fitted` of the effects that contend with the best of it: every
 /// other effect with a form that passes the rule and, from the position alone, when the best
 /// is a lag in the loop, the other lags ([`POSITION_LAGS`]), fitted or not in this round: a
@@ -72,6 +83,12 @@ pub(super) fn untried_forms(
     if observation == Observation::PositionOnly && POSITION_LAGS.contains(&e) {
         contenders.extend(POSITION_LAGS.iter().filter(|&&l| l != e));
     }
+    contenders.extend(
+        LEAK_LOOKALIKES
+            .iter()
+            .filter(|(best, _)| *best == e)
+            .map(|(_, rival)| *rival),
+    );
     (0..LIBRARY.len())
         .filter(|&i| {
             contenders.contains(&LIBRARY[i].effect)
