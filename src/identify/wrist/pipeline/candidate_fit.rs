@@ -15,9 +15,10 @@ use crate::variables::AXIS_NAMES;
 /// Candidate `c`: a grid over its strength with the baseline held, then Levenberg-Marquardt
 /// on its strength and the baseline parameters together, from the best grid point, from
 /// the best grid point of the settings at their declared values where the first is the
-/// strength's floor and that one is not, and, if given, from the equation-error start `from` (values by name; the
-/// others as at the grid point), in parallel; the lowest fit-window error is kept. `baseline`: the calibrated
-/// parameters, the names of the calibrated ones and their values.
+/// strength's floor and that one is not, and, if given, from the equation-error start
+/// `from` (values by name; the others as at the grid point), in parallel; the lowest
+/// fit-window error is kept. `baseline`: the calibrated parameters, the names of the
+/// calibrated ones and their values.
 pub(super) fn fit_candidate(
     problem: &Problem,
     c: &Candidate,
@@ -130,7 +131,7 @@ pub(super) fn fit_candidate(
     // named at 53 %; from the declared orifice its best was 0.03 W/K, and fitted from
     // there it validated 62 % lower). Only there: from the declared orifice of a record
     // whose orifice is 20 % tight, the heat exponents' fit took up the setting.
-    let vanishes = c.scale == Scale::Logarithmic && best <= lo * (1.0 + 1e-9);
+    let vanishes = super::state::at_strength_floor(c, best);
     let other_starts: Vec<(f64, Vec<f64>, usize)> = (0..bases.len())
         .filter(|&b| vanishes && b != base)
         .filter_map(|b| lowest(Some(b)))

@@ -48,7 +48,13 @@ pub(super) fn at_floor(c: &Candidate, scored: &Scored) -> bool {
         .filter(|(n, _)| n.split_once('.').is_some_and(|(_, b)| b == c.parameter))
         .map(|(_, &v)| v)
         .peekable();
-    strengths.peek().is_some() && strengths.all(|v| v <= c.range.0 * (1.0 + 1e-6))
+    strengths.peek().is_some() && strengths.all(|v| at_strength_floor(c, v))
+}
+
+/// Whether the strength `v` of `c` is its range's floor on a logarithmic scale, where the
+/// effect vanishes.
+pub(super) fn at_strength_floor(c: &Candidate, v: f64) -> bool {
+    c.scale == Scale::Logarithmic && v <= c.range.0 * (1.0 + 1e-6)
 }
 
 /// One effect of the forward selection: the candidate added and the model after it.
