@@ -67,6 +67,34 @@ pub fn run(args: Args) -> Result<(), CliError> {
     friction_rig(&args)
 }
 
+/// The chamber pressures of the first record's position-only axes as the Kalman filter
+/// estimates them with the identified model, plotted into `dir` (none with pressures).
+fn write_pressure_estimates(
+    dir: &std::path::Path,
+    record: &crate::io::data::Record,
+    id: &crate::identify::wrist::pipeline::Identification,
+    solver: crate::solver::SolverSettings,
+) -> Result<(), CliError> {
+    use crate::identify::wrist::shooting::{observed_pressures, Observer, Settings};
+    let settings = Settings {
+        observer: Observer::Kalman,
+        ..Settings::default()
+    };
+    let params = id.after().params;
+    let Some(estimates) = observed_pressures(record, &params, solver, &settings) else {
+        eprintln!("the identified model cannot be run as the pressures' estimator: no plot");
+        return Ok(());
+    };
+    let effect = id.effect().unwrap_or("none");
+    crate::plot::wrist_identification::write_estimated_pressures(
+        dir,
+        &record.times,
+        &estimates,
+        effect,
+    )?;
+    Ok(())
+}
+
 /// Identification on wrist records (`docs/formats.md` section 3): every input is read and
 /// checked first, the plots and the calibrated settings are written next, the report last
 /// (atomically): on any error there is no report.
@@ -112,6 +140,7 @@ fn wrist_data(args: &Args) -> Result<(), CliError> {
     let configuration = &configurations[0];
     if let Some(dir) = &args.plots {
         write_plots(dir, &id)?;
+        write_pressure_estimates(dir, &records[0], &id, configuration.solver)?;
     }
     if let Some(path) = &args.calibrated {
         let calibrated = crate::simulation::Configuration {

@@ -109,15 +109,16 @@ pub fn draw_lines<DB: DrawingBackend>(
         .draw()?;
     for s in series {
         let color = s.color;
-        chart
-            .draw_series(LineSeries::new(
-                s.points.iter().copied(),
-                color.stroke_width(2),
-            ))?
-            .label(s.label)
-            .legend(move |(x, y)| {
+        let drawn = chart.draw_series(LineSeries::new(
+            s.points.iter().copied(),
+            color.stroke_width(2),
+        ))?;
+        // A series without a label (the second line of a band) has no legend entry.
+        if !s.label.is_empty() {
+            drawn.label(s.label).legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
             });
+        }
     }
     if series.len() > 1 {
         chart

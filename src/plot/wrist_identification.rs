@@ -1,6 +1,7 @@
 //! The PNG plots of a wrist identification (feature `cli`): per measured column the
 //! measured, baseline and extended predictions on the validation window, the residuals
-//! before and after, and their autocorrelations.
+//! before and after, and their autocorrelations; on a position-only axis, the chamber
+//! pressures the state estimator finds with the identified model.
 
 use std::path::{Path, PathBuf};
 
@@ -150,6 +151,66 @@ pub fn write_plots(dir: &Path, id: &Identification) -> Result<Vec<PathBuf>, File
                     color: PALETTE[2],
                 },
             ],
+        )?;
+        paths.push(path);
+    }
+    Ok(paths)
+}
+
+/// Seconds at the end of the record the estimated pressures are shown over.
+const SHOWN: f64 = 0.5;
+
+/// Writes `{axis}.pressures_estimated.png` into `dir` for every axis of `estimates`: the
+/// chamber pressures estimated from the position alone (`observed_pressures` with the
+/// Kalman filter and the identified model) over the record's last [`SHOWN`] seconds, with
+/// their two-standard-deviation band.
+pub fn write_estimated_pressures(
+    dir: &Path,
+    times: &[f64],
+    estimates: &[crate::identify::wrist::shooting::ObservedPressures],
+    effect: &str,
+) -> Result<Vec<PathBuf>, FileError> {
+    let mut paths = Vec::new();
+    for e in estimates {
+        let axis = crate::variables::AXIS_NAMES[e.axis];
+        // The last half second: some carrier periods, each switching readable.
+        let from = times.last().map_or(0.0, |t| t - SHOWN);
+        let curve = |values: &[f64], sigmas: f64, chamber: usize| -> Vec<(f64, f64)> {
+            times
+                .iter()
+                .zip(values)
+                .zip(&e.sigma)
+                .filter(|((&t, v), s)| t >= from && v.is_finite() && s[chamber].is_finite())
+                .map(|((&t, &v), s)| (t, 1e-3 * (v + sigmas * s[chamber])))
+                .collect()
+        };
+        let mut bands = Vec::new();
+        let mut means = Vec::new();
+        for (chamber, (name, values)) in [("p1", &e.p1), ("p2", &e.p2)].into_iter().enumerate() {
+            means.push(Series {
+                label: name,
+                points: curve(values, 0.0, chamber),
+                color: PALETTE[chamber],
+            });
+            for (label, k) in [("+-2 sigma", 2.0), ("", -2.0)] {
+                bands.push(Series {
+                    label: if chamber == 0 { label } else { "" },
+                    points: curve(values, k, chamber),
+                    color: PALETTE[5],
+                });
+            }
+        }
+        // The means over their bands.
+        let series: Vec<Series> = bands.into_iter().chain(means).collect();
+        let path = dir.join(format!("{axis}.pressures_estimated.png"));
+        lines(
+            &path,
+            &format!(
+                "{axis}: chamber pressures estimated from the position (Kalman filter, {effect})"
+            ),
+            "time (s)",
+            "pressure (kPa, absolute)",
+            &series,
         )?;
         paths.push(path);
     }

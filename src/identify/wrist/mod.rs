@@ -35,7 +35,9 @@
 //! model carry the pressures over between restarts (the model as the observer);
 //! [`estimate`] holds what that changes: the observer's warm-up left out of the fit, a
 //! second start for the candidate fits, and the check that a named effect is the only one
-//! the position supports.
+//! the position supports. [`kalman`] is the state estimator with its covariance (an
+//! extended Kalman filter of x, v and the pressures), an alternative observer for the
+//! restarts and the estimated pressures of the plots.
 
 pub mod axis_cache;
 pub mod candidates;
@@ -44,6 +46,7 @@ pub mod equation_error;
 pub mod estimate;
 pub mod experiment;
 pub mod initial_pressures;
+pub mod kalman;
 pub mod names;
 pub mod noise;
 pub mod output;

@@ -15,6 +15,9 @@
 //! are carried over from the end of the previous prediction (Ps and Ts at the record's
 //! first), also into a window that starts later in the record.
 
+mod observer;
+pub use observer::Observer;
+
 use super::equation_error::AxisSignals;
 use super::smoothing::local_quadratic;
 use super::valves::{reconstruct, ValveTrack};
@@ -42,6 +45,8 @@ pub struct Settings {
     /// Samples after each restart from which the restart velocity is corrected (0: none);
     /// see [`predict`].
     pub velocity_correction: usize,
+    /// How a position-only axis's pressures are estimated for its restarts.
+    pub observer: Observer,
 }
 
 impl Settings {
@@ -70,6 +75,7 @@ impl Default for Settings {
             half_window: 2,
             comparator_grid: 1e-4,
             velocity_correction: 10,
+            observer: Observer::Motion,
         }
     }
 }
@@ -180,6 +186,77 @@ pub fn prediction_error(
         rms: p.rms(),
         samples: p.samples.len(),
     })
+}
+
+/// The chamber pressures an observer estimated for one position-only axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObservedPressures {
+    pub axis: usize,
+    /// p1 and p2 at every sample, Pa (NaN within the smoothing's half-width of either end,
+    /// where no restart falls).
+    pub p1: Vec<f64>,
+    pub p2: Vec<f64>,
+    /// Their standard deviations where the observer has them (the Kalman filter), else
+    /// empty.
+    pub sigma: Vec<[f64; 2]>,
+}
+
+/// The chamber pressures `s.observer` estimates for every position-only axis of `record`
+/// with `params`. `None` when the observer cannot simulate `params`.
+pub fn observed_pressures(
+    record: &Record,
+    params: &WristParams,
+    solver: SolverSettings,
+    s: &Settings,
+) -> Option<Vec<ObservedPressures>> {
+    let observed = Observed::new(record, params, s);
+    let mut axes: Vec<std::borrow::Cow<Axis>> = observed
+        .axes
+        .iter()
+        .filter(|a| !a.pressures)
+        .map(std::borrow::Cow::Borrowed)
+        .collect();
+    let (h, n) = (s.half_window, record.times.len());
+    if axes.is_empty() || n < 2 * h + 2 {
+        return Some(Vec::new());
+    }
+    let skipped = std::array::from_fn(|i| !axes.iter().any(|a| a.index == i));
+    let inputs = &observed.inputs;
+    let estimates = observer::observe(
+        record,
+        inputs,
+        params,
+        solver,
+        s,
+        &mut axes,
+        h,
+        n - h,
+        skipped,
+    )?;
+    let padded = |v: &[f64]| -> Vec<f64> {
+        let mut out = vec![f64::NAN; h];
+        out.extend_from_slice(v);
+        out.resize(n, f64::NAN);
+        out
+    };
+    Some(
+        axes.iter()
+            .zip(estimates)
+            .map(|(a, e)| ObservedPressures {
+                axis: a.index,
+                p1: padded(&e.p1),
+                p2: padded(&e.p2),
+                sigma: if e.sigma.is_empty() {
+                    Vec::new()
+                } else {
+                    let mut out = vec![[f64::NAN; 2]; h];
+                    out.extend_from_slice(&e.sigma);
+                    out.resize(n, [f64::NAN; 2]);
+                    out
+                },
+            })
+            .collect(),
+    )
 }
 
 /// The signals of axis `i` for shooting: position and pressures, or position only.
@@ -372,7 +449,7 @@ fn predict_axes(
         return None;
     }
     if axes.iter().any(|a| !a.pressures) {
-        observe_pressures(record, inputs, params, solver, axes, h, last, skipped)?;
+        observer::observe(record, inputs, params, solver, s, axes, h, last, skipped)?;
     }
     let mut columns = Vec::new();
     for axis in axes.iter() {
@@ -415,7 +492,7 @@ fn predict_axes(
                 }
             }
             for (axis, &dv) in axes.iter().zip(offsets) {
-                restart(&mut sim, axis, start, &inputs.at(t0), dv);
+                restart(&mut sim, axis, start, &inputs.at(t0), dv, None);
             }
             sim
         };
@@ -531,62 +608,17 @@ fn velocity_offsets(
     Some(offsets.collect())
 }
 
-/// The state reconstruction of a position-only axis: the model run over the record from its
-/// start with x, v (and the sensor, the PI integral and the valves) reset to the measured
-/// ones at every sample, its chamber pressures left free: they follow the valve flows and
-/// the volume changes of the measured motion (eq. 7 driven by measurement, a stable
-/// system that forgets its start within a few chamber time constants). The estimates at
-/// every sample replace the missing pressure columns for the restarts.
-#[allow(clippy::too_many_arguments)]
-fn observe_pressures(
-    record: &Record,
-    inputs: &crate::simulation::InputTable,
-    params: &WristParams,
-    solver: SolverSettings,
-    axes: &mut [std::borrow::Cow<Axis>],
-    from: usize,
-    to: usize,
-    skipped: [bool; crate::model::wrist::AXES],
-) -> Option<()> {
-    let times = &record.times;
-    let t0 = times[from];
-    let mut sim = Simulation::new(*params, solver, t0, &inputs.at(t0));
-    sim.skip_axes(skipped);
-    let mut estimates = vec![(Vec::new(), Vec::new(), Vec::new()); axes.len()];
-    for (k, &t) in times.iter().enumerate().take(to).skip(from) {
-        let at = inputs.at(t);
-        if k > from {
-            sim.advance_to(t, inputs).ok()?;
-            within_budget(&sim, t - t0)?;
-        }
-        for (axis, e) in axes.iter().zip(estimates.iter_mut()) {
-            if !axis.pressures {
-                let o = axis.index * AXIS_STATES;
-                e.0.push(sim.state.y[o + P1]);
-                e.1.push(sim.state.y[o + P2]);
-                e.2.push([sim.state.y[o + LINE1], sim.state.y[o + LINE2]]);
-                restart(&mut sim, axis, k, &at, 0.0);
-            }
-        }
-    }
-    for (axis, (p1, p2, lines)) in axes.iter_mut().zip(estimates) {
-        if axis.pressures {
-            continue;
-        }
-        let axis = axis.to_mut();
-        axis.lines = vec![[f64::NAN; 2]; times.len()];
-        for (j, k) in (from..to).enumerate() {
-            axis.p1[k].value = p1[j];
-            axis.p2[k].value = p2[j];
-            axis.lines[k] = lines[j];
-        }
-    }
-    Some(())
-}
-
 /// Puts the measured state of `axis` at sample `k` into the simulation, its velocity
-/// corrected by `dv` (see [`velocity_offsets`]).
-fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::Inputs, dv: f64) {
+/// corrected by `dv` (see [`velocity_offsets`]), or with the piston's position and
+/// velocity `estimated` (the state estimator's, `observer.rs`).
+fn restart(
+    sim: &mut Simulation,
+    axis: &Axis,
+    k: usize,
+    inputs: &crate::model::Inputs,
+    dv: f64,
+    estimated: Option<(f64, f64)>,
+) {
     let model = &sim.wrist.axes[axis.index];
     let half_stroke = model.piston.half_stroke;
     let snapshot = axis.valves.snapshots[k];
@@ -600,14 +632,12 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
         rate: measured.rate / reading.scale,
         curvature: measured.curvature / reading.scale,
     };
-    // Under a first-order sensor lag the piston runs
-    // ahead of it: x = x_s + tau dx_s/dt (and v likewise); under the second-order form
-    // x_f = x_s + tau dx_s/dt and x = x_s + (tau + tau_f) dx_s/dt + tau tau_f d2x_s/dt2.
     let tau = model.effects.sensor_time_constant;
-    let filter = model.effects.sensor_filter_time_constant;
-    let x = (measured.value + (tau + filter) * measured.rate + tau * filter * measured.curvature)
-        .clamp(-half_stroke, half_stroke);
-    let v = measured.rate + (tau + filter) * measured.curvature + dv;
+    let (x, v) = estimated.unwrap_or_else(|| {
+        let (x, v) = piston_of_sensor(&model.effects, measured);
+        (x, v + dv)
+    });
+    let x = x.clamp(-half_stroke, half_stroke);
     y[o + X] = x;
     y[o + V] = v;
     let (p1, p2) = (axis.p1[k].value, axis.p2[k].value);
@@ -658,4 +688,21 @@ fn restart(sim: &mut Simulation, axis: &Axis, k: usize, inputs: &crate::model::I
     } else {
         Mode::Slip
     };
+}
+
+/// The piston's position and velocity under the sensor whose reading, in position units,
+/// is `sensed` (value and derivatives): the sensed ones without a sensor lag. Under a
+/// first-order lag the piston runs ahead of the sensor, x = x_s + tau dx_s/dt (and v
+/// likewise); under the second-order form x_f = x_s + tau dx_s/dt and
+/// x = x_s + (tau + tau_f) dx_s/dt + tau tau_f d2x_s/dt2.
+fn piston_of_sensor(
+    effects: &crate::model::effects::AxisEffects,
+    sensed: super::smoothing::Local,
+) -> (f64, f64) {
+    let tau = effects.sensor_time_constant;
+    let filter = effects.sensor_filter_time_constant;
+    (
+        sensed.value + (tau + filter) * sensed.rate + tau * filter * sensed.curvature,
+        sensed.rate + (tau + filter) * sensed.curvature,
+    )
 }
