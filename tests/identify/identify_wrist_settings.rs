@@ -123,6 +123,22 @@ fn survey_record_of_a_one_chamber_leak_beside_a_tight_orifice_names_the_leak_alo
     assert_orifices_reported_off(&report, &["x"], case.orifice_scale);
 }
 
+/// Survey record 17-104 of a seed no rule was tuned on: a leak out of chamber 1 on two
+/// axes with the pressures, 2.4 s, both orifices at 0.84 of their declared areas. The leak
+/// was named, then a polytropic heat exchange beside it, which took up what the orifices
+/// held at the 0.90 edge of their +-10 % left. Against the leak's model with the orifices
+/// calibrated within three uncertainties the heat exchange validates worse (27 % higher):
+/// the leak is the one effect named, and the orifices are reported off, near their true
+/// 0.84 (`pipeline/beside_settings.rs`).
+#[test]
+fn survey_record_of_a_leak_beside_tight_orifices_names_no_heat_exchange_for_the_orifices() {
+    let case = survey_record(17, 104, TrueEffect::OneChamberOrificeLeak, (2, true));
+    let report = assert_found(&case);
+    assert_one_effect(&report);
+    assert_leak_of_chamber_1(&report);
+    assert_orifices_reported_off(&report, &["x", "y"], case.orifice_scale);
+}
+
 /// A line of four segments on both axes with pressures, 4 s, both orifices 1.2 times their
 /// declared areas. The baseline left the orifices inside their +-10 %, and the fits with
 /// the line and an external leak took them to the 1.10 edge: the line and the leak were

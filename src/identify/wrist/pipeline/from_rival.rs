@@ -188,7 +188,7 @@ pub(super) fn from_settings_rival(
 /// 1), named `heat_transfer` in its polytropic form 69.1 % lower, the rival with both
 /// orifices at 0.70 of declared (the 3-uncertainty edge) explained it as well, and no
 /// effect was named.
-fn at_edge(settings: &[(String, f64)], scored: &Scored, bounds: &Bounds) -> Vec<String> {
+pub(super) fn at_edge(settings: &[(String, f64)], scored: &Scored, bounds: &Bounds) -> Vec<String> {
     let (names, values): (Vec<String>, Vec<f64>) = settings
         .iter()
         .filter_map(|(n, _)| scored.values.get(n).map(|v| (n.clone(), *v)))

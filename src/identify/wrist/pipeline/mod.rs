@@ -11,6 +11,8 @@
 //! - [`starts`]: equation-error starts of the fits;
 //! - [`rank`]: the score test that screens the candidates;
 //! - [`select`] and [`backward`]: the forward selection and its backward check;
+//! - [`beside_settings`]: each effect after the first against the model before it with
+//!   the settings free within their reach;
 //! - [`decide`]: the decision rule of a round;
 //! - [`from_rival`]: the selection again from the settings' rival, and which of the two
 //!   stands;
@@ -25,6 +27,7 @@
 //! docs/identification.md describes the method and the evidence behind each rule.
 
 mod backward;
+mod beside_settings;
 mod calibrate;
 mod calibrated;
 mod candidate_fit;
@@ -178,6 +181,14 @@ pub fn identify_records(
             "from the recalibrated baseline: ",
         );
     }
+    beside_settings::check(
+        &mut problem,
+        rig,
+        &base,
+        &mut selection,
+        &options.criteria.rule,
+        &mut method,
+    );
     let mut baseline = base.scored.clone();
     let mut settings = base.settings.clone();
     let mut ranks = rank::ranks_of(&scores);
