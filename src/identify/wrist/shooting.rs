@@ -118,7 +118,7 @@ struct Axis {
     index: usize,
     signals: AxisSignals,
     /// Whether the chamber pressures were measured (scored) or not (estimated by
-    /// [`observe_pressures`]; the restarts use them all the same).
+    /// the observer, `shooting/observer.rs`; the restarts use them all the same).
     pressures: bool,
     x: Vec<super::smoothing::Local>,
     p1: Vec<super::smoothing::Local>,

@@ -19,9 +19,9 @@ use std::borrow::Cow;
 /// How the pressures of a position-only axis are estimated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Observer {
-    /// The model's pressures driven by the measured motion ([`reconstruct`]).
+    /// The model's pressures driven by the measured motion (`Run::reconstruct`).
     Motion,
-    /// The extended Kalman filter on x, v, p1, p2 ([`filter`]).
+    /// The extended Kalman filter on x, v, p1, p2 (`Run::filter`).
     Kalman,
 }
 
