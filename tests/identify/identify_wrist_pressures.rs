@@ -1,6 +1,7 @@
 //! Wrist records with measured pressures (issue 4): the report's certainty figures
 //! (standard errors of every fitted parameter), the initial pressures taken from the data,
-//! a sensor lag found on both axes, and a weak wall heat exchange told from a seal leak.
+//! a sensor lag found on both axes, a weak wall heat exchange told from a seal leak, and
+//! two leaks on one axis told from a regulator's sag.
 
 use crate::common;
 
@@ -173,5 +174,40 @@ fn a_weak_wall_heat_exchange_is_named_heat_transfer_not_a_seal_leak() {
         "heat {} against the leak {}",
         gain("heat_transfer"),
         gain("internal_leakage")
+    );
+}
+
+/// Survey record 17-085 (`build-tools survey --seed 17 --first 85 --cases 1`): a seal leak and a leak of both chambers to the atmosphere on one
+/// axis with the pressures, 17.7 s. A regulator's sag lowers the pressures as the two
+/// leaks together do and validated best alone (65.9 % lower, the leak to the atmosphere
+/// 45 %); the seal leak was named after it, and the leak to the atmosphere then added
+/// nothing. The first effect exchanged (`pipeline/select.rs`, `exchange_first`), the
+/// selection from the seal leak alone names the leak to the atmosphere too, and that model
+/// validates significantly better: both leaks are named, and no supply.
+#[test]
+fn two_leaks_on_one_axis_are_named_not_a_regulators_sag() {
+    let case = build_tools::survey::draw(17, 85);
+    assert_eq!(
+        case.effects(),
+        [
+            TrueEffect::OrificeInternalLeak,
+            TrueEffect::OrificeExternalLeak
+        ]
+    );
+    let (report, _) = identify(&case);
+    let mut named = common::effect_names(&report);
+    named.sort_unstable();
+    assert_eq!(
+        named,
+        ["external_leakage", "internal_leakage"],
+        "{}",
+        report["confidence"]
+    );
+    let method = report["method"].as_array().unwrap();
+    assert!(
+        method
+            .iter()
+            .any(|m| m.as_str().unwrap().contains("exchange of the first effect")),
+        "the exchange adopted: {method:?}"
     );
 }

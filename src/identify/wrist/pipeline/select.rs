@@ -374,7 +374,122 @@ pub(super) fn select(
         // The tie's model had the effect dropped.
         selection.undecided = None;
     }
+    exchange_first(
+        problem,
+        axes,
+        &baseline,
+        &mut selection,
+        starts,
+        scores,
+        rule,
+    );
     selection
+}
+
+/// Forward selection is greedy: the first effect is the one that explains most alone, and
+/// where the rig has two effects a third that mimics their sum can win the first round
+/// and keep one of the two out (survey record 17-085, a seal leak and a leak of both
+/// chambers on one axis with the pressures: a regulator's sag 65.9 % lower, the leak to
+/// the atmosphere 45 %; then the seal leak, and the leak to the atmosphere added nothing
+/// beside the sag). So when two effects or more are named, the first is exchanged: the
+/// second step's model refitted without it must pass the rule against the baseline, and
+/// the selection goes on from it (the floating search of P. Pudil, J. Novovicova,
+/// J. Kittler, "Floating search methods in feature selection", Pattern Recognition
+/// Letters 15, 1994, its conditional exclusion of the first feature). The continuation
+/// replaces the selection only when it ends with other effects and the selection's final
+/// model validates significantly worse than the continuation's (the t test of one model
+/// against one, as [`settle`] compares continuations); a continuation that stopped
+/// undecided does not.
+fn exchange_first(
+    problem: &Problem,
+    axes: &[usize],
+    baseline: &Current,
+    selection: &mut Selection,
+    starts: &Starts,
+    scores: &[f64],
+    rule: &Rule,
+) {
+    use crate::identify::wrist::names::{own_names, value_of, with_values};
+    let steps = &selection.steps;
+    if steps.len() < 2
+        || steps[1..]
+            .iter()
+            .any(|s| s.candidate.effect == steps[0].candidate.effect)
+    {
+        return;
+    }
+    let blocks = |s: &Scored| validation_blocks(&s.validation, &problem.noise);
+    let second = &steps[1].scored;
+    let all: Vec<String> = second.values.keys().cloned().collect();
+    let own = own_names(&steps[0].candidate, &all);
+    let kept: Vec<String> = all.iter().filter(|n| !own.contains(n)).cloned().collect();
+    let defaults: Vec<f64> = own
+        .iter()
+        .map(|n| value_of(&baseline.scored.params, n))
+        .collect();
+    let without = with_values(&second.params, &own, &defaults);
+    let start: Vec<f64> = kept.iter().map(|n| second.values[n]).collect();
+    let (params, theta) = problem.calibrate(&without, &kept, &[start], super::problem::PATIENCE);
+    let Some(alone) = problem.score(params, kept.into_iter().zip(theta).collect()) else {
+        return;
+    };
+    let evidence = Evidence::between(&blocks(&baseline.scored), &blocks(&alone));
+    if !evidence.verdict(rule).passes() {
+        return;
+    }
+    let step = Step {
+        candidate: steps[1].candidate,
+        scored: alone,
+        evidence,
+    };
+    let run = forward(
+        problem,
+        axes,
+        baseline.with(&step),
+        vec![step],
+        starts,
+        scores,
+        rule,
+    );
+    let sorted = |steps: &[Step]| {
+        let mut e: Vec<&str> = steps.iter().map(|s| s.candidate.effect).collect();
+        e.sort_unstable();
+        e.dedup();
+        e
+    };
+    let (original, exchanged) = (
+        &selection.steps.last().expect("two steps").scored,
+        &run.current.scored,
+    );
+    let name = |steps: &[Step]| sorted(steps).join(" + ");
+    if run.selection.undecided.is_some() || sorted(&run.selection.steps) == sorted(&selection.steps)
+    {
+        return;
+    }
+    let better =
+        Evidence::between(&blocks(exchanged), &blocks(original)).significantly_higher(rule);
+    selection.notes.push(format!(
+        "exchange of the first effect: from {} alone the selection ends with {}, {}",
+        selection.steps[1].candidate.effect,
+        name(&run.selection.steps),
+        if better {
+            format!(
+                "which validates significantly better than {}: adopted",
+                name(&selection.steps)
+            )
+        } else {
+            format!(
+                "not significantly better than {}: kept",
+                name(&selection.steps)
+            )
+        }
+    ));
+    if better {
+        selection
+            .notes
+            .extend(run.selection.notes.iter().map(|n| format!("exchange: {n}")));
+        selection.steps = run.selection.steps;
+    }
 }
 
 /// A round that stopped because its best candidate was not significantly better than a
