@@ -157,7 +157,9 @@ impl AxisModel {
         dy[V] = acceleration;
         dy[P1] = chamber::pressure_rate(self.k, self.k_r_ts, y[P1], v1, velocity * area, m1);
         dy[P2] = chamber::pressure_rate(self.k, self.k_r_ts, y[P2], v2, velocity * -area, m2);
-        dy[INTEGRAL] = self.controller.integral_rate(input.reference, x);
+        dy[INTEGRAL] = self
+            .controller
+            .integral_rate(input.reference, self.sensed_position(y));
         dy[SENSOR..].fill(S::constant(0.0));
         let drawn = |open: bool, m: S| if open { m } else { S::constant(0.0) };
         drawn(d.valve1.open, m1) + drawn(d.valve2.open, m2)

@@ -387,6 +387,31 @@ fn sensor_lag_delays_what_the_controller_sees() {
     assert!(lag > 0.3 * tau && lag < 1.5 * tau, "lag {lag} s");
 }
 
+/// Axis x's reading and position under a sensor of scale `s` and offset `o`, the PI's
+/// Ki set to `ki`, after asserting that the reading is `s` times the position of the
+/// equivalent ideal-sensor loop plus `o` to 1e-9 m.
+fn sensor_loop_against_its_equivalent(s: f64, o: f64, xd: f64, ki: f64) -> (Vec<f64>, Vec<f64>) {
+    let mut sensor = WristParams::default();
+    sensor.x.ki = ki;
+    sensor.x.sensor_scale = s;
+    sensor.x.sensor_offset = o;
+    let (reading, position) = reading_and_position(sensor, xd);
+    let mut ideal = WristParams::default();
+    ideal.x.ki = ki;
+    ideal.x.sensor_gain *= s;
+    let (_, equivalent) = reading_and_position(ideal, (xd - o) / s);
+    let worst = reading
+        .iter()
+        .zip(&equivalent)
+        .map(|(r, x)| (r - (s * x + o)).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1e-9,
+        "Ki = {ki}: reading against the equivalent loop: {worst:e} m"
+    );
+    (reading, position)
+}
+
 /// Axis x's sensor reading of `p` under the constant reference `reference`, and its
 /// position, every 1 ms for 0.5 s, by the paper's RK4 (a fixed step: two runs of one
 /// equation differ by rounding alone, as the event solver's tolerances would not).
@@ -405,25 +430,19 @@ fn reading_and_position(p: WristParams, reference: f64) -> (Vec<f64>, Vec<f64>) 
 /// sensor zeroed `o` off the centre and reading `s` per metre, the reading under a
 /// reference `xd` is `s` times the position of an ideal sensor's loop of gain `s Ks`
 /// under the reference `(xd - o) / s`, plus `o` (eq. 1 with x replaced by the reading;
-/// the chambers see the piston, eq. 7).
+/// the chambers see the piston, eq. 7). The integral term of eq. (1) integrates the
+/// same reading, so the equivalence holds with Ki > 0 as well.
 #[test]
 fn the_loop_closes_on_the_sensors_reading_with_its_gain_and_offset() {
     let (s, o, xd) = (1.1, 1.2e-3, 0.5e-3);
-    let mut sensor = WristParams::default();
-    sensor.x.sensor_scale = s;
-    sensor.x.sensor_offset = o;
-    let (reading, position) = reading_and_position(sensor, xd);
-    let mut ideal = WristParams::default();
-    ideal.x.sensor_gain *= s;
-    let (_, equivalent) = reading_and_position(ideal, (xd - o) / s);
-    let worst = reading
-        .iter()
-        .zip(&equivalent)
-        .map(|(r, x)| (r - (s * x + o)).abs())
-        .fold(0.0, f64::max);
+    let (reading, position) = sensor_loop_against_its_equivalent(s, o, xd, 0.0);
+    let (integrating, _) = sensor_loop_against_its_equivalent(s, o, xd, 0.5);
     assert!(
-        worst < 1e-9,
-        "reading against the equivalent loop: {worst:e} m"
+        reading
+            .iter()
+            .zip(&integrating)
+            .any(|(a, b)| (a - b).abs() > 1e-6),
+        "Ki = 0.5 changes the reading's course"
     );
     // The piston itself settles where the reading meets the reference: about (xd - o) / s,
     // 1.14 mm behind where an ideal sensor's loop holds it, near xd.
