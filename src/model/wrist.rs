@@ -268,8 +268,14 @@ impl Wrist {
     ) -> f64 {
         let n = super::axis::AXIS_INDICATORS;
         let a = i / n;
-        self.axes[a].event_indicators(t, axis_slice(y, a), inputs.axes[a], &discrete[a], &holds[a])
-            [i % n]
+        self.axes[a].event_indicator(
+            i % n,
+            t,
+            axis_slice(y, a),
+            inputs.axes[a],
+            &discrete[a],
+            &holds[a],
+        )
     }
 
     /// Every discrete update at an event at `t`: the piston's (stick, slip, end stop) with

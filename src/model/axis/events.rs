@@ -101,21 +101,40 @@ impl AxisModel {
         d: &AxisDiscrete,
         hold: &SlipHold,
     ) -> [f64; AXIS_INDICATORS] {
-        let g = self.control(y, input) - self.carrier(t);
-        let comparator = if d.s1 { g } else { -g };
+        std::array::from_fn(|i| self.event_indicator(i, t, y, input, d, hold))
+    }
+
+    /// Indicator `i` of [`event_indicators`](Self::event_indicators) alone: the root
+    /// finding refines one indicator at a time, and the comparator's (the one refined most)
+    /// needs neither the friction law nor the drive.
+    #[inline]
+    pub fn event_indicator(
+        &self,
+        i: usize,
+        t: f64,
+        y: &AxisState,
+        input: AxisInput,
+        d: &AxisDiscrete,
+        hold: &SlipHold,
+    ) -> f64 {
+        if i == 0 {
+            let g = self.control(y, input) - self.carrier(t);
+            return if d.s1 { g } else { -g };
+        }
         let h = self.piston.half_stroke;
-        let friction = &self.piston_at(y).friction;
-        match d.mode {
-            Mode::Slip => {
+        match (d.mode, i) {
+            (Mode::Slip, 1) => y[V] * hold.direction,
+            (Mode::Slip, 2) => h - y[X].abs(),
+            (Mode::Slip, _) => {
                 let speed = y[V] * hold.direction;
-                let plateau = if hold.plateau {
-                    friction.plateau_velocity - speed
+                let fv = self.friction_at(y).plateau_velocity;
+                if hold.plateau {
+                    fv - speed
                 } else {
-                    speed - friction.plateau_velocity
-                };
-                [comparator, speed, h - y[X].abs(), plateau]
+                    speed - fv
+                }
             }
-            Mode::Stick => {
+            (Mode::Stick, 1) => {
                 let drive = self.drive(y, input);
                 // At an end stop only a force pulling away from it frees the piston.
                 let freeing = if y[X] >= h {
@@ -125,8 +144,9 @@ impl AxisModel {
                 } else {
                     drive.abs()
                 };
-                [comparator, friction.breakaway() - freeing, 1.0, 1.0]
+                self.friction_at(y).breakaway() - freeing
             }
+            (Mode::Stick, _) => 1.0,
         }
     }
 

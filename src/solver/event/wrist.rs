@@ -156,7 +156,8 @@ impl EventModel<AXIS_STATES, AXIS_INDICATORS, 1> for AxisOf<'_> {
         at: &Inputs,
         holds: &[SlipHold; 1],
     ) -> f64 {
-        self.event_indicators(t, y, d, at, holds)[i]
+        self.model()
+            .event_indicator(i, t, y, at.axes[self.i], &d[0], &holds[0])
     }
     fn switches_dynamics(i: usize) -> bool {
         axis::INDICATOR_SWITCHES_DYNAMICS[i]
