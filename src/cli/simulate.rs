@@ -212,8 +212,12 @@ fn run_with(
         inputs,
         args.duration,
         args.output_interval,
+        // Whole seconds only: a call per output row would read the clock every row.
         |t| {
-            bar.set_position(t as u64);
+            let seconds = t as u64;
+            if seconds != bar.position() {
+                bar.set_position(seconds);
+            }
             true
         },
     )

@@ -29,16 +29,22 @@ pub fn write_to(w: &mut dyn Write, trajectory: &Trajectory) -> std::io::Result<(
         trajectory.times.len(),
         "one input row per time"
     );
+    // Numbers in the shortest form that reads back to the same f64 (ryu: `1.0`, `3.5e-7`),
+    // a row at a time: formatting is most of a long run's cost (`core::fmt` took over half
+    // of a 100 s `wrist simulate`).
+    let mut number = ryu::Buffer::new();
+    let mut row = Vec::with_capacity(32 * (1 + inputs.len() + outputs.len()));
     let rows = trajectory.times.iter().zip(&trajectory.inputs);
     for ((t, i), o) in rows.zip(&trajectory.outputs) {
-        write!(w, "{t}")?;
-        for v in &inputs {
-            write!(w, ",{}", v.input(i).expect("an input"))?;
+        row.clear();
+        row.extend_from_slice(number.format(*t).as_bytes());
+        let values = inputs.iter().map(|v| v.input(i).expect("an input"));
+        for value in values.chain(outputs.iter().map(|v| v.output(o).expect("an output"))) {
+            row.push(b',');
+            row.extend_from_slice(number.format(value).as_bytes());
         }
-        for v in &outputs {
-            write!(w, ",{}", v.output(o).expect("an output"))?;
-        }
-        writeln!(w)?;
+        row.push(b'\n');
+        w.write_all(&row)?;
     }
     Ok(())
 }
