@@ -14,6 +14,11 @@
 //!   `wrist identify` on randomly drawn generator records, scored per class (survey.rs).
 //! - `cargo run --release -p build-tools -- cross-check [--out DIR]`: the FMI cross-check
 //!   package only (default `out/cross-check`).
+//! - `cargo run --release -p build-tools -- speed [--duration 100] [--output-interval 0.1]
+//!   [--rounds 5]`: whole-process wall time of the plain C reference of the paper's RK4
+//!   (benches/c_reference/wrist_rk4.c) against `wrist simulate` with RK4 at 0.2 ms and with
+//!   the event solver, best of interleaved rounds: a Markdown table, and `out/speed.csv`;
+//!   then both FMUs through fmpy (benches/fmu_speed.py, `out/fmu_speed-fmi*.csv`) (speed.rs).
 
 use build_tools::error::{fail, ToolError};
 use std::path::{Path, PathBuf};
@@ -22,6 +27,7 @@ use std::process::Command;
 use clap::{Parser, Subcommand};
 
 mod cross_check;
+mod speed;
 mod system;
 
 use build_tools::commands::{run, run_with_env};
@@ -102,6 +108,23 @@ enum Task {
         #[arg(long, value_name = "DIR", default_value = "out/survey")]
         out: PathBuf,
     },
+    /// Time whole processes: the plain C reference of the paper's RK4 at 0.2 ms
+    /// (benches/c_reference/wrist_rk4.c, built with `cc -O2`), `wrist simulate --solver rk4
+    /// --step 0.2e-3` and `wrist simulate` (event solver), interleaved over the rounds; prints
+    /// the best wall time of each as a Markdown table and writes it to `out/speed.csv`; then
+    /// both co-simulation FMUs through fmpy, event solver against RK4 (benches/fmu_speed.py,
+    /// `out/fmu_speed-fmi2.csv`, `out/fmu_speed-fmi3.csv`).
+    Speed {
+        /// Simulated time of each run, s.
+        #[arg(long, default_value_t = 100.0)]
+        duration: f64,
+        /// Interval between output rows, s.
+        #[arg(long, default_value_t = 0.1)]
+        output_interval: f64,
+        /// Rounds over the three programs; the best time of each stands.
+        #[arg(long, default_value_t = 5)]
+        rounds: usize,
+    },
 }
 
 fn main() -> std::process::ExitCode {
@@ -125,6 +148,11 @@ fn main() -> std::process::ExitCode {
             first,
             out,
         } => build_tools::survey::run(seed, first, cases, &cwd.join(out)).map(|_| ()),
+        Task::Speed {
+            duration,
+            output_interval,
+            rounds,
+        } => speed::run_speed(&root, duration, output_interval, rounds),
         Task::CrossCheck { out } => fmu::build(&root, None, &root.join("target/fmu"))
             .and_then(|fmus| cross_check::write(&fmus, &cwd.join(out)))
             .map(|_| ()),
