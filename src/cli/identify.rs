@@ -217,6 +217,19 @@ pub fn wrist_table(report: &Report) -> String {
             s.between[0], s.between[1], s.experiment, s.separation, s.separation_now
         );
     }
+    if let Some(r) = &report.longer_record {
+        out += &format!(
+            "to decide {} ({}) against the model without it: a record of about {:.0} s ({} validation blocks of {:.2} s; \
+             this one has {}), if the rig is as this record shows it ({:.0} % power)\n",
+            r.effect,
+            r.form,
+            r.record_seconds,
+            r.blocks_needed,
+            r.block_seconds,
+            r.blocks,
+            100.0 * r.power
+        );
+    }
     out += &parameter_table(&report.after);
     out += "candidates (rank by residual score):\n";
     let mut candidates: Vec<_> = report.candidates.iter().collect();

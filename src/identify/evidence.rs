@@ -167,6 +167,57 @@ impl Evidence {
     }
 }
 
+/// Power of the test at which [`Evidence::blocks_to_decide`] is asked: a record of the
+/// length it gives decides nine times in ten if the rig is as this record shows it.
+pub const DECIDING_POWER: f64 = 0.9;
+
+/// Most blocks [`Evidence::blocks_to_decide`] looks for; beyond, no record would decide.
+const MOST_BLOCKS: usize = 100_000;
+
+impl Evidence {
+    /// The fewest validation blocks with which a model that falls short of the rule only by
+    /// its t test (or its number of blocks) would pass, with probability `power`, if the
+    /// blocks to come have the mean log ratio and scatter of these: the smallest `B` with
+    /// `sqrt(B) |mean| / sd >= t_{B-1}(1 - alpha) + t_{B-1}(power)` (the non-central t
+    /// approximated by a shifted central one, as sample-size formulas do). The test's
+    /// consistency is what makes this a prediction: the mean log ratio of a longer record
+    /// is the same, its standard error shrinks like `1 / sqrt(B)`. `None` when more blocks
+    /// would not change the verdict: the gain or the share of blocks improved falls short,
+    /// the model is not lower on average, it passes already, or it would take more than
+    /// 100 000 blocks.
+    pub fn blocks_to_decide(&self, rule: &Rule, power: f64) -> Option<usize> {
+        let Verdict::Fails(failed) = self.verdict(rule) else {
+            return None;
+        };
+        let more_blocks_help = failed.iter().all(|f| {
+            matches!(
+                f,
+                Shortfall::TooFewBlocks { .. } | Shortfall::NotSignificant { .. }
+            )
+        });
+        let lower_on_average = self.mean_log_ratio < 0.0; // (false for NaN)
+        if !more_blocks_help || !lower_on_average || self.blocks < 2 {
+            return None;
+        }
+        let sd = self.standard_error * (self.blocks as f64).sqrt();
+        let effect = -self.mean_log_ratio / sd;
+        let quantile = |n: usize, p: f64| {
+            StudentsT::new(0.0, 1.0, (n - 1) as f64)
+                .map(|d| d.inverse_cdf(p))
+                .unwrap_or(f64::INFINITY)
+        };
+        let decides = |n: usize| {
+            effect * (n as f64).sqrt() >= quantile(n, 1.0 - rule.alpha) + quantile(n, power)
+        };
+        // The normal quantiles are below Student's: their sample size is a lower bound.
+        let normal = statrs::distribution::Normal::standard();
+        let z = normal.inverse_cdf(1.0 - rule.alpha) + normal.inverse_cdf(power);
+        let lower = ((z / effect).powi(2).ceil() as usize).min(MOST_BLOCKS);
+        let first = lower.max(rule.min_blocks).max(self.blocks + 1);
+        (first..=MOST_BLOCKS).find(|&n| decides(n))
+    }
+}
+
 /// A part of the [`Rule`] a model falls short of.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Shortfall {
@@ -365,5 +416,83 @@ mod tests {
         let far = blocks(20, 30, 1.5, 7);
         assert!(!Evidence::between(&a, &close).significantly_higher(&rule));
         assert!(Evidence::between(&a, &far).significantly_higher(&rule));
+    }
+    /// Evidence of 5 blocks whose log ratios have mean `mean` and standard deviation `sd`,
+    /// lower in 4 of them with a 40 % gain: short of the rule by its blocks and t test only.
+    fn short_of_blocks(mean: f64, sd: f64) -> Evidence {
+        let (blocks, improved) = (5, 4);
+        let standard_error = sd / (blocks as f64).sqrt();
+        let t = mean / standard_error;
+        Evidence {
+            blocks,
+            gain: 0.4,
+            mean_log_ratio: mean,
+            standard_error,
+            t,
+            p_lower: p_lower(t, blocks),
+            improved,
+        }
+    }
+
+    #[test]
+    fn the_blocks_to_decide_give_the_power_asked_for() {
+        // Monte Carlo: records of the suggested number of blocks, their log ratios drawn
+        // normal with the evidence's mean and scatter, pass the t test at the asked power.
+        let rule = Rule::default();
+        let (mean, sd) = (-0.5, 1.0);
+        let needed = short_of_blocks(mean, sd)
+            .blocks_to_decide(&rule, DECIDING_POWER)
+            .expect("more blocks decide");
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut normal = || {
+            let (u, v): (f64, f64) = (rng.random(), rng.random());
+            (-2.0 * (1.0 - u).ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        };
+        let mut power = |n: usize| {
+            let trials = 4000;
+            let passed = (0..trials)
+                .filter(|_| {
+                    let d: Vec<f64> = (0..n).map(|_| mean + sd * normal()).collect();
+                    let (_, _, t) = mean_and_t(&d);
+                    p_lower(t, n) < rule.alpha
+                })
+                .count();
+            passed as f64 / trials as f64
+        };
+        let at_needed = power(needed);
+        assert!(
+            (0.87..0.95).contains(&at_needed),
+            "{needed} blocks: power {at_needed}"
+        );
+        let at_fewer = power(needed * 2 / 3);
+        assert!(
+            at_fewer < 0.85,
+            "{} blocks: power {at_fewer}",
+            needed * 2 / 3
+        );
+        // For a small effect the count approaches the normal sample-size formula
+        // ((z_0.99 + z_0.9) sd / |mean|)^2 = (3.6079 / 0.05)^2 = 5207.
+        let small = short_of_blocks(-0.05, 1.0)
+            .blocks_to_decide(&rule, DECIDING_POWER)
+            .expect("decidable");
+        assert!((5207..5230).contains(&small), "{small}");
+    }
+
+    #[test]
+    fn more_blocks_are_not_asked_for_where_they_would_not_decide() {
+        let rule = Rule::default();
+        // Worse on average, a gain below the floor, or already passing: no count.
+        assert_eq!(
+            short_of_blocks(0.2, 1.0).blocks_to_decide(&rule, DECIDING_POWER),
+            None
+        );
+        let small_gain = Evidence {
+            gain: 0.05,
+            ..short_of_blocks(-0.5, 1.0)
+        };
+        assert_eq!(small_gain.blocks_to_decide(&rule, DECIDING_POWER), None);
+        let passing = Evidence::between(&blocks(12, 30, 1.5, 8), &blocks(12, 30, 1.0, 9));
+        assert!(passing.verdict(&rule).passes());
+        assert_eq!(passing.blocks_to_decide(&rule, DECIDING_POWER), None);
     }
 }

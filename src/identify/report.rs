@@ -205,6 +205,25 @@ pub struct Suggestion {
     pub separation_now: f64,
 }
 
+/// The record that would decide a candidate this one leaves short of the blocked test
+/// (`Evidence::blocks_to_decide`): as many validation blocks as give the test the power
+/// `power` if the rig is as this record shows it (same mean log ratio, same scatter).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LongerRecord {
+    pub effect: String,
+    pub form: String,
+    /// Validation blocks of this record, and the number that would decide.
+    pub blocks: usize,
+    pub blocks_needed: usize,
+    /// Seconds of record per validation block (one multiple-shooting prediction).
+    pub block_seconds: f64,
+    /// Length of one record of this rig and experiment that holds `blocks_needed`
+    /// validation blocks after its warm-up and fit window, s.
+    pub record_seconds: f64,
+    /// Probability that such a record passes the test, if the rig is as this one shows.
+    pub power: f64,
+}
+
 /// One effect of the forward selection, after it was added to the model before it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EffectStep {
@@ -303,6 +322,10 @@ pub struct Report {
     /// When rivals stay indistinguishable: the experiment that would separate them best.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub suggested_experiment: Option<Suggestion>,
+    /// When no effect is named and the best candidate falls short of the rule only by its
+    /// t test or its number of blocks (wrist records): the record length that would decide.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub longer_record: Option<LongerRecord>,
     /// Path of the calibrated rig TOML (`docs/formats.md` section 2), or null when none is
     /// written (the friction rig's cylinder is not a wrist axis).
     pub calibrated_parameters: Option<String>,

@@ -6,6 +6,7 @@ mod common;
 mod identify_friction_rig;
 mod identify_wrist;
 mod identify_wrist_data;
+mod identify_wrist_length;
 mod identify_wrist_observer;
 mod identify_wrist_pressures;
 mod identify_wrist_records;

@@ -289,6 +289,7 @@ pub fn identify(files: &[RigFile], options: &Options) -> Result<Identification, 
         after: after_summary,
         confidence,
         suggested_experiment: None,
+        longer_record: None,
         calibrated_parameters: None,
     };
     Ok(Identification {

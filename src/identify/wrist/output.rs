@@ -161,6 +161,7 @@ impl Identification {
                     .collect(),
             },
             suggested_experiment: self.suggested_experiment.clone(),
+            longer_record: self.longer_record.clone(),
             calibrated_parameters: calibrated.map(|p| p.display().to_string()),
         }
     }

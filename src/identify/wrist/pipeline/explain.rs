@@ -7,8 +7,8 @@ use super::select::{Selection, MAX_EFFECTS};
 use super::setup::OBSERVER_WARM_UP;
 use super::state::FittedCandidate;
 use super::{Identification, Options};
-use crate::identify::evidence::Rule;
-use crate::identify::report::Values;
+use crate::identify::evidence::{Rule, DECIDING_POWER};
+use crate::identify::report::{LongerRecord, Values};
 use crate::identify::residual;
 use crate::identify::wrist::candidates::{Candidate, LIBRARY};
 use crate::identify::wrist::names::value_of;
@@ -40,6 +40,48 @@ fn suggestion(
         position_noise,
         problem.observation.pressures(),
     )
+}
+
+/// Where nothing is named and no rivals stay: the first round's candidate that a longer
+/// record would decide soonest (fewest blocks), and that record's length, from the
+/// records' validation windows and the window rule of `setup.rs`.
+fn longer_record(
+    problem: &Problem,
+    fitted: &[FittedCandidate],
+    rule: &Rule,
+) -> Option<LongerRecord> {
+    let (f, needed) = fitted
+        .iter()
+        .filter(|f| !f.at_floor && f.candidate.named(problem.observation))
+        .filter_map(|f| Some((f, f.evidence.blocks_to_decide(rule, DECIDING_POWER)?)))
+        .min_by_key(|&(_, needed)| needed)?;
+    let validation_seconds: f64 = windows(problem)
+        .iter()
+        .map(|[_, validation]| validation[1] - validation[0])
+        .sum();
+    let block_seconds = validation_seconds / f.evidence.blocks as f64;
+    Some(LongerRecord {
+        effect: f.candidate.effect.to_string(),
+        form: f.candidate.form.to_string(),
+        blocks: f.evidence.blocks,
+        blocks_needed: needed,
+        block_seconds,
+        record_seconds: record_holding(problem.options, needed as f64 * block_seconds),
+        power: DECIDING_POWER,
+    })
+}
+
+/// The length of a record whose validation window lasts `validation` seconds: the fit
+/// window takes `fit_fraction` of it up to the warm-up and `max_fit_seconds`
+/// (`setup.rs`), the validation window the rest.
+fn record_holding(options: &Options, validation: f64) -> f64 {
+    let cap = OBSERVER_WARM_UP + options.max_fit_seconds;
+    let proportional = validation / (1.0 - options.fit_fraction);
+    if options.fit_fraction * proportional <= cap {
+        proportional
+    } else {
+        cap + validation
+    }
 }
 
 /// Per-column RMSE of a prediction, SI.
@@ -243,6 +285,9 @@ pub(super) fn identification(
         baseline,
         verdicts: verdicts(&fitted, accepted, &not_distinguishable, rule),
         suggested_experiment: suggestion(problem, &fitted, &not_distinguishable),
+        longer_record: (selection.steps.is_empty() && not_distinguishable.is_empty())
+            .then(|| longer_record(problem, &fitted, rule))
+            .flatten(),
         ranks: fitted.iter().map(|f| rank_of(&f.candidate)).collect(),
         screened_out: selection
             .screened_out

@@ -119,6 +119,9 @@ pub struct Identification {
     pub settings: Vec<(String, f64, f64)>,
     /// When rivals stay: the experiment that would tell the first two apart.
     pub suggested_experiment: Option<crate::identify::report::Suggestion>,
+    /// When nothing is named and the best candidate falls short only of the blocked test:
+    /// the record that would decide it.
+    pub longer_record: Option<crate::identify::report::LongerRecord>,
     /// Index into `candidates` of the first accepted one.
     pub accepted: Option<usize>,
     pub verdicts: Vec<String>,
