@@ -417,6 +417,7 @@ mod tests {
         assert!(!Evidence::between(&a, &close).significantly_higher(&rule));
         assert!(Evidence::between(&a, &far).significantly_higher(&rule));
     }
+
     /// Evidence of 5 blocks whose log ratios have mean `mean` and standard deviation `sd`,
     /// lower in 4 of them with a 40 % gain: short of the rule by its blocks and t test only.
     fn short_of_blocks(mean: f64, sd: f64) -> Evidence {

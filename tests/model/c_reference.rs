@@ -62,14 +62,20 @@ fn compile(dir: &Path) -> PathBuf {
                  (e.g. `apt-get install gcc`); this cross-check fails rather than skip"
             )
         });
+    let command = format!("`cc -O2 -o {} {source} -lm`", executable.display());
+    assert_succeeded(&output, &command);
+    executable
+}
+
+/// Fails the test with `what`, the exit status and the standard error unless `output`
+/// is that of a successful run.
+fn assert_succeeded(output: &std::process::Output, what: &str) {
     assert!(
         output.status.success(),
-        "`cc -O2 -o {} {source} -lm` failed ({}):\n{}",
-        executable.display(),
+        "{what} failed ({}):\n{}",
         output.status,
         String::from_utf8_lossy(&output.stderr)
     );
-    executable
 }
 
 /// Runs the C reference; returns its rows: time, then the six `COLUMNS`.
@@ -78,13 +84,7 @@ fn run_c(executable: &Path) -> Vec<[f64; 7]> {
         .args([DURATION, INTERVAL, STEP].map(|v| format!("{v:e}")))
         .output()
         .unwrap_or_else(|e| panic!("cannot run {}: {e}", executable.display()));
-    assert!(
-        output.status.success(),
-        "{} failed ({}): {}",
-        executable.display(),
-        output.status,
-        String::from_utf8_lossy(&output.stderr)
-    );
+    assert_succeeded(&output, &executable.display().to_string());
     let text = String::from_utf8(output.stdout).expect("the C reference writes ASCII");
     let mut lines = text.lines();
     let header = lines.next().expect("a header line");

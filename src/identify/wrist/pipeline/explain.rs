@@ -66,22 +66,12 @@ fn longer_record(
         blocks: f.evidence.blocks,
         blocks_needed: needed,
         block_seconds,
-        record_seconds: record_holding(problem.options, needed as f64 * block_seconds),
+        record_seconds: super::setup::record_holding(
+            problem.options,
+            needed as f64 * block_seconds,
+        ),
         power: DECIDING_POWER,
     })
-}
-
-/// The length of a record whose validation window lasts `validation` seconds: the fit
-/// window takes `fit_fraction` of it up to the warm-up and `max_fit_seconds`
-/// (`setup.rs`), the validation window the rest.
-fn record_holding(options: &Options, validation: f64) -> f64 {
-    let cap = OBSERVER_WARM_UP + options.max_fit_seconds;
-    let proportional = validation / (1.0 - options.fit_fraction);
-    if options.fit_fraction * proportional <= cap {
-        proportional
-    } else {
-        cap + validation
-    }
 }
 
 /// Per-column RMSE of a prediction, SI.

@@ -55,11 +55,7 @@ pub(super) fn parts<'a>(
         }
         let times = &record.times;
         let (t0, t1) = (times[0], times[times.len() - 1]);
-        let split = index_at(
-            times,
-            (t0 + options.fit_fraction * (t1 - t0))
-                .min(t0 + OBSERVER_WARM_UP + options.max_fit_seconds),
-        );
+        let split = index_at(times, t0 + fit_seconds(options, t1 - t0));
         let warm_up = index_at(times, t0 + OBSERVER_WARM_UP).min(split);
         let part = Part {
             record,
@@ -125,4 +121,26 @@ fn is_fitted(name: &str) -> bool {
         || LIBRARY
             .iter()
             .any(|c| c.parameter == base || c.free.iter().any(|f| f.name == base))
+}
+
+/// Seconds from a record's start to the end of its fit window, for a record of `length`
+/// s: `fit_fraction` of it, at most the warm-up and `max_fit_seconds`.
+fn fit_seconds(options: &Options, length: f64) -> f64 {
+    (options.fit_fraction * length).min(longest_fit(options))
+}
+
+fn longest_fit(options: &Options) -> f64 {
+    OBSERVER_WARM_UP + options.max_fit_seconds
+}
+
+/// The length of a record whose validation window (what [`fit_seconds`] leaves of it)
+/// lasts `validation` s: the inverse of `length - fit_seconds(length)`, which grows with
+/// the length.
+pub(super) fn record_holding(options: &Options, validation: f64) -> f64 {
+    let proportional = validation / (1.0 - options.fit_fraction);
+    if options.fit_fraction * proportional <= longest_fit(options) {
+        proportional
+    } else {
+        longest_fit(options) + validation
+    }
 }
